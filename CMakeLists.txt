@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.24)
+project(cudapt LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(glm CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+
+# The CUDA backend is built whenever nvcc is found (CUDAPT_CUDA=AUTO), required with ON, skipped with OFF.
+set(CUDAPT_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO, ON or OFF")
+set(CUDAPT_WITH_CUDA OFF)
+if(NOT CUDAPT_CUDA STREQUAL "OFF")
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    # Releases: the consumer cards users have (Turing .. Ada) and Hopper, plus PTX of the newest for
+    # later architectures. The GPU machine builds with -DCMAKE_CUDA_ARCHITECTURES=90-real to stay fast.
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      set(CMAKE_CUDA_ARCHITECTURES "75-real;86-real;89-real;90")
+    endif()
+    enable_language(CUDA)
+    set(CUDAPT_WITH_CUDA ON)
+  elseif(CUDAPT_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "CUDAPT_CUDA=ON but no CUDA compiler was found")
+  endif()
+endif()
+message(STATUS "cudapt: CUDA backend ${CUDAPT_WITH_CUDA}")
+
+set(CUDAPT_CORE_SOURCES
+  core/src/bvh_build.cpp
+  core/src/film.cpp
+  core/src/renderer.cpp
+  core/src/scene.cpp
+  core/src/cpu/cpu_backend.cpp
+  core/src/cpu/thread_pool.cpp)
+if(CUDAPT_WITH_CUDA)
+  list(APPEND CUDAPT_CORE_SOURCES core/src/cuda/device_query.cu)
+else()
+  list(APPEND CUDAPT_CORE_SOURCES core/src/cuda/no_cuda.cpp)
+endif()
+
+add_library(cudapt_core STATIC ${CUDAPT_CORE_SOURCES})
+target_include_directories(cudapt_core PUBLIC core/include PRIVATE core/src)
+target_link_libraries(cudapt_core PUBLIC glm::glm Threads::Threads)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(cudapt_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
+endif()
+if(CUDAPT_WITH_CUDA)
+  set_target_properties(cudapt_core PROPERTIES CUDA_RUNTIME_LIBRARY Static CUDA_SEPARABLE_COMPILATION OFF)
+  # GLM marks defaulted members __host__ __device__, which nvcc reports as warning 20012.
+  target_compile_options(cudapt_core PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcudafe --diag_suppress=20012>)
+endif()
+
+pybind11_add_module(_core bindings/module.cpp)
+target_include_directories(_core PRIVATE core/src)
+target_link_libraries(_core PRIVATE cudapt_core)
+if(CUDAPT_WITH_CUDA)
+  set_target_properties(_core PROPERTIES CUDA_RUNTIME_LIBRARY Static)
+  target_compile_definitions(_core PRIVATE CUDAPT_WITH_CUDA=1)
+endif()
+
+install(TARGETS _core LIBRARY DESTINATION cudapt)
+install(DIRECTORY addon/ DESTINATION cudapt PATTERN "__pycache__" EXCLUDE)

@@ -1,0 +1,14 @@
+"""cudapt: a physically based path tracer for Blender, with a CPU and a CUDA backend.
+
+`import cudapt` works without Blender; the add-on's Blender parts live in `cudapt.blender`.
+"""
+from ._core import DeviceError, Error, RenderSettings, SceneError
+from .scene import Camera, Instance, Material, Mesh, SceneDescription, World
+from .warnings import SceneWarning
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Camera", "DeviceError", "Error", "Instance", "Material", "Mesh", "RenderSettings", "SceneDescription",
+    "SceneError", "SceneWarning", "World",
+]

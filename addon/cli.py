@@ -1,0 +1,140 @@
+"""python -m cudapt: render JSON scene files, list devices."""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+import warnings
+
+from . import _core
+from .settings import SETTINGS
+
+
+def _bool(text: str) -> bool:
+    t = text.lower()
+    if t in ("1", "on", "true", "yes"):
+        return True
+    if t in ("0", "off", "false", "no"):
+        return False
+    raise argparse.ArgumentTypeError(f"expected on/off, got '{text}'")
+
+
+def _resolution(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got '{text}'") from None
+    return w, h
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m cudapt", description="cudapt path tracer")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("render", help="render a scene file")
+    r.add_argument("scene", help="scene .json (the seed's format or cudapt's)")
+    r.add_argument("-o", "--output", help="output image (.exr linear; a .png sRGB preview is written beside)")
+    r.add_argument("--spp", type=int, dest="samples", help="samples per pixel (alias of --samples)")
+    r.add_argument("--depth", type=int, dest="max_depth", help="max path segments (alias of --max-depth)")
+    r.add_argument("--resolution", type=_resolution, help="WIDTHxHEIGHT")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    for s in SETTINGS:
+        kwargs = {"dest": s.name, "help": s.help, "default": None}
+        if s.kind is bool:
+            kwargs.update(type=_bool, metavar="on|off")
+        elif isinstance(s.kind, tuple):
+            kwargs.update(choices=s.kind)
+        else:
+            kwargs.update(type=s.kind)
+        r.add_argument(s.flag, **kwargs)
+    sub.add_parser("info", help="backends compiled in and devices found")
+    return p
+
+
+def _progress(start: float, quiet: bool):
+    def update(stats: dict) -> None:
+        if quiet:
+            return
+        frac = stats["progress"]
+        elapsed = time.perf_counter() - start
+        eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {elapsed:6.1f}s  ETA {eta:6.1f}s ")
+        sys.stderr.flush()
+    return update
+
+
+def _render(args) -> int:
+    from . import image_io, native, scene_json
+    from .warnings import SceneWarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        sys.stderr.write(f"warning: {message}\n")
+    warnings.showwarning = show
+    warnings.simplefilter("always", SceneWarning)
+
+    desc = scene_json.load(args.scene)
+    overrides = {s.name: getattr(args, s.name) for s in SETTINGS}
+    if args.resolution:
+        overrides["width"], overrides["height"] = args.resolution
+    if overrides.get("device") is None:
+        overrides["device"] = "auto"
+    settings = native.settings_for(desc, **overrides)
+    output = args.output or os.path.join(os.getcwd(), desc.settings.get("output", "render") + ".exr")
+    ext = os.path.splitext(output)[1].lower()
+    if ext not in (".exr", ".png"):
+        raise _core.SceneError(f"output {output}: unsupported extension '{ext}' (use .exr or .png)")
+    if not os.path.isdir(os.path.dirname(os.path.abspath(output))):
+        raise _core.SceneError(f"output {output}: folder does not exist")
+    scene = native.build(desc)
+    start = time.perf_counter()
+    image, stats = native.render(scene, settings, _progress(start, args.quiet))
+    if not args.quiet:
+        sys.stderr.write("\n")
+    if stats["message"]:
+        sys.stderr.write(stats["message"] + "\n")
+    image_io.write_image(output, image)
+    written = [output]
+    if ext == ".exr":
+        preview = os.path.splitext(output)[0] + ".png"
+        image_io.write_png(preview, image)
+        written.append(preview)
+    rate = stats["samples_per_second"] / 1e6
+    print(f"{settings.width}x{settings.height}, {settings.samples} spp, depth {settings.max_depth} on "
+          f"{stats['device']}: {stats['elapsed']:.2f} s, {rate:.2f} Msamples/s, "
+          f"{stats['segments_per_second'] / 1e6:.2f} Msegments/s, {stats['dropped_samples']} dropped samples")
+    print("wrote " + ", ".join(written))
+    return 0
+
+
+def _info() -> int:
+    print(f"cudapt {__import__('cudapt').__version__}")
+    print("backends: cpu" + (", cuda" if _core.cuda_compiled() else " (built without CUDA)"))
+    ok, why = _core.cuda_status()
+    if not _core.cuda_compiled():
+        return 0
+    if not ok:
+        print(f"cuda: no usable device ({why})")
+    for d in _core.cuda_devices():
+        print(f"cuda:{d['index']}: {d['name']} (sm_{d['compute_capability'].replace('.', '')}, "
+              f"{d['total_memory'] / 2**30:.1f} GiB, {d['free_memory'] / 2**30:.1f} GiB free, "
+              f"{d['multiprocessors']} SMs)")
+    return 0
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "info":
+            return _info()
+        return _render(args)
+    except _core.Error as e:
+        sys.stderr.write(f"\nerror: {e}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("\ninterrupted\n")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

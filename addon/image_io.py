@@ -1,0 +1,95 @@
+"""Image files: linear EXR through OpenEXR, Radiance .hdr through imagecodecs, 8-bit images through
+Pillow (decoded from sRGB to linear). Writes go to a temporary file that is renamed into place, so an
+interrupted write never leaves a half-written image."""
+from __future__ import annotations
+
+import os
+import tempfile
+
+import numpy as np
+
+from ._core import SceneError
+
+
+def srgb_to_linear(c: np.ndarray) -> np.ndarray:
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def linear_to_srgb(c: np.ndarray) -> np.ndarray:
+    c = np.clip(c, 0.0, 1.0)
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
+
+
+def read_image(path: str) -> np.ndarray:
+    """float32 (H, W, 3) linear RGB, row 0 at the top."""
+    if not os.path.isfile(path):
+        raise SceneError(f"image {path}: file not found")
+    ext = os.path.splitext(path)[1].lower()
+    try:
+        if ext == ".exr":
+            import OpenEXR
+            channels = OpenEXR.File(path).channels()
+            if "RGBA" in channels:
+                rgb = channels["RGBA"].pixels[..., :3]
+            elif "RGB" in channels:
+                rgb = channels["RGB"].pixels
+            elif all(c in channels for c in "RGB"):
+                rgb = np.stack([channels[c].pixels for c in "RGB"], axis=-1)
+            elif "Y" in channels:
+                rgb = np.repeat(channels["Y"].pixels[..., None], 3, axis=-1)
+            else:
+                raise SceneError(f"image {path}: no RGB channels (has {sorted(channels)})")
+            return np.ascontiguousarray(rgb, dtype=np.float32)
+        if ext == ".hdr":
+            import imagecodecs
+            with open(path, "rb") as f:
+                return np.ascontiguousarray(imagecodecs.rgbe_decode(f.read()), dtype=np.float32)
+        from PIL import Image
+        with Image.open(path) as im:
+            rgb = np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0
+        return srgb_to_linear(rgb).astype(np.float32)
+    except SceneError:
+        raise
+    except Exception as e:  # the libraries raise many types; the message names the file either way
+        raise SceneError(f"image {path}: cannot read: {e}") from e
+
+
+def _replace_atomically(path: str, write) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".cudapt-", suffix=os.path.splitext(path)[1])
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def write_exr(path: str, rgba: np.ndarray) -> None:
+    import OpenEXR
+    pixels = np.ascontiguousarray(rgba, dtype=np.float32)
+    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    _replace_atomically(path, lambda p: OpenEXR.File(header, {"RGBA": pixels}).write(p))
+
+
+def to_srgb8(rgba: np.ndarray) -> np.ndarray:
+    return (linear_to_srgb(rgba[..., :3]) * 255.0 + 0.5).astype(np.uint8)
+
+
+def write_png(path: str, rgba: np.ndarray) -> None:
+    """An sRGB 8-bit preview of linear radiance (clipped to [0, 1])."""
+    from PIL import Image
+    image = Image.fromarray(to_srgb8(rgba), "RGB")
+    _replace_atomically(path, lambda p: image.save(p, format="PNG"))
+
+
+def write_image(path: str, rgba: np.ndarray) -> None:
+    ext = os.path.splitext(path)[1].lower()
+    if ext == ".exr":
+        write_exr(path, rgba)
+    elif ext == ".png":
+        write_png(path, rgba)
+    else:
+        raise SceneError(f"output {path}: unsupported extension '{ext}' (use .exr or .png)")

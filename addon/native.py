@@ -1,0 +1,64 @@
+"""The only caller of _core's scene building: SceneDescription -> _core.Scene, and a blocking render
+helper on top of the Renderer's start / poll / wait."""
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+import numpy as np
+
+from . import _core
+from .scene import SceneDescription
+from .settings import make_settings
+
+
+def build(desc: SceneDescription) -> _core.Scene:
+    scene = _core.Scene()
+    for m in desc.materials:
+        scene.add_material(m.name, m.kind, base_color=m.base_color, specular_color=m.specular_color,
+                           emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
+                           transmission=m.transmission, one_sided_emission=m.one_sided)
+    for mesh in desc.meshes:
+        scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids)
+    for inst in desc.instances:
+        if isinstance(inst.shape, str):
+            scene.add_instance(inst.name, inst.shape, np.asarray(inst.to_world), list(inst.materials))
+        else:
+            scene.add_instance(inst.name, "mesh", np.asarray(inst.to_world), list(inst.materials), mesh=inst.shape)
+    cam = desc.camera
+    scene.set_camera(np.asarray(cam.to_world, dtype=np.float64), list(cam.window), cam.lens_radius,
+                     cam.focus_distance, cam.clip[0], cam.clip[1])
+    w = desc.world
+    scene.set_world(w.color, w.strength, w.image, np.asarray(w.rotation, dtype=np.float64))
+    return scene
+
+
+def settings_for(desc: SceneDescription, **overrides) -> _core.RenderSettings:
+    """The scene file's settings, overridden by the caller's (None means "keep the file's")."""
+    from .settings import SETTINGS_BY_NAME
+    values = {k: v for k, v in desc.settings.items() if k in SETTINGS_BY_NAME}
+    return make_settings(values, **overrides)
+
+
+def render(scene: _core.Scene, settings: _core.RenderSettings,
+           on_update: Callable[[dict], None] | None = None, poll_s: float = 0.1) -> tuple[np.ndarray, dict]:
+    """Renders to completion (or until on_update returns False, which cancels) and returns the
+    (height, width, 4) float32 image and the statistics."""
+    renderer = _core.Renderer()
+    renderer.start(scene, settings)
+    cancelled = False
+    try:
+        while renderer.running:
+            renderer.poll(poll_s)
+            if on_update is not None and on_update(renderer.statistics()) is False:
+                renderer.cancel()
+                cancelled = True
+        renderer.wait()
+    except BaseException:
+        renderer.cancel()
+        renderer.wait()
+        raise
+    stats = renderer.statistics()
+    stats["message"] = renderer.message
+    stats["cancelled"] = cancelled or stats["cancelled"]
+    return renderer.image(), stats

@@ -1,0 +1,74 @@
+"""SceneDescription: the one intermediate between the producers (the JSON loader, the Blender exporter)
+and the consumer (cudapt.native.build). Plain dataclasses and numpy arrays; SI metres, radians, Z up."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Mesh:
+    """A triangle mesh in object space. normals/uvs are per corner; material_ids index the instance's
+    material slots."""
+    name: str
+    positions: np.ndarray                 # float32 (V, 3)
+    indices: np.ndarray                   # int32 (T, 3)
+    normals: np.ndarray | None = None     # float32 (T, 3, 3)
+    uvs: np.ndarray | None = None         # float32 (T, 3, 2)
+    material_ids: np.ndarray | None = None  # int32 (T,)
+
+
+@dataclass
+class Material:
+    name: str
+    kind: str = "diffuse"                 # diffuse | mirror | dielectric | emission
+    base_color: tuple = (0.8, 0.8, 0.8)   # diffuse albedo; transmission tint of a dielectric
+    specular_color: tuple = (1.0, 1.0, 1.0)  # mirror tint; reflection tint of a dielectric
+    metallic: float = 0.0
+    roughness: float = 0.0
+    ior: float = 1.5
+    transmission: float = 0.0
+    emission: tuple = (0.0, 0.0, 0.0)     # radiance, W / (sr m^2)
+    one_sided: bool = False               # emit only on the front side
+    textures: dict = field(default_factory=dict)
+
+
+@dataclass
+class Instance:
+    """A placed shape: a mesh (by index into SceneDescription.meshes) or a unit primitive ('sphere' of
+    diameter 1, 'box' [-0.5, 0.5]^3, 'quad' [-0.5, 0.5]^2 facing +z)."""
+    name: str
+    shape: int | str
+    to_world: np.ndarray                  # float64 (4, 4)
+    materials: list = field(default_factory=list)  # material indices, one per slot
+
+
+@dataclass
+class Camera:
+    """Looks down -Z of its own frame; window = (l, r, b, t) of the image at distance 1."""
+    to_world: np.ndarray = field(default_factory=lambda: np.eye(4))
+    window: tuple = (-1.0, 1.0, -1.0, 1.0)
+    lens_radius: float = 0.0
+    focus_distance: float = 1.0
+    clip: tuple = (0.0, 0.0)              # near, far (far 0: unlimited)
+
+
+@dataclass
+class World:
+    color: tuple = (0.0, 0.0, 0.0)
+    strength: float = 1.0
+    image: np.ndarray | None = None       # float32 (H, W, 3), row 0 at the top
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))  # map -> world
+
+
+@dataclass
+class SceneDescription:
+    meshes: list = field(default_factory=list)
+    instances: list = field(default_factory=list)
+    materials: list = field(default_factory=list)
+    camera: Camera = field(default_factory=Camera)
+    world: World = field(default_factory=World)
+    # Render settings the scene file carries (samples, max_depth, width, height, output).
+    settings: dict = field(default_factory=dict)
+    source: str | None = None

@@ -1,0 +1,359 @@
+"""Scene files in the seed's JSON format (the CIS 565 path tracer's): read into a SceneDescription and
+written back. A file carrying {"cudapt": {"version": 1, "up": "Z"}} is cudapt's own, Z up, with the
+extra keys below; any other file is a seed file, Y up, converted once on load: (x, y, z) -> (x, -z, y).
+
+Keys beyond the seed's, accepted in any file: materials EMISSION (radiance RGB), ONESIDED (emit from the
+front only), ROUGHNESS, METALLIC, TRANSMISSION; objects TYPE "quad" (unit square [-0.5, 0.5]^2 facing
++z), NAME, TRANSFORM (row-major 4x4, replaces TRANS/ROTAT/SCALE), MATERIALS (one per mesh slot).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+
+import numpy as np
+
+from . import transforms
+from ._core import SceneError
+from .image_io import read_image, write_exr
+from .mesh_io import load_obj, write_obj
+from .scene import Camera, Instance, Material, Mesh, SceneDescription, World
+from .warnings import warn
+
+MATERIAL_TYPES = {
+    "diffuse": "diffuse", "lambert": "diffuse",
+    "specular": "mirror", "perfectspecular": "mirror", "purereflection": "mirror", "mirror": "mirror",
+    "conductor": "mirror",
+    "refractive": "dielectric", "refraction": "dielectric", "transparent": "dielectric",
+    "transmissive": "dielectric", "glass": "dielectric", "dielectric": "dielectric",
+    "puretransmission": "dielectric",
+    "emitting": "emission", "emissive": "emission", "light": "emission",
+}
+SEED_TYPE_NAMES = {"diffuse": "Diffuse", "mirror": "Specular", "dielectric": "Refractive", "emission": "Emitting"}
+OBJECT_TYPES = {"sphere": "sphere", "cube": "box", "box": "box", "quad": "quad", "rectangle": "quad",
+                "mesh": "mesh", "obj_file": "mesh", "obj": "mesh"}
+MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION", "ONESIDED", "ROUGHNESS",
+                 "METALLIC", "TRANSMISSION", "SPECEX", "REFL", "REFR", "REFRIOR"}
+CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
+               "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE"}
+OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM"}
+ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
+TOP_KEYS = {"Materials", "Camera", "Objects", "EnvMap", "EnvironmentMap", "cudapt"}
+
+
+class _Reader:
+    def __init__(self, path: str):
+        self.path = path
+        self.folder = os.path.dirname(os.path.abspath(path))
+        self.warned: set = set()
+
+    def unknown_keys(self, where: str, data: dict, known: set) -> None:
+        for key in data:
+            if key not in known and (where, key) not in self.warned:
+                self.warned.add((where, key))
+                warn(f"{self.path}: {where}: unknown key '{key}' ignored")
+
+    def resolve(self, what: str, name: str) -> str:
+        """FILE paths are relative to the JSON's folder; failing that, the basename beside the JSON."""
+        candidate = name if os.path.isabs(name) else os.path.join(self.folder, name)
+        if os.path.isfile(candidate):
+            return candidate
+        beside = os.path.join(self.folder, os.path.basename(name))
+        if os.path.isfile(beside):
+            warn(f"{self.path}: {what}: '{name}' not found; using '{os.path.basename(name)}' beside the scene file")
+            return beside
+        raise SceneError(f"{self.path}: {what}: file '{name}' not found (looked in {self.folder})")
+
+
+def _vec(where: str, value, n: int = 3) -> tuple:
+    try:
+        v = tuple(float(x) for x in value)
+    except (TypeError, ValueError):
+        raise SceneError(f"{where}: expected {n} numbers, got {value!r}") from None
+    if len(v) != n:
+        raise SceneError(f"{where}: expected {n} numbers, got {len(v)}")
+    if not all(math.isfinite(x) for x in v):
+        raise SceneError(f"{where}: numbers must be finite, got {value!r}")
+    return v
+
+
+def _number(where: str, value) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise SceneError(f"{where}: expected a number, got {value!r}") from None
+    if not math.isfinite(x):
+        raise SceneError(f"{where}: must be finite, got {value!r}")
+    return x
+
+
+def _material(reader: _Reader, name: str, data: dict) -> Material:
+    where = f"material '{name}'"
+    if not isinstance(data, dict):
+        raise SceneError(f"{reader.path}: {where}: expected an object")
+    reader.unknown_keys(where, data, MATERIAL_KEYS)
+    type_name = str(data.get("TYPE", "Diffuse"))
+    kind = MATERIAL_TYPES.get(type_name.lower())
+    if kind is None:
+        warn(f"{reader.path}: {where}: unsupported TYPE '{type_name}', rendered as Diffuse")
+        kind = "diffuse"
+    rgb = _vec(f"{where}: RGB", data.get("RGB", (0.8, 0.8, 0.8)))
+    spec = _vec(f"{where}: SPECRGB", data["SPECRGB"]) if "SPECRGB" in data else None
+    m = Material(name=name, kind=kind, base_color=rgb)
+    if kind == "mirror":
+        m.specular_color = spec or rgb
+    elif spec is not None:
+        m.specular_color = spec
+    if "IOR" in data or "ETA" in data:
+        m.ior = _number(f"{where}: IOR", data.get("IOR", data.get("ETA")))
+        if m.ior <= 0:
+            raise SceneError(f"{reader.path}: {where}: IOR must be > 0, got {m.ior}")
+    if kind == "emission":
+        m.emission = tuple(c * _number(f"{where}: EMITTANCE", data.get("EMITTANCE", 1.0)) for c in rgb)
+    if "EMISSION" in data:
+        m.emission = _vec(f"{where}: EMISSION", data["EMISSION"])
+    if any(c < 0 for c in m.emission) or any(c < 0 for c in m.base_color):
+        raise SceneError(f"{reader.path}: {where}: colours and emission must be >= 0")
+    m.one_sided = bool(data.get("ONESIDED", False))
+    m.roughness = _number(f"{where}: ROUGHNESS", data.get("ROUGHNESS", 0.0))
+    m.metallic = _number(f"{where}: METALLIC", data.get("METALLIC", 0.0))
+    m.transmission = _number(f"{where}: TRANSMISSION", data.get("TRANSMISSION", 0.0))
+    if m.roughness > 0 and kind in ("mirror", "dielectric"):
+        warn(f"{reader.path}: {where}: ROUGHNESS {m.roughness} is not modelled yet; rendered smooth")
+    return m
+
+
+def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> tuple[Camera, dict]:
+    reader.unknown_keys("Camera", data, CAMERA_KEYS)
+    settings = {}
+    if "RES" in data:
+        res = _vec("Camera: RES", data["RES"], 2)
+        if any(r < 1 or r != int(r) for r in res):
+            raise SceneError(f"{reader.path}: Camera: RES must be two positive integers, got {data['RES']!r}")
+        settings["width"], settings["height"] = int(res[0]), int(res[1])
+    if "ITERATIONS" in data:
+        settings["samples"] = int(_number("Camera: ITERATIONS", data["ITERATIONS"]))
+    if "DEPTH" in data:
+        settings["max_depth"] = int(_number("Camera: DEPTH", data["DEPTH"]))
+    if "FILE" in data:
+        settings["output"] = str(data["FILE"])
+    exact = marker.get("camera")
+    if exact:  # cudapt's own files keep the exact camera
+        cam = Camera(to_world=np.asarray(exact["to_world"], dtype=np.float64), window=tuple(exact["window"]),
+                     lens_radius=float(exact["lens_radius"]), focus_distance=float(exact["focus_distance"]),
+                     clip=tuple(exact["clip"]))
+        return cam, settings
+    try:
+        eye = _vec("Camera: EYE", data.get("EYE", (0, 0, 0)))
+        lookat = _vec("Camera: LOOKAT", data.get("LOOKAT", (0, 0, -1)))
+        up = _vec("Camera: UP", data.get("UP", (0, 1, 0)))
+        r = to_z_up[:3, :3]
+        to_world = transforms.look_at(r @ eye, r @ lookat, r @ up)
+    except ValueError as e:
+        raise SceneError(f"{reader.path}: Camera: {e}") from None
+    fovy = _number("Camera: FOVY", data.get("FOVY", 45.0))
+    if not 0 < fovy < 90:
+        raise SceneError(f"{reader.path}: Camera: FOVY (half the vertical field of view) must be in (0, 90), got {fovy}")
+    # The seed uses FOVY as the half-angle: the top edge of the image is FOVY degrees off the axis.
+    t = math.tan(math.radians(fovy))
+    aspect = settings.get("width", 1) / settings.get("height", 1)
+    cam = Camera(to_world=to_world, window=(-t * aspect, t * aspect, -t, t))
+    radius = data.get("LENSRADIUS", data.get("APERTURE"))
+    focus = next((data[k] for k in ("FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH")
+                  if k in data), None)
+    if focus is not None:
+        cam.focus_distance = _number("Camera: focus distance", focus)
+        if cam.focus_distance <= 0:
+            raise SceneError(f"{reader.path}: Camera: focus distance must be > 0, got {cam.focus_distance}")
+    if radius is None and "DEFOCUS_ANGLE" in data:  # Ray Tracing in One Weekend's spelling
+        radius = cam.focus_distance * math.tan(math.radians(_number("Camera: DEFOCUS_ANGLE", data["DEFOCUS_ANGLE"])) / 2)
+    if radius is not None:
+        cam.lens_radius = _number("Camera: lens radius", radius)
+        if cam.lens_radius < 0:
+            raise SceneError(f"{reader.path}: Camera: lens radius must be >= 0, got {cam.lens_radius}")
+    return cam, settings
+
+
+def _object_transform(reader: _Reader, where: str, data: dict, shape: str, to_z_up: np.ndarray) -> np.ndarray:
+    if "TRANSFORM" in data:
+        m = np.asarray(data["TRANSFORM"], dtype=np.float64)
+        if m.shape != (4, 4) or not np.all(np.isfinite(m)):
+            raise SceneError(f"{reader.path}: {where}: TRANSFORM must be a finite 4x4 matrix")
+        return to_z_up @ m
+    t = _vec(f"{where}: TRANS", data.get("TRANS", (0, 0, 0)))
+    r = _vec(f"{where}: ROTAT", data.get("ROTAT", (0, 0, 0)))
+    s = _vec(f"{where}: SCALE", data.get("SCALE", (1, 1, 1)))
+    if shape == "sphere" and any(c <= 0 for c in s):
+        raise SceneError(f"{reader.path}: {where}: a sphere's SCALE (its diameter) must be positive, got {list(s)}")
+    if any(c == 0 for c in s):
+        raise SceneError(f"{reader.path}: {where}: SCALE has a zero component {list(s)}: the object is flat")
+    return to_z_up @ transforms.trs(t, r, s)
+
+
+def load(path: str) -> SceneDescription:
+    """Reads a scene file; errors are SceneError naming the file and the object, warnings SceneWarning."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except FileNotFoundError:
+        raise SceneError(f"{path}: scene file not found") from None
+    except json.JSONDecodeError as e:
+        raise SceneError(f"{path}: not valid JSON: {e.msg} at line {e.lineno}, column {e.colno}") from None
+    if not isinstance(data, dict):
+        raise SceneError(f"{path}: expected a JSON object at the top level")
+    reader = _Reader(path)
+    reader.unknown_keys("top level", data, TOP_KEYS)
+    marker = data.get("cudapt") or {}
+    own = bool(marker) and marker.get("up") == "Z"
+    to_z_up = np.eye(4) if own else transforms.Y_UP_TO_Z_UP
+    desc = SceneDescription(source=os.path.abspath(path))
+
+    materials = data.get("Materials")
+    if not isinstance(materials, dict) or not materials:
+        raise SceneError(f"{path}: 'Materials' must be an object with at least one material")
+    index = {}
+    for name, m in materials.items():
+        index[name] = len(desc.materials)
+        desc.materials.append(_material(reader, name, m))
+
+    if not isinstance(data.get("Camera"), dict):
+        raise SceneError(f"{path}: 'Camera' is missing or not an object")
+    desc.camera, desc.settings = _camera(reader, data["Camera"], to_z_up, marker)
+    desc.settings.update(marker.get("settings", {}))
+
+    objects = data.get("Objects", [])
+    if not isinstance(objects, list):
+        raise SceneError(f"{path}: 'Objects' must be a list")
+    mesh_cache: dict = {}
+    for i, obj in enumerate(objects):
+        if not isinstance(obj, dict):
+            raise SceneError(f"{path}: object {i}: expected an object")
+        name = str(obj.get("NAME", obj.get("name", f"object{i}")))
+        where = f"object {i} ('{name}')"
+        reader.unknown_keys("object", obj, OBJECT_KEYS)
+        type_name = str(obj.get("TYPE", ""))
+        shape = OBJECT_TYPES.get(type_name.lower())
+        if shape is None:
+            warn(f"{path}: {where}: unsupported TYPE '{type_name}'; object skipped")
+            continue
+        names = obj.get("MATERIALS", [obj.get("MATERIAL")])
+        if not isinstance(names, list) or not names:
+            raise SceneError(f"{path}: {where}: MATERIALS must be a non-empty list")
+        for n in names:
+            if n not in index:
+                raise SceneError(f"{path}: {where}: material '{n}' is not defined in Materials")
+        to_world = _object_transform(reader, where, obj, shape, to_z_up)
+        if shape == "mesh":
+            if "FILE" not in obj:
+                raise SceneError(f"{path}: {where}: a mesh needs FILE")
+            file = reader.resolve(where, str(obj["FILE"]))
+            if file not in mesh_cache:
+                mesh, _ = load_obj(file, name=os.path.splitext(os.path.basename(file))[0])
+                if len(names) == 1:
+                    mesh.material_ids = None  # one material for the whole mesh
+                elif mesh.material_ids is not None and mesh.material_ids.max() >= len(names):
+                    raise SceneError(f"{path}: {where}: mesh uses {mesh.material_ids.max() + 1} materials "
+                                     f"but MATERIALS lists {len(names)}")
+                mesh_cache[file] = len(desc.meshes)
+                desc.meshes.append(mesh)
+            shape_ref = mesh_cache[file]
+        else:
+            shape_ref = shape
+        desc.instances.append(Instance(name=name, shape=shape_ref, to_world=to_world,
+                                       materials=[index[n] for n in names]))
+
+    env = data.get("EnvMap", data.get("EnvironmentMap"))
+    world = marker.get("world", {})
+    desc.world = World(color=tuple(world.get("color", (0.0, 0.0, 0.0))), strength=float(world.get("strength", 1.0)))
+    if world.get("rotation") is not None:
+        desc.world.rotation = np.asarray(world["rotation"], dtype=np.float64)
+    if env is not None:
+        if not isinstance(env, dict):
+            raise SceneError(f"{path}: environment map: expected an object")
+        reader.unknown_keys("environment map", env, ENV_KEYS)
+        file = next((env[k] for k in ("TEXTURE", "FILE", "Path", "PATH") if k in env), None)
+        if file is None:
+            raise SceneError(f"{path}: environment map: needs TEXTURE (or FILE / Path)")
+        desc.world.image = read_image(reader.resolve("environment map", str(file)))
+        bad = ~np.isfinite(desc.world.image)
+        if bad.any():
+            warn(f"{path}: environment map: {int(bad.any(axis=-1).sum())} non-finite pixels rendered black")
+            desc.world.image = np.where(bad, 0.0, desc.world.image).astype(np.float32)
+        if "STRENGTH" in env:
+            desc.world.strength = _number("environment map: STRENGTH", env["STRENGTH"])
+        if "ROTAT" in env and not own:
+            r = transforms.rotate_xyz(_vec("environment map: ROTAT", env["ROTAT"]))
+            c = to_z_up
+            desc.world.rotation = (c @ r @ c.T)[:3, :3]
+    return desc
+
+
+def write(desc: SceneDescription, path: str) -> None:
+    """Writes desc as a cudapt scene file (Z up) with its meshes (OBJ) and environment map (EXR) in a
+    folder beside it named after the file."""
+    folder = os.path.dirname(os.path.abspath(path))
+    stem = os.path.splitext(os.path.basename(path))[0]
+    assets = stem + "_assets"
+    os.makedirs(os.path.join(folder, assets), exist_ok=True)
+    names = [m.name for m in desc.materials]
+    unique = {}
+    for i, n in enumerate(names):  # JSON keys must be unique
+        unique[i] = n if names.count(n) == 1 and n not in unique.values() else f"{n}.{i}"
+    materials = {}
+    for i, m in enumerate(desc.materials):
+        materials[unique[i]] = {
+            "TYPE": SEED_TYPE_NAMES[m.kind], "RGB": list(m.base_color), "SPECRGB": list(m.specular_color),
+            "IOR": m.ior, "EMITTANCE": 1.0, "EMISSION": list(m.emission), "ONESIDED": m.one_sided,
+            "ROUGHNESS": m.roughness, "METALLIC": m.metallic, "TRANSMISSION": m.transmission,
+        }
+    s = desc.settings
+    cam = desc.camera
+    eye = cam.to_world[:3, 3]
+    camera = {
+        "RES": [int(s.get("width", 512)), int(s.get("height", 512))],
+        "FOVY": math.degrees(math.atan(cam.window[3])),
+        "ITERATIONS": int(s.get("samples", 64)), "DEPTH": int(s.get("max_depth", 8)),
+        "FILE": str(s.get("output", stem)),
+        "EYE": eye.tolist(), "LOOKAT": (eye - cam.to_world[:3, 2]).tolist(), "UP": cam.to_world[:3, 1].tolist(),
+    }
+    objects = []
+    mesh_files = {}
+    for k, mesh in enumerate(desc.meshes):
+        file = f"{assets}/{k}_{_safe(mesh.name)}.obj"
+        slots = None
+        if mesh.material_ids is not None:
+            slots = [f"slot{j}" for j in range(int(mesh.material_ids.max()) + 1)]
+        write_obj(mesh, os.path.join(folder, file), slots)
+        mesh_files[k] = file
+    for inst in desc.instances:
+        o = {"NAME": inst.name, "TRANSFORM": np.asarray(inst.to_world).tolist(),
+             "MATERIALS": [unique[i] for i in inst.materials]}
+        if isinstance(inst.shape, str):
+            o["TYPE"] = {"box": "cube"}.get(inst.shape, inst.shape)
+        else:
+            o["TYPE"] = "mesh"
+            o["FILE"] = mesh_files[inst.shape]
+        objects.append(o)
+    marker = {
+        "version": 1, "up": "Z",
+        "camera": {"to_world": np.asarray(cam.to_world).tolist(), "window": list(cam.window),
+                   "lens_radius": cam.lens_radius, "focus_distance": cam.focus_distance, "clip": list(cam.clip)},
+        "world": {"color": list(desc.world.color), "strength": desc.world.strength,
+                  "rotation": np.asarray(desc.world.rotation).tolist()},
+        "settings": {k: v for k, v in s.items() if k not in ("width", "height", "samples", "max_depth", "output")},
+    }
+    data = {"Materials": materials, "Camera": camera, "Objects": objects, "cudapt": marker}
+    if desc.world.image is not None:
+        file = f"{assets}/environment.exr"
+        img = desc.world.image
+        write_exr(os.path.join(folder, file), np.concatenate([img, np.ones(img.shape[:2] + (1,), np.float32)], axis=-1))
+        data["EnvMap"] = {"TEXTURE": file, "STRENGTH": desc.world.strength}
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=1)
+    os.replace(tmp, path)
+
+
+def _safe(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)[:60] or "mesh"

@@ -1,0 +1,65 @@
+"""The one table of render settings: each has one snake_case name, used by RenderSettings, by the
+Blender properties (scene.cudapt) and as a JSON key (in a scene file's "cudapt" section), and a
+--kebab-case flag on the CLI. The README's table is generated from this list (and a test checks it)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ._core import RenderSettings
+
+
+@dataclass(frozen=True)
+class Setting:
+    name: str
+    kind: type | tuple  # bool, int, float or a tuple of the allowed strings
+    help: str
+
+    @property
+    def flag(self) -> str:
+        return "--" + self.name.replace("_", "-")
+
+
+SETTINGS = [
+    Setting("samples", int, "samples per pixel"),
+    Setting("max_depth", int, "path segments traced: 1 = emitters seen directly (= Cycles' max bounces + 2)"),
+    Setting("seed", int, "seed of the hashed random numbers"),
+    Setting("width", int, "image width in pixels"),
+    Setting("height", int, "image height in pixels"),
+    Setting("anti_aliasing", bool, "jitter samples inside the pixel (off: through its centre; aliased edges)"),
+    Setting("depth_of_field", bool, "use the camera's lens (off: pinhole, everything sharp)"),
+    Setting("russian_roulette", bool, "end low-throughput paths at random, unbiased (off: trace to max depth)"),
+    Setting("rr_start_depth", int, "segments before roulette starts"),
+    Setting("rr_survival", float, "survival probability cap: p = min(rr_survival, max throughput)"),
+    Setting("fresnel", ("exact", "schlick"), "dielectric Fresnel: exact equations or Schlick's approximation"),
+    Setting("stream_compaction", bool, "CUDA: remove finished paths between bounces"),
+    Setting("sort_by_material", bool, "CUDA: sort paths by material before shading"),
+    Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
+    Setting("tile_size", int, "tile edge in pixels"),
+    Setting("threads", int, "CPU worker threads (0: every core)"),
+    Setting("device", ("auto", "cpu", "cuda"), "backend: auto picks CUDA when a device exists"),
+]
+SETTINGS_BY_NAME = {s.name: s for s in SETTINGS}
+
+
+def make_settings(values: dict | None = None, **overrides) -> RenderSettings:
+    """RenderSettings from defaults, then `values`, then keyword overrides; unknown names are an error."""
+    rs = RenderSettings()
+    merged = dict(values or {})
+    merged.update(overrides)
+    for name, value in merged.items():
+        if value is None:
+            continue
+        if name not in SETTINGS_BY_NAME:
+            from ._core import SceneError
+            raise SceneError(f"settings: unknown setting '{name}'")
+        setting = SETTINGS_BY_NAME[name]
+        if setting.kind in (int,) and (isinstance(value, bool) or int(value) != value or value < 0):
+            from ._core import SceneError
+            raise SceneError(f"settings: {name} must be a non-negative integer, got {value!r}")
+        setattr(rs, name, value)
+    rs.validate()
+    return rs
+
+
+def settings_dict(rs: RenderSettings) -> dict:
+    return {s.name: getattr(rs, s.name) for s in SETTINGS}

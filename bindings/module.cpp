@@ -1,0 +1,440 @@
+// cudapt._core: numpy <-> core types, the GIL released around native work, C++ errors mapped to
+// cudapt's exception classes. No rendering logic lives here.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cudapt/bsdf.h>
+#include <cudapt/camera.h>
+#include <cudapt/traversal.h>
+
+#include "cuda/cuda_device.h"
+#include "errors.h"
+#include "renderer.h"
+#include "scene.h"
+
+namespace py = pybind11;
+using namespace cudapt;
+
+namespace {
+
+PyObject* g_error = nullptr;
+PyObject* g_scene_error = nullptr;
+PyObject* g_device_error = nullptr;
+
+PyObject* make_exception(py::module_& m, const char* name, PyObject* bases, const char* doc) {
+  std::string qualified = std::string("cudapt._core.") + name;
+  PyObject* cls = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases, nullptr);
+  if (!cls) throw py::error_already_set();
+  m.add_object(name, py::handle(cls));
+  return cls;
+}
+
+// Returns arr as a C-contiguous array of T with the given shape (-1: any); a wrong dtype or shape is a
+// SceneError naming `what`.
+template <typename T>
+py::array_t<T, py::array::c_style> checked_array(const py::handle& obj, const std::string& what,
+                                                 std::vector<py::ssize_t> shape) {
+  py::array a = py::array::ensure(obj);
+  if (!a) throw SceneError(what + ": expected a numpy array");
+  if (!a.dtype().is(py::dtype::of<T>()))
+    throw SceneError(what + ": dtype must be " + std::string(py::str(py::dtype::of<T>())) + ", got " +
+                     std::string(py::str(a.dtype())));
+  bool ok = a.ndim() == py::ssize_t(shape.size());
+  for (size_t i = 0; ok && i < shape.size(); ++i) ok = shape[i] < 0 || a.shape(i) == shape[i];
+  if (!ok) {
+    std::string got = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) got += (i ? ", " : "") + std::to_string(a.shape(i));
+    std::string want = "(";
+    for (size_t i = 0; i < shape.size(); ++i) want += (i ? ", " : "") + (shape[i] < 0 ? std::string("N") : std::to_string(shape[i]));
+    throw SceneError(what + ": shape must be " + want + "), got " + got + ")");
+  }
+  return py::array_t<T, py::array::c_style>::ensure(a);
+}
+
+Matrix4d to_matrix(const py::handle& obj, const std::string& what) {
+  auto a = checked_array<double>(obj, what, {4, 4});
+  auto r = a.unchecked<2>();
+  Matrix4d m;
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) m[col][row] = r(row, col);
+  return m;
+}
+
+vec3 to_vec3(const py::handle& obj, const std::string& what) {
+  auto seq = py::cast<std::vector<double>>(obj);
+  if (seq.size() != 3) throw SceneError(what + ": expected 3 numbers, got " + std::to_string(seq.size()));
+  return vec3(float(seq[0]), float(seq[1]), float(seq[2]));
+}
+
+ShapeKind shape_from(const std::string& s) {
+  if (s == "mesh") return ShapeKind::kMesh;
+  if (s == "sphere") return ShapeKind::kSphere;
+  if (s == "box") return ShapeKind::kBox;
+  if (s == "quad") return ShapeKind::kQuad;
+  throw SceneError("unknown shape '" + s + "' (expected mesh, sphere, box or quad)");
+}
+
+MaterialKind material_kind_from(const std::string& s) {
+  if (s == "diffuse") return MaterialKind::kDiffuse;
+  if (s == "mirror") return MaterialKind::kMirror;
+  if (s == "dielectric") return MaterialKind::kDielectric;
+  if (s == "emission") return MaterialKind::kEmission;
+  throw SceneError("unknown material kind '" + s + "' (expected diffuse, mirror, dielectric or emission)");
+}
+
+const char* fresnel_name(FresnelModel f) { return f == FresnelModel::kSchlick ? "schlick" : "exact"; }
+FresnelModel fresnel_from(const std::string& s) {
+  if (s == "exact") return FresnelModel::kExact;
+  if (s == "schlick") return FresnelModel::kSchlick;
+  throw SceneError("settings: fresnel must be 'exact' or 'schlick', got '" + s + "'");
+}
+const char* device_name(DeviceKind d) {
+  return d == DeviceKind::kCpu ? "cpu" : d == DeviceKind::kCuda ? "cuda" : "auto";
+}
+DeviceKind device_from(const std::string& s) {
+  if (s == "auto") return DeviceKind::kAuto;
+  if (s == "cpu") return DeviceKind::kCpu;
+  if (s == "cuda") return DeviceKind::kCuda;
+  throw SceneError("settings: device must be 'auto', 'cpu' or 'cuda', got '" + s + "'");
+}
+
+py::dict bvh_dict(const BvhStatistics& s) {
+  py::dict d;
+  d["seconds"] = s.seconds;
+  d["primitives"] = s.primitives;
+  d["nodes"] = s.nodes;
+  d["leaves"] = s.leaves;
+  d["max_depth"] = s.max_depth;
+  d["sah_cost"] = s.sah_cost;
+  return d;
+}
+
+py::array_t<float> rgba_array(std::vector<float>&& data, uint32_t w, uint32_t h) {
+  auto* heap = new std::vector<float>(std::move(data));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<float>*>(p); });
+  return py::array_t<float>({py::ssize_t(h), py::ssize_t(w), py::ssize_t(4)}, heap->data(), owner);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "cudapt native core: scene building, BVH, CPU (and CUDA) rendering";
+
+  g_error = make_exception(m, "Error", PyExc_Exception, "Base class of cudapt's errors.");
+  py::tuple scene_bases = py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError));
+  g_scene_error = make_exception(m, "SceneError", scene_bases.ptr(), "A scene or setting cannot be rendered.");
+  py::tuple device_bases = py::make_tuple(py::handle(g_error), py::handle(PyExc_RuntimeError));
+  g_device_error = make_exception(m, "DeviceError", device_bases.ptr(), "A device failed or is missing.");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const SceneError& e) {
+      PyErr_SetString(g_scene_error, e.what());
+    } catch (const DeviceError& e) {
+      PyErr_SetString(g_device_error, e.what());
+    }
+  });
+
+  m.def("cuda_compiled", &cuda_compiled, "Whether this build contains the CUDA backend.");
+  m.def("cuda_devices", [] {
+    py::list out;
+    for (const CudaDeviceInfo& d : cuda_devices()) {
+      py::dict e;
+      e["index"] = d.index;
+      e["name"] = d.name;
+      e["compute_capability"] = std::to_string(d.compute_major) + "." + std::to_string(d.compute_minor);
+      e["total_memory"] = d.total_memory;
+      e["free_memory"] = d.free_memory;
+      e["multiprocessors"] = d.multiprocessors;
+      out.append(e);
+    }
+    return out;
+  });
+  m.def("cuda_status", [] {
+    std::string why;
+    bool ok = cuda_available(why);
+    return py::make_tuple(ok, why);
+  }, "(available, reason it is not)");
+
+  py::class_<RenderSettings>(m, "RenderSettings", "Every speed/accuracy switch (see the README's table).")
+      .def(py::init<>())
+      .def_readwrite("width", &RenderSettings::width)
+      .def_readwrite("height", &RenderSettings::height)
+      .def_readwrite("samples", &RenderSettings::samples)
+      .def_readwrite("max_depth", &RenderSettings::max_depth)
+      .def_readwrite("seed", &RenderSettings::seed)
+      .def_readwrite("anti_aliasing", &RenderSettings::anti_aliasing)
+      .def_readwrite("depth_of_field", &RenderSettings::depth_of_field)
+      .def_readwrite("russian_roulette", &RenderSettings::russian_roulette)
+      .def_readwrite("rr_start_depth", &RenderSettings::rr_start_depth)
+      .def_readwrite("rr_survival", &RenderSettings::rr_survival)
+      .def_property("fresnel", [](const RenderSettings& s) { return fresnel_name(s.fresnel); },
+                    [](RenderSettings& s, const std::string& v) { s.fresnel = fresnel_from(v); })
+      .def_readwrite("stream_compaction", &RenderSettings::stream_compaction)
+      .def_readwrite("sort_by_material", &RenderSettings::sort_by_material)
+      .def_readwrite("progressive", &RenderSettings::progressive)
+      .def_readwrite("tile_size", &RenderSettings::tile_size)
+      .def_readwrite("threads", &RenderSettings::threads)
+      .def_property("device", [](const RenderSettings& s) { return device_name(s.device); },
+                    [](RenderSettings& s, const std::string& v) { s.device = device_from(v); })
+      .def("validate", &validate_settings);
+
+  py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")
+      .def(py::init<>())
+      .def("add_mesh", [](Scene& s, const std::string& name, py::handle positions, py::handle indices,
+                          py::handle normals, py::handle material_ids) {
+             auto p = checked_array<float>(positions, "mesh '" + name + "': positions", {-1, 3});
+             auto i = checked_array<int32_t>(indices, "mesh '" + name + "': indices", {-1, 3});
+             py::ssize_t t = i.shape(0);
+             py::array_t<float, py::array::c_style> n;
+             py::array_t<int32_t, py::array::c_style> mid;
+             if (!normals.is_none()) n = checked_array<float>(normals, "mesh '" + name + "': normals", {t, 3, 3});
+             if (!material_ids.is_none())
+               mid = checked_array<int32_t>(material_ids, "mesh '" + name + "': material_ids", {t});
+             const float* np = normals.is_none() ? nullptr : n.data();
+             const int32_t* mp = material_ids.is_none() ? nullptr : mid.data();
+             py::gil_scoped_release release;
+             return s.add_mesh(name, p.data(), size_t(p.shape(0)), i.data(), size_t(t), np, mp);
+           },
+           py::arg("name"), py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none(),
+           py::arg("material_ids") = py::none(),
+           "Adds a triangle mesh (object space) and builds its BVH; returns its index.")
+      .def("add_material", [](Scene& s, const std::string& name, const std::string& kind, py::handle base_color,
+                              py::handle specular_color, py::handle emission, float ior, float roughness,
+                              float metallic, float transmission, bool one_sided_emission) {
+             Material mat{};
+             mat.kind = material_kind_from(kind);
+             mat.base_color = to_vec3(base_color, "material '" + name + "': base_color");
+             mat.specular_color = to_vec3(specular_color, "material '" + name + "': specular_color");
+             mat.emission = to_vec3(emission, "material '" + name + "': emission");
+             mat.ior = ior;
+             mat.roughness = roughness;
+             mat.metallic = metallic;
+             mat.transmission = transmission;
+             mat.flags = one_sided_emission ? kMaterialOneSidedEmission : 0u;
+             mat.base_color_texture = kNoTexture;
+             return s.add_material(name, mat);
+           },
+           py::arg("name"), py::arg("kind"), py::arg("base_color") = std::vector<double>{0.8, 0.8, 0.8},
+           py::arg("specular_color") = std::vector<double>{1, 1, 1},
+           py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f,
+           py::arg("roughness") = 0.0f, py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f,
+           py::arg("one_sided_emission") = false)
+      .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,
+                              const std::vector<uint32_t>& materials, uint32_t mesh) {
+             Matrix4d m = to_matrix(to_world, "instance '" + name + "': to_world");
+             return s.add_instance(name, shape_from(shape), mesh, m, materials);
+           },
+           py::arg("name"), py::arg("shape"), py::arg("to_world"), py::arg("materials"), py::arg("mesh") = 0)
+      .def("set_instance_transform", [](Scene& s, uint32_t i, py::handle to_world) {
+             s.set_instance_transform(i, to_matrix(to_world, "instance " + std::to_string(i) + ": to_world"));
+           })
+      .def("set_camera", [](Scene& s, py::handle to_world, const std::vector<float>& window, float lens_radius,
+                            float focus_distance, float clip_near, float clip_far) {
+             CameraData c;
+             c.to_world = to_matrix(to_world, "camera: to_world");
+             if (window.size() != 4) throw SceneError("camera: window must be (l, r, b, t)");
+             for (int i = 0; i < 4; ++i) c.window[i] = window[i];
+             c.lens_radius = lens_radius;
+             c.focus_distance = focus_distance;
+             c.clip_near = clip_near;
+             c.clip_far = clip_far;
+             s.set_camera(c);
+           },
+           py::arg("to_world"), py::arg("window"), py::arg("lens_radius") = 0.0f,
+           py::arg("focus_distance") = 1.0f, py::arg("clip_near") = 0.0f, py::arg("clip_far") = 0.0f)
+      .def("set_world", [](Scene& s, py::handle color, float strength, py::handle image, py::handle rotation) {
+             WorldData w;
+             w.color = to_vec3(color, "world: color");
+             w.strength = strength;
+             if (!image.is_none()) {
+               auto img = checked_array<float>(image, "world: image", {-1, -1, 3});
+               w.height = uint32_t(img.shape(0));
+               w.width = uint32_t(img.shape(1));
+               if (w.width == 0 || w.height == 0) throw SceneError("world: image is empty");
+               w.pixels.resize(size_t(w.width) * w.height);
+               const float* src = img.data();
+               for (size_t i = 0; i < w.pixels.size(); ++i)
+                 w.pixels[i] = vec4(src[3 * i], src[3 * i + 1], src[3 * i + 2], 1.0f);
+             }
+             if (!rotation.is_none()) {
+               auto r = checked_array<double>(rotation, "world: rotation", {3, 3}).unchecked<2>();
+               for (int row = 0; row < 3; ++row)
+                 for (int col = 0; col < 3; ++col) w.rotation[col][row] = r(row, col);
+             }
+             s.set_world(w);
+           },
+           py::arg("color"), py::arg("strength") = 1.0f, py::arg("image") = py::none(),
+           py::arg("rotation") = py::none())
+      .def("features", [](const Scene& s) {
+        SceneFeatures f = s.features();
+        py::dict d;
+        d["triangles"] = f.triangles;
+        d["spheres"] = f.spheres;
+        d["boxes"] = f.boxes;
+        d["quads"] = f.quads;
+        d["smooth_normals"] = f.smooth_normals;
+        d["mirror"] = f.mirror;
+        d["dielectric"] = f.dielectric;
+        d["emission"] = f.emission;
+        d["environment_map"] = f.environment_map;
+        d["depth_of_field"] = f.depth_of_field;
+        return d;
+      })
+      .def("bvh_statistics", [](Scene& s) {
+        s.prepare();
+        py::dict d;
+        py::list meshes;
+        for (const MeshData& mesh : s.meshes()) {
+          py::dict e = bvh_dict(mesh.bvh);
+          e["name"] = mesh.name;
+          meshes.append(e);
+        }
+        d["meshes"] = meshes;
+        d["top_level"] = bvh_dict(s.top_level_statistics());
+        d["mesh_bvh_builds"] = s.build_counters().mesh_bvh_builds;
+        d["top_level_builds"] = s.build_counters().top_level_builds;
+        return d;
+      }, "Build statistics of every mesh BVH and of the top level (rebuilt first if stale).")
+      .def_property_readonly("render_origin", [](const Scene& s) {
+        glm::dvec3 o = s.render_origin();
+        return py::make_tuple(o.x, o.y, o.z);
+      })
+      .def("trace", [](Scene& s, py::handle origins, py::handle directions, bool any_hit) {
+             // Batch ray queries in world space, for tests and benchmarks of traversal.
+             auto o = checked_array<double>(origins, "trace: origins", {-1, 3});
+             auto d = checked_array<float>(directions, "trace: directions", {o.shape(0), 3});
+             const SceneView& view = s.prepare();
+             glm::dvec3 origin = s.render_origin();
+             py::ssize_t n = o.shape(0);
+             py::array_t<float> t({n});
+             py::array_t<int32_t> inst({n});
+             auto tv = t.mutable_unchecked<1>();
+             auto iv = inst.mutable_unchecked<1>();
+             const double* op = o.data();
+             const float* dp = d.data();
+             {
+               py::gil_scoped_release release;
+               for (py::ssize_t k = 0; k < n; ++k) {
+                 Ray ray;
+                 ray.origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y),
+                                   float(op[3 * k + 2] - origin.z));
+                 ray.direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
+                 ray.tmax = kInfinity;
+                 Hit hit;
+                 bool found = any_hit ? trace<true>(view, ray, hit) : trace<false>(view, ray, hit);
+                 tv(k) = found ? hit.t : kInfinity;
+                 iv(k) = found ? int32_t(hit.instance) : -1;
+               }
+             }
+             // Report instances by the index add_instance returned, not their leaf slot.
+             const std::vector<uint32_t>& order = s.instance_order();
+             for (py::ssize_t k = 0; k < n; ++k)
+               if (iv(k) >= 0) iv(k) = int32_t(order[size_t(iv(k))]);
+             return py::make_tuple(t, inst);
+           },
+           py::arg("origins"), py::arg("directions"), py::arg("any_hit") = false,
+           "Closest (or any) hit distance per ray and the hit instance (-1 for a miss).");
+
+  py::class_<Renderer>(m, "Renderer")
+      .def(py::init<>())
+      .def("start", [](Renderer& r, std::shared_ptr<Scene> scene, const RenderSettings& settings) {
+             py::gil_scoped_release release;
+             r.start(std::move(scene), settings);
+           }, py::arg("scene"), py::arg("settings"))
+      .def("poll", [](Renderer& r, double timeout_s) {
+             std::vector<TileUpdate> updates;
+             {
+               py::gil_scoped_release release;
+               updates = r.poll(timeout_s);
+             }
+             py::list out;
+             for (TileUpdate& u : updates)
+               out.append(py::make_tuple(u.rect.x, u.rect.y, u.rect.w, u.rect.h,
+                                         rgba_array(std::move(u.rgba), u.rect.w, u.rect.h), u.samples));
+             return out;
+           }, py::arg("timeout_s") = 0.1,
+           "Finished passes/tiles since the last poll: (x, y, w, h, rgba (h, w, 4) float32, spp).")
+      .def("cancel", &Renderer::cancel)
+      .def("wait", &Renderer::wait, py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("running", &Renderer::running)
+      .def_property_readonly("message", &Renderer::message)
+      .def("image", [](const Renderer& r) {
+        std::vector<float> img = r.image();
+        const RenderSettings& s = r.settings();
+        if (img.empty()) return rgba_array({}, 0, 0);
+        return rgba_array(std::move(img), s.width, s.height);
+      })
+      .def("statistics", [](const Renderer& r) {
+        RenderStatistics s = r.statistics();
+        py::dict d;
+        d["device"] = s.device;
+        d["samples_done"] = s.samples_done;
+        d["samples_total"] = s.samples_total;
+        d["progress"] = s.samples_total ? double(s.samples_done) / double(s.samples_total) : 0.0;
+        d["segments"] = s.segments;
+        d["dropped_samples"] = s.dropped_samples;
+        d["passes_done"] = s.passes_done;
+        d["seconds_prepare"] = s.seconds_prepare;
+        d["seconds_upload"] = s.seconds_upload;
+        d["seconds_render"] = s.seconds_render;
+        d["seconds_first_update"] = s.seconds_first_update;
+        d["elapsed"] = s.elapsed;
+        double secs = s.elapsed > 0.0 ? s.elapsed : 1e-9;
+        d["samples_per_second"] = double(s.samples_done) / secs;
+        d["paths_per_second"] = double(s.samples_done) / secs;  // one camera path per sample
+        d["segments_per_second"] = double(s.segments) / secs;
+        d["finished"] = s.finished;
+        d["cancelled"] = s.cancelled;
+        return d;
+      });
+
+  // Shared-code probes for unit tests: the same functions the backends call, one value at a time.
+  py::module_ probes = m.def_submodule("probes", "Direct calls into core/include for tests");
+  probes.def("intersect_triangle", [](std::vector<float> o, std::vector<float> d, std::vector<float> p0,
+                                      std::vector<float> p1, std::vector<float> p2) -> py::object {
+    TriangleHit h;
+    if (!intersect_triangle(vec3(o[0], o[1], o[2]), vec3(d[0], d[1], d[2]), kInfinity, vec3(p0[0], p0[1], p0[2]),
+                            vec3(p1[0], p1[1], p1[2]), vec3(p2[0], p2[1], p2[2]), h))
+      return py::none();
+    return py::make_tuple(h.t, h.b0, h.b1, h.b2);
+  });
+  probes.def("fresnel", [](float cos_i, float eta, const std::string& model) {
+    return fresnel_dielectric(cos_i, eta, fresnel_from(model));
+  });
+  probes.def("scatter", [](const std::string& kind, std::vector<float> base, std::vector<float> spec, float ior,
+                           std::vector<float> wo, std::vector<float> n, bool front_face, std::vector<float> u,
+                           const std::string& fresnel) -> py::object {
+    Material mat{};
+    mat.kind = material_kind_from(kind);
+    mat.base_color = vec3(base[0], base[1], base[2]);
+    mat.specular_color = vec3(spec[0], spec[1], spec[2]);
+    mat.ior = ior;
+    RenderSettings settings;
+    settings.fresnel = fresnel_from(fresnel);
+    vec3 nn(n[0], n[1], n[2]);
+    BsdfSample s = scatter(mat, vec3(wo[0], wo[1], wo[2]), nn, nn, front_face, vec3(u[0], u[1], u[2]), settings);
+    if (!s.valid) return py::none();
+    return py::make_tuple(py::make_tuple(s.direction.x, s.direction.y, s.direction.z),
+                          py::make_tuple(s.weight.x, s.weight.y, s.weight.z), s.transmitted);
+  });
+  probes.def("camera_rays", [](std::shared_ptr<Scene> scene, const RenderSettings& settings, uint32_t x,
+                               uint32_t y, uint32_t samples) {
+    const SceneView& view = scene->prepare();
+    py::array_t<double> out({py::ssize_t(samples), py::ssize_t(2), py::ssize_t(3)});
+    auto o = out.mutable_unchecked<3>();
+    glm::dvec3 origin = scene->render_origin();
+    for (uint32_t s = 0; s < samples; ++s) {
+      PathRng rng = PathRng::make(x, y, s, settings.seed);
+      Ray r = generate_camera_ray(view.camera, settings, x, y, rng);
+      for (int k = 0; k < 3; ++k) {
+        o(s, 0, k) = double(r.origin[k]) + origin[k];
+        o(s, 1, k) = r.direction[k];
+      }
+    }
+    return out;
+  }, "World-space (origin, direction) of camera rays through pixel (x, y) for samples 0..n-1.");
+  probes.def("rng_uniform", [](uint32_t x, uint32_t y, uint32_t sample, uint32_t seed, uint32_t bounce,
+                               uint32_t dim) { return PathRng::make(x, y, sample, seed).uniform(bounce, dim); });
+}

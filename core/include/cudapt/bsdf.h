@@ -1,0 +1,66 @@
+// Sampling the scattered direction of every material kind. One routine for both backends: the CPU's
+// per-path loop and the CUDA shading kernel both call scatter().
+#pragma once
+#include "fresnel.h"
+#include "material.h"
+#include "sampling.h"
+#include "settings.h"
+
+namespace cudapt {
+
+struct BsdfSample {
+  vec3 direction;
+  vec3 weight;  // f * |cos| / pdf
+  bool valid;
+  bool transmitted;  // crossed the surface: spawn on the far side
+};
+
+CUDAPT_HD inline vec3 reflect_about(vec3 wo, vec3 n) { return 2.0f * glm::dot(wo, n) * n - wo; }
+
+// wo points away from the surface (towards the previous vertex); n is the shading normal and ng the
+// geometric normal, both already flipped to wo's side. u holds three uniform numbers.
+CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face,
+                                    vec3 u, const RenderSettings& settings) {
+  BsdfSample s;
+  s.valid = false;
+  s.transmitted = false;
+  s.weight = vec3(0.0f);
+  switch (m.kind) {
+    case MaterialKind::kDiffuse: {
+      s.direction = Frame::from_normal(n).to_world(sample_cosine_hemisphere(vec2(u.y, u.z)));
+      s.weight = m.base_color;
+      // A shading normal can send the sample below the true surface: that would leak light.
+      s.valid = glm::dot(s.direction, ng) > 0.0f;
+      return s;
+    }
+    case MaterialKind::kMirror: {
+      s.direction = reflect_about(wo, n);
+      s.weight = m.specular_color;
+      s.valid = glm::dot(s.direction, ng) > 0.0f;
+      return s;
+    }
+    case MaterialKind::kDielectric: {
+      float eta = front_face ? m.ior : 1.0f / m.ior;  // n_transmitted / n_incident
+      float cos_i = glm::min(glm::dot(wo, n), 1.0f);
+      float reflectance = fresnel_dielectric(cos_i, eta, settings.fresnel);
+      if (u.x < reflectance) {
+        s.direction = reflect_about(wo, n);
+        s.weight = m.specular_color;
+        s.valid = glm::dot(s.direction, ng) > 0.0f;
+        return s;
+      }
+      float sin2_t = (1.0f - cos_i * cos_i) / (eta * eta);
+      float cos_t = glm::sqrt(glm::max(0.0f, 1.0f - sin2_t));
+      s.direction = glm::normalize(-wo / eta + (cos_i / eta - cos_t) * n);
+      s.weight = m.base_color;
+      s.transmitted = true;
+      s.valid = glm::dot(s.direction, ng) < 0.0f;
+      return s;
+    }
+    case MaterialKind::kEmission:
+      return s;
+  }
+  return s;
+}
+
+}  // namespace cudapt

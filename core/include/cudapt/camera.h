@@ -1,0 +1,41 @@
+// Camera rays: pinhole or thin lens, through a jittered (anti-aliased) or central point of the pixel.
+#pragma once
+#include "ray.h"
+#include "rng.h"
+#include "sampling.h"
+#include "scene_view.h"
+#include "settings.h"
+
+namespace cudapt {
+
+// Pixel (x, y) has row 0 at the top of the image.
+CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSettings& settings,
+                                         uint32_t x, uint32_t y, const PathRng& rng) {
+  float jx = 0.5f, jy = 0.5f;
+  if (settings.anti_aliasing) {
+    jx = rng.uniform(0, kDimPixelX);
+    jy = rng.uniform(0, kDimPixelY);
+  }
+  float u = (float(x) + jx) / float(settings.width);
+  float v = (float(y) + jy) / float(settings.height);
+  // Direction in camera space through the window at distance 1 (camera looks down -z).
+  vec3 dir(cam.window[0] + u * (cam.window[1] - cam.window[0]),
+           cam.window[3] - v * (cam.window[3] - cam.window[2]), -1.0f);
+  vec3 lens(0.0f);
+  if (settings.depth_of_field && cam.lens_radius > 0.0f) {
+    vec2 d = cam.lens_radius * sample_uniform_disk(vec2(rng.uniform(0, kDimLensU), rng.uniform(0, kDimLensV)));
+    lens = vec3(d.x, d.y, 0.0f);
+    // Points at the focus distance along the axis stay sharp: aim at them from the lens sample.
+    dir = dir * cam.focus_distance - lens;
+  }
+  vec3 world_dir = glm::normalize(dir.x * cam.right + dir.y * cam.up + dir.z * cam.back);
+  vec3 world_lens = lens.x * cam.right + lens.y * cam.up;
+  Ray ray;
+  ray.origin = cam.origin + world_lens + cam.clip_near * world_dir;
+  ray.direction = world_dir;
+  ray.tmax = cam.clip_far > cam.clip_near ? cam.clip_far - cam.clip_near : kInfinity;
+  ray.pad = 0.0f;
+  return ray;
+}
+
+}  // namespace cudapt

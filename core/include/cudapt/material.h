@@ -1,0 +1,39 @@
+// The material record shared by both backends. It is a plain struct with room for what the
+// Principled BSDF will need (roughness, metallic, transmission, texture slots).
+#pragma once
+#include "math.h"
+
+namespace cudapt {
+
+enum class MaterialKind : uint32_t {
+  kDiffuse = 0,     // Lambertian reflection of base_color
+  kMirror = 1,      // perfect specular reflection tinted by specular_color
+  kDielectric = 2,  // smooth glass: reflection tinted by specular_color, transmission by base_color
+  kEmission = 3,    // emits and absorbs: the path ends there
+};
+constexpr uint32_t kMaterialKindCount = 4;
+
+enum MaterialFlags : uint32_t {
+  kMaterialOneSidedEmission = 1u << 0,  // emits only on the side the geometric normal faces
+};
+
+constexpr int32_t kNoTexture = -1;
+
+struct Material {
+  vec3 base_color;
+  MaterialKind kind;
+  vec3 specular_color;
+  float ior;
+  vec3 emission;  // radiance, W / (sr m^2), added on hit for every kind
+  uint32_t flags;
+  float roughness;
+  float metallic;
+  float transmission;
+  int32_t base_color_texture;
+};
+
+CUDAPT_HD inline bool has_emission(const Material& m) {
+  return m.emission.x > 0.0f || m.emission.y > 0.0f || m.emission.z > 0.0f;
+}
+
+}  // namespace cudapt

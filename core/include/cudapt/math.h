@@ -1,0 +1,120 @@
+// Small math helpers on top of GLM: float bit tricks, floating-point error bounds (pbrt-v4's gamma),
+// affine 3x4 transforms and an orthonormal basis. Everything here is host+device.
+#pragma once
+#include "config.h"
+
+#include <cstring>
+#include <limits>
+
+namespace cudapt {
+
+using glm::vec2;
+using glm::vec3;
+using glm::vec4;
+using glm::uvec2;
+
+constexpr float kPi = 3.14159265358979323846f;
+constexpr float kInvPi = 0.31830988618379067154f;
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr float kMachineEpsilon = 5.96046448e-08f;  // 2^-24: half an ulp of 1
+
+CUDAPT_HD inline uint32_t float_to_bits(float f) {
+#if defined(__CUDA_ARCH__)
+  return __float_as_uint(f);
+#else
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof f);
+  return u;
+#endif
+}
+
+CUDAPT_HD inline float bits_to_float(uint32_t u) {
+#if defined(__CUDA_ARCH__)
+  return __uint_as_float(u);
+#else
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+#endif
+}
+
+// The next representable float above / below v (v finite or +-inf handled by the callers' ranges).
+CUDAPT_HD inline float next_float_up(float v) {
+  if (v == kInfinity) return v;
+  if (v == -0.0f) v = 0.0f;
+  uint32_t u = float_to_bits(v);
+  u = v >= 0.0f ? u + 1 : u - 1;
+  return bits_to_float(u);
+}
+
+CUDAPT_HD inline float next_float_down(float v) {
+  if (v == -kInfinity) return v;
+  if (v == 0.0f) v = -0.0f;
+  uint32_t u = float_to_bits(v);
+  u = v > 0.0f ? u - 1 : u + 1;
+  return bits_to_float(u);
+}
+
+// Bound on the relative error of n chained floating-point operations (Higham; pbrt-v4 section 6.8).
+CUDAPT_HD constexpr float gamma_bound(int n) {
+  return (n * kMachineEpsilon) / (1.0f - n * kMachineEpsilon);
+}
+
+CUDAPT_HD inline float max_component(vec3 v) { return glm::max(v.x, glm::max(v.y, v.z)); }
+
+CUDAPT_HD inline bool is_finite(vec3 v) {
+  return glm::abs(v.x) <= 3.402823466e+38f && glm::abs(v.y) <= 3.402823466e+38f &&
+         glm::abs(v.z) <= 3.402823466e+38f;
+}
+
+// Row-major affine transform: rows[i] = (m_i0, m_i1, m_i2, t_i). 48 bytes, the form kept on devices.
+struct Affine3 {
+  vec4 rows[3];
+
+  CUDAPT_HD vec3 point(vec3 p) const {
+    return vec3(rows[0].x * p.x + rows[0].y * p.y + rows[0].z * p.z + rows[0].w,
+                rows[1].x * p.x + rows[1].y * p.y + rows[1].z * p.z + rows[1].w,
+                rows[2].x * p.x + rows[2].y * p.y + rows[2].z * p.z + rows[2].w);
+  }
+  CUDAPT_HD vec3 vector(vec3 v) const {
+    return vec3(rows[0].x * v.x + rows[0].y * v.y + rows[0].z * v.z,
+                rows[1].x * v.x + rows[1].y * v.y + rows[1].z * v.z,
+                rows[2].x * v.x + rows[2].y * v.y + rows[2].z * v.z);
+  }
+  // Multiplies by the transpose of the linear part: with the inverse transform this maps normals.
+  CUDAPT_HD vec3 transpose_vector(vec3 v) const {
+    return vec3(rows[0].x * v.x + rows[1].x * v.y + rows[2].x * v.z,
+                rows[0].y * v.x + rows[1].y * v.y + rows[2].y * v.z,
+                rows[0].z * v.x + rows[1].z * v.y + rows[2].z * v.z);
+  }
+  // A point transformed together with its absolute error bound (pbrt-v4 Transform on Point3fi).
+  CUDAPT_HD vec3 point_error(vec3 p, vec3 p_error) const {
+    vec3 out;
+    for (int i = 0; i < 3; ++i) {
+      vec3 m(glm::abs(rows[i].x), glm::abs(rows[i].y), glm::abs(rows[i].z));
+      float mp = m.x * glm::abs(p.x) + m.y * glm::abs(p.y) + m.z * glm::abs(p.z) + glm::abs(rows[i].w);
+      float me = m.x * p_error.x + m.y * p_error.y + m.z * p_error.z;
+      out[i] = (gamma_bound(3) + 1.0f) * me + gamma_bound(3) * mp;
+    }
+    return out;
+  }
+};
+
+// Orthonormal basis around a unit vector n (Duff et al. 2017, branchless).
+struct Frame {
+  vec3 s, t, n;
+
+  CUDAPT_HD static Frame from_normal(vec3 n) {
+    float sign = n.z >= 0.0f ? 1.0f : -1.0f;
+    float a = -1.0f / (sign + n.z);
+    float b = n.x * n.y * a;
+    Frame f;
+    f.s = vec3(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    f.t = vec3(b, sign + n.y * n.y * a, -n.y);
+    f.n = n;
+    return f;
+  }
+  CUDAPT_HD vec3 to_world(vec3 v) const { return v.x * s + v.y * t + v.z * n; }
+};
+
+}  // namespace cudapt

@@ -1,0 +1,31 @@
+// Rays, and spawning new rays from a surface without self-intersection at any scene scale.
+#pragma once
+#include "math.h"
+
+namespace cudapt {
+
+struct Ray {
+  vec3 origin;
+  float tmax;
+  vec3 direction;
+  float pad;
+};
+
+// Moves p off the surface along the normal by just more than its floating-point error bound, to the
+// side that w points to, then rounds away from p (pbrt-v4's OffsetRayOrigin). Because the offset scales
+// with the error of the hit point, it works from 1e-4 to 1e6 scene units without an epsilon setting.
+CUDAPT_HD inline vec3 offset_ray_origin(vec3 p, vec3 p_error, vec3 n, vec3 w) {
+  float d = glm::dot(glm::abs(n), p_error);
+  vec3 offset = d * n;
+  if (glm::dot(w, n) < 0.0f) offset = -offset;
+  vec3 po = p + offset;
+  for (int i = 0; i < 3; ++i) {
+    if (offset[i] > 0.0f)
+      po[i] = next_float_up(po[i]);
+    else if (offset[i] < 0.0f)
+      po[i] = next_float_down(po[i]);
+  }
+  return po;
+}
+
+}  // namespace cudapt

@@ -1,0 +1,64 @@
+// The scene as a backend sees it: plain pointers and counts, valid on the host for the CPU backend and
+// in device memory for the CUDA backend. Built by the host Scene (core/src/scene.h); holds no memory.
+#pragma once
+#include "bvh_node.h"
+#include "material.h"
+#include "math.h"
+
+namespace cudapt {
+
+// Triangle data stored in BVH leaf order, so a leaf's triangles are contiguous.
+struct MeshView {
+  const BvhNode* nodes;
+  const vec3* vertices;        // 3 per triangle (p0, p1, p2), object space
+  const vec3* normals;         // 3 per triangle (corner normals), or null for flat shading
+  const uint32_t* material_slots;  // per triangle: index into the instance's slot table
+  uint32_t triangle_count;
+  uint32_t pad;
+};
+
+enum class ShapeKind : uint32_t { kMesh = 0, kSphere = 1, kBox = 2, kQuad = 3 };
+constexpr uint32_t kShapeKindCount = 4;
+
+struct InstanceView {
+  Affine3 to_render;  // object -> render space (world minus the render origin, rounded to float once)
+  Affine3 to_object;  // render -> object space
+  ShapeKind shape;
+  uint32_t mesh;           // for kMesh
+  uint32_t material_base;  // first entry of this instance's slots in SceneView::material_slots
+  uint32_t material_count;
+};
+
+struct EnvironmentView {
+  vec3 color;  // constant background radiance when there is no image (already times strength)
+  float strength;
+  const vec4* pixels;  // RGBA float, row 0 at the top (the CPU path and the device fallback)
+  uint64_t texture;    // cudaTextureObject_t on the CUDA backend (point filtering), 0 elsewhere
+  uint32_t width, height;
+  Affine3 world_to_map;  // rotation applied to directions before the lookup
+};
+
+struct CameraView {
+  vec3 origin;  // render space
+  float lens_radius;
+  vec3 right, up, back;  // camera axes in render space; the camera looks down -back
+  float focus_distance;
+  float window[4];  // l, r, b, t of the image window at distance 1
+  float clip_near, clip_far;
+};
+
+struct SceneView {
+  const BvhNode* tlas_nodes;
+  const InstanceView* instances;  // in top-level leaf order
+  uint32_t instance_count;
+  uint32_t mesh_count;
+  const MeshView* meshes;
+  const Material* materials;
+  const uint32_t* material_slots;
+  uint32_t material_count;
+  uint32_t has_environment_map;
+  EnvironmentView environment;
+  CameraView camera;
+};
+
+}  // namespace cudapt

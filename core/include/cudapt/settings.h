@@ -1,0 +1,33 @@
+// Render settings: every speed/accuracy switch is a runtime field here (never a #define). The
+// README's settings table gives each field's name in Python, on the CLI and in JSON.
+#pragma once
+#include "config.h"
+
+namespace cudapt {
+
+enum class FresnelModel : uint32_t { kExact = 0, kSchlick = 1 };
+enum class DeviceKind : uint32_t { kAuto = 0, kCpu = 1, kCuda = 2 };
+
+struct RenderSettings {
+  uint32_t width = 512;
+  uint32_t height = 512;
+  uint32_t samples = 64;      // samples per pixel
+  uint32_t max_depth = 8;     // path segments: 1 = emitters seen directly (= max_bounces + 2)
+  uint32_t seed = 0;
+  bool anti_aliasing = true;  // jitter inside the pixel; off = through the pixel centre
+  bool depth_of_field = true; // use the camera's lens radius; off = pinhole
+  bool russian_roulette = true;
+  uint32_t rr_start_depth = 5;  // segments traced before roulette may end a path
+  float rr_survival = 0.95f;    // survival probability = min(rr_survival, max throughput)
+  FresnelModel fresnel = FresnelModel::kExact;
+  // Wavefront (CUDA) scheduling switches; the CPU's per-path loop has no use for them.
+  bool stream_compaction = true;
+  bool sort_by_material = false;
+  // Output: progressive passes of the whole frame, or finished tiles.
+  bool progressive = true;
+  uint32_t tile_size = 64;
+  uint32_t threads = 0;  // CPU worker threads, 0 = every core
+  DeviceKind device = DeviceKind::kAuto;
+};
+
+}  // namespace cudapt

@@ -1,0 +1,124 @@
+// Stack-based traversal of the two-level BVH: the top level over instances in render space, then each
+// instance's mesh BVH (or analytic shape) in object space. AnyHit = true stops at the first hit (shadow
+// rays); false finds the closest.
+#pragma once
+#include "intersect.h"
+#include "scene_view.h"
+
+namespace cudapt {
+
+struct Hit {
+  float t;
+  uint32_t instance;  // index into SceneView::instances
+  uint32_t primitive; // triangle (in BVH order) for meshes, face axis for boxes
+  float b1, b2;       // barycentrics of p1 and p2
+};
+
+namespace detail {
+
+CUDAPT_HD inline vec3 safe_inverse(vec3 d) {
+  // 1/0 = inf is what the slab test wants; the sign of zero matters, so keep it.
+  return vec3(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
+}
+
+// Visits the nodes of `nodes` whose box the ray enters, nearest child first, calling leaf(first, count)
+// for leaves; leaf returns true to stop. tmax is read through the reference so leaves can shrink it.
+template <typename Leaf>
+CUDAPT_HD inline void traverse(const BvhNode* nodes, vec3 o, vec3 d, const float& tmax, Leaf&& leaf) {
+  vec3 inv_d = safe_inverse(d);
+  bool negative[3] = {inv_d.x < 0.0f, inv_d.y < 0.0f, inv_d.z < 0.0f};
+  uint32_t stack[kBvhStackSize];
+  int top = 0;
+  uint32_t current = 0;
+  for (;;) {
+    const BvhNode& node = nodes[current];
+    float t_enter;
+    if (intersect_aabb(node.bounds_min, node.bounds_max, o, inv_d, tmax, t_enter)) {
+      if (node.count > 0) {
+        if (leaf(node.offset, uint32_t(node.count))) return;
+      } else {
+        uint32_t first = current + 1, second = node.offset;
+        if (negative[node.axis]) {
+          uint32_t s = first;
+          first = second;
+          second = s;
+        }
+        stack[top++] = second;
+        current = first;
+        continue;
+      }
+    }
+    if (top == 0) return;
+    current = stack[--top];
+  }
+}
+
+}  // namespace detail
+
+template <bool AnyHit>
+CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
+  float tmax = ray.tmax;
+  bool found = false;
+  if (scene.instance_count == 0) return false;
+  detail::traverse(scene.tlas_nodes, ray.origin, ray.direction, tmax,
+                   [&](uint32_t first, uint32_t count) {
+    for (uint32_t i = first; i < first + count; ++i) {
+      const InstanceView& inst = scene.instances[i];
+      vec3 o = inst.to_object.point(ray.origin);
+      vec3 d = inst.to_object.vector(ray.direction);
+      float t;
+      switch (inst.shape) {
+        case ShapeKind::kMesh: {
+          const MeshView& mesh = scene.meshes[inst.mesh];
+          bool stop = false;
+          detail::traverse(mesh.nodes, o, d, tmax, [&](uint32_t tfirst, uint32_t tcount) {
+            for (uint32_t k = tfirst; k < tfirst + tcount; ++k) {
+              TriangleHit th;
+              const vec3* v = mesh.vertices + 3 * k;
+              if (intersect_triangle(o, d, tmax, v[0], v[1], v[2], th)) {
+                tmax = th.t;
+                hit = Hit{th.t, i, k, th.b1, th.b2};
+                found = true;
+                if (AnyHit) {
+                  stop = true;
+                  return true;
+                }
+              }
+            }
+            return false;
+          });
+          if (stop) return true;
+          break;
+        }
+        case ShapeKind::kSphere:
+          if (intersect_unit_sphere(o, d, tmax, t)) {
+            tmax = t;
+            hit = Hit{t, i, 0, 0.0f, 0.0f};
+            found = true;
+          }
+          break;
+        case ShapeKind::kBox: {
+          int axis;
+          if (intersect_unit_box(o, d, tmax, t, axis)) {
+            tmax = t;
+            hit = Hit{t, i, uint32_t(axis), 0.0f, 0.0f};
+            found = true;
+          }
+          break;
+        }
+        case ShapeKind::kQuad:
+          if (intersect_unit_quad(o, d, tmax, t)) {
+            tmax = t;
+            hit = Hit{t, i, 0, 0.0f, 0.0f};
+            found = true;
+          }
+          break;
+      }
+      if (AnyHit && found) return true;
+    }
+    return false;
+  });
+  return found;
+}
+
+}  // namespace cudapt

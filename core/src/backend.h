@@ -1,0 +1,37 @@
+// What a backend does for the Renderer: render a range of samples for a set of tiles into the film.
+// The Renderer owns passes, tiles, cancellation, statistics and streaming; backends own parallelism.
+#pragma once
+#include <cudapt/scene_view.h>
+#include <cudapt/settings.h>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "film.h"
+
+namespace cudapt {
+
+class Scene;
+
+struct BackendCounters {
+  std::atomic<uint64_t> samples{0};   // pixel samples finished
+  std::atomic<uint64_t> segments{0};  // ray segments traced (closest-hit queries)
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  // Makes the scene available to the device (a no-op on the CPU, a copy to device memory on a GPU).
+  virtual void upload(const Scene& scene, const SceneView& view) = 0;
+  // Adds samples [sample_begin, sample_end) of every pixel of tiles into film. Calls tile_done(i) when
+  // tile i has all of them. Returns early, leaving tiles partial, once cancel is set.
+  virtual void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
+                      const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
+                      BackendCounters& counters, const std::function<void(size_t)>& tile_done) = 0;
+};
+
+}  // namespace cudapt

@@ -1,0 +1,46 @@
+#include "cpu_backend.h"
+
+#include <cudapt/path.h>
+
+namespace cudapt {
+
+CpuBackend::CpuBackend(unsigned threads) : pool_(threads) {}
+
+std::string CpuBackend::name() const { return "cpu (" + std::to_string(pool_.size()) + " threads)"; }
+
+void CpuBackend::upload(const Scene&, const SceneView& view) { view_ = view; }
+
+void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
+                        const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
+                        BackendCounters& counters, const std::function<void(size_t)>& tile_done) {
+  const SceneView& scene = view_;
+  pool_.parallel_for(tiles.size(), [&](size_t index) {
+    const TileRect& tile = tiles[index];
+    uint64_t segments = 0;
+    // Samples in the outer loop: each sweep of the tile is short, so cancellation is seen quickly,
+    // and every pixel still adds its samples in sample order.
+    for (uint32_t sample = sample_begin; sample < sample_end; ++sample) {
+      if (cancel.load(std::memory_order_relaxed)) break;
+      for (uint32_t y = tile.y; y < tile.y + tile.h; ++y)
+        for (uint32_t x = tile.x; x < tile.x + tile.w; ++x) {
+          PathState path = start_path(scene, settings, x, y, sample);
+          while (path_wants_segment(path, settings)) {
+            path.depth++;
+            segments++;
+            Hit hit;
+            if (!trace<false>(scene, path.ray, hit)) {
+              shade_miss(scene, path);
+              break;
+            }
+            if (!shade_hit(scene, settings, path, hit)) break;
+          }
+          film.add(x, y, path.radiance);
+        }
+      counters.samples.fetch_add(uint64_t(tile.w) * tile.h, std::memory_order_relaxed);
+    }
+    counters.segments.fetch_add(segments, std::memory_order_relaxed);
+    if (!cancel.load() && tile_done) tile_done(index);
+  });
+}
+
+}  // namespace cudapt

@@ -1,0 +1,47 @@
+// The accumulation film: per pixel a double-precision sum of sample radiance and a sample count, so a
+// million samples add without drift and every pixel's sum is formed in sample order (deterministic).
+// Samples that are NaN or Inf are dropped and counted, never accumulated.
+#pragma once
+#include <cudapt/math.h>
+
+#include <atomic>
+#include <vector>
+
+namespace cudapt {
+
+struct TileRect {
+  uint32_t x, y, w, h;
+};
+
+class Film {
+ public:
+  Film(uint32_t width, uint32_t height);
+
+  // Not thread-safe per pixel: callers give each pixel to one thread at a time (tiles are disjoint).
+  void add(uint32_t x, uint32_t y, vec3 radiance) {
+    if (!is_finite(radiance)) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    size_t i = size_t(y) * width_ + x;
+    sum_[3 * i + 0] += radiance.x;
+    sum_[3 * i + 1] += radiance.y;
+    sum_[3 * i + 2] += radiance.z;
+    count_[i] += 1;
+  }
+
+  // The mean of each pixel of rect as float32 RGBA (alpha 1), row 0 at the top, into out (w*h*4).
+  void read(const TileRect& rect, float* out) const;
+
+  uint32_t width() const { return width_; }
+  uint32_t height() const { return height_; }
+  uint64_t dropped() const { return dropped_.load(); }
+
+ private:
+  uint32_t width_, height_;
+  std::vector<double> sum_;
+  std::vector<uint32_t> count_;
+  std::atomic<uint64_t> dropped_{0};
+};
+
+}  // namespace cudapt

@@ -1,0 +1,212 @@
+#include "renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cpu/cpu_backend.h"
+#include "cuda/cuda_device.h"
+#include "errors.h"
+
+namespace cudapt {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::vector<TileRect> make_tiles(uint32_t width, uint32_t height, uint32_t size) {
+  std::vector<TileRect> tiles;
+  for (uint32_t y = 0; y < height; y += size)
+    for (uint32_t x = 0; x < width; x += size)
+      tiles.push_back(TileRect{x, y, std::min(size, width - x), std::min(size, height - y)});
+  return tiles;
+}
+
+// Film memory is 32 bytes a pixel; refuse requests that cannot be held before allocating anything.
+constexpr uint64_t kMaxFilmPixels = uint64_t(1) << 30;
+
+}  // namespace
+
+void validate_settings(const RenderSettings& s) {
+  if (s.width == 0 || s.height == 0)
+    throw SceneError("settings: resolution must be at least 1x1, got " + std::to_string(s.width) + "x" +
+                     std::to_string(s.height));
+  if (uint64_t(s.width) * s.height > kMaxFilmPixels)
+    throw SceneError("settings: resolution " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                     " exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
+  if (s.samples == 0) throw SceneError("settings: samples must be at least 1, got 0");
+  if (s.tile_size == 0) throw SceneError("settings: tile_size must be at least 1, got 0");
+  if (!(s.rr_survival > 0.0f && s.rr_survival <= 1.0f))
+    throw SceneError("settings: rr_survival must be in (0, 1], got " + std::to_string(s.rr_survival));
+}
+
+std::unique_ptr<Backend> make_backend(const RenderSettings& settings, std::string& message) {
+  message.clear();
+  if (settings.device == DeviceKind::kCuda) {
+    std::string why;
+    if (!cuda_available(why)) throw DeviceError("device cuda: " + why);
+    throw DeviceError("device cuda: the CUDA backend cannot render yet (only the device query is built)");
+  }
+  if (settings.device == DeviceKind::kAuto) {
+    std::string why;
+    message = cuda_available(why) ? "device auto: the CUDA backend cannot render yet; using the CPU"
+                                  : "device auto: no CUDA device (" + why + "); using the CPU";
+  }
+  unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
+  return std::make_unique<CpuBackend>(threads);
+}
+
+Renderer::~Renderer() {
+  cancel();
+  finish_thread();
+}
+
+void Renderer::finish_thread() {
+  if (thread_.joinable()) thread_.join();
+  if (scene_) {
+    scene_->release();
+    scene_.reset();
+  }
+}
+
+void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& settings) {
+  if (running()) throw SceneError("renderer: a render is already running; cancel() or wait() first");
+  finish_thread();
+  validate_settings(settings);
+  if (!scene) throw SceneError("renderer: no scene");
+  auto prepare_start = std::chrono::steady_clock::now();
+  const SceneView& view = scene->prepare();
+  double prepare_seconds = seconds_since(prepare_start);
+  std::string message;
+  std::unique_ptr<Backend> backend = make_backend(settings, message);
+  auto upload_start = std::chrono::steady_clock::now();
+  backend->upload(*scene, view);
+  double upload_seconds = seconds_since(upload_start);
+
+  settings_ = settings;
+  message_ = message;
+  backend_ = std::move(backend);
+  film_ = std::make_unique<Film>(settings.width, settings.height);
+  counters_.samples = 0;
+  counters_.segments = 0;
+  cancel_ = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.clear();
+    error_ = nullptr;
+    done_ = false;
+    stats_ = RenderStatistics();
+    stats_.device = backend_->name();
+    stats_.samples_total = uint64_t(settings.width) * settings.height * settings.samples;
+    stats_.seconds_prepare = prepare_seconds;
+    stats_.seconds_upload = upload_seconds;
+  }
+  scene->acquire();
+  scene_ = std::move(scene);
+  start_time_ = std::chrono::steady_clock::now();
+  thread_ = std::thread([this] { run(); });
+}
+
+void Renderer::push(TileUpdate update) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (stats_.seconds_first_update == 0.0) stats_.seconds_first_update = seconds_since(start_time_);
+  queue_.push_back(std::move(update));
+  cv_.notify_all();
+}
+
+void Renderer::run() {
+  try {
+    std::vector<TileRect> tiles = make_tiles(settings_.width, settings_.height, settings_.tile_size);
+    auto read = [&](const TileRect& r, uint32_t spp) {
+      TileUpdate u{r, std::vector<float>(size_t(r.w) * r.h * 4), spp};
+      film_->read(r, u.rgba.data());
+      return u;
+    };
+    if (settings_.progressive) {
+      // Passes of 1, 1, 2, 4, ... samples (at most 64): a first image fast, little overhead later.
+      uint32_t done = 0, pass = 1;
+      while (done < settings_.samples && !cancel_) {
+        uint32_t end = std::min(settings_.samples, done + pass);
+        backend_->render(tiles, done, end, settings_, *film_, cancel_, counters_, nullptr);
+        if (cancel_) break;
+        done = end;
+        push(read(TileRect{0, 0, settings_.width, settings_.height}, done));
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          stats_.passes_done++;
+        }
+        if (done > 1) pass = std::min(pass * 2, 64u);
+      }
+    } else {
+      backend_->render(tiles, 0, settings_.samples, settings_, *film_, cancel_, counters_,
+                       [&](size_t i) { push(read(tiles[i], settings_.samples)); });
+      std::lock_guard<std::mutex> lock(mutex_);
+      stats_.passes_done = cancel_ ? 0 : 1;
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error_ = std::current_exception();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  stats_.seconds_render = seconds_since(start_time_);
+  stats_.cancelled = cancel_.load();
+  stats_.finished = !error_ && !stats_.cancelled;
+  done_ = true;
+  cv_.notify_all();
+}
+
+std::vector<TileUpdate> Renderer::poll(double timeout_s) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  auto deadline = std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(std::max(0.0, timeout_s)));
+  cv_.wait_until(lock, deadline, [&] { return !queue_.empty() || done_; });
+  std::vector<TileUpdate> out(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+  queue_.clear();
+  if (out.empty() && done_ && error_) {
+    std::exception_ptr e = error_;
+    error_ = nullptr;
+    std::rethrow_exception(e);
+  }
+  return out;
+}
+
+void Renderer::cancel() { cancel_ = true; }
+
+void Renderer::wait() {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [&] { return done_; });
+  }
+  finish_thread();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (error_) {
+    std::exception_ptr e = error_;
+    error_ = nullptr;
+    std::rethrow_exception(e);
+  }
+}
+
+bool Renderer::running() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !done_;
+}
+
+RenderStatistics Renderer::statistics() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  RenderStatistics s = stats_;
+  s.samples_done = counters_.samples.load();
+  s.segments = counters_.segments.load();
+  s.dropped_samples = film_ ? film_->dropped() : 0;
+  s.elapsed = done_ ? s.seconds_render : seconds_since(start_time_);
+  return s;
+}
+
+std::vector<float> Renderer::image() const {
+  if (!film_) return {};
+  std::vector<float> out(size_t(film_->width()) * film_->height() * 4);
+  film_->read(TileRect{0, 0, film_->width(), film_->height()}, out.data());
+  return out;
+}
+
+}  // namespace cudapt

@@ -1,0 +1,91 @@
+// The backend-neutral renderer: runs a render on its own thread, pass by pass (progressive) or tile by
+// tile, and queues finished passes/tiles for a poller. Native threads never call into Python.
+#pragma once
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "backend.h"
+#include "film.h"
+#include "scene.h"
+
+namespace cudapt {
+
+struct TileUpdate {
+  TileRect rect;
+  std::vector<float> rgba;  // rect.w * rect.h * 4, row 0 at the top
+  uint32_t samples;         // samples per pixel the update holds
+};
+
+struct RenderStatistics {
+  std::string device;
+  uint64_t samples_done = 0;    // pixel samples
+  uint64_t samples_total = 0;
+  uint64_t segments = 0;        // ray segments traced
+  uint64_t dropped_samples = 0; // NaN/Inf samples not accumulated
+  uint32_t passes_done = 0;
+  double seconds_prepare = 0.0; // top-level BVH build and scene view
+  double seconds_upload = 0.0;
+  double seconds_render = 0.0;
+  double seconds_first_update = 0.0;  // render start to the first pass/tile queued
+  double elapsed = 0.0;
+  bool finished = false;
+  bool cancelled = false;
+};
+
+// Returns the backend for settings.device; `message` tells of a fallback (auto without CUDA).
+std::unique_ptr<Backend> make_backend(const RenderSettings& settings, std::string& message);
+
+class Renderer {
+ public:
+  Renderer() = default;
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Validates the settings, prepares the scene and starts rendering on a native thread.
+  void start(std::shared_ptr<Scene> scene, const RenderSettings& settings);
+  // Waits up to timeout_s for at least one update (or the end) and returns all queued updates.
+  std::vector<TileUpdate> poll(double timeout_s);
+  void cancel();
+  // Waits for the render thread; rethrows an error it hit.
+  void wait();
+  bool running() const;
+  RenderStatistics statistics() const;
+  // The whole current film (mean per pixel) as RGBA float32.
+  std::vector<float> image() const;
+  const RenderSettings& settings() const { return settings_; }
+  std::string message() const { return message_; }
+
+ private:
+  void run();
+  void push(TileUpdate update);
+  void finish_thread();
+
+  std::shared_ptr<Scene> scene_;
+  RenderSettings settings_;
+  std::unique_ptr<Backend> backend_;
+  std::unique_ptr<Film> film_;
+  BackendCounters counters_;
+  std::atomic<bool> cancel_{false};
+  std::thread thread_;
+  std::string message_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<TileUpdate> queue_;
+  bool done_ = true;
+  std::exception_ptr error_;
+  RenderStatistics stats_;
+  std::chrono::steady_clock::time_point start_time_;
+};
+
+void validate_settings(const RenderSettings& settings);
+
+}  // namespace cudapt

@@ -1,0 +1,315 @@
+#include "scene.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "errors.h"
+
+namespace cudapt {
+namespace {
+
+std::string format_vec(const float* v, int n) {
+  std::ostringstream s;
+  s << "(";
+  for (int i = 0; i < n; ++i) s << (i ? ", " : "") << v[i];
+  s << ")";
+  return s.str();
+}
+
+bool finite3(const float* v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+
+Affine3 to_affine(const Matrix4d& m) {
+  Affine3 a;
+  for (int r = 0; r < 3; ++r) a.rows[r] = vec4(float(m[0][r]), float(m[1][r]), float(m[2][r]), float(m[3][r]));
+  return a;
+}
+
+Aabb unit_shape_bounds(ShapeKind shape) {
+  Aabb b;
+  b.min = vec3(-0.5f, -0.5f, shape == ShapeKind::kQuad ? 0.0f : -0.5f);
+  b.max = vec3(0.5f, 0.5f, shape == ShapeKind::kQuad ? 0.0f : 0.5f);
+  return b;
+}
+
+}  // namespace
+
+void Scene::check_not_rendering(const char* what) const {
+  if (users_.load() > 0)
+    throw SceneError(std::string("cannot ") + what + " while the scene is being rendered");
+}
+
+void Scene::check_transform(const std::string& name, const Matrix4d& m) const {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) {
+        std::ostringstream s;
+        s << "instance '" << name << "': transform element [" << r << "][" << c << "] is not finite ("
+          << m[c][r] << ")";
+        throw SceneError(s.str());
+      }
+  double det = glm::determinant(glm::dmat3(m));
+  if (!(std::abs(det) > 1e-300))
+    throw SceneError("instance '" + name + "': transform is singular (determinant 0): a scale is zero");
+}
+
+uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t vertex_count,
+                         const int32_t* indices, size_t triangle_count, const float* corner_normals,
+                         const int32_t* material_ids) {
+  check_not_rendering("add a mesh");
+  if (triangle_count == 0) throw SceneError("mesh '" + name + "': has no triangles");
+  if (triangle_count >= (1u << 31) || vertex_count >= (1u << 31))
+    throw SceneError("mesh '" + name + "': too many triangles or vertices for 32-bit indices");
+  for (size_t v = 0; v < vertex_count; ++v)
+    if (!finite3(positions + 3 * v))
+      throw SceneError("mesh '" + name + "': vertex " + std::to_string(v) + " is not finite " +
+                       format_vec(positions + 3 * v, 3));
+  MeshData mesh;
+  mesh.name = name;
+  mesh.smooth = corner_normals != nullptr;
+  std::vector<Aabb> boxes(triangle_count);
+  for (size_t t = 0; t < triangle_count; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      int32_t i = indices[3 * t + k];
+      if (i < 0 || size_t(i) >= vertex_count)
+        throw SceneError("mesh '" + name + "': triangle " + std::to_string(t) + " refers to vertex " +
+                         std::to_string(i) + " but the mesh has " + std::to_string(vertex_count) +
+                         " vertices");
+      const float* p = positions + 3 * size_t(i);
+      boxes[t].grow(vec3(p[0], p[1], p[2]));
+      if (corner_normals && !finite3(corner_normals + 9 * t + 3 * k))
+        throw SceneError("mesh '" + name + "': normal of triangle " + std::to_string(t) + " corner " +
+                         std::to_string(k) + " is not finite " + format_vec(corner_normals + 9 * t + 3 * k, 3));
+    }
+    if (material_ids) {
+      if (material_ids[t] < 0)
+        throw SceneError("mesh '" + name + "': triangle " + std::to_string(t) + " has material id " +
+                         std::to_string(material_ids[t]) + " (must be >= 0)");
+      mesh.slot_count = std::max(mesh.slot_count, uint32_t(material_ids[t]) + 1);
+    }
+    mesh.bounds.grow(boxes[t]);
+  }
+  BvhBuild bvh = build_bvh(boxes);
+  mesh.nodes = std::move(bvh.nodes);
+  mesh.bvh = bvh.statistics;
+  mesh.triangle_index = std::move(bvh.order);
+  mesh.vertices.resize(3 * triangle_count);
+  mesh.slots.resize(triangle_count);
+  if (mesh.smooth) mesh.normals.resize(3 * triangle_count);
+  for (size_t j = 0; j < triangle_count; ++j) {
+    uint32_t t = mesh.triangle_index[j];
+    for (int k = 0; k < 3; ++k) {
+      const float* p = positions + 3 * size_t(indices[3 * t + k]);
+      mesh.vertices[3 * j + k] = vec3(p[0], p[1], p[2]);
+      if (mesh.smooth) {
+        const float* n = corner_normals + 9 * size_t(t) + 3 * k;
+        mesh.normals[3 * j + k] = vec3(n[0], n[1], n[2]);
+      }
+    }
+    mesh.slots[j] = material_ids ? uint32_t(material_ids[t]) : 0;
+  }
+  counters_.mesh_bvh_builds++;
+  meshes_.push_back(std::move(mesh));
+  return uint32_t(meshes_.size() - 1);
+}
+
+uint32_t Scene::add_material(const std::string& name, const Material& m) {
+  check_not_rendering("add a material");
+  auto check_color = [&](const char* field, vec3 c) {
+    if (!is_finite(c) || c.x < 0.0f || c.y < 0.0f || c.z < 0.0f)
+      throw SceneError("material '" + name + "': " + field + " must be finite and >= 0, got " +
+                       format_vec(&c.x, 3));
+  };
+  check_color("base_color", m.base_color);
+  check_color("specular_color", m.specular_color);
+  check_color("emission", m.emission);
+  if (!(m.ior > 0.0f) || !std::isfinite(m.ior))
+    throw SceneError("material '" + name + "': ior must be a finite number > 0, got " + std::to_string(m.ior));
+  if (uint32_t(m.kind) >= kMaterialKindCount)
+    throw SceneError("material '" + name + "': unknown kind " + std::to_string(uint32_t(m.kind)));
+  materials_.push_back(m);
+  material_names_.push_back(name);
+  return uint32_t(materials_.size() - 1);
+}
+
+uint32_t Scene::add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
+                             const std::vector<uint32_t>& materials) {
+  check_not_rendering("add an instance");
+  if (uint32_t(shape) >= kShapeKindCount) throw SceneError("instance '" + name + "': unknown shape");
+  if (shape == ShapeKind::kMesh && mesh >= meshes_.size())
+    throw SceneError("instance '" + name + "': mesh index " + std::to_string(mesh) + " out of range (" +
+                     std::to_string(meshes_.size()) + " meshes)");
+  if (materials.empty()) throw SceneError("instance '" + name + "': needs at least one material");
+  for (uint32_t m : materials)
+    if (m >= materials_.size())
+      throw SceneError("instance '" + name + "': material index " + std::to_string(m) + " out of range (" +
+                       std::to_string(materials_.size()) + " materials)");
+  if (shape == ShapeKind::kMesh && meshes_[mesh].slot_count > materials.size())
+    throw SceneError("instance '" + name + "': mesh '" + meshes_[mesh].name + "' uses " +
+                     std::to_string(meshes_[mesh].slot_count) + " material slots but " +
+                     std::to_string(materials.size()) + " materials were given");
+  check_transform(name, to_world);
+  instances_.push_back(InstanceData{name, shape, shape == ShapeKind::kMesh ? mesh : 0, to_world, materials});
+  top_level_dirty_ = true;
+  return uint32_t(instances_.size() - 1);
+}
+
+void Scene::set_instance_transform(uint32_t instance, const Matrix4d& to_world) {
+  check_not_rendering("move an instance");
+  if (instance >= instances_.size())
+    throw SceneError("instance index " + std::to_string(instance) + " out of range");
+  check_transform(instances_[instance].name, to_world);
+  instances_[instance].to_world = to_world;
+  top_level_dirty_ = true;
+}
+
+void Scene::set_camera(const CameraData& camera) {
+  check_not_rendering("change the camera");
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(camera.to_world[c][r])) throw SceneError("camera: transform is not finite");
+  if (!(camera.window[1] > camera.window[0]) || !(camera.window[3] > camera.window[2]) ||
+      !std::isfinite(camera.window[1] - camera.window[0]) || !std::isfinite(camera.window[3] - camera.window[2]))
+    throw SceneError("camera: window " + format_vec(camera.window, 4) + " must have l < r and b < t");
+  if (!(camera.lens_radius >= 0.0f) || !std::isfinite(camera.lens_radius))
+    throw SceneError("camera: lens_radius must be >= 0, got " + std::to_string(camera.lens_radius));
+  if (!(camera.focus_distance > 0.0f) || !std::isfinite(camera.focus_distance))
+    throw SceneError("camera: focus_distance must be > 0, got " + std::to_string(camera.focus_distance));
+  if (!(camera.clip_near >= 0.0f) || !(camera.clip_far >= 0.0f))
+    throw SceneError("camera: clip distances must be >= 0");
+  glm::dvec3 old_origin(camera_.to_world[3]);
+  camera_ = camera;
+  if (glm::dvec3(camera_.to_world[3]) != old_origin) top_level_dirty_ = true;  // new render origin
+}
+
+void Scene::set_world(const WorldData& world) {
+  check_not_rendering("change the world");
+  if (!is_finite(world.color) || world.color.x < 0.0f || world.color.y < 0.0f || world.color.z < 0.0f)
+    throw SceneError("world: color must be finite and >= 0, got " + format_vec(&world.color.x, 3));
+  if (!(world.strength >= 0.0f) || !std::isfinite(world.strength))
+    throw SceneError("world: strength must be finite and >= 0, got " + std::to_string(world.strength));
+  if (world.pixels.size() != size_t(world.width) * world.height)
+    throw SceneError("world: image has " + std::to_string(world.pixels.size()) + " pixels, expected " +
+                     std::to_string(size_t(world.width) * world.height));
+  world_ = world;
+  // Non-finite or negative texels cannot be rendered; they become black (the loaders warn first).
+  for (vec4& p : world_.pixels)
+    for (int c = 0; c < 4; ++c)
+      if (!std::isfinite(p[c]) || p[c] < 0.0f) p[c] = 0.0f;
+}
+
+const SceneView& Scene::prepare() {
+  if (top_level_dirty_) {
+    origin_ = glm::dvec3(camera_.to_world[3]);
+    std::vector<Aabb> boxes(instances_.size());
+    std::vector<InstanceView> views(instances_.size());
+    std::vector<std::vector<uint32_t>> slot_lists(instances_.size());
+    for (size_t i = 0; i < instances_.size(); ++i) {
+      const InstanceData& inst = instances_[i];
+      // Subtract the render origin in double before rounding to float: far scenes stay precise.
+      Matrix4d to_render = inst.to_world;
+      to_render[3] -= glm::dvec4(origin_, 0.0);
+      Matrix4d to_object = glm::inverse(to_render);
+      InstanceView& v = views[i];
+      v.to_render = to_affine(to_render);
+      v.to_object = to_affine(to_object);
+      v.shape = inst.shape;
+      v.mesh = inst.mesh;
+      v.material_count = uint32_t(inst.materials.size());
+      Aabb local = inst.shape == ShapeKind::kMesh ? meshes_[inst.mesh].bounds : unit_shape_bounds(inst.shape);
+      for (int c = 0; c < 8; ++c) {
+        glm::dvec4 corner((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,
+                          (c & 4) ? local.max.z : local.min.z, 1.0);
+        glm::dvec4 w = to_render * corner;
+        // Round outward so that float rounding cannot shrink the box below the true bounds.
+        vec3 wf(w);
+        boxes[i].grow(vec3(next_float_down(wf.x), next_float_down(wf.y), next_float_down(wf.z)));
+        boxes[i].grow(vec3(next_float_up(wf.x), next_float_up(wf.y), next_float_up(wf.z)));
+      }
+    }
+    instance_views_.clear();
+    slot_table_.clear();
+    tlas_nodes_.clear();
+    instance_order_.clear();
+    if (!instances_.empty()) {
+      BvhBuild tlas = build_bvh(boxes);
+      tlas_stats_ = tlas.statistics;
+      tlas_nodes_ = std::move(tlas.nodes);
+      instance_order_ = tlas.order;
+      for (uint32_t i : tlas.order) {
+        InstanceView v = views[i];
+        v.material_base = uint32_t(slot_table_.size());
+        slot_table_.insert(slot_table_.end(), instances_[i].materials.begin(), instances_[i].materials.end());
+        instance_views_.push_back(v);
+      }
+    } else {
+      tlas_stats_ = BvhStatistics();
+    }
+    counters_.top_level_builds++;
+    top_level_dirty_ = false;
+  }
+  mesh_views_.clear();
+  for (const MeshData& m : meshes_)
+    mesh_views_.push_back(MeshView{m.nodes.data(), m.vertices.data(), m.smooth ? m.normals.data() : nullptr,
+                                   m.slots.data(), uint32_t(m.slots.size()), 0});
+  SceneView& v = view_;
+  v.tlas_nodes = tlas_nodes_.data();
+  v.instances = instance_views_.data();
+  v.instance_count = uint32_t(instance_views_.size());
+  v.mesh_count = uint32_t(mesh_views_.size());
+  v.meshes = mesh_views_.data();
+  v.materials = materials_.data();
+  v.material_slots = slot_table_.data();
+  v.material_count = uint32_t(materials_.size());
+  v.has_environment_map = world_.pixels.empty() ? 0u : 1u;
+  EnvironmentView& env = v.environment;
+  env.color = world_.color * world_.strength;
+  env.strength = world_.strength;
+  env.pixels = world_.pixels.empty() ? nullptr : world_.pixels.data();
+  env.texture = 0;
+  env.width = world_.width;
+  env.height = world_.height;
+  glm::dmat3 world_to_map = glm::transpose(world_.rotation);
+  for (int r = 0; r < 3; ++r)
+    env.world_to_map.rows[r] = vec4(float(world_to_map[0][r]), float(world_to_map[1][r]), float(world_to_map[2][r]), 0.0f);
+  CameraView& cam = v.camera;
+  Matrix4d ct = camera_.to_world;
+  cam.origin = vec3(glm::dvec3(ct[3]) - origin_);
+  cam.right = glm::normalize(vec3(glm::dvec3(ct[0])));
+  cam.up = glm::normalize(vec3(glm::dvec3(ct[1])));
+  cam.back = glm::normalize(vec3(glm::dvec3(ct[2])));
+  cam.lens_radius = camera_.lens_radius;
+  cam.focus_distance = camera_.focus_distance;
+  for (int i = 0; i < 4; ++i) cam.window[i] = camera_.window[i];
+  cam.clip_near = camera_.clip_near;
+  cam.clip_far = camera_.clip_far;
+  return view_;
+}
+
+SceneFeatures Scene::features() const {
+  SceneFeatures f;
+  std::vector<bool> used(materials_.size(), false);
+  for (const InstanceData& inst : instances_) {
+    switch (inst.shape) {
+      case ShapeKind::kMesh:
+        f.triangles = true;
+        f.smooth_normals |= meshes_[inst.mesh].smooth;
+        break;
+      case ShapeKind::kSphere: f.spheres = true; break;
+      case ShapeKind::kBox: f.boxes = true; break;
+      case ShapeKind::kQuad: f.quads = true; break;
+    }
+    for (uint32_t m : inst.materials) used[m] = true;
+  }
+  for (size_t i = 0; i < materials_.size(); ++i) {
+    if (!used[i]) continue;
+    const Material& m = materials_[i];
+    f.mirror |= m.kind == MaterialKind::kMirror;
+    f.dielectric |= m.kind == MaterialKind::kDielectric;
+    f.emission |= has_emission(m);
+  }
+  f.environment_map = !world_.pixels.empty();
+  f.depth_of_field = camera_.lens_radius > 0.0f;
+  return f;
+}
+
+}  // namespace cudapt

@@ -1,0 +1,126 @@
+// The host scene: validated geometry, materials, camera and world; the per-mesh BVHs (built once per
+// mesh) and the top-level BVH over instances (rebuilt when an instance or the camera moves). It hands
+// backends a SceneView of pointers into its own arrays.
+#pragma once
+#include <cudapt/scene_view.h>
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "bvh_build.h"
+
+namespace cudapt {
+
+using Matrix4d = glm::dmat4;  // column-major, as GLM keeps it
+
+struct MeshData {
+  std::string name;
+  Aabb bounds;
+  bool smooth = false;
+  uint32_t slot_count = 1;  // 1 + the largest material slot used by a triangle
+  // Triangles in BVH leaf order.
+  std::vector<BvhNode> nodes;
+  std::vector<vec3> vertices;
+  std::vector<vec3> normals;
+  std::vector<uint32_t> slots;
+  std::vector<uint32_t> triangle_index;  // original index of each reordered triangle
+  BvhStatistics bvh;
+};
+
+struct InstanceData {
+  std::string name;
+  ShapeKind shape;
+  uint32_t mesh;
+  Matrix4d to_world;
+  std::vector<uint32_t> materials;
+};
+
+struct CameraData {
+  Matrix4d to_world = Matrix4d(1.0);
+  float window[4] = {-1.0f, 1.0f, -1.0f, 1.0f};
+  float lens_radius = 0.0f;
+  float focus_distance = 1.0f;
+  float clip_near = 0.0f;
+  float clip_far = 0.0f;  // 0: unlimited
+};
+
+struct WorldData {
+  vec3 color = vec3(0.0f);
+  float strength = 1.0f;
+  std::vector<vec4> pixels;
+  uint32_t width = 0, height = 0;
+  glm::dmat3 rotation = glm::dmat3(1.0);  // map -> world
+};
+
+// What the scene contains: only these are uploaded and compiled for.
+struct SceneFeatures {
+  bool triangles = false, spheres = false, boxes = false, quads = false;
+  bool smooth_normals = false;
+  bool mirror = false, dielectric = false, emission = false;
+  bool environment_map = false;
+  bool depth_of_field = false;
+};
+
+struct BuildCounters {
+  uint64_t mesh_bvh_builds = 0;
+  uint64_t top_level_builds = 0;
+};
+
+class Scene {
+ public:
+  // Each add_* validates its input and throws SceneError naming the object, field and value.
+  uint32_t add_mesh(const std::string& name, const float* positions, size_t vertex_count,
+                    const int32_t* indices, size_t triangle_count, const float* corner_normals,
+                    const int32_t* material_ids);
+  uint32_t add_material(const std::string& name, const Material& m);
+  uint32_t add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
+                        const std::vector<uint32_t>& materials);
+  void set_instance_transform(uint32_t instance, const Matrix4d& to_world);
+  void set_camera(const CameraData& camera);
+  void set_world(const WorldData& world);
+
+  // Rebuilds what changed (the top level only) and returns the view backends render from.
+  const SceneView& prepare();
+
+  SceneFeatures features() const;
+  const std::vector<MeshData>& meshes() const { return meshes_; }
+  const std::vector<InstanceData>& instances() const { return instances_; }
+  const BvhStatistics& top_level_statistics() const { return tlas_stats_; }
+  const BuildCounters& build_counters() const { return counters_; }
+  const CameraData& camera() const { return camera_; }
+  const WorldData& world() const { return world_; }
+  glm::dvec3 render_origin() const { return origin_; }
+  uint32_t material_count() const { return uint32_t(materials_.size()); }
+  // instance_order()[leaf slot] = index returned by add_instance.
+  const std::vector<uint32_t>& instance_order() const { return instance_order_; }
+
+  // Renders hold the scene; changing it meanwhile is refused rather than racing with them.
+  void acquire() { users_++; }
+  void release() { users_--; }
+
+ private:
+  void check_not_rendering(const char* what) const;
+  void check_transform(const std::string& name, const Matrix4d& m) const;
+
+  std::vector<MeshData> meshes_;
+  std::vector<InstanceData> instances_;
+  std::vector<Material> materials_;
+  std::vector<std::string> material_names_;
+  CameraData camera_;
+  WorldData world_;
+
+  bool top_level_dirty_ = true;
+  glm::dvec3 origin_ = glm::dvec3(0.0);
+  std::vector<BvhNode> tlas_nodes_;
+  std::vector<InstanceView> instance_views_;
+  std::vector<uint32_t> instance_order_;
+  std::vector<uint32_t> slot_table_;
+  std::vector<MeshView> mesh_views_;
+  BvhStatistics tlas_stats_;
+  BuildCounters counters_;
+  SceneView view_{};
+  std::atomic<int> users_{0};
+};
+
+}  // namespace cudapt
