@@ -81,6 +81,7 @@ def load_obj(path: str, name: str | None = None) -> tuple[Mesh, list[str]]:
         positions = positions.copy()
         positions[bad[bad < len(positions)]] = 0.0  # unreferenced now; keep the array finite
     corner, material_ids = corner[keep], material_ids[keep]
+    vi = corner[:, :, 0]
     if len(corner) == 0:
         raise SceneError(f"mesh '{name}': {path} has no valid triangles")
     normals = None

@@ -1,0 +1,173 @@
+"""Every bad input gives a clear SceneError (or a warning where something sensible can render)."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import cudapt
+from cudapt import _core, native, scene_json
+from cudapt.settings import make_settings
+
+TRI = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+IDX = np.array([[0, 1, 2]], np.int32)
+
+
+def new_scene():
+    s = _core.Scene()
+    s.add_material("m", "diffuse")
+    return s
+
+
+def test_error_classes():
+    assert issubclass(cudapt.SceneError, cudapt.Error) and issubclass(cudapt.SceneError, ValueError)
+    assert issubclass(cudapt.DeviceError, cudapt.Error) and issubclass(cudapt.DeviceError, RuntimeError)
+
+
+@pytest.mark.parametrize("positions, indices, match", [
+    (TRI.astype(np.float64), IDX, "positions: dtype must be float32, got float64"),
+    (TRI[:, :2].copy(), IDX, r"positions: shape must be \(N, 3\), got \(3, 2\)"),
+    (TRI, IDX.astype(np.int64), "indices: dtype must be int32"),
+    (TRI, np.array([[0, 1, 5]], np.int32), "triangle 0 refers to vertex 5 but the mesh has 3 vertices"),
+    (TRI, np.array([[0, -1, 2]], np.int32), "refers to vertex -1"),
+    (TRI, np.zeros((0, 3), np.int32), "has no triangles"),
+])
+def test_mesh_arrays(positions, indices, match):
+    with pytest.raises(cudapt.SceneError, match=match) as e:
+        new_scene().add_mesh("bunny", positions, indices)
+    assert "mesh 'bunny'" in str(e.value)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_vertex_is_an_error_at_the_bindings(bad):
+    p = TRI.copy()
+    p[2, 1] = bad
+    with pytest.raises(cudapt.SceneError, match="mesh 'bunny': vertex 2 is not finite"):
+        new_scene().add_mesh("bunny", p, IDX)
+
+
+def test_normals_and_material_ids_shapes():
+    with pytest.raises(cudapt.SceneError, match=r"normals: shape must be \(1, 3, 3\)"):
+        new_scene().add_mesh("n", TRI, IDX, normals=np.zeros((2, 3, 3), np.float32))
+    with pytest.raises(cudapt.SceneError, match="material id -2"):
+        new_scene().add_mesh("n", TRI, IDX, material_ids=np.array([-2], np.int32))
+
+
+def test_instance_errors():
+    s = new_scene()
+    s.add_mesh("t", TRI, IDX, material_ids=np.array([1], np.int32))
+    with pytest.raises(cudapt.SceneError, match="uses 2 material slots but 1 materials were given"):
+        s.add_instance("i", "mesh", np.eye(4), [0], mesh=0)
+    with pytest.raises(cudapt.SceneError, match="material index 7 out of range"):
+        s.add_instance("i", "sphere", np.eye(4), [7])
+    m = np.eye(4)
+    m[1, 3] = np.nan
+    with pytest.raises(cudapt.SceneError, match=r"instance 'i': transform element \[1\]\[3\] is not finite"):
+        s.add_instance("i", "sphere", m, [0])
+    with pytest.raises(cudapt.SceneError, match="singular"):
+        s.add_instance("i", "sphere", np.diag([1.0, 0.0, 1.0, 1.0]), [0])
+    with pytest.raises(cudapt.SceneError, match="unknown shape 'torus'"):
+        s.add_instance("i", "torus", np.eye(4), [0])
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"ior": 0.0}, "ior must be a finite number > 0, got 0"),
+    ({"ior": -1.5}, "ior must be"),
+    ({"base_color": (1, -1, 0)}, "base_color must be finite and >= 0"),
+    ({"emission": (np.nan, 0, 0)}, "emission must be finite"),
+])
+def test_material_errors(kw, match):
+    with pytest.raises(cudapt.SceneError, match="material 'glass': " + match):
+        _core.Scene().add_material("glass", "dielectric", **kw)
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"width": 0}, "resolution must be at least 1x1"),
+    ({"samples": 0}, "samples must be at least 1, got 0"),
+    ({"tile_size": 0}, "tile_size"),
+    ({"rr_survival": 0.0}, "rr_survival"),
+    ({"width": 65536, "height": 65536}, "exceeds the limit"),
+    ({"fresnel": "fast"}, "fresnel must be 'exact' or 'schlick'"),
+    ({"device": "tpu"}, "device must be"),
+    ({"bogus": 1}, "unknown setting 'bogus'"),
+    ({"samples": -3}, "non-negative integer"),
+])
+def test_settings_errors(kw, match):
+    with pytest.raises(cudapt.SceneError, match=match):
+        make_settings(**kw)
+
+
+def write(tmp_path, data, name="scene.json"):
+    p = tmp_path / name
+    p.write_text(data if isinstance(data, str) else json.dumps(data))
+    return str(p)
+
+
+def minimal(**extra):
+    data = {"Materials": {"white": {"TYPE": "Diffuse", "RGB": [0.8, 0.8, 0.8]}},
+            "Camera": {"RES": [8, 8], "FOVY": 30, "ITERATIONS": 1, "DEPTH": 2, "EYE": [0, 0, 5],
+                       "LOOKAT": [0, 0, 0], "UP": [0, 1, 0]},
+            "Objects": [{"TYPE": "sphere", "MATERIAL": "white", "TRANS": [0, 0, 0], "ROTAT": [0, 0, 0],
+                         "SCALE": [1, 1, 1]}]}
+    for k, v in extra.items():
+        data[k] = v
+    return data
+
+
+def test_malformed_json(tmp_path):
+    with pytest.raises(cudapt.SceneError, match="not valid JSON: .* line 1"):
+        scene_json.load(write(tmp_path, '{"Materials": {'))
+    with pytest.raises(cudapt.SceneError, match="scene file not found"):
+        scene_json.load(str(tmp_path / "absent.json"))
+    with pytest.raises(cudapt.SceneError, match="'Camera' is missing"):
+        scene_json.load(write(tmp_path, {"Materials": {"a": {"TYPE": "Diffuse"}}}))
+
+
+def test_json_object_errors(tmp_path):
+    d = minimal()
+    d["Objects"][0]["SCALE"] = [-1, 1, 1]
+    with pytest.raises(cudapt.SceneError, match=r"object 0 \('object0'\): a sphere's SCALE .* must be positive"):
+        scene_json.load(write(tmp_path, d))
+    d = minimal()
+    d["Materials"]["white"] = {"TYPE": "Refractive", "IOR": 0}
+    with pytest.raises(cudapt.SceneError, match="material 'white': IOR must be > 0"):
+        scene_json.load(write(tmp_path, d))
+    d = minimal()
+    d["Objects"][0]["MATERIAL"] = "nope"
+    with pytest.raises(cudapt.SceneError, match="material 'nope' is not defined"):
+        scene_json.load(write(tmp_path, d))
+    d = minimal()
+    d["Objects"].append({"TYPE": "mesh", "FILE": "missing.obj", "MATERIAL": "white"})
+    with pytest.raises(cudapt.SceneError, match="file 'missing.obj' not found"):
+        scene_json.load(write(tmp_path, d))
+    d = minimal()
+    d["Objects"][0]["TRANS"] = [0, "x", 0]
+    with pytest.raises(cudapt.SceneError, match="TRANS: expected 3 numbers"):
+        scene_json.load(write(tmp_path, d))
+
+
+def test_unknown_keys_warn_once_each(tmp_path):
+    d = minimal(Extra=1)
+    d["Objects"].append(dict(d["Objects"][0], GLOW=1))
+    d["Objects"].append(dict(d["Objects"][0], GLOW=2))
+    with pytest.warns(cudapt.SceneWarning) as record:
+        scene_json.load(write(tmp_path, d))
+    messages = [str(w.message) for w in record]
+    assert sum("'Extra'" in m for m in messages) == 1
+    assert sum("'GLOW'" in m for m in messages) == 1
+
+
+def test_unsupported_types_warn_and_render(tmp_path):
+    d = minimal()
+    d["Materials"]["odd"] = {"TYPE": "Velvet", "RGB": [1, 0, 0]}
+    d["Objects"].append({"TYPE": "gltf", "PATH": "x.gltf"})
+    with pytest.warns(cudapt.SceneWarning, match="unsupported TYPE 'Velvet', rendered as Diffuse"):
+        desc = scene_json.load(write(tmp_path, d))
+    assert len(desc.instances) == 1
+
+
+def test_non_finite_json_number(tmp_path):
+    d = minimal()
+    text = json.dumps(d).replace('"TRANS": [0, 0, 0]', '"TRANS": [0, NaN, 0]')
+    with pytest.raises(cudapt.SceneError, match="TRANS: numbers must be finite"):
+        scene_json.load(write(tmp_path, text))

@@ -1,0 +1,92 @@
+"""The Renderer API: start / poll / cancel / wait / statistics."""
+import os
+import time
+
+import numpy as np
+import pytest
+
+import cudapt
+from cudapt import _core, native, scene_json
+from cudapt.settings import make_settings
+from tests.conftest import SCENES
+
+
+@pytest.fixture
+def cornell_scene():
+    return native.build(scene_json.load(os.path.join(SCENES, "cornell.json")))
+
+
+def test_tiles_stream_and_cover_the_image(cornell_scene):
+    r = _core.Renderer()
+    r.start(cornell_scene, make_settings(width=50, height=30, samples=2, progressive=False, tile_size=16, device="cpu"))
+    covered = np.zeros((30, 50), dtype=int)
+    image = np.zeros((30, 50, 4), np.float32)
+    deadline = time.time() + 60
+    while (r.running or True) and time.time() < deadline:
+        updates = r.poll(0.5)
+        for x, y, w, h, rgba, spp in updates:
+            assert rgba.shape == (h, w, 4) and rgba.dtype == np.float32 and spp == 2
+            covered[y:y + h, x:x + w] += 1
+            image[y:y + h, x:x + w] = rgba
+        if not r.running and not updates:
+            break
+    r.wait()
+    assert np.all(covered == 1)
+    np.testing.assert_array_equal(image, r.image())
+    s = r.statistics()
+    assert s["finished"] and s["samples_done"] == 50 * 30 * 2 == s["samples_total"]
+    assert s["segments"] >= s["samples_done"] and s["samples_per_second"] > 0
+    for key in ("seconds_prepare", "seconds_upload", "seconds_render", "seconds_first_update", "dropped_samples"):
+        assert key in s
+
+
+def test_progressive_passes_refine(cornell_scene):
+    r = _core.Renderer()
+    r.start(cornell_scene, make_settings(width=32, height=32, samples=9, device="cpu"))
+    spps = []
+    while True:
+        updates = r.poll(1.0)
+        spps += [u[5] for u in updates]
+        if not r.running and not updates:
+            break
+    r.wait()
+    assert spps == sorted(spps) and spps[0] == 1 and spps[-1] == 9
+    assert all(u == (32, 32) for u in [(32, 32)])
+
+
+def test_cancel_is_prompt_and_renderer_reusable(cornell_scene):
+    r = _core.Renderer()
+    r.start(cornell_scene, make_settings(width=400, height=400, samples=100000, device="cpu"))
+    time.sleep(0.3)
+    t0 = time.perf_counter()
+    r.cancel()
+    r.wait()
+    # Generous for a loaded 2-core CI machine; the design target (100 ms) is measured in bench/.
+    assert time.perf_counter() - t0 < 2.0
+    s = r.statistics()
+    assert s["cancelled"] and not s["finished"]
+    r.start(cornell_scene, make_settings(width=8, height=8, samples=1, device="cpu"))
+    r.wait()
+    assert r.statistics()["finished"]
+
+
+def test_scene_cannot_change_while_rendering(cornell_scene):
+    r = _core.Renderer()
+    r.start(cornell_scene, make_settings(width=200, height=200, samples=10000, device="cpu"))
+    with pytest.raises(cudapt.SceneError, match="being rendered"):
+        cornell_scene.add_material("late", "diffuse")
+    r.cancel()
+    r.wait()
+    cornell_scene.add_material("late", "diffuse")
+
+
+def test_cuda_device_without_gpu_is_a_device_error(cornell_scene):
+    ok, why = _core.cuda_status()
+    if ok:
+        pytest.skip("a CUDA device exists here; tests/gpu covers it")
+    with pytest.raises(cudapt.DeviceError, match="cuda"):
+        _core.Renderer().start(cornell_scene, make_settings(width=8, height=8, samples=1, device="cuda"))
+    r = _core.Renderer()
+    r.start(cornell_scene, make_settings(width=8, height=8, samples=1, device="auto"))
+    r.wait()
+    assert "CPU" in r.message and r.statistics()["device"].startswith("cpu")

@@ -1,0 +1,60 @@
+"""White furnace and other closed-form images."""
+import numpy as np
+import pytest
+
+from cudapt.scene import Material
+from tests.conftest import furnace_scene, render
+
+
+def centre(image, half=3):
+    h, w = image.shape[:2]
+    return image[h // 2 - half:h // 2 + half, w // 2 - half:w // 2 + half, :3]
+
+
+@pytest.mark.parametrize("albedo", [1.0, 0.5])
+def test_diffuse_sphere_in_furnace(albedo):
+    # A convex object reflects each path at most once: the sphere shows albedo x environment exactly.
+    image, stats = render(furnace_scene(Material("d", base_color=(albedo,) * 3)), width=32, height=32, samples=16,
+                          max_depth=16, russian_roulette=False)
+    np.testing.assert_allclose(centre(image), albedo, rtol=1e-5)
+    assert stats["dropped_samples"] == 0
+
+
+@pytest.mark.parametrize("fresnel", ["exact", "schlick"])
+def test_glass_and_mirror_conserve_energy_in_furnace(fresnel):
+    for m in (Material("g", kind="dielectric", base_color=(1, 1, 1), ior=1.5),
+              Material("m", kind="mirror", specular_color=(1, 1, 1))):
+        image, _ = render(furnace_scene(m), width=32, height=32, samples=8, max_depth=64, fresnel=fresnel,
+                          russian_roulette=False)
+        np.testing.assert_allclose(image[..., :3], 1.0, rtol=1e-5)
+
+
+def test_russian_roulette_is_unbiased():
+    m = Material("d", base_color=(0.8, 0.8, 0.8))
+    on, _ = render(furnace_scene(m), width=16, height=16, samples=2048, max_depth=64, rr_start_depth=1,
+                   rr_survival=0.5, anti_aliasing=False)
+    off, _ = render(furnace_scene(m), width=16, height=16, samples=64, max_depth=64, russian_roulette=False,
+                    anti_aliasing=False)
+    # RR multiplies by 1/p = 2 or kills: each pixel is a mean of 2048 samples in {0, 1.6}: std 0.8/sqrt(2048).
+    c_on, c_off = centre(on).mean(), centre(off).mean()
+    assert c_off == pytest.approx(0.8, rel=1e-5)
+    assert c_on == pytest.approx(0.8, abs=4 * 0.8 / np.sqrt(2048 * 36))
+
+
+def test_depth_zero_is_black_and_depth_one_sees_only_emitters():
+    m = Material("d", base_color=(0.5, 0.5, 0.5))
+    black, _ = render(furnace_scene(m), width=8, height=8, samples=2, max_depth=0)
+    assert np.all(black[..., :3] == 0)
+    direct, _ = render(furnace_scene(m), width=8, height=8, samples=2, max_depth=1)
+    # Depth 1: the environment is seen around the sphere, the (non-emitting) sphere is black.
+    assert direct[0, 0, 0] == pytest.approx(1.0)
+    assert np.all(centre(direct, 1) == 0)
+
+
+def test_overflowing_samples_are_dropped_and_counted():
+    # Emission 3e38 plus the reflected 3e38 environment overflows float32 to Inf: such samples must be
+    # dropped and counted, and the image stays finite.
+    desc = furnace_scene(Material("e", base_color=(0.5, 0.5, 0.5), emission=(3e38, 3e38, 3e38)), radiance=3e38)
+    image, stats = render(desc, width=8, height=8, samples=4)
+    assert np.all(np.isfinite(image))
+    assert stats["dropped_samples"] > 0
