@@ -45,10 +45,8 @@ def make_settings(values: dict | None = None, **overrides) -> RenderSettings:
     """RenderSettings from defaults, then `values`, then keyword overrides; unknown names are an error."""
     rs = RenderSettings()
     merged = dict(values or {})
-    merged.update(overrides)
+    merged.update({k: v for k, v in overrides.items() if v is not None})  # None: keep what values say
     for name, value in merged.items():
-        if value is None:
-            continue
         if name not in SETTINGS_BY_NAME:
             from ._core import SceneError
             raise SceneError(f"settings: unknown setting '{name}'")

@@ -1,0 +1,60 @@
+"""python -m cudapt render / info, end to end in a subprocess."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from cudapt.image_io import read_image
+from tests.conftest import SCENES
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "cudapt", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=300)
+
+
+def test_render_writes_exr_and_png(tmp_path):
+    out = tmp_path / "c.exr"
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(out), "--spp", "4", "--resolution", "40x30",
+            "--device", "cpu", "--depth", "5", "--seed", "3", "--russian-roulette", "off")
+    assert r.returncode == 0, r.stderr
+    assert "40x30, 4 spp, depth 5" in r.stdout
+    assert "ETA" in r.stderr  # the progress bar
+    image = read_image(str(out))
+    assert image.shape == (30, 40, 3) and np.all(np.isfinite(image)) and image.mean() > 0
+    assert (tmp_path / "c.png").stat().st_size > 0
+    assert not [p for p in os.listdir(tmp_path) if p.startswith(".cudapt-")]  # no temporary left
+
+
+def test_info_lists_backends():
+    r = run("info")
+    assert r.returncode == 0 and "backends: cpu" in r.stdout
+
+
+def test_bad_input_exits_non_zero_with_one_line_and_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"Materials": ')
+    out = tmp_path / "never.exr"
+    r = run("render", str(bad), "-o", str(out))
+    assert r.returncode != 0
+    errors = [line for line in r.stderr.splitlines() if line.startswith("error:")]
+    assert len(errors) == 1 and "not valid JSON" in errors[0]
+    assert not out.exists()
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(out), "--spp", "0")
+    assert r.returncode != 0 and "samples must be at least 1" in r.stderr and not out.exists()
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(tmp_path / "x.jpg"))
+    assert r.returncode != 0 and "unsupported extension" in r.stderr
+
+
+def test_command_line_overrides_the_scene_file(tmp_path):
+    data = json.load(open(os.path.join(SCENES, "cornell.json")))
+    data["Camera"]["RES"] = [10, 10]
+    data["Camera"]["ITERATIONS"] = 1
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps(data))
+    r = run("render", str(p), "-o", str(tmp_path / "o.exr"), "--resolution", "12x8", "--device", "cpu")
+    assert r.returncode == 0, r.stderr
+    assert read_image(str(tmp_path / "o.exr")).shape == (8, 12, 3)
+    assert "12x8, 1 spp" in r.stdout

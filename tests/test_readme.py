@@ -1,0 +1,13 @@
+"""The README's settings table lists every setting under its one name and flag."""
+import os
+
+from cudapt.settings import SETTINGS
+from tests.conftest import ROOT
+
+
+def test_settings_table_matches_the_code():
+    readme = open(os.path.join(ROOT, "README.md")).read()
+    for s in SETTINGS:
+        assert f"| `{s.name}` | `{s.flag}` |" in readme, s.name
+    assert "bash scripts/setup.sh && python3 -m pytest" in readme
+    assert open(os.path.join(ROOT, ".ci", "run")).read().strip().endswith("bash scripts/setup.sh && python3 -m pytest")
