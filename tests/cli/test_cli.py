@@ -25,6 +25,9 @@ def test_render_writes_exr_and_png(tmp_path):
     image = read_image(str(out))
     assert image.shape == (30, 40, 3) and np.all(np.isfinite(image)) and image.mean() > 0
     assert (tmp_path / "c.png").stat().st_size > 0
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~umask  # an ordinary file, not mkstemp's private one
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".cudapt-")]  # no temporary left
 
 
