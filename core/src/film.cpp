@@ -5,6 +5,12 @@ namespace cudapt {
 Film::Film(uint32_t width, uint32_t height)
     : width_(width), height_(height), sum_(size_t(width) * height * 3, 0.0), count_(size_t(width) * height, 0) {}
 
+void Film::load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped) {
+  sum_ = sums;
+  count_ = counts;
+  dropped_ = dropped;
+}
+
 void Film::read(const TileRect& rect, float* out) const {
   for (uint32_t j = 0; j < rect.h; ++j)
     for (uint32_t i = 0; i < rect.w; ++i) {

@@ -33,6 +33,9 @@ class Film {
   // The mean of each pixel of rect as float32 RGBA (alpha 1), row 0 at the top, into out (w*h*4).
   void read(const TileRect& rect, float* out) const;
 
+  // Replaces the whole film (a device backend's copy of its own accumulation).
+  void load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped);
+
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }
   uint64_t dropped() const { return dropped_.load(); }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cpu/cpu_backend.h"
+#include "cuda/cuda_backend.h"
 #include "cuda/cuda_device.h"
 #include "errors.h"
 
@@ -42,15 +43,11 @@ void validate_settings(const RenderSettings& s) {
 
 std::unique_ptr<Backend> make_backend(const RenderSettings& settings, std::string& message) {
   message.clear();
-  if (settings.device == DeviceKind::kCuda) {
+  if (settings.device != DeviceKind::kCpu) {
     std::string why;
-    if (!cuda_available(why)) throw DeviceError("device cuda: " + why);
-    throw DeviceError("device cuda: the CUDA backend cannot render yet (only the device query is built)");
-  }
-  if (settings.device == DeviceKind::kAuto) {
-    std::string why;
-    message = cuda_available(why) ? "device auto: the CUDA backend cannot render yet; using the CPU"
-                                  : "device auto: no CUDA device (" + why + "); using the CPU";
+    if (cuda_available(why)) return make_cuda_backend(0);
+    if (settings.device == DeviceKind::kCuda) throw DeviceError("device cuda: " + why);
+    message = "device auto: no CUDA device (" + why + "); using the CPU";
   }
   unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
   return std::make_unique<CpuBackend>(threads);

@@ -92,6 +92,8 @@ class Scene {
   const WorldData& world() const { return world_; }
   glm::dvec3 render_origin() const { return origin_; }
   uint32_t material_count() const { return uint32_t(materials_.size()); }
+  const std::vector<BvhNode>& top_level_nodes() const { return tlas_nodes_; }
+  const std::vector<uint32_t>& material_slot_table() const { return slot_table_; }
   // instance_order()[leaf slot] = index returned by add_instance.
   const std::vector<uint32_t>& instance_order() const { return instance_order_; }
 

@@ -15,11 +15,19 @@ struct SurfaceInteraction {
   uint32_t material;
 };
 
+// The material of a hit: the instance's slot table, indexed by the triangle's slot for meshes. The
+// CUDA backend also sorts paths by it.
+CUDAPT_HD inline uint32_t hit_material(const SceneView& scene, const Hit& hit) {
+  const InstanceView& inst = scene.instances[hit.instance];
+  uint32_t slot = inst.shape == ShapeKind::kMesh ? scene.meshes[inst.mesh].material_slots[hit.primitive] : 0;
+  if (slot >= inst.material_count) slot = 0;
+  return scene.material_slots[inst.material_base + slot];
+}
+
 // Object-space point, error bound and normal of the hit, per shape.
 CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceView& inst,
                                        const Ray& ray, const Hit& hit, vec3& p, vec3& p_error,
-                                       vec3& ng, vec3& ns, uint32_t& slot) {
-  slot = 0;
+                                       vec3& ng, vec3& ns) {
   switch (inst.shape) {
     case ShapeKind::kMesh: {
       const MeshView& mesh = scene.meshes[inst.mesh];
@@ -34,7 +42,6 @@ CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceVie
         vec3 interpolated = b0 * n[0] + hit.b1 * n[1] + hit.b2 * n[2];
         if (glm::dot(interpolated, interpolated) > 0.0f) ns = interpolated;
       }
-      slot = mesh.material_slots[hit.primitive];
       return;
     }
     case ShapeKind::kSphere: {
@@ -79,8 +86,7 @@ CUDAPT_HD inline SurfaceInteraction surface_interaction(const SceneView& scene, 
                                                         const Hit& hit) {
   const InstanceView& inst = scene.instances[hit.instance];
   vec3 p, p_error, ng, ns;
-  uint32_t slot;
-  object_space_hit(scene, inst, ray, hit, p, p_error, ng, ns, slot);
+  object_space_hit(scene, inst, ray, hit, p, p_error, ng, ns);
   SurfaceInteraction si;
   si.position = inst.to_render.point(p);
   si.position_error = inst.to_render.point_error(p, p_error);
@@ -92,8 +98,7 @@ CUDAPT_HD inline SurfaceInteraction surface_interaction(const SceneView& scene, 
   if (glm::dot(n_sh, n_geo) < 0.0f) n_sh = -n_sh;
   si.geometric_normal = n_geo;
   si.shading_normal = n_sh;
-  uint32_t s = slot < inst.material_count ? slot : 0;
-  si.material = scene.material_slots[inst.material_base + s];
+  si.material = hit_material(scene, hit);
   return si;
 }
 

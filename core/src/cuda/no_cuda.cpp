@@ -1,4 +1,6 @@
 // Stand-ins for builds without nvcc: CUDA is never available.
+#include "../errors.h"
+#include "cuda_backend.h"
 #include "cuda_device.h"
 
 namespace cudapt {
@@ -11,5 +13,9 @@ bool cuda_available(std::string& why) {
 }
 
 std::vector<CudaDeviceInfo> cuda_devices() { return {}; }
+
+std::unique_ptr<Backend> make_cuda_backend(int) {
+  throw DeviceError("this build has no CUDA backend (nvcc was not found when it was compiled)");
+}
 
 }  // namespace cudapt

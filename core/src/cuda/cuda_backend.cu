@@ -1,0 +1,324 @@
+// The CUDA backend: a wavefront path tracer over the shared path steps (core/include/cudapt/path.h).
+// Per batch of paths: generate -> (intersect -> [sort by material] -> shade -> [compact])* -> accumulate.
+// Every path owns a slot; a pixel's samples sit next to each other and one thread adds them to the
+// film in sample order, so images do not depend on the schedule (compaction, sorting, batch size).
+#include <thrust/execution_policy.h>
+#include <thrust/partition.h>
+#include <thrust/sort.h>
+
+#include <cudapt/path.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "../scene.h"
+#include "cuda_backend.h"
+#include "cuda_check.h"
+#include "device_buffer.h"
+
+namespace cudapt {
+namespace {
+
+constexpr uint32_t kBlock = 256;
+constexpr uint32_t kMissKey = 0xffffffffu;
+// Paths in flight per batch: enough to fill an H100 (132 SMs x 2048 threads) several times over.
+constexpr uint64_t kBatchPaths = uint64_t(1) << 21;
+
+uint32_t blocks_for(uint64_t n) { return uint32_t((n + kBlock - 1) / kBlock); }
+
+__global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
+                                uint32_t sample_begin, uint32_t sample_count, PathState* paths, uint32_t* indices,
+                                uint32_t* alive) {
+  uint64_t i = uint64_t(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i >= uint64_t(pixel_count) * sample_count) return;
+  uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
+  uint2 xy = pixels[p];
+  PathState path = start_path(scene, settings, xy.x, xy.y, sample_begin + s);
+  paths[i] = path;
+  indices[i] = uint32_t(i);
+  alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
+}
+
+__global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t* indices, PathState* paths,
+                                 Hit* hits, uint32_t* found, uint32_t* keys, const uint32_t* alive,
+                                 unsigned long long* segments) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= count) return;
+  uint32_t i = indices[k];
+  if (!alive[i]) {
+    keys[k] = kMissKey;
+    return;
+  }
+  PathState& path = paths[i];
+  path.depth++;
+  Hit hit;
+  bool f = trace<false>(scene, path.ray, hit);
+  hits[i] = hit;
+  found[i] = f ? 1u : 0u;
+  keys[k] = f ? hit_material(scene, hit) : kMissKey - 1;
+  atomicAdd(segments, 1ull);
+}
+
+__global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t count, const uint32_t* indices,
+                             PathState* paths, const Hit* hits, const uint32_t* found, uint32_t* alive) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= count) return;
+  uint32_t i = indices[k];
+  if (!alive[i]) return;
+  PathState& path = paths[i];
+  if (!found[i]) {
+    shade_miss(scene, path);
+    alive[i] = 0;
+    return;
+  }
+  bool more = shade_hit(scene, settings, path, hits[i]);
+  alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
+}
+
+// One thread per pixel adds its samples in sample order: the same order as the CPU backend.
+__global__ void accumulate_kernel(uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
+                                  const PathState* paths, uint32_t width, double* sums, uint32_t* counts,
+                                  unsigned long long* dropped) {
+  uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+  if (p >= pixel_count) return;
+  uint2 xy = pixels[p];
+  size_t f = size_t(xy.y) * width + xy.x;
+  double r = sums[3 * f], g = sums[3 * f + 1], b = sums[3 * f + 2];
+  uint32_t n = counts[f], bad = 0;
+  for (uint32_t s = 0; s < sample_count; ++s) {
+    vec3 L = paths[size_t(p) * sample_count + s].radiance;
+    if (!is_finite(L)) {
+      bad++;
+      continue;
+    }
+    r += L.x;
+    g += L.y;
+    b += L.z;
+    n++;
+  }
+  sums[3 * f] = r;
+  sums[3 * f + 1] = g;
+  sums[3 * f + 2] = b;
+  counts[f] = n;
+  if (bad) atomicAdd(dropped, (unsigned long long)bad);
+}
+
+struct IsAlive {
+  const uint32_t* alive;
+  __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
+};
+
+class CudaBackend : public Backend {
+ public:
+  explicit CudaBackend(int device) : device_(device) {
+    CUDAPT_CUDA(cudaSetDevice(device));
+    cudaDeviceProp prop;
+    CUDAPT_CUDA(cudaGetDeviceProperties(&prop, device));
+    name_ = "cuda:" + std::to_string(device) + " (" + prop.name + ")";
+  }
+
+  ~CudaBackend() override {
+    if (env_texture_) cudaDestroyTextureObject(env_texture_);
+    if (env_array_) cudaFreeArray(env_array_);
+  }
+
+  std::string name() const override { return name_; }
+
+  void upload(const Scene& scene, const SceneView& host) override {
+    CUDAPT_CUDA(cudaSetDevice(device_));
+    view_ = host;
+    tlas_.upload(scene.top_level_nodes());
+    instances_.upload(host.instances, host.instance_count);
+    std::vector<MeshView> meshes(host.mesh_count);
+    mesh_nodes_.resize(host.mesh_count);
+    mesh_vertices_.resize(host.mesh_count);
+    mesh_normals_.resize(host.mesh_count);
+    mesh_slots_.resize(host.mesh_count);
+    for (uint32_t m = 0; m < host.mesh_count; ++m) {
+      const MeshData& data = scene.meshes()[m];
+      mesh_nodes_[m].upload(data.nodes);
+      mesh_vertices_[m].upload(data.vertices);
+      mesh_slots_[m].upload(data.slots);
+      if (data.smooth) mesh_normals_[m].upload(data.normals);
+      meshes[m] = host.meshes[m];
+      meshes[m].nodes = mesh_nodes_[m].data();
+      meshes[m].vertices = mesh_vertices_[m].data();
+      meshes[m].normals = data.smooth ? mesh_normals_[m].data() : nullptr;
+      meshes[m].material_slots = mesh_slots_[m].data();
+    }
+    meshes_.upload(meshes);
+    materials_.upload(host.materials, host.material_count);
+    slots_.upload(scene.material_slot_table());
+    view_.tlas_nodes = tlas_.data();
+    view_.instances = instances_.data();
+    view_.meshes = meshes_.data();
+    view_.materials = materials_.data();
+    view_.material_slots = slots_.data();
+    view_.environment.pixels = nullptr;
+    view_.environment.texture = 0;
+    if (host.has_environment_map) upload_environment(host.environment);
+  }
+
+  void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
+              const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
+              BackendCounters& counters, const std::function<void(size_t)>& tile_done) override {
+    CUDAPT_CUDA(cudaSetDevice(device_));
+    ensure_film(film.width(), film.height());
+    uint32_t samples = sample_end - sample_begin;
+    uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, kBatchPaths));
+    // Group whole tiles into chunks of about kBatchPaths paths, so a tile is finished with its chunk.
+    size_t t = 0;
+    while (t < tiles.size() && !cancel) {
+      std::vector<uint2> pixels;
+      size_t t_end = t;
+      while (t_end < tiles.size() &&
+             (pixels.empty() || (pixels.size() + size_t(tiles[t_end].w) * tiles[t_end].h) * sample_chunk <= kBatchPaths)) {
+        const TileRect& r = tiles[t_end];
+        for (uint32_t y = r.y; y < r.y + r.h; ++y)
+          for (uint32_t x = r.x; x < r.x + r.w; ++x) pixels.push_back(make_uint2(x, y));
+        t_end++;
+      }
+      pixels_.upload(pixels);
+      // A chunk larger than a batch (one huge tile) is split by pixels; samples are split by chunks.
+      uint32_t pixels_per_batch = uint32_t(std::max<uint64_t>(1, kBatchPaths / sample_chunk));
+      for (uint32_t s0 = 0; s0 < samples && !cancel; s0 += sample_chunk) {
+        uint32_t s_count = std::min(sample_chunk, samples - s0);
+        for (size_t p0 = 0; p0 < pixels.size() && !cancel; p0 += pixels_per_batch) {
+          uint32_t p_count = uint32_t(std::min<size_t>(pixels_per_batch, pixels.size() - p0));
+          run_batch(settings, pixels_.data() + p0, p_count, sample_begin + s0, s_count, cancel, counters);
+        }
+      }
+      if (cancel) break;
+      if (tile_done) {
+        download_film(film);
+        for (size_t i = t; i < t_end; ++i) tile_done(i);
+      }
+      t = t_end;
+    }
+    if (!tile_done) download_film(film);
+  }
+
+ private:
+  void upload_environment(const EnvironmentView& env) {
+    env_pixels_.upload(env.pixels, size_t(env.width) * env.height);
+    cudaChannelFormatDesc desc = cudaCreateChannelDesc<float4>();
+    CUDAPT_CUDA(cudaMallocArray(&env_array_, &desc, env.width, env.height));
+    CUDAPT_CUDA(cudaMemcpy2DToArray(env_array_, 0, 0, env.pixels, env.width * sizeof(vec4), env.width * sizeof(vec4),
+                                    env.height, cudaMemcpyHostToDevice));
+    cudaResourceDesc res = {};
+    res.resType = cudaResourceTypeArray;
+    res.res.array.array = env_array_;
+    cudaTextureDesc tex = {};
+    tex.addressMode[0] = cudaAddressModeWrap;  // longitude wraps
+    tex.addressMode[1] = cudaAddressModeClamp;
+    tex.filterMode = cudaFilterModePoint;       // the shared code does the bilinear weights
+    tex.readMode = cudaReadModeElementType;
+    tex.normalizedCoords = 1;
+    CUDAPT_CUDA(cudaCreateTextureObject(&env_texture_, &res, &tex, nullptr));
+    view_.environment.pixels = env_pixels_.data();
+    view_.environment.texture = uint64_t(env_texture_);
+  }
+
+  void ensure_film(uint32_t width, uint32_t height) {
+    if (film_width_ == width && film_height_ == height && sums_.size()) return;
+    film_width_ = width;
+    film_height_ = height;
+    sums_.allocate(size_t(width) * height * 3);
+    counts_.allocate(size_t(width) * height);
+    dropped_.allocate(1);
+    sums_.zero();
+    counts_.zero();
+    dropped_.zero();
+  }
+
+  void download_film(Film& film) {
+    std::vector<double> sums;
+    std::vector<uint32_t> counts;
+    std::vector<unsigned long long> dropped;
+    sums_.download(sums);
+    counts_.download(counts);
+    dropped_.download(dropped);
+    film.load(sums, counts, dropped[0]);
+  }
+
+  void run_batch(const RenderSettings& settings, const uint2* pixels, uint32_t pixel_count, uint32_t sample_begin,
+                 uint32_t sample_count, const std::atomic<bool>& cancel, BackendCounters& counters) {
+    uint64_t n = uint64_t(pixel_count) * sample_count;
+    if (paths_.size() < n) {
+      paths_.allocate(n);
+      hits_.allocate(n);
+      indices_.allocate(n);
+      keys_.allocate(n);
+      alive_.allocate(n);
+      found_.allocate(n);
+      segments_.allocate(1);
+    }
+    generate_kernel<<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin, sample_count,
+                                                paths_.data(), indices_.data(), alive_.data());
+    CUDAPT_CUDA_LAUNCH("generate_kernel");
+    uint32_t count = uint32_t(n);
+    if (settings.stream_compaction) count = compact(count);
+    for (uint32_t bounce = 0; bounce < settings.max_depth && count > 0 && !cancel; ++bounce) {
+      segments_.zero();
+      intersect_kernel<<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(), hits_.data(),
+                                                     found_.data(), keys_.data(), alive_.data(), segments_.data());
+      CUDAPT_CUDA_LAUNCH("intersect_kernel");
+      if (settings.sort_by_material) {
+        thrust::stable_sort_by_key(thrust::device, keys_.data(), keys_.data() + count, indices_.data());
+        CUDAPT_CUDA_LAUNCH("thrust::stable_sort_by_key");
+      }
+      shade_kernel<<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.data(), hits_.data(),
+                                                 found_.data(), alive_.data());
+      CUDAPT_CUDA_LAUNCH("shade_kernel");
+      unsigned long long traced = 0;
+      CUDAPT_CUDA(cudaMemcpy(&traced, segments_.data(), sizeof traced, cudaMemcpyDeviceToHost));
+      counters.segments += traced;
+      if (traced == 0) break;
+      if (settings.stream_compaction) count = compact(count);
+    }
+    accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(pixel_count, sample_count, pixels, paths_.data(),
+                                                           film_width_, sums_.data(), counts_.data(), dropped_.data());
+    CUDAPT_CUDA_LAUNCH("accumulate_kernel");
+    CUDAPT_CUDA(cudaDeviceSynchronize());
+    counters.samples += n;
+  }
+
+  uint32_t compact(uint32_t count) {
+    uint32_t* begin = indices_.data();
+    uint32_t* end = thrust::stable_partition(thrust::device, begin, begin + count, IsAlive{alive_.data()});
+    CUDAPT_CUDA_LAUNCH("thrust::stable_partition");
+    return uint32_t(end - begin);
+  }
+
+  int device_;
+  std::string name_;
+  SceneView view_{};
+  DeviceBuffer<BvhNode> tlas_;
+  DeviceBuffer<InstanceView> instances_;
+  std::vector<DeviceBuffer<BvhNode>> mesh_nodes_;
+  std::vector<DeviceBuffer<vec3>> mesh_vertices_, mesh_normals_;
+  std::vector<DeviceBuffer<uint32_t>> mesh_slots_;
+  DeviceBuffer<MeshView> meshes_;
+  DeviceBuffer<Material> materials_;
+  DeviceBuffer<uint32_t> slots_;
+  DeviceBuffer<vec4> env_pixels_;
+  cudaArray_t env_array_ = nullptr;
+  cudaTextureObject_t env_texture_ = 0;
+
+  uint32_t film_width_ = 0, film_height_ = 0;
+  DeviceBuffer<double> sums_;
+  DeviceBuffer<uint32_t> counts_;
+  DeviceBuffer<unsigned long long> dropped_;
+
+  DeviceBuffer<uint2> pixels_;
+  DeviceBuffer<PathState> paths_;
+  DeviceBuffer<Hit> hits_;
+  DeviceBuffer<uint32_t> indices_, keys_, alive_, found_;
+  DeviceBuffer<unsigned long long> segments_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_cuda_backend(int device) { return std::make_unique<CudaBackend>(device); }
+
+}  // namespace cudapt

@@ -1,0 +1,65 @@
+// A typed device allocation that frees itself on every path out (errors and cancellation included).
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include "cuda_check.h"
+
+namespace cudapt {
+
+template <typename T>
+class DeviceBuffer {
+ public:
+  DeviceBuffer() = default;
+  explicit DeviceBuffer(size_t count) { allocate(count); }
+  ~DeviceBuffer() { release(); }
+  DeviceBuffer(const DeviceBuffer&) = delete;
+  DeviceBuffer& operator=(const DeviceBuffer&) = delete;
+  DeviceBuffer(DeviceBuffer&& o) noexcept : data_(o.data_), count_(o.count_) {
+    o.data_ = nullptr;
+    o.count_ = 0;
+  }
+  DeviceBuffer& operator=(DeviceBuffer&& o) noexcept {
+    if (this != &o) {
+      release();
+      data_ = o.data_;
+      count_ = o.count_;
+      o.data_ = nullptr;
+      o.count_ = 0;
+    }
+    return *this;
+  }
+
+  void allocate(size_t count) {
+    release();
+    if (count == 0) return;
+    CUDAPT_CUDA(cudaMalloc(reinterpret_cast<void**>(&data_), count * sizeof(T)));
+    count_ = count;
+  }
+  void upload(const T* host, size_t count) {
+    allocate(count);
+    if (count) CUDAPT_CUDA(cudaMemcpy(data_, host, count * sizeof(T), cudaMemcpyHostToDevice));
+  }
+  void upload(const std::vector<T>& host) { upload(host.data(), host.size()); }
+  void download(std::vector<T>& host) const {
+    host.resize(count_);
+    if (count_) CUDAPT_CUDA(cudaMemcpy(host.data(), data_, count_ * sizeof(T), cudaMemcpyDeviceToHost));
+  }
+  void zero() {
+    if (count_) CUDAPT_CUDA(cudaMemset(data_, 0, count_ * sizeof(T)));
+  }
+  void release() {
+    if (data_) cudaFree(data_);  // cannot fail usefully here; errors surface on the next checked call
+    data_ = nullptr;
+    count_ = 0;
+  }
+
+  T* data() const { return data_; }
+  size_t size() const { return count_; }
+
+ private:
+  T* data_ = nullptr;
+  size_t count_ = 0;
+};
+
+}  // namespace cudapt
