@@ -33,6 +33,7 @@ SETTINGS = [
     Setting("fresnel", ("exact", "schlick"), "dielectric Fresnel: exact equations or Schlick's approximation"),
     Setting("stream_compaction", bool, "CUDA: remove finished paths between bounces"),
     Setting("sort_by_material", bool, "CUDA: sort paths by material before shading"),
+    Setting("kernel_specialization", bool, "CUDA: kernels compiled for the scene's features only (off: generic)"),
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
     Setting("tile_size", int, "tile edge in pixels"),
     Setting("threads", int, "CPU worker threads (0: every core)"),

@@ -18,6 +18,7 @@ SWITCHES = {
     "no compaction": {"stream_compaction": False},
     "sort by material": {"sort_by_material": True},
     "no roulette": {"russian_roulette": False},
+    "generic kernels": {"kernel_specialization": False},
 }
 
 

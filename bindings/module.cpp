@@ -173,6 +173,7 @@ PYBIND11_MODULE(_core, m) {
                     [](RenderSettings& s, const std::string& v) { s.fresnel = fresnel_from(v); })
       .def_readwrite("stream_compaction", &RenderSettings::stream_compaction)
       .def_readwrite("sort_by_material", &RenderSettings::sort_by_material)
+      .def_readwrite("kernel_specialization", &RenderSettings::kernel_specialization)
       .def_readwrite("progressive", &RenderSettings::progressive)
       .def_readwrite("tile_size", &RenderSettings::tile_size)
       .def_readwrite("threads", &RenderSettings::threads)

@@ -285,6 +285,16 @@ const SceneView& Scene::prepare() {
   return view_;
 }
 
+uint32_t feature_mask(const SceneFeatures& f) {
+  uint32_t m = 0;
+  if (f.triangles) m |= kFeatureTriangles;
+  if (f.spheres || f.boxes || f.quads) m |= kFeatureAnalytic;
+  if (f.mirror || f.dielectric) m |= kFeatureSpecular;
+  if (f.environment_map) m |= kFeatureEnvironmentMap;
+  if (f.depth_of_field) m |= kFeatureDepthOfField;
+  return m;
+}
+
 SceneFeatures Scene::features() const {
   SceneFeatures f;
   std::vector<bool> used(materials_.size(), false);

@@ -2,6 +2,7 @@
 // mesh) and the top-level BVH over instances (rebuilt when an instance or the camera moves). It hands
 // backends a SceneView of pointers into its own arrays.
 #pragma once
+#include <cudapt/features.h>
 #include <cudapt/scene_view.h>
 
 #include <atomic>
@@ -61,6 +62,9 @@ struct SceneFeatures {
   bool environment_map = false;
   bool depth_of_field = false;
 };
+
+// The compile-time feature bits (core/include/cudapt/features.h) a scene with these features needs.
+uint32_t feature_mask(const SceneFeatures& f);
 
 struct BuildCounters {
   uint64_t mesh_bvh_builds = 0;

@@ -49,6 +49,14 @@ def test_switches_change_the_schedule_not_the_image():
     assert np.array_equal(base, again)  # identical across runs on one GPU
 
 
+def test_generic_kernels_agree_with_specialised():
+    desc = scene_json.load(os.path.join(SCENES, "glass.json"))
+    kw = dict(width=64, height=64, samples=64, seed=5)
+    special, _ = render(desc, "cuda", **kw)
+    generic, _ = render(desc, "cuda", kernel_specialization=False, **kw)
+    assert abs(special[..., :3].mean() / generic[..., :3].mean() - 1) < 1e-3
+
+
 def test_furnace_on_gpu():
     image, stats = render(furnace_scene(cudapt.Material("d", base_color=(0.5, 0.5, 0.5))), "cuda", width=32,
                           height=32, samples=8, russian_roulette=False)

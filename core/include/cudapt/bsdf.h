@@ -1,6 +1,7 @@
 // Sampling the scattered direction of every material kind. One routine for both backends: the CPU's
 // per-path loop and the CUDA shading kernel both call scatter().
 #pragma once
+#include "features.h"
 #include "fresnel.h"
 #include "material.h"
 #include "sampling.h"
@@ -18,7 +19,9 @@ struct BsdfSample {
 CUDAPT_HD inline vec3 reflect_about(vec3 wo, vec3 n) { return 2.0f * glm::dot(wo, n) * n - wo; }
 
 // wo points away from the surface (towards the previous vertex); n is the shading normal and ng the
-// geometric normal, both already flipped to wo's side. u holds three uniform numbers.
+// geometric normal, both already flipped to wo's side. u holds three uniform numbers. Without
+// kFeatureSpecular in F only the diffuse lobe is compiled.
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face,
                                     vec3 u, const RenderSettings& settings) {
   BsdfSample s;
@@ -34,12 +37,14 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng,
       return s;
     }
     case MaterialKind::kMirror: {
+      if constexpr (!(F & kFeatureSpecular)) return s;
       s.direction = reflect_about(wo, n);
       s.weight = m.specular_color;
       s.valid = glm::dot(s.direction, ng) > 0.0f;
       return s;
     }
     case MaterialKind::kDielectric: {
+      if constexpr (!(F & kFeatureSpecular)) return s;
       float eta = front_face ? m.ior : 1.0f / m.ior;  // n_transmitted / n_incident
       float cos_i = glm::min(glm::dot(wo, n), 1.0f);
       float reflectance = fresnel_dielectric(cos_i, eta, settings.fresnel);

@@ -1,5 +1,6 @@
 // Camera rays: pinhole or thin lens, through a jittered (anti-aliased) or central point of the pixel.
 #pragma once
+#include "features.h"
 #include "ray.h"
 #include "rng.h"
 #include "sampling.h"
@@ -9,6 +10,7 @@
 namespace cudapt {
 
 // Pixel (x, y) has row 0 at the top of the image.
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSettings& settings,
                                          uint32_t x, uint32_t y, const PathRng& rng) {
   float jx = 0.5f, jy = 0.5f;
@@ -22,7 +24,7 @@ CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSett
   vec3 dir(cam.window[0] + u * (cam.window[1] - cam.window[0]),
            cam.window[3] - v * (cam.window[3] - cam.window[2]), -1.0f);
   vec3 lens(0.0f);
-  if (settings.depth_of_field && cam.lens_radius > 0.0f) {
+  if ((F & kFeatureDepthOfField) && settings.depth_of_field && cam.lens_radius > 0.0f) {
     vec2 d = cam.lens_radius * sample_uniform_disk(vec2(rng.uniform(0, kDimLensU), rng.uniform(0, kDimLensV)));
     lens = vec3(d.x, d.y, 0.0f);
     // Points at the focus distance along the axis stay sharp: aim at them from the lens sample.

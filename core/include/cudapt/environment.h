@@ -2,6 +2,7 @@
 // Cycles' convention and filtered bilinearly here (on the GPU the texture object only fetches texels
 // with point filtering: hardware filtering has 9-bit weights and would disagree with the CPU).
 #pragma once
+#include "features.h"
 #include "math.h"
 #include "scene_view.h"
 
@@ -42,8 +43,10 @@ CUDAPT_HD inline vec3 environment_bilinear(const EnvironmentView& env, vec2 uv) 
   return (1.0f - ty) * top + ty * bottom;
 }
 
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline vec3 environment_radiance(const SceneView& scene, vec3 direction) {
   const EnvironmentView& env = scene.environment;
+  if constexpr (!(F & kFeatureEnvironmentMap)) return env.color;
   if (!scene.has_environment_map) return env.color;
   vec3 d = glm::normalize(env.world_to_map.vector(direction));
   return env.strength * environment_bilinear(env, environment_uv(d));

@@ -16,11 +16,12 @@ struct PathState {
   PathRng rng;
 };
 
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettings& settings,
                                       uint32_t x, uint32_t y, uint32_t sample) {
   PathState s;
   s.rng = PathRng::make(x, y, sample, settings.seed);
-  s.ray = generate_camera_ray(scene.camera, settings, x, y, s.rng);
+  s.ray = generate_camera_ray<F>(scene.camera, settings, x, y, s.rng);
   s.throughput = vec3(1.0f);
   s.radiance = vec3(0.0f);
   s.depth = 0;
@@ -32,11 +33,13 @@ CUDAPT_HD inline bool path_wants_segment(const PathState& s, const RenderSetting
   return s.depth < settings.max_depth;
 }
 
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline void shade_miss(const SceneView& scene, PathState& s) {
-  s.radiance += s.throughput * environment_radiance(scene, s.ray.direction);
+  s.radiance += s.throughput * environment_radiance<F>(scene, s.ray.direction);
 }
 
 // Shades the hit of segment s.depth (already counted). Returns false when the path ends.
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& settings,
                                 PathState& s, const Hit& hit) {
   SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
@@ -49,7 +52,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   vec3 wo = -s.ray.direction;
   vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),
          s.rng.uniform(bounce, kDimBsdfV));
-  BsdfSample bs = scatter(m, wo, si.shading_normal, si.geometric_normal, si.front_face, u, settings);
+  BsdfSample bs = scatter<F>(m, wo, si.shading_normal, si.geometric_normal, si.front_face, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
 

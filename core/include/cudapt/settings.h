@@ -23,6 +23,7 @@ struct RenderSettings {
   // Wavefront (CUDA) scheduling switches; the CPU's per-path loop has no use for them.
   bool stream_compaction = true;
   bool sort_by_material = false;
+  bool kernel_specialization = true;  // compile paths only for the scene's features (off: generic kernels)
   // Output: progressive passes of the whole frame, or finished tiles.
   bool progressive = true;
   uint32_t tile_size = 64;

@@ -3,6 +3,7 @@
 // rays); false finds the closest.
 #pragma once
 #include "intersect.h"
+#include "features.h"
 #include "scene_view.h"
 
 namespace cudapt {
@@ -55,7 +56,8 @@ CUDAPT_HD inline void traverse(const BvhNode* nodes, vec3 o, vec3 d, const float
 
 }  // namespace detail
 
-template <bool AnyHit>
+// F removes the shape tests a scene cannot need (see features.h).
+template <bool AnyHit, uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
   float tmax = ray.tmax;
   bool found = false;
@@ -69,6 +71,7 @@ CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
       float t;
       switch (inst.shape) {
         case ShapeKind::kMesh: {
+          if constexpr (!(F & kFeatureTriangles)) break;
           const MeshView& mesh = scene.meshes[inst.mesh];
           bool stop = false;
           detail::traverse(mesh.nodes, o, d, tmax, [&](uint32_t tfirst, uint32_t tcount) {
@@ -91,6 +94,7 @@ CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
           break;
         }
         case ShapeKind::kSphere:
+          if constexpr (!(F & kFeatureAnalytic)) break;
           if (intersect_unit_sphere(o, d, tmax, t)) {
             tmax = t;
             hit = Hit{t, i, 0, 0.0f, 0.0f};
@@ -98,6 +102,7 @@ CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
           }
           break;
         case ShapeKind::kBox: {
+          if constexpr (!(F & kFeatureAnalytic)) break;
           int axis;
           if (intersect_unit_box(o, d, tmax, t, axis)) {
             tmax = t;
@@ -107,6 +112,7 @@ CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
           break;
         }
         case ShapeKind::kQuad:
+          if constexpr (!(F & kFeatureAnalytic)) break;
           if (intersect_unit_quad(o, d, tmax, t)) {
             tmax = t;
             hit = Hit{t, i, 0, 0.0f, 0.0f};

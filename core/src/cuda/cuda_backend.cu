@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <type_traits>
 
 #include "../scene.h"
 #include "cuda_backend.h"
@@ -26,6 +27,7 @@ constexpr uint64_t kBatchPaths = uint64_t(1) << 21;
 
 uint32_t blocks_for(uint64_t n) { return uint32_t((n + kBlock - 1) / kBlock); }
 
+template <uint32_t F>
 __global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
                                 uint32_t sample_begin, uint32_t sample_count, PathState* paths, uint32_t* indices,
                                 uint32_t* alive) {
@@ -33,12 +35,13 @@ __global__ void generate_kernel(SceneView scene, RenderSettings settings, const 
   if (i >= uint64_t(pixel_count) * sample_count) return;
   uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
   uint2 xy = pixels[p];
-  PathState path = start_path(scene, settings, xy.x, xy.y, sample_begin + s);
+  PathState path = start_path<F>(scene, settings, xy.x, xy.y, sample_begin + s);
   paths[i] = path;
   indices[i] = uint32_t(i);
   alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
 }
 
+template <uint32_t F>
 __global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t* indices, PathState* paths,
                                  Hit* hits, uint32_t* found, uint32_t* keys, const uint32_t* alive,
                                  unsigned long long* segments) {
@@ -52,13 +55,14 @@ __global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t
   PathState& path = paths[i];
   path.depth++;
   Hit hit;
-  bool f = trace<false>(scene, path.ray, hit);
+  bool f = trace<false, F>(scene, path.ray, hit);
   hits[i] = hit;
   found[i] = f ? 1u : 0u;
   keys[k] = f ? hit_material(scene, hit) : kMissKey - 1;
   atomicAdd(segments, 1ull);
 }
 
+template <uint32_t F>
 __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t count, const uint32_t* indices,
                              PathState* paths, const Hit* hits, const uint32_t* found, uint32_t* alive) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
@@ -67,11 +71,11 @@ __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t 
   if (!alive[i]) return;
   PathState& path = paths[i];
   if (!found[i]) {
-    shade_miss(scene, path);
+    shade_miss<F>(scene, path);
     alive[i] = 0;
     return;
   }
-  bool more = shade_hit(scene, settings, path, hits[i]);
+  bool more = shade_hit<F>(scene, settings, path, hits[i]);
   alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
 }
 
@@ -103,6 +107,36 @@ __global__ void accumulate_kernel(uint32_t pixel_count, uint32_t sample_count, c
   if (bad) atomicAdd(dropped, (unsigned long long)bad);
 }
 
+// Each kernel is instantiated only over the features it depends on: generation on depth of field,
+// traversal on the shape kinds, shading on specular materials and the environment map. The generic
+// variant (kFeatureAll) is one of them, so the switch costs no extra instantiations.
+template <typename Launch>
+void dispatch_generate(uint32_t f, Launch&& launch) {
+  if (f & kFeatureDepthOfField) launch(std::integral_constant<uint32_t, kFeatureDepthOfField>());
+  else launch(std::integral_constant<uint32_t, 0>());
+}
+
+template <typename Launch>
+void dispatch_intersect(uint32_t f, Launch&& launch) {
+  constexpr uint32_t T = kFeatureTriangles, A = kFeatureAnalytic;
+  switch (f & (T | A)) {
+    case T: launch(std::integral_constant<uint32_t, T>()); break;
+    case A: launch(std::integral_constant<uint32_t, A>()); break;
+    default: launch(std::integral_constant<uint32_t, T | A>()); break;
+  }
+}
+
+template <typename Launch>
+void dispatch_shade(uint32_t f, Launch&& launch) {
+  constexpr uint32_t S = kFeatureSpecular, E = kFeatureEnvironmentMap;
+  switch (f & (S | E)) {
+    case 0: launch(std::integral_constant<uint32_t, 0>()); break;
+    case S: launch(std::integral_constant<uint32_t, S>()); break;
+    case E: launch(std::integral_constant<uint32_t, E>()); break;
+    default: launch(std::integral_constant<uint32_t, S | E>()); break;
+  }
+}
+
 struct IsAlive {
   const uint32_t* alive;
   __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
@@ -127,6 +161,7 @@ class CudaBackend : public Backend {
   void upload(const Scene& scene, const SceneView& host) override {
     CUDAPT_CUDA(cudaSetDevice(device_));
     view_ = host;
+    features_ = feature_mask(scene.features());
     tlas_.upload(scene.top_level_nodes());
     instances_.upload(host.instances, host.instance_count);
     std::vector<MeshView> meshes(host.mesh_count);
@@ -253,22 +288,30 @@ class CudaBackend : public Backend {
       found_.allocate(n);
       segments_.allocate(1);
     }
-    generate_kernel<<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin, sample_count,
-                                                paths_.data(), indices_.data(), alive_.data());
+    uint32_t f = settings.kernel_specialization ? features_ : kFeatureAll;
+    dispatch_generate(f, [&](auto F) {
+      generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin,
+                                                          sample_count, paths_.data(), indices_.data(), alive_.data());
+    });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
     uint32_t count = uint32_t(n);
     if (settings.stream_compaction) count = compact(count);
     for (uint32_t bounce = 0; bounce < settings.max_depth && count > 0 && !cancel; ++bounce) {
       segments_.zero();
-      intersect_kernel<<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(), hits_.data(),
-                                                     found_.data(), keys_.data(), alive_.data(), segments_.data());
+      dispatch_intersect(f, [&](auto F) {
+        intersect_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(),
+                                                                 hits_.data(), found_.data(), keys_.data(),
+                                                                 alive_.data(), segments_.data());
+      });
       CUDAPT_CUDA_LAUNCH("intersect_kernel");
       if (settings.sort_by_material) {
         thrust::stable_sort_by_key(thrust::device, keys_.data(), keys_.data() + count, indices_.data());
         CUDAPT_CUDA_LAUNCH("thrust::stable_sort_by_key");
       }
-      shade_kernel<<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.data(), hits_.data(),
-                                                 found_.data(), alive_.data());
+      dispatch_shade(f, [&](auto F) {
+        shade_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.data(),
+                                                             hits_.data(), found_.data(), alive_.data());
+      });
       CUDAPT_CUDA_LAUNCH("shade_kernel");
       unsigned long long traced = 0;
       CUDAPT_CUDA(cudaMemcpy(&traced, segments_.data(), sizeof traced, cudaMemcpyDeviceToHost));
@@ -292,6 +335,7 @@ class CudaBackend : public Backend {
 
   int device_;
   std::string name_;
+  uint32_t features_ = kFeatureAll;
   SceneView view_{};
   DeviceBuffer<BvhNode> tlas_;
   DeviceBuffer<InstanceView> instances_;

@@ -1,0 +1,17 @@
+// Compile-time feature sets: kernels are instantiated for what a scene contains, so a scene without
+// spheres, glass or an environment map does not pay for their code paths (branches, registers).
+#pragma once
+#include "config.h"
+
+namespace cudapt {
+
+enum FeatureBits : uint32_t {
+  kFeatureTriangles = 1u << 0,
+  kFeatureAnalytic = 1u << 1,   // spheres, boxes, quads
+  kFeatureSpecular = 1u << 2,   // mirror or dielectric materials
+  kFeatureEnvironmentMap = 1u << 3,
+  kFeatureDepthOfField = 1u << 4,
+  kFeatureAll = (1u << 5) - 1,
+};
+
+}  // namespace cudapt
