@@ -8,7 +8,18 @@ from .warnings import SceneWarning
 
 __version__ = "0.1.0"
 
+
+def register():
+    """Registers the Blender render engine, its settings and panels (needs bpy)."""
+    from . import blender
+    blender.register()
+
+
+def unregister():
+    from . import blender
+    blender.unregister()
+
 __all__ = [
     "Camera", "DeviceError", "Error", "Instance", "Material", "Mesh", "RenderSettings", "SceneDescription",
-    "SceneError", "SceneWarning", "World",
+    "SceneError", "SceneWarning", "World", "register", "unregister",
 ]

@@ -310,13 +310,14 @@ def write(desc: SceneDescription, path: str) -> None:
     s = desc.settings
     cam = desc.camera
     eye = cam.to_world[:3, 3]
-    camera = {
-        "RES": [int(s.get("width", 512)), int(s.get("height", 512))],
-        "FOVY": math.degrees(math.atan(cam.window[3])),
-        "ITERATIONS": int(s.get("samples", 64)), "DEPTH": int(s.get("max_depth", 8)),
-        "FILE": str(s.get("output", stem)),
-        "EYE": eye.tolist(), "LOOKAT": (eye - cam.to_world[:3, 2]).tolist(), "UP": cam.to_world[:3, 1].tolist(),
-    }
+    camera = {"FOVY": math.degrees(math.atan(cam.window[3])), "EYE": eye.tolist(),
+              "LOOKAT": (eye - cam.to_world[:3, 2]).tolist(), "UP": cam.to_world[:3, 1].tolist()}
+    # Only the settings the description has: a reader then gets exactly these back.
+    if "width" in s and "height" in s:
+        camera["RES"] = [int(s["width"]), int(s["height"])]
+    for key, name, kind in (("ITERATIONS", "samples", int), ("DEPTH", "max_depth", int), ("FILE", "output", str)):
+        if name in s:
+            camera[key] = kind(s[name])
     objects = []
     mesh_files = {}
     for k, mesh in enumerate(desc.meshes):

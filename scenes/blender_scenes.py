@@ -1,0 +1,129 @@
+"""Scripts that build the .blend test scenes with bpy (run inside Blender or with the bpy module).
+Each function resets to an empty file and builds one scene; save() writes it as a .blend."""
+import math
+
+import bpy
+
+
+def _reset():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 64, 48, 100
+    return scene
+
+
+def _material(name, shader="BSDF_PRINCIPLED", inputs=None):
+    """A material whose output is one shader node; inputs maps socket names to values."""
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    out = next(n for n in nodes if n.type == "OUTPUT_MATERIAL")
+    for n in list(nodes):
+        if n.name != out.name:
+            nodes.remove(n)
+    node = nodes.new({"BSDF_PRINCIPLED": "ShaderNodeBsdfPrincipled", "BSDF_DIFFUSE": "ShaderNodeBsdfDiffuse",
+                      "BSDF_GLASS": "ShaderNodeBsdfGlass", "BSDF_GLOSSY": "ShaderNodeBsdfGlossy",
+                      "EMISSION": "ShaderNodeEmission", "BSDF_TOON": "ShaderNodeBsdfToon"}[shader])
+    for k, v in (inputs or {}).items():
+        node.inputs[k].default_value = v
+    mat.node_tree.links.new(node.outputs[0], out.inputs["Surface"])
+    return mat
+
+
+def _world(scene, color=(0.5, 0.5, 0.5), strength=1.0, image_path=None, rotation_z=0.0):
+    world = bpy.data.worlds.new("World")
+    scene.world = world
+    world.use_nodes = True
+    nodes, links = world.node_tree.nodes, world.node_tree.links
+    bg = next(n for n in nodes if n.type == "BACKGROUND")
+    bg.inputs["Color"].default_value = (*color, 1.0)
+    bg.inputs["Strength"].default_value = strength
+    if image_path:
+        tex = nodes.new("ShaderNodeTexEnvironment")
+        tex.image = bpy.data.images.load(image_path, check_existing=True)
+        mapping = nodes.new("ShaderNodeMapping")
+        coords = nodes.new("ShaderNodeTexCoord")
+        mapping.inputs["Rotation"].default_value = (0.0, 0.0, rotation_z)
+        links.new(coords.outputs["Generated"], mapping.inputs["Vector"])
+        links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+        links.new(tex.outputs["Color"], bg.inputs["Color"])
+    return world
+
+
+def _camera(scene, location, target=(0, 0, 0), lens=50.0):
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    scene.collection.objects.link(cam)
+    cam.location = location
+    direction = [t - l for t, l in zip(target, location)]
+    import mathutils
+    cam.rotation_euler = mathutils.Vector(direction).to_track_quat("-Z", "Y").to_euler()
+    cam.data.lens = lens
+    scene.camera = cam
+    return cam
+
+
+def _add(primitive, name, material=None, **kwargs):
+    getattr(bpy.ops.mesh, f"primitive_{primitive}_add")(**kwargs)
+    obj = bpy.context.active_object
+    obj.name = name
+    if material is not None:
+        obj.data.materials.append(material)
+    return obj
+
+
+def world_lit():
+    """A diffuse sphere on a plane under a uniform grey world: brightness checks against Cycles."""
+    scene = _reset()
+    _world(scene, color=(0.6, 0.6, 0.6), strength=1.0)
+    _add("uv_sphere", "Ball", _material("clay", "BSDF_DIFFUSE", {"Color": (0.8, 0.4, 0.2, 1)}),
+         segments=48, ring_count=24, radius=1.0, location=(0, 0, 1))
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.7, 0.7, 0.7, 1)}), size=10)
+    _camera(scene, (0, -7, 3), (0, 0, 0.8))
+    return scene
+
+
+def emitter_glass_mirror():
+    """An emissive panel lighting a glass sphere and a mirror block in a black world."""
+    scene = _reset()
+    _world(scene, color=(0.0, 0.0, 0.0))
+    panel = _add("plane", "Panel", _material("light", "EMISSION", {"Color": (1, 0.9, 0.8, 1), "Strength": 8.0}),
+                 size=2, location=(0, 0, 4))
+    panel.rotation_euler = (math.pi, 0, 0)
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.8, 0.8, 0.8, 1)}), size=12)
+    _add("uv_sphere", "Glass", _material("glass", "BSDF_GLASS", {"IOR": 1.5, "Roughness": 0.0}), radius=0.8,
+         location=(-1, 0, 0.8))
+    _add("cube", "Mirror", _material("mirror", "BSDF_GLOSSY", {"Roughness": 0.0}), size=1.2, location=(1.2, 0.5, 0.6))
+    _camera(scene, (0, -6, 2.5), (0, 0, 0.7))
+    return scene
+
+
+def instances_and_modifiers():
+    """Linked duplicates of one mesh (shared, not copied) and a subdivided, bevelled object."""
+    scene = _reset()
+    _world(scene, color=(0.4, 0.45, 0.5))
+    base = _add("ico_sphere", "Base", _material("white", inputs={"Base Color": (0.8, 0.8, 0.8, 1)}), subdivisions=2,
+                radius=0.4, location=(-2, 0, 0.4))
+    for k in range(1, 5):
+        dup = base.copy()  # shares base.data
+        dup.location = (-2 + k, 0, 0.4)
+        scene.collection.objects.link(dup)
+    cube = _add("cube", "Smooth", _material("blue", inputs={"Base Color": (0.2, 0.3, 0.8, 1)}), size=1.0, location=(0, 2, 0.5))
+    cube.modifiers.new("bevel", "BEVEL").width = 0.1
+    cube.modifiers.new("subsurf", "SUBSURF").levels = 2
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.6, 0.6, 0.6, 1)}), size=10)
+    _camera(scene, (0, -7, 3), (0, 0.5, 0.5))
+    return scene
+
+
+def hdri_lit(image_path):
+    """A sphere and a mirror ball lit by an environment texture with a Mapping rotation."""
+    scene = _reset()
+    _world(scene, image_path=image_path, strength=1.0, rotation_z=0.5)
+    _add("uv_sphere", "Ball", _material("clay", "BSDF_DIFFUSE", {"Color": (0.8, 0.8, 0.8, 1)}), radius=0.8, location=(-1, 0, 0.8))
+    _add("uv_sphere", "Chrome", _material("chrome", "BSDF_GLOSSY", {"Roughness": 0.0}), radius=0.8, location=(1, 0, 0.8))
+    _camera(scene, (0, -6, 1.5), (0, 0, 0.8))
+    return scene
+
+
+def save(path):
+    bpy.ops.wm.save_as_mainfile(filepath=path)

@@ -1,0 +1,31 @@
+"""Same .blend, same brightness as Cycles (DESIGN.md: light units match Cycles), on what cudapt models
+today: world light, emissive meshes, glass, mirrors, diffuse."""
+import numpy as np
+import pytest
+
+import blender_scenes
+from tests.blender.conftest import render_to_array
+
+
+def cycles_settings(scene, samples):
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = samples
+    scene.cycles.use_denoising = False
+    scene.cycles.use_adaptive_sampling = False
+    scene.cycles.sample_clamp_indirect = 0.0  # cudapt does not clamp
+    scene.cycles.sample_clamp_direct = 0.0
+
+
+@pytest.mark.parametrize("build, tolerance", [(blender_scenes.world_lit, 0.02),
+                                              (blender_scenes.emitter_glass_mirror, 0.02)])
+def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
+    scene = build()
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 256)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples = 256
+    scene.cudapt.device = "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")
+    ratio = ours.mean() / reference.mean()
+    print(f"{build.__name__}: cudapt / Cycles mean brightness {ratio:.4f}")
+    assert abs(ratio - 1) < tolerance, f"cudapt / Cycles mean brightness {ratio:.4f}"

@@ -1,0 +1,149 @@
+"""The render engine headless (bpy module): registration, F12-style renders, export, settings."""
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+import blender_scenes
+import cudapt
+from cudapt import native, scene_json
+from cudapt.blender import export
+from tests.blender.conftest import render_to_array
+
+
+def test_register_unregister_leaves_nothing():
+    for _ in range(3):
+        cudapt.unregister()
+        assert not hasattr(bpy.types.Scene, "cudapt")
+        assert not hasattr(bpy.types, "CUDAPT_PT_render")
+        with pytest.raises(TypeError):
+            bpy.context.scene.render.engine = "CUDAPT"
+        cudapt.register()
+        bpy.context.scene.render.engine = "CUDAPT"
+    assert hasattr(bpy.types.Scene, "cudapt")
+    assert bpy.context.scene.cudapt.samples == 64 and bpy.context.scene.cudapt.device == "AUTO"
+
+
+def test_settings_names_scripts_rely_on():
+    props = bpy.context.scene.cudapt
+    for name in ("samples", "viewport_samples", "max_bounces", "seed", "device", "progressive", "tile_size",
+                 "anti_aliasing", "depth_of_field", "russian_roulette", "fresnel", "stream_compaction",
+                 "sort_by_material"):
+        assert hasattr(props, name), name
+
+
+def test_render_world_lit_scene(tmp_path):
+    scene = blender_scenes.world_lit()
+    scene.cudapt.samples = 8
+    scene.cudapt.device = "CPU"
+    image = render_to_array(tmp_path, scene)
+    assert image.shape == (48, 64, 3)
+    assert np.all(np.isfinite(image))
+    # The sky shows at the top, the lit floor at the bottom, the orange ball in the middle.
+    assert image[0].mean() == pytest.approx(0.6, rel=0.05)
+    centre = image[22:26, 30:34].mean(axis=(0, 1))
+    assert centre[0] > centre[2]
+
+
+def test_tiles_border_and_resolution_percentage(tmp_path):
+    scene = blender_scenes.world_lit()
+    scene.cudapt.samples = 64
+    scene.cudapt.anti_aliasing = False  # primary rays through pixel centres: the crop sees the same points
+    scene.cudapt.progressive = False
+    scene.cudapt.tile_size = 16
+    scene.render.resolution_percentage = 50
+    full = render_to_array(tmp_path, scene, name="tiles")
+    assert full.shape == (24, 32, 3)
+    scene.render.use_border = True
+    scene.render.use_crop_to_border = True
+    scene.render.border_min_x, scene.render.border_max_x = 0.25, 0.75
+    scene.render.border_min_y, scene.render.border_max_y = 0.5, 1.0
+    crop = render_to_array(tmp_path, scene, name="crop")
+    assert crop.shape == (12, 16, 3)
+    # The crop is the top middle of the frame: the same image there, up to noise (random numbers are
+    # keyed on the region's own pixel coordinates).
+    blocks = lambda a: a.reshape(3, 4, 4, 4, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(blocks(crop), blocks(full[:12, 8:24]), rtol=0.1, atol=0.01)
+
+
+def test_export_round_trip_through_json(tmp_path):
+    scene = blender_scenes.instances_and_modifiers()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    exported = export.export_scene(depsgraph, 64, 48)
+    a = exported.description
+    # Five linked duplicates share one mesh; the modifier stack is applied (more than a cube's 12 triangles).
+    names = [i.name for i in a.instances]
+    shared = {i.shape for i in a.instances if i.name.startswith("Base")}
+    assert len(shared) == 1 and len([n for n in names if n.startswith("Base")]) == 5
+    smooth = next(a.meshes[i.shape] for i in a.instances if i.name == "Smooth")
+    assert len(smooth.indices) > 200
+    out = str(tmp_path / "scene.json")
+    scene_json.write(a, out)
+    b = scene_json.load(out)
+    from tests.core.test_scene_json import assert_same
+    assert_same(a, b)
+    image, _ = native.render(native.build(b), native.settings_for(b, width=32, height=24, samples=2, device="cpu"))
+    assert image[..., :3].mean() > 0
+
+
+def test_unsupported_node_and_lamp_warn(tmp_path):
+    scene = blender_scenes.world_lit()
+    toon = blender_scenes._material("toon", "BSDF_TOON")
+    bpy.data.objects["Ball"].data.materials[0] = toon
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
+    assert any("material 'toon', node" in w and "not supported" in w for w in exported.warnings)
+    light = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    scene.collection.objects.link(light)
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
+    assert any("light object" in w for w in exported.warnings)
+
+
+def test_bad_scenes_render_with_warnings(tmp_path):
+    scene = blender_scenes.world_lit()
+    # A mesh with no faces, an object with a NaN transform, a missing image, a zero-sized sensor.
+    empty = bpy.data.meshes.new("points")
+    empty.from_pydata([(0, 0, 0), (1, 0, 0)], [], [])
+    scene.collection.objects.link(bpy.data.objects.new("Points", empty))
+    bad = bpy.data.objects.new("Broken", bpy.data.objects["Ball"].data)
+    scene.collection.objects.link(bad)
+    bad.location = (float("nan"), 0, 0)
+    scene.camera.data.sensor_width = 0.0
+    world = blender_scenes._world(scene)
+    tex = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
+    tex.image = bpy.data.images.new("gone", 4, 4, float_buffer=True)
+    tex.image.source = "FILE"
+    tex.image.filepath = str(tmp_path / "missing.hdr")  # as in a .blend whose map was moved away
+    bg = next(n for n in world.node_tree.nodes if n.type == "BACKGROUND")
+    world.node_tree.links.new(tex.outputs["Color"], bg.inputs["Color"])
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
+    text = "\n".join(exported.warnings)
+    assert "'Points'" in text and "no faces" in text
+    assert "'Broken'" in text and "not finite" in text
+    assert "could not be loaded" in text or "could not be read" in text
+    # Blender clamps a 0 mm sensor to 1 mm: a very narrow but valid camera.
+    window = exported.description.camera.window
+    assert all(np.isfinite(window)) and 0 < window[1] - window[0] < 0.05
+    scene.cudapt.samples = 1
+    image = render_to_array(tmp_path, scene)
+    assert np.all(np.isfinite(image))
+
+
+def test_empty_scene_renders_the_world(tmp_path):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y = 16, 16
+    blender_scenes._world(scene, color=(0.25, 0.5, 0.75))
+    blender_scenes._camera(scene, (0, -5, 0))  # Blender itself refuses to render without a camera
+    scene.cudapt.samples = 1
+    image = render_to_array(tmp_path, scene)
+    np.testing.assert_allclose(image.mean(axis=(0, 1)), (0.25, 0.5, 0.75), rtol=1e-4)
+
+
+def test_max_bounces_follows_cycles_until_set():
+    from cudapt.blender import properties
+    scene = bpy.context.scene
+    scene.cycles.max_bounces = 7
+    assert properties.settings_values(scene)["max_depth"] == 9
+    scene.cudapt.max_bounces = 3
+    assert properties.settings_values(scene)["max_depth"] == 5
