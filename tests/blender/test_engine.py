@@ -13,6 +13,7 @@ from tests.blender.conftest import render_to_array
 
 
 def test_register_unregister_leaves_nothing():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
     for _ in range(3):
         cudapt.unregister()
         assert not hasattr(bpy.types.Scene, "cudapt")
