@@ -32,7 +32,8 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m cudapt", description="cudapt path tracer")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("render", help="render a scene file")
-    r.add_argument("scene", help="scene .json (the seed's format or cudapt's)")
+    r.add_argument("scene", help="scene .json (the seed's format or cudapt's), or a .blend (needs bpy)")
+    r.add_argument("--frames", help="frames of a .blend to render, A-B or A; '#' in -o is the frame number")
     r.add_argument("-o", "--output", help="output image (.exr linear; a .png sRGB preview is written beside)")
     r.add_argument("--spp", type=int, dest="samples", help="samples per pixel (alias of --samples)")
     r.add_argument("--depth", type=int, dest="max_depth", help="max path segments (alias of --max-depth)")
@@ -64,31 +65,57 @@ def _progress(start: float, quiet: bool):
     return update
 
 
-def _render(args) -> int:
-    from . import image_io, native, scene_json
-    from .warnings import SceneWarning
-
-    def show(message, category, filename, lineno, file=None, line=None):
-        sys.stderr.write(f"warning: {message}\n")
-    warnings.showwarning = show
-    warnings.simplefilter("always", SceneWarning)
-
-    desc = scene_json.load(args.scene)
+def _overrides(args) -> dict:
     overrides = {s.name: getattr(args, s.name) for s in SETTINGS}
     if args.resolution:
         overrides["width"], overrides["height"] = args.resolution
-    if overrides.get("device") is None:
-        overrides["device"] = "auto"
-    settings = native.settings_for(desc, **overrides)
-    output = args.output or os.path.join(os.getcwd(), desc.settings.get("output", "render") + ".exr")
+    return overrides
+
+
+def _frames(text: str) -> range:
+    try:
+        a, _, b = text.partition("-")
+        start, end = int(a), int(b or a)
+    except ValueError:
+        raise _core.SceneError(f"--frames: expected A-B or A, got '{text}'") from None
+    if end < start:
+        raise _core.SceneError(f"--frames: end {end} is before start {start}")
+    return range(start, end + 1)
+
+
+def _render_blend(args) -> int:
+    from . import native
+    from .settings import make_settings
+    try:
+        from .blender import headless
+    except ImportError as e:
+        raise _core.SceneError(f"{args.scene}: rendering a .blend needs Blender's bpy module ({e})") from None
+    if not os.path.isfile(args.scene):
+        raise _core.SceneError(f"{args.scene}: file not found")
+    scene = headless.open_blend(args.scene)
+    frames = _frames(args.frames) if args.frames else range(scene.frame_current, scene.frame_current + 1)
+    pattern = args.output or os.path.splitext(os.path.abspath(args.scene))[0] + "_####.exr"
+    if len(frames) > 1 and "#" not in pattern:
+        raise _core.SceneError(f"output {pattern}: several frames need '#' in the name for the frame number")
+    for frame in frames:
+        desc, messages, values = headless.export_frame(scene, frame)
+        for m in messages:
+            sys.stderr.write(f"warning: {m}\n")
+        values.update({k: v for k, v in _overrides(args).items() if v is not None})
+        settings = make_settings(values)
+        _render_one(args, native.build(desc), settings, headless.frame_path(pattern, frame))
+    return 0
+
+
+def _render_one(args, native_scene, settings, output) -> None:
+    from . import image_io, native
     ext = os.path.splitext(output)[1].lower()
     if ext not in (".exr", ".png"):
         raise _core.SceneError(f"output {output}: unsupported extension '{ext}' (use .exr or .png)")
     if not os.path.isdir(os.path.dirname(os.path.abspath(output))):
         raise _core.SceneError(f"output {output}: folder does not exist")
-    scene = native.build(desc)
     start = time.perf_counter()
-    image, stats = native.render(scene, settings, _progress(start, args.quiet))
+    image, stats = native.render(native_scene, settings, _progress(start, args.quiet))
     if not args.quiet:
         sys.stderr.write("\n")
     if stats["message"]:
@@ -104,6 +131,29 @@ def _render(args) -> int:
           f"{stats['device']}: {stats['elapsed']:.2f} s, {rate:.2f} Msamples/s, "
           f"{stats['segments_per_second'] / 1e6:.2f} Msegments/s, {stats['dropped_samples']} dropped samples")
     print("wrote " + ", ".join(written))
+
+
+def _render(args) -> int:
+    from . import native, scene_json
+    from .warnings import SceneWarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        sys.stderr.write(f"warning: {message}\n")
+    warnings.showwarning = show
+    warnings.simplefilter("always", SceneWarning)
+
+    if args.scene.lower().endswith(".blend"):
+        return _render_blend(args)
+    desc = scene_json.load(args.scene)
+    overrides = _overrides(args)
+    if overrides.get("device") is None:
+        overrides["device"] = "auto"
+    settings = native.settings_for(desc, **overrides)
+    output = args.output or os.path.join(os.getcwd(), desc.settings.get("output", "render") + ".exr")
+    ext = os.path.splitext(output)[1].lower()
+    if ext not in (".exr", ".png"):
+        raise _core.SceneError(f"output {output}: unsupported extension '{ext}' (use .exr or .png)")
+    _render_one(args, native.build(desc), settings, output)
     return 0
 
 
