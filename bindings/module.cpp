@@ -110,6 +110,29 @@ py::dict bvh_dict(const BvhStatistics& s) {
   return d;
 }
 
+Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
+                       py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
+                       float transmission, bool one_sided_emission) {
+  Material mat{};
+  mat.kind = material_kind_from(kind);
+  mat.base_color = to_vec3(base_color, "material '" + name + "': base_color");
+  mat.specular_color = to_vec3(specular_color, "material '" + name + "': specular_color");
+  mat.emission = to_vec3(emission, "material '" + name + "': emission");
+  mat.ior = ior;
+  mat.roughness = roughness;
+  mat.metallic = metallic;
+  mat.transmission = transmission;
+  mat.flags = one_sided_emission ? kMaterialOneSidedEmission : 0u;
+  mat.base_color_texture = kNoTexture;
+  return mat;
+}
+
+#define MATERIAL_ARGS                                                                                      \
+  py::arg("name"), py::arg("kind"), py::arg("base_color") = std::vector<double>{0.8, 0.8, 0.8},            \
+      py::arg("specular_color") = std::vector<double>{1, 1, 1},                                            \
+      py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f, py::arg("roughness") = 0.0f, \
+      py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f, py::arg("one_sided_emission") = false
+
 py::array_t<float> rgba_array(std::vector<float>&& data, uint32_t w, uint32_t h) {
   auto* heap = new std::vector<float>(std::move(data));
   py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<float>*>(p); });
@@ -204,24 +227,17 @@ PYBIND11_MODULE(_core, m) {
       .def("add_material", [](Scene& s, const std::string& name, const std::string& kind, py::handle base_color,
                               py::handle specular_color, py::handle emission, float ior, float roughness,
                               float metallic, float transmission, bool one_sided_emission) {
-             Material mat{};
-             mat.kind = material_kind_from(kind);
-             mat.base_color = to_vec3(base_color, "material '" + name + "': base_color");
-             mat.specular_color = to_vec3(specular_color, "material '" + name + "': specular_color");
-             mat.emission = to_vec3(emission, "material '" + name + "': emission");
-             mat.ior = ior;
-             mat.roughness = roughness;
-             mat.metallic = metallic;
-             mat.transmission = transmission;
-             mat.flags = one_sided_emission ? kMaterialOneSidedEmission : 0u;
-             mat.base_color_texture = kNoTexture;
-             return s.add_material(name, mat);
+             return s.add_material(name, make_material(name, kind, base_color, specular_color, emission, ior,
+                                                       roughness, metallic, transmission, one_sided_emission));
            },
-           py::arg("name"), py::arg("kind"), py::arg("base_color") = std::vector<double>{0.8, 0.8, 0.8},
-           py::arg("specular_color") = std::vector<double>{1, 1, 1},
-           py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f,
-           py::arg("roughness") = 0.0f, py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f,
-           py::arg("one_sided_emission") = false)
+           MATERIAL_ARGS)
+      .def("set_material", [](Scene& s, uint32_t index, const std::string& name, const std::string& kind,
+                              py::handle base_color, py::handle specular_color, py::handle emission, float ior,
+                              float roughness, float metallic, float transmission, bool one_sided_emission) {
+             s.set_material(index, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
+                                                 metallic, transmission, one_sided_emission));
+           },
+           py::arg("index"), MATERIAL_ARGS, "Replaces material `index` (geometry and BVHs are untouched).")
       .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,
                               const std::vector<uint32_t>& materials, uint32_t mesh) {
              Matrix4d m = to_matrix(to_world, "instance '" + name + "': to_world");
@@ -298,6 +314,7 @@ PYBIND11_MODULE(_core, m) {
         d["top_level_builds"] = s.build_counters().top_level_builds;
         return d;
       }, "Build statistics of every mesh BVH and of the top level (rebuilt first if stale).")
+      .def_property_readonly("instance_count", &Scene::instance_count)
       .def_property_readonly("render_origin", [](const Scene& s) {
         glm::dvec3 o = s.render_origin();
         return py::make_tuple(o.x, o.y, o.z);

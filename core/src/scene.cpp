@@ -114,6 +114,20 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
 
 uint32_t Scene::add_material(const std::string& name, const Material& m) {
   check_not_rendering("add a material");
+  validate_material(name, m);
+  materials_.push_back(m);
+  material_names_.push_back(name);
+  return uint32_t(materials_.size() - 1);
+}
+
+void Scene::set_material(uint32_t index, const Material& m) {
+  check_not_rendering("change a material");
+  if (index >= materials_.size()) throw SceneError("material index " + std::to_string(index) + " out of range");
+  validate_material(material_names_[index], m);
+  materials_[index] = m;
+}
+
+void Scene::validate_material(const std::string& name, const Material& m) const {
   auto check_color = [&](const char* field, vec3 c) {
     if (!is_finite(c) || c.x < 0.0f || c.y < 0.0f || c.z < 0.0f)
       throw SceneError("material '" + name + "': " + field + " must be finite and >= 0, got " +
@@ -126,9 +140,6 @@ uint32_t Scene::add_material(const std::string& name, const Material& m) {
     throw SceneError("material '" + name + "': ior must be a finite number > 0, got " + std::to_string(m.ior));
   if (uint32_t(m.kind) >= kMaterialKindCount)
     throw SceneError("material '" + name + "': unknown kind " + std::to_string(uint32_t(m.kind)));
-  materials_.push_back(m);
-  material_names_.push_back(name);
-  return uint32_t(materials_.size() - 1);
 }
 
 uint32_t Scene::add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,

@@ -78,11 +78,14 @@ class Scene {
                     const int32_t* indices, size_t triangle_count, const float* corner_normals,
                     const int32_t* material_ids);
   uint32_t add_material(const std::string& name, const Material& m);
+  // Replaces material i: a material edit never touches geometry or BVHs.
+  void set_material(uint32_t index, const Material& m);
   uint32_t add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
                         const std::vector<uint32_t>& materials);
   void set_instance_transform(uint32_t instance, const Matrix4d& to_world);
   void set_camera(const CameraData& camera);
   void set_world(const WorldData& world);
+  uint32_t instance_count() const { return uint32_t(instances_.size()); }
 
   // Rebuilds what changed (the top level only) and returns the view backends render from.
   const SceneView& prepare();
@@ -108,6 +111,7 @@ class Scene {
  private:
   void check_not_rendering(const char* what) const;
   void check_transform(const std::string& name, const Matrix4d& m) const;
+  void validate_material(const std::string& name, const Material& m) const;
 
   std::vector<MeshData> meshes_;
   std::vector<InstanceData> instances_;

@@ -16,6 +16,7 @@ from . import camera, materials, meshes, world
 class Export:
     description: SceneDescription
     warnings: list = field(default_factory=list)
+    mesh_keys: dict = field(default_factory=dict)  # evaluated source -> index into description.meshes
 
 
 class Warnings:
@@ -29,7 +30,9 @@ class Warnings:
             self.messages.append(message)
 
 
-def export_scene(depsgraph, width: int, height: int, border=None) -> Export:
+def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export | None = None) -> Export:
+    """reuse: an earlier export of the same depsgraph whose meshes are still valid (no geometry change),
+    so a transform or material edit converts no mesh again."""
     warn = Warnings()
     scene = depsgraph.scene
     desc = SceneDescription()
@@ -64,6 +67,9 @@ def export_scene(depsgraph, width: int, height: int, border=None) -> Export:
             key = ("data", original.data.name)
         else:
             key = ("object", obj.name)
+        if key not in mesh_index and reuse is not None and key in reuse.mesh_keys:
+            mesh_index[key] = len(desc.meshes)
+            desc.meshes.append(reuse.description.meshes[reuse.mesh_keys[key]])
         if key not in mesh_index:
             mesh = meshes.convert(obj, warn)
             mesh_index[key] = len(desc.meshes) if mesh is not None else None
@@ -82,4 +88,4 @@ def export_scene(depsgraph, width: int, height: int, border=None) -> Export:
              "use emissive materials or the world")
     desc.camera = camera.convert(scene, width, height, border, warn)
     desc.world = world.convert(scene.world, warn)
-    return Export(desc, warn.messages)
+    return Export(desc, warn.messages, {k: v for k, v in mesh_index.items() if v is not None})

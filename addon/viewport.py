@@ -1,0 +1,117 @@
+"""The viewport's progressive preview, without bpy: a session owns the native scene and a renderer,
+restarts the render when something changes, and refines from coarse to fine (a resolution divider
+first, then full resolution up to the sample count). The Blender engine drives it from view_update and
+view_draw; tests drive it directly."""
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core, native
+from .scene import Camera, SceneDescription
+from .settings import make_settings
+
+DIVIDERS = (4, 1)  # coarse stage first: 1/16 of the pixels at 1 spp
+COARSE_SAMPLES = 1
+
+
+class ViewportSession:
+    def __init__(self, desc: SceneDescription, values: dict, width: int, height: int):
+        self.values = dict(values)
+        self.width, self.height = width, height
+        self.desc = desc
+        self.scene = native.build(desc)
+        self.renderer = _core.Renderer()
+        self.stage = 0
+        self.restarts = 0
+        self.image = np.zeros((height, width, 4), np.float32)
+        self.samples_shown = 0
+        self.divider_shown = 0  # resolution divider of the picture in self.image
+        self.restart()
+
+    # -- changes: each stops the render, applies the change, and starts again from the coarse stage.
+    def resize(self, width: int, height: int) -> None:
+        if (width, height) != (self.width, self.height):
+            self.width, self.height = width, height
+            self.image = np.zeros((height, width, 4), np.float32)
+            self.restart()
+
+    def set_camera(self, camera: Camera) -> None:
+        """A view change: the top-level BVH is rebuilt at most (the render origin moves), meshes never."""
+        self._stop()
+        self.desc.camera = camera
+        cam = camera
+        self.scene.set_camera(np.asarray(cam.to_world, np.float64), list(cam.window), cam.lens_radius,
+                              cam.focus_distance, cam.clip[0], cam.clip[1])
+        self.restart()
+
+    def set_transforms(self, transforms: list) -> None:
+        self._stop()
+        for i, m in enumerate(transforms):
+            self.scene.set_instance_transform(i, np.asarray(m, np.float64))
+        self.restart()
+
+    def set_materials(self, materials: list) -> None:
+        self._stop()
+        for i, m in enumerate(materials):
+            self.scene.set_material(i, m.name, m.kind, base_color=m.base_color, specular_color=m.specular_color,
+                                    emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
+                                    transmission=m.transmission, one_sided_emission=m.one_sided)
+        self.restart()
+
+    def set_world(self, world) -> None:
+        self._stop()
+        self.scene.set_world(world.color, world.strength, world.image, np.asarray(world.rotation, np.float64))
+        self.restart()
+
+    def replace_scene(self, desc: SceneDescription) -> None:
+        """Geometry changed: a new native scene (mesh BVHs rebuilt)."""
+        self._stop()
+        self.desc = desc
+        self.scene = native.build(desc)
+        self.restart()
+
+    # -- rendering
+    def restart(self) -> None:
+        self._stop()
+        self.stage = 0
+        self.restarts += 1
+        self._start_stage()
+
+    def _start_stage(self) -> None:
+        divider = DIVIDERS[self.stage]
+        samples = COARSE_SAMPLES if self.stage < len(DIVIDERS) - 1 else self.values.get("samples", 32)
+        settings = make_settings(self.values, width=max(1, self.width // divider),
+                                 height=max(1, self.height // divider), samples=samples, progressive=True)
+        self.renderer.start(self.scene, settings)
+
+    def _stop(self) -> None:
+        if self.renderer.running:
+            self.renderer.cancel()
+        self.renderer.wait()
+
+    def update(self, timeout_s: float = 0.0) -> bool:
+        """Takes the newest pass into self.image; returns True when the picture changed."""
+        updates = self.renderer.poll(timeout_s)
+        changed = False
+        if updates:
+            _, _, w, h, rgba, spp = updates[-1]
+            divider = DIVIDERS[self.stage]
+            if divider > 1:  # coarse stage: each pixel stands for a divider x divider block
+                rgba = np.repeat(np.repeat(rgba, divider, axis=0), divider, axis=1)
+            hh, ww = min(self.height, rgba.shape[0]), min(self.width, rgba.shape[1])
+            self.image[:hh, :ww] = rgba[:hh, :ww]
+            self.samples_shown = spp
+            self.divider_shown = divider
+            changed = True
+        if not self.renderer.running and self.stage < len(DIVIDERS) - 1:
+            self.renderer.wait()
+            self.stage += 1
+            self._start_stage()
+        return changed
+
+    @property
+    def done(self) -> bool:
+        return self.stage == len(DIVIDERS) - 1 and not self.renderer.running
+
+    def close(self) -> None:
+        self._stop()

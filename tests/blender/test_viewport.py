@@ -1,0 +1,101 @@
+"""The viewport: depsgraph updates restart the preview without re-converting meshes, and the drawing
+code puts the pixels on screen (tested offscreen: the gpu module works after a Workbench render)."""
+import time
+
+import bpy
+import numpy as np
+import pytest
+
+import blender_scenes
+from cudapt.blender.engine import ViewportSync, classify_updates
+
+
+class Update:
+    def __init__(self, id, geometry=False, transform=False, shading=False):
+        self.id, self.is_updated_geometry = id, geometry
+        self.is_updated_transform, self.is_updated_shading = transform, shading
+
+
+class Depsgraph:
+    """The real evaluated depsgraph, with the update list a depsgraph handler would see."""
+
+    def __init__(self, updates):
+        self._real = bpy.context.evaluated_depsgraph_get()
+        self.updates = updates
+
+    def __getattr__(self, name):
+        return getattr(self._real, name)
+
+
+def settle(viewport, limit_s=60):
+    deadline = time.time() + limit_s
+    while not viewport.done and time.time() < deadline:
+        viewport.update(0.05)
+    viewport.update(0.0)
+
+
+def test_updates_are_classified():
+    blender_scenes.world_lit()
+    ball = bpy.data.objects["Ball"]
+    assert classify_updates(Depsgraph([Update(ball, transform=True)])) == {"transform"}
+    assert classify_updates(Depsgraph([Update(ball.data, geometry=True)])) == {"geometry"}
+    assert classify_updates(Depsgraph([Update(bpy.data.materials["clay"])])) == {"material"}
+    assert classify_updates(Depsgraph([Update(bpy.context.scene.world)])) == {"world"}
+
+
+def test_edits_restart_without_reconverting_meshes(monkeypatch):
+    scene = blender_scenes.world_lit()
+    scene.cudapt.viewport_samples = 2
+    scene.cudapt.device = "CPU"
+    reports = []
+    sync = ViewportSync(lambda kind, message: reports.append(message))
+    sync.update(Depsgraph([]), 32, 24)
+    view = sync.draw_state(32, 24, sync.viewport.desc.camera)
+    settle(view)
+    first = view.image.copy()
+    converted = []
+    import cudapt.blender.export.meshes as meshes
+    original = meshes.convert
+    monkeypatch.setattr(meshes, "convert", lambda obj, warn: converted.append(obj.name) or original(obj, warn))
+    ball = bpy.data.objects["Ball"]
+    ball.location.x += 1.0
+    bpy.context.view_layer.update()
+    restarts = view.restarts
+    sync.update(Depsgraph([Update(ball, transform=True)]), 32, 24)
+    assert converted == [] and view.restarts == restarts + 1
+    bpy.data.materials["clay"].node_tree.nodes["Diffuse BSDF"].inputs["Color"].default_value = (0.1, 0.9, 0.1, 1)
+    sync.update(Depsgraph([Update(bpy.data.materials["clay"])]), 32, 24)
+    assert converted == []
+    settle(view)
+    assert not np.array_equal(first, view.image)
+    assert view.scene.bvh_statistics()["mesh_bvh_builds"] == 2  # the ball and the floor, built once
+    sync.update(Depsgraph([Update(ball.data, geometry=True)]), 32, 24)
+    assert "Ball" in converted
+    sync.close()
+
+
+def test_draw_image_offscreen():
+    scene = blender_scenes.world_lit()
+    scene.render.engine = "BLENDER_WORKBENCH"
+    bpy.ops.render.render()  # creates the GPU context the gpu module needs in background mode
+    import gpu
+    from mathutils import Matrix
+
+    from cudapt.blender.viewport_draw import draw_image
+    image = np.zeros((8, 16, 4), np.float32)
+    image[:4, :, 0] = 1.0  # top half red
+    image[4:, :, 2] = 0.5  # bottom half blue
+    image[..., 3] = 1.0
+    offscreen = gpu.types.GPUOffScreen(16, 8)
+    with offscreen.bind():
+        framebuffer = gpu.state.active_framebuffer_get()
+        framebuffer.clear(color=(0.0, 0.0, 0.0, 0.0))
+        with gpu.matrix.push_pop():
+            # draw_texture_2d works in pixels: map the 16 x 8 pixel square onto clip space.
+            gpu.matrix.load_matrix(Matrix.Identity(4))
+            gpu.matrix.load_projection_matrix(Matrix.Translation((-1, -1, 0)) @ Matrix.Diagonal((2 / 16, 2 / 8, 1, 1)))
+            draw_image(image)
+        pixels = np.array(framebuffer.read_color(0, 0, 16, 8, 4, 0, "FLOAT").to_list(), dtype=np.float32)
+    offscreen.free()
+    # GL rows are bottom-up: the top of our image is the last row read.
+    np.testing.assert_allclose(pixels[::-1], image, atol=2e-3)
