@@ -11,7 +11,9 @@ namespace cudapt {
 CUDAPT_HD inline vec3 environment_texel(const EnvironmentView& env, int x, int y) {
 #if defined(__CUDA_ARCH__)
   if (env.texture != 0) {
-    float4 t = tex2D<float4>(cudaTextureObject_t(env.texture), float(x) + 0.5f, float(y) + 0.5f);
+    // Normalised coordinates (the texture wraps in u): the centre of texel (x, y).
+    float4 t = tex2D<float4>(cudaTextureObject_t(env.texture), (float(x) + 0.5f) / float(env.width),
+                             (float(y) + 0.5f) / float(env.height));
     return vec3(t.x, t.y, t.z);
   }
 #endif
