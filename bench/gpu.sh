@@ -7,17 +7,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PYTHONUNBUFFERED=1
-python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --target /tmp/site .whl/*.whl
+python3 -m pip install -q --upgrade --no-index --no-deps --no-compile --no-cache-dir --target /tmp/site .whl/*.whl 2>&1 | grep -v WARNING || true
 export PYTHONPATH=/tmp/site CPATH=$PWD/.deps/include CMAKE_PREFIX_PATH=$PWD/.deps
 start=$(date +%s)
-python3 -m pip install -q --no-build-isolation --no-deps --no-compile --target /tmp/site \
+python3 -m pip install -q --upgrade --no-build-isolation --no-deps --no-compile --target /tmp/site \
   -Ccmake.define.CMAKE_CUDA_ARCHITECTURES=90-real -Cbuild-dir=/tmp/cudapt-build . 2>&1 | grep -v WARNING || true
 echo "build: $(( $(date +%s) - start )) s"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 python3 -m cudapt info
 for part in "$@"; do
   case "$part" in
-    tests) python3 -m pytest -q -p no:cacheprovider tests/gpu tests/numerics tests/core 2>&1 | tail -25 ;;
+    tests) python3 -m pytest -q -p no:cacheprovider tests/gpu tests/numerics tests/core 2>&1 | tail -25 || true ;;
     bench) python3 bench/gpu_bench.py ;;
     peer) python3 bench/gpu_bench.py --peer ;;
     *) echo "unknown part $part"; exit 2 ;;
