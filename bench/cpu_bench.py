@@ -21,6 +21,9 @@ import cudapt
 from cudapt import _core, native, scene_json
 from cudapt.image_io import read_image
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from meshes import heightfield, soup  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENES = os.path.join(ROOT, "scenes")
 PEER = os.path.join(ROOT, "..", "shared", "tools", "mitsuba_cornell.py")
@@ -52,20 +55,8 @@ def rel_mse(image, reference):
     return float(np.mean((image - reference) ** 2 / (reference ** 2 + 1e-2)))
 
 
-def bvh_build(kind, n_side=1000):
-    rng = np.random.default_rng(0)
-    if kind == "heightfield":  # 2M triangles
-        x, y = np.meshgrid(np.linspace(-1, 1, n_side), np.linspace(-1, 1, n_side))
-        z = 0.08 * np.sin(23 * x) * np.cos(19 * y) + 0.02 * rng.standard_normal(x.shape)
-        pos = np.stack([x, y, z], -1).reshape(-1, 3).astype(np.float32)
-        i = np.arange(n_side * n_side).reshape(n_side, n_side)[:-1, :-1].ravel()
-        idx = np.concatenate([np.stack([i, i + 1, i + n_side], 1), np.stack([i + 1, i + n_side + 1, i + n_side], 1)])
-    else:  # 1M-triangle soup
-        n = 1_000_000
-        centres = rng.uniform(-1, 1, (n, 1, 3))
-        pos = (centres + rng.normal(0, 0.03, (n, 3, 3))).reshape(-1, 3).astype(np.float32)
-        idx = np.arange(3 * n).reshape(-1, 3)
-    idx = idx.astype(np.int32)
+def bvh_build(kind):
+    pos, idx = heightfield() if kind == "heightfield" else soup()
     scene = _core.Scene()
     scene.add_material("m", "diffuse")
     t0 = time.perf_counter()

@@ -20,6 +20,7 @@ for part in "$@"; do
     tests) python3 -m pytest -q -p no:cacheprovider tests/gpu tests/numerics tests/core 2>&1 | tail -25 || true ;;
     bench) python3 bench/gpu_bench.py ;;
     peer) python3 bench/gpu_bench.py --peer ;;
+    traversal) python3 bench/traversal_bench.py ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
 done

@@ -8,6 +8,7 @@
 #include <cudapt/camera.h>
 #include <cudapt/traversal.h>
 
+#include "cuda/cuda_backend.h"
 #include "cuda/cuda_device.h"
 #include "errors.h"
 #include "renderer.h"
@@ -179,6 +180,36 @@ PYBIND11_MODULE(_core, m) {
     bool ok = cuda_available(why);
     return py::make_tuple(ok, why);
   }, "(available, reason it is not)");
+
+  m.def("cuda_trace_rays", [](Scene& scene, py::handle origins, py::handle directions, py::handle tmax, bool any_hit,
+                              int repeats) {
+    auto o = checked_array<double>(origins, "cuda_trace_rays: origins", {-1, 3});
+    py::ssize_t n = o.shape(0);
+    auto d = checked_array<float>(directions, "cuda_trace_rays: directions", {n, 3});
+    auto tm = checked_array<float>(tmax, "cuda_trace_rays: tmax", {n});
+    scene.prepare();
+    glm::dvec3 origin = scene.render_origin();
+    std::vector<Ray> rays(static_cast<size_t>(n));
+    const double* op = o.data();
+    const float* dp = d.data();
+    for (py::ssize_t k = 0; k < n; ++k) {
+      rays[k].origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y), float(op[3 * k + 2] - origin.z));
+      rays[k].direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
+      rays[k].tmax = tm.data()[k];
+      rays[k].pad = 0.0f;
+    }
+    std::vector<float> t;
+    TraceTiming timing;
+    {
+      py::gil_scoped_release release;
+      timing = cuda_trace_rays(scene, rays, any_hit, repeats, t);
+    }
+    py::array_t<float> t_out(n);
+    std::copy(t.begin(), t.end(), t_out.mutable_data());
+    return py::make_tuple(timing.seconds, timing.hits, t_out);
+  }, py::arg("scene"), py::arg("origins"), py::arg("directions"), py::arg("tmax"), py::arg("any_hit") = false,
+     py::arg("repeats") = 10,
+     "Traversal micro-benchmark on CUDA device 0: (median seconds per launch, hits, t per ray).");
 
   py::class_<RenderSettings>(m, "RenderSettings", "Every speed/accuracy switch (see the README's table).")
       .def(py::init<>())

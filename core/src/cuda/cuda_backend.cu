@@ -15,6 +15,7 @@
 #include "../scene.h"
 #include "cuda_backend.h"
 #include "cuda_check.h"
+#include "cuda_device.h"
 #include "device_buffer.h"
 
 namespace cudapt {
@@ -137,6 +138,15 @@ void dispatch_shade(uint32_t f, Launch&& launch) {
   }
 }
 
+template <bool AnyHit>
+__global__ void trace_kernel(SceneView scene, uint32_t n, const Ray* rays, float* t_out) {
+  uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  Hit hit;
+  bool found = trace<AnyHit>(scene, rays[i], hit);
+  t_out[i] = found ? (AnyHit ? 0.0f : hit.t) : kInfinity;
+}
+
 struct IsAlive {
   const uint32_t* alive;
   __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
@@ -192,6 +202,41 @@ class CudaBackend : public Backend {
     view_.environment.pixels = nullptr;
     view_.environment.texture = 0;
     if (host.has_environment_map) upload_environment(host.environment);
+  }
+
+  // Traversal alone, for the micro-benchmark: rays in render space, timed with events over repeats.
+  TraceTiming trace_rays(const std::vector<Ray>& rays, bool any_hit, int repeats, std::vector<float>& t) {
+    CUDAPT_CUDA(cudaSetDevice(device_));
+    DeviceBuffer<Ray> d_rays;
+    d_rays.upload(rays);
+    DeviceBuffer<float> d_t(rays.size());
+    cudaEvent_t start, stop;
+    CUDAPT_CUDA(cudaEventCreate(&start));
+    CUDAPT_CUDA(cudaEventCreate(&stop));
+    uint32_t n = uint32_t(rays.size());
+    auto launch = [&] {
+      if (any_hit) trace_kernel<true><<<blocks_for(n), kBlock>>>(view_, n, d_rays.data(), d_t.data());
+      else trace_kernel<false><<<blocks_for(n), kBlock>>>(view_, n, d_rays.data(), d_t.data());
+      CUDAPT_CUDA_LAUNCH("trace_kernel");
+    };
+    launch();  // warm-up
+    std::vector<float> times;
+    for (int r = 0; r < repeats; ++r) {
+      CUDAPT_CUDA(cudaEventRecord(start));
+      launch();
+      CUDAPT_CUDA(cudaEventRecord(stop));
+      CUDAPT_CUDA(cudaEventSynchronize(stop));
+      float ms = 0;
+      CUDAPT_CUDA(cudaEventElapsedTime(&ms, start, stop));
+      times.push_back(ms);
+    }
+    cudaEventDestroy(start);
+    cudaEventDestroy(stop);
+    std::sort(times.begin(), times.end());
+    d_t.download(t);
+    uint64_t hits = 0;
+    for (float v : t) hits += v < kInfinity;
+    return TraceTiming{times[times.size() / 2] * 1e-3, hits};
   }
 
   void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
@@ -364,5 +409,15 @@ class CudaBackend : public Backend {
 }  // namespace
 
 std::unique_ptr<Backend> make_cuda_backend(int device) { return std::make_unique<CudaBackend>(device); }
+
+TraceTiming cuda_trace_rays(Scene& scene, const std::vector<Ray>& rays, bool any_hit, int repeats,
+                            std::vector<float>& t) {
+  std::string why;
+  if (!cuda_available(why)) throw DeviceError("cuda: " + why);
+  const SceneView& view = scene.prepare();
+  CudaBackend backend(0);
+  backend.upload(scene, view);
+  return backend.trace_rays(rays, any_hit, repeats, t);
+}
 
 }  // namespace cudapt

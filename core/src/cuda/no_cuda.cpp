@@ -14,6 +14,10 @@ bool cuda_available(std::string& why) {
 
 std::vector<CudaDeviceInfo> cuda_devices() { return {}; }
 
+TraceTiming cuda_trace_rays(Scene&, const std::vector<Ray>&, bool, int, std::vector<float>&) {
+  throw DeviceError("this build has no CUDA backend (nvcc was not found when it was compiled)");
+}
+
 std::unique_ptr<Backend> make_cuda_backend(int) {
   throw DeviceError("this build has no CUDA backend (nvcc was not found when it was compiled)");
 }
