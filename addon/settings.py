@@ -32,6 +32,7 @@ SETTINGS = [
     Setting("rr_survival", float, "survival probability cap: p = min(rr_survival, max throughput)"),
     Setting("fresnel", ("exact", "schlick"), "dielectric Fresnel: exact equations or Schlick's approximation"),
     Setting("stream_compaction", bool, "CUDA: remove finished paths between bounces"),
+    Setting("compaction_threshold", float, "CUDA: compact when fewer than this fraction of paths trace (1: every bounce)"),
     Setting("sort_by_material", bool, "CUDA: sort paths by material before shading"),
     Setting("kernel_specialization", bool, "CUDA: kernels compiled for the scene's features only (off: generic)"),
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),

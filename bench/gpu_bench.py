@@ -16,6 +16,7 @@ SCENES = os.path.join(ROOT, "scenes")
 SWITCHES = {
     "default": {},
     "no compaction": {"stream_compaction": False},
+    "compact every bounce": {"compaction_threshold": 1.0},
     "sort by material": {"sort_by_material": True},
     "no roulette": {"russian_roulette": False},
     "generic kernels": {"kernel_specialization": False},

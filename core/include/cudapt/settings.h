@@ -22,6 +22,7 @@ struct RenderSettings {
   FresnelModel fresnel = FresnelModel::kExact;
   // Wavefront (CUDA) scheduling switches; the CPU's per-path loop has no use for them.
   bool stream_compaction = true;
+  float compaction_threshold = 0.5f;  // compact once fewer than this fraction of the slots still trace
   bool sort_by_material = false;
   bool kernel_specialization = true;  // compile paths only for the scene's features (off: generic kernels)
   // Output: progressive passes of the whole frame, or finished tiles.

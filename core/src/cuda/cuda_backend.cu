@@ -340,7 +340,6 @@ class CudaBackend : public Backend {
     });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
     uint32_t count = uint32_t(n);
-    if (settings.stream_compaction) count = compact(count);
     for (uint32_t bounce = 0; bounce < settings.max_depth && count > 0 && !cancel; ++bounce) {
       segments_.zero();
       dispatch_intersect(f, [&](auto F) {
@@ -362,7 +361,9 @@ class CudaBackend : public Backend {
       CUDAPT_CUDA(cudaMemcpy(&traced, segments_.data(), sizeof traced, cudaMemcpyDeviceToHost));
       counters.segments += traced;
       if (traced == 0) break;
-      if (settings.stream_compaction) count = compact(count);
+      // Compaction costs a partition and a host sync: worth it only once many slots are idle.
+      if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(count))
+        count = compact(count);
     }
     accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(pixel_count, sample_count, pixels, paths_.data(),
                                                            film_width_, sums_.data(), counts_.data(), dropped_.data());

@@ -1,0 +1,91 @@
+"""Blender depsgraph -> SceneDescription, all through numpy (foreach_get): meshes with modifiers
+applied, instances shared, materials mapped onto the core's models, camera, world. Problems are
+collected as warnings (object, material, node named once each), never raised, unless nothing sensible
+can be rendered."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...scene import Instance, Material, SceneDescription
+from . import camera, materials, meshes, world
+
+
+@dataclass
+class Export:
+    description: SceneDescription
+    warnings: list = field(default_factory=list)
+    mesh_keys: dict = field(default_factory=dict)  # evaluated source -> index into description.meshes
+
+
+class Warnings:
+    def __init__(self):
+        self.messages: list[str] = []
+        self._seen: set = set()
+
+    def __call__(self, message: str) -> None:
+        if message not in self._seen:
+            self._seen.add(message)
+            self.messages.append(message)
+
+
+def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export | None = None) -> Export:
+    """reuse: an earlier export of the same depsgraph whose meshes are still valid (no geometry change),
+    so a transform or material edit converts no mesh again."""
+    warn = Warnings()
+    scene = depsgraph.scene
+    desc = SceneDescription()
+    material_index: dict = {}
+    mesh_index: dict = {}
+
+    def material_slot(mat) -> int:
+        key = mat.name if mat is not None else None
+        if key not in material_index:
+            material_index[key] = len(desc.materials)
+            desc.materials.append(materials.convert(mat, warn))
+        return material_index[key]
+
+    lights = 0
+    for inst in depsgraph.object_instances:
+        obj = inst.object
+        if obj.type == "LIGHT":
+            lights += 1
+            continue
+        if obj.type not in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
+            continue
+        matrix = np.array(inst.matrix_world, dtype=np.float64)
+        if not np.all(np.isfinite(matrix)):
+            warn(f"object '{obj.name}': transform is not finite; skipped")
+            continue
+        if abs(np.linalg.det(matrix[:3, :3])) < 1e-300:
+            continue  # scaled to nothing: not rendered
+        # One mesh per evaluated source: instances of an object share it, and so do objects without
+        # modifiers that link the same mesh datablock (linked duplicates); modifiers make it the object's own.
+        original = obj.original
+        if not inst.is_instance and not original.modifiers and original.data is not None:
+            key = ("data", original.data.name)
+        else:
+            key = ("object", obj.name)
+        if key not in mesh_index and reuse is not None and key in reuse.mesh_keys:
+            mesh_index[key] = len(desc.meshes)
+            desc.meshes.append(reuse.description.meshes[reuse.mesh_keys[key]])
+        if key not in mesh_index:
+            mesh = meshes.convert(obj, warn)
+            mesh_index[key] = len(desc.meshes) if mesh is not None else None
+            if mesh is not None:
+                desc.meshes.append(mesh)
+        m = mesh_index[key]
+        if m is None:
+            continue
+        slots = [material_slot(s.material) for s in obj.material_slots] or [material_slot(None)]
+        mesh = desc.meshes[m]
+        if mesh.material_ids is not None and mesh.material_ids.max() >= len(slots):
+            mesh.material_ids = np.minimum(mesh.material_ids, len(slots) - 1)
+        desc.instances.append(Instance(name=obj.name, shape=m, to_world=matrix, materials=slots))
+    if lights:
+        warn(f"{lights} light object(s) not rendered: lamps come with next-event estimation (not yet supported); "
+             "use emissive materials or the world")
+    desc.camera = camera.convert(scene, width, height, border, warn)
+    desc.world = world.convert(scene.world, warn)
+    return Export(desc, warn.messages, {k: v for k, v in mesh_index.items() if v is not None})

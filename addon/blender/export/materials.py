@@ -1,0 +1,107 @@
+"""Blender materials onto the core's models (diffuse, mirror, dielectric, emission). The node tree is
+followed from the Material Output's Surface input; what the core cannot model yet is approximated by its
+closest model and named once in a warning (material, node), never dropped and never an error."""
+from __future__ import annotations
+
+from ...scene import Material
+
+
+def _input(node, *names, default=None):
+    for n in names:
+        sock = node.inputs.get(n)
+        if sock is not None:
+            if sock.is_linked:
+                return sock, True
+            return sock.default_value, False
+    return default, False
+
+
+def _color(value):
+    return tuple(float(c) for c in list(value)[:3])
+
+
+def _value(node, warn, where, *names, default=0.0):
+    v, linked = _input(node, *names, default=default)
+    if linked:
+        warn(f"{where}: input '{names[0]}' is driven by a texture or node link, not supported yet; "
+             f"its default value is used")
+        v = v.default_value if hasattr(v, "default_value") else default
+    return v
+
+
+def _principled(node, m: Material, warn, where) -> Material:
+    base = _color(_value(node, warn, where, "Base Color", default=(0.8, 0.8, 0.8, 1)))
+    metallic = float(_value(node, warn, where, "Metallic", default=0.0))
+    roughness = float(_value(node, warn, where, "Roughness", default=0.5))
+    ior = float(_value(node, warn, where, "IOR", default=1.5))
+    transmission = float(_value(node, warn, where, "Transmission Weight", "Transmission", default=0.0))
+    emission = _color(_value(node, warn, where, "Emission Color", "Emission", default=(0, 0, 0, 1)))
+    strength = float(_value(node, warn, where, "Emission Strength", default=1.0))
+    m.base_color, m.metallic, m.roughness, m.ior, m.transmission = base, metallic, roughness, ior, transmission
+    m.emission = tuple(c * strength for c in emission)
+    if transmission >= 0.5:
+        m.kind, m.specular_color = "dielectric", (1.0, 1.0, 1.0)
+    elif metallic >= 0.5:
+        m.kind, m.specular_color = "mirror", base
+    else:
+        m.kind = "diffuse"
+    if m.kind != "diffuse" and roughness > 0.05:
+        warn(f"{where}: roughness {roughness:.2f} is not modelled yet (GGX comes with the lighting work); "
+             "rendered smooth")
+    if m.kind == "diffuse" and (0.0 < metallic < 0.5 or 0.0 < transmission < 0.5):
+        warn(f"{where}: partial metallic/transmission approximated as diffuse")
+    return m
+
+
+def _shader(node, m: Material, warn, where, depth=0) -> Material:
+    where_node = f"{where}, node '{node.name}'"
+    t = node.type
+    if t == "BSDF_PRINCIPLED":
+        return _principled(node, m, warn, where_node)
+    if t == "BSDF_DIFFUSE":
+        m.kind, m.base_color = "diffuse", _color(_value(node, warn, where_node, "Color", default=(0.8, 0.8, 0.8, 1)))
+        return m
+    if t in ("BSDF_GLOSSY", "BSDF_ANISOTROPIC"):
+        m.kind = "mirror"
+        m.specular_color = m.base_color = _color(_value(node, warn, where_node, "Color", default=(0.8, 0.8, 0.8, 1)))
+        if float(_value(node, warn, where_node, "Roughness", default=0.5)) > 0.05:
+            warn(f"{where_node}: glossy roughness is not modelled yet; rendered as a mirror")
+        return m
+    if t in ("BSDF_GLASS", "BSDF_REFRACTION"):
+        m.kind, m.specular_color = "dielectric", (1.0, 1.0, 1.0)
+        m.base_color = _color(_value(node, warn, where_node, "Color", default=(1, 1, 1, 1)))
+        m.ior = float(_value(node, warn, where_node, "IOR", default=1.45))
+        return m
+    if t == "EMISSION":
+        color = _color(_value(node, warn, where_node, "Color", default=(1, 1, 1, 1)))
+        strength = float(_value(node, warn, where_node, "Strength", default=1.0))
+        m.kind, m.base_color, m.emission = "emission", color, tuple(c * strength for c in color)
+        return m
+    if t in ("MIX_SHADER", "ADD_SHADER") and depth < 8:
+        shaders = [s for s in node.inputs if s.type == "SHADER"]
+        fac = 0.5 if t == "ADD_SHADER" else float(_value(node, warn, where_node, "Fac", default=0.5))
+        pick = shaders[1] if fac >= 0.5 and len(shaders) > 1 else shaders[0]
+        warn(f"{where_node}: {node.bl_label} approximated by its {'second' if pick is shaders[-1] else 'first'} "
+             "shader (the one with more weight)")
+        if pick.is_linked:
+            return _shader(pick.links[0].from_node, m, warn, where, depth + 1)
+        return m
+    warn(f"{where_node}: shader '{node.bl_label}' is not supported; rendered as grey diffuse")
+    m.kind, m.base_color = "diffuse", (0.8, 0.8, 0.8)
+    return m
+
+
+def convert(mat, warn) -> Material:
+    if mat is None:
+        return Material(name="(none)", kind="diffuse", base_color=(0.8, 0.8, 0.8))
+    m = Material(name=mat.name, kind="diffuse", base_color=tuple(mat.diffuse_color)[:3])
+    where = f"material '{mat.name}'"
+    if not mat.use_nodes or mat.node_tree is None:
+        return m
+    output = next((n for n in mat.node_tree.nodes if n.type == "OUTPUT_MATERIAL" and n.is_active_output), None)
+    output = output or next((n for n in mat.node_tree.nodes if n.type == "OUTPUT_MATERIAL"), None)
+    if output is None or not output.inputs["Surface"].is_linked:
+        warn(f"{where}: no surface shader connected; rendered black")
+        m.base_color = (0.0, 0.0, 0.0)
+        return m
+    return _shader(output.inputs["Surface"].links[0].from_node, m, warn, where)

@@ -1,0 +1,56 @@
+"""Evaluated meshes (modifiers applied) to Mesh: loop triangles, corner normals, UVs and material
+indices, read with foreach_get into numpy arrays (no per-vertex Python)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ...scene import Mesh
+
+
+def _read(collection, attribute, dtype, shape):
+    out = np.empty(int(np.prod(shape)), dtype=dtype)
+    collection.foreach_get(attribute, out)
+    return out.reshape(shape)
+
+
+def convert(obj, warn) -> Mesh | None:
+    """The evaluated object's geometry in object space, or None (with a warning) when it has none."""
+    try:
+        mesh = obj.to_mesh()
+    except RuntimeError as e:
+        warn(f"object '{obj.name}': cannot get its mesh ({e}); skipped")
+        return None
+    try:
+        mesh.calc_loop_triangles()
+        t = len(mesh.loop_triangles)
+        v = len(mesh.vertices)
+        if t == 0:
+            if v:
+                warn(f"object '{obj.name}': mesh '{mesh.name}' has no faces; skipped")
+            return None
+        positions = _read(mesh.vertices, "co", np.float32, (v, 3))
+        indices = _read(mesh.loop_triangles, "vertices", np.int32, (t, 3))
+        loops = _read(mesh.loop_triangles, "loops", np.int32, (t, 3))
+        material_ids = _read(mesh.loop_triangles, "material_index", np.int32, (t,))
+        corner_normals = _read(mesh.corner_normals, "vector", np.float32, (len(mesh.loops), 3))
+        normals = corner_normals[loops]
+        uvs = None
+        if mesh.uv_layers.active is not None:
+            uv = _read(mesh.uv_layers.active.uv, "vector", np.float32, (len(mesh.loops), 2))
+            uvs = uv[loops]
+        # Non-finite vertices: drop the triangles that touch them and say how many.
+        bad = ~np.all(np.isfinite(positions), axis=1)
+        if bad.any():
+            keep = ~bad[indices].any(axis=1)
+            warn(f"object '{obj.name}': dropped {int((~keep).sum())} triangles touching {int(bad.sum())} "
+                 "non-finite vertices")
+            positions = np.where(bad[:, None], 0.0, positions).astype(np.float32)
+            indices, normals, material_ids = indices[keep], normals[keep], material_ids[keep]
+            uvs = uvs[keep] if uvs is not None else None
+            if len(indices) == 0:
+                return None
+        normals = np.where(np.isfinite(normals), normals, 0.0).astype(np.float32)
+        return Mesh(name=obj.name, positions=positions, indices=indices, normals=normals, uvs=uvs,
+                    material_ids=np.maximum(material_ids, 0) if material_ids.any() else None)
+    finally:
+        obj.to_mesh_clear()

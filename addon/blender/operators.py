@@ -1,0 +1,44 @@
+"""File > Export > cudapt scene (.json): the SceneDescription with its meshes and maps beside it, for
+`python -m cudapt render` on a machine without Blender."""
+import bpy
+from bpy_extras.io_utils import ExportHelper
+
+from .. import scene_json
+from . import export, properties
+from .engine import border_rect, render_size
+
+
+class CUDAPT_OT_export_scene(bpy.types.Operator, ExportHelper):
+    bl_idname = "export_scene.cudapt"
+    bl_label = "Export cudapt scene"
+    bl_description = "Write the scene as a cudapt JSON file (meshes as OBJ, environment as EXR, beside it)"
+    filename_ext = ".json"
+    filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"})
+
+    def execute(self, context):
+        depsgraph = context.evaluated_depsgraph_get()
+        scene = depsgraph.scene
+        width, height = render_size(scene)
+        exported = export.export_scene(depsgraph, width, height, border_rect(scene, width, height)[1])
+        for message in exported.warnings:
+            self.report({"WARNING"}, message)
+        desc = exported.description
+        values = properties.settings_values(scene)
+        desc.settings = {"width": width, "height": height, "samples": values["samples"],
+                         "max_depth": values["max_depth"], "seed": values["seed"]}
+        scene_json.write(desc, self.filepath)
+        return {"FINISHED"}
+
+
+def menu_export(self, context):
+    self.layout.operator(CUDAPT_OT_export_scene.bl_idname, text="cudapt scene (.json)")
+
+
+def register():
+    bpy.utils.register_class(CUDAPT_OT_export_scene)
+    bpy.types.TOPBAR_MT_file_export.append(menu_export)
+
+
+def unregister():
+    bpy.types.TOPBAR_MT_file_export.remove(menu_export)
+    bpy.utils.unregister_class(CUDAPT_OT_export_scene)

@@ -1,0 +1,90 @@
+"""scene.cudapt: every render setting, saved in the .blend, under the names of the README's table."""
+import bpy
+
+from ..settings import SETTINGS_BY_NAME
+
+
+def _max_bounces_default():
+    return 12  # Cycles' default; follows scene.cycles.max_bounces until the user sets it
+
+
+def _mark_max_bounces_set(self, _context):
+    self.max_bounces_set = True
+
+
+class CudaptSceneSettings(bpy.types.PropertyGroup):
+    device: bpy.props.EnumProperty(
+        name="Device", items=[("AUTO", "Auto", "CUDA when a device exists, else the CPU"),
+                              ("CPU", "CPU", "Every core of this machine"),
+                              ("CUDA", "CUDA", "The first NVIDIA GPU")],
+        default="AUTO", description="Which backend renders")
+    samples: bpy.props.IntProperty(name="Samples", default=64, min=1, soft_max=4096,
+                                   description="Samples per pixel for final renders: more is less noise, linearly slower")
+    viewport_samples: bpy.props.IntProperty(name="Viewport Samples", default=32, min=1, soft_max=1024,
+                                            description="Samples per pixel of the viewport preview")
+    max_bounces: bpy.props.IntProperty(name="Max Bounces", default=_max_bounces_default(), min=0, max=1024,
+                                       description="Bounces as Cycles counts them (max depth = bounces + 2): "
+                                                   "fewer is faster and darker",
+                                       update=_mark_max_bounces_set)
+    max_bounces_set: bpy.props.BoolProperty(default=False, options={"HIDDEN"})
+    seed: bpy.props.IntProperty(name="Seed", default=0, min=0, description=SETTINGS_BY_NAME["seed"].help)
+    progressive: bpy.props.BoolProperty(name="Progressive", default=True,
+                                        description=SETTINGS_BY_NAME["progressive"].help)
+    tile_size: bpy.props.IntProperty(name="Tile Size", default=64, min=8, max=4096,
+                                     description=SETTINGS_BY_NAME["tile_size"].help)
+    anti_aliasing: bpy.props.BoolProperty(name="Anti-Aliasing", default=True,
+                                          description=SETTINGS_BY_NAME["anti_aliasing"].help)
+    depth_of_field: bpy.props.BoolProperty(name="Depth of Field", default=True,
+                                           description=SETTINGS_BY_NAME["depth_of_field"].help)
+    russian_roulette: bpy.props.BoolProperty(name="Russian Roulette", default=True,
+                                             description=SETTINGS_BY_NAME["russian_roulette"].help)
+    rr_start_depth: bpy.props.IntProperty(name="Roulette Start", default=5, min=0,
+                                          description=SETTINGS_BY_NAME["rr_start_depth"].help)
+    rr_survival: bpy.props.FloatProperty(name="Roulette Survival", default=0.95, min=0.01, max=1.0,
+                                         description=SETTINGS_BY_NAME["rr_survival"].help)
+    fresnel: bpy.props.EnumProperty(name="Fresnel", items=[("exact", "Exact", "The dielectric Fresnel equations"),
+                                                           ("schlick", "Schlick", "Schlick's approximation: a "
+                                                            "little faster, up to 0.04 off near grazing angles")],
+                                    default="exact")
+    stream_compaction: bpy.props.BoolProperty(name="Stream Compaction", default=True,
+                                              description=SETTINGS_BY_NAME["stream_compaction"].help)
+    compaction_threshold: bpy.props.FloatProperty(name="Compaction Threshold", default=0.5, min=0.0, max=1.0,
+                                                  description=SETTINGS_BY_NAME["compaction_threshold"].help)
+    sort_by_material: bpy.props.BoolProperty(name="Sort by Material", default=False,
+                                             description=SETTINGS_BY_NAME["sort_by_material"].help)
+    kernel_specialization: bpy.props.BoolProperty(name="Kernel Specialisation", default=True,
+                                                  description=SETTINGS_BY_NAME["kernel_specialization"].help)
+    threads: bpy.props.IntProperty(name="Threads", default=0, min=0, description=SETTINGS_BY_NAME["threads"].help)
+
+
+def settings_values(scene, preview: bool = False) -> dict:
+    """The RenderSettings values (snake_case names) from scene.cudapt."""
+    props = scene.cudapt
+    names = ("seed", "progressive", "tile_size", "anti_aliasing", "depth_of_field", "russian_roulette",
+             "rr_start_depth", "rr_survival", "fresnel", "stream_compaction", "compaction_threshold",
+             "sort_by_material",
+             "kernel_specialization", "threads")
+    values = {n: getattr(props, n) for n in names}
+    values["samples"] = props.viewport_samples if preview else props.samples
+    values["max_depth"] = max_bounces(scene) + 2
+    values["device"] = props.device.lower()
+    return values
+
+
+def max_bounces(scene) -> int:
+    """scene.cudapt.max_bounces, or Cycles' until the user has set ours."""
+    props = scene.cudapt
+    cycles = getattr(scene, "cycles", None)
+    if not props.max_bounces_set and cycles is not None and hasattr(cycles, "max_bounces"):
+        return int(cycles.max_bounces)
+    return props.max_bounces
+
+
+def register():
+    bpy.utils.register_class(CudaptSceneSettings)
+    bpy.types.Scene.cudapt = bpy.props.PointerProperty(type=CudaptSceneSettings)
+
+
+def unregister():
+    del bpy.types.Scene.cudapt
+    bpy.utils.unregister_class(CudaptSceneSettings)

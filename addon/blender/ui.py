@@ -1,0 +1,64 @@
+"""Render Properties panels for cudapt's settings."""
+import bpy
+
+from .. import _core
+
+
+class CUDAPT_PT_render(bpy.types.Panel):
+    bl_label = "cudapt"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "render"
+    COMPAT_ENGINES = {"CUDAPT"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        props = context.scene.cudapt
+        layout.prop(props, "device")
+        devices = _core.cuda_devices()
+        if props.device != "CPU":
+            layout.label(text=devices[0]["name"] if devices else "No CUDA device: the CPU renders")
+        col = layout.column(align=True)
+        col.prop(props, "samples")
+        col.prop(props, "viewport_samples")
+        layout.prop(props, "max_bounces")
+        layout.prop(props, "seed")
+        layout.prop(props, "progressive")
+        if not props.progressive:
+            layout.prop(props, "tile_size")
+
+
+class CUDAPT_PT_tradeoffs(bpy.types.Panel):
+    bl_label = "Speed / Accuracy"
+    bl_parent_id = "CUDAPT_PT_render"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "render"
+    bl_options = {"DEFAULT_CLOSED"}
+    COMPAT_ENGINES = {"CUDAPT"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        props = context.scene.cudapt
+        for name in ("anti_aliasing", "depth_of_field", "russian_roulette", "rr_start_depth", "rr_survival",
+                     "fresnel", "stream_compaction", "compaction_threshold", "sort_by_material", "kernel_specialization", "threads"):
+            layout.prop(props, name)
+
+
+classes = (CUDAPT_PT_render, CUDAPT_PT_tradeoffs)
+
+
+def register():
+    for c in classes:
+        bpy.utils.register_class(c)
+
+
+def unregister():
+    for c in reversed(classes):
+        bpy.utils.unregister_class(c)
