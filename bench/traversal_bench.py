@@ -114,7 +114,7 @@ def main():
             mray = mitsuba_rays(ro, rd, rt)
             fn = (lambda: mscene.ray_test(mray)) if any_hit else (lambda: mscene.ray_intersect_preliminary(mray).t)
             mi_seconds = time_mitsuba(fn)
-            mi_hits = int(dr.count(mscene.ray_test(mray))) if any_hit else int(np.isfinite(np.array(fn())).sum())
+            mi_hits = int(np.array(mscene.ray_test(mray)).sum()) if any_hit else int(np.isfinite(np.array(fn())).sum())
             n = len(ro)
             rows.append((name, kind, n, n / seconds / 1e6, n / mi_seconds / 1e6, mi_seconds / seconds, hits, mi_hits))
     print("\n| mesh | rays | count | cudapt Mrays/s | Mitsuba/OptiX Mrays/s | ratio | hits cudapt | hits Mitsuba |")
