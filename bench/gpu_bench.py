@@ -36,9 +36,15 @@ def run(name, res, spp, repeat=2, **kw):
     return best
 
 
+def stages(st):
+    return " / ".join(f"{1e3 * st['stage_seconds'][k]:.0f}" for k in
+                      ("generate", "intersect", "sort", "shade", "compact", "accumulate"))
+
+
 def table(rows):
-    print("| scene | res | spp | switch | seconds | Msamples/s | Msegments/s | first update s |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| scene | res | spp | switch | seconds | Msamples/s | Msegments/s | first update s | "
+          "ms: generate / intersect / sort / shade / compact / accumulate |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         print("| " + " | ".join(str(x) for x in r) + " |")
 
@@ -53,7 +59,7 @@ def main():
         image, st = run("mitsuba_cornell.json", 1024, 256, max_depth=8)
         rows.append(("mitsuba_cornell", 1024, 256, "default", f"{st['elapsed']:.3f}",
                      f"{st['samples_per_second'] / 1e6:.1f}", f"{st['segments_per_second'] / 1e6:.1f}",
-                     f"{st['seconds_first_update']:.3f}"))
+                     f"{st['seconds_first_update']:.3f}", stages(st)))
         peer_exr = "/tmp/mitsuba_cornell.exr"
         out = subprocess.run([sys.executable, os.path.join(ROOT, ".deps", "mitsuba_cornell.py"), "--variant",
                               "cuda_ad_rgb", "--res", "1024", "--spp", "256", "--depth", "8", "--exr", peer_exr],
@@ -80,7 +86,8 @@ def main():
         for label, switches in SWITCHES.items():
             _, st = run(name, res, spp, max_depth=8, **switches)
             rows.append((name, res, spp, label, f"{st['elapsed']:.3f}", f"{st['samples_per_second'] / 1e6:.1f}",
-                         f"{st['segments_per_second'] / 1e6:.1f}", f"{st['seconds_first_update']:.3f}"))
+                         f"{st['segments_per_second'] / 1e6:.1f}", f"{st['seconds_first_update']:.3f}",
+                         stages(st)))
     table(rows)
 
 

@@ -435,6 +435,9 @@ PYBIND11_MODULE(_core, m) {
         d["samples_per_second"] = double(s.samples_done) / secs;
         d["paths_per_second"] = double(s.samples_done) / secs;  // one camera path per sample
         d["segments_per_second"] = double(s.segments) / secs;
+        py::dict stages;
+        for (int k = 0; k < kStageCount; ++k) stages[kStageNames[k]] = s.stage_seconds[k];
+        d["stage_seconds"] = stages;
         d["finished"] = s.finished;
         d["cancelled"] = s.cancelled;
         return d;

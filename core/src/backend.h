@@ -16,9 +16,14 @@ namespace cudapt {
 
 class Scene;
 
+// Wavefront stages a device backend times (the CPU's per-path loop has no separate stages).
+enum Stage { kStageGenerate, kStageIntersect, kStageSort, kStageShade, kStageCompact, kStageAccumulate, kStageCount };
+constexpr const char* kStageNames[kStageCount] = {"generate", "intersect", "sort", "shade", "compact", "accumulate"};
+
 struct BackendCounters {
   std::atomic<uint64_t> samples{0};   // pixel samples finished
   std::atomic<uint64_t> segments{0};  // ray segments traced (closest-hit queries)
+  std::atomic<uint64_t> stage_ns[kStageCount] = {};  // device time per stage
 };
 
 class Backend {

@@ -88,6 +88,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   film_ = std::make_unique<Film>(settings.width, settings.height);
   counters_.samples = 0;
   counters_.segments = 0;
+  for (auto& ns : counters_.stage_ns) ns = 0;
   cancel_ = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -196,6 +197,7 @@ RenderStatistics Renderer::statistics() const {
   RenderStatistics s = stats_;
   s.samples_done = counters_.samples.load();
   s.segments = counters_.segments.load();
+  for (int k = 0; k < kStageCount; ++k) s.stage_seconds[k] = double(counters_.stage_ns[k].load()) * 1e-9;
   s.dropped_samples = film_ ? film_->dropped() : 0;
   s.elapsed = done_ ? s.seconds_render : seconds_since(start_time_);
   return s;

@@ -37,6 +37,51 @@ def test_cuda_agrees_with_cpu(path):
     np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
 
 
+def random_scene(seed):
+    """Spheres, boxes, quads and a triangle soup with random transforms and materials, lit by emitters
+    and a constant world."""
+    from cudapt.scene import Instance, Material, Mesh, SceneDescription, World
+    from cudapt import transforms
+    from tests.conftest import camera_looking_at
+    rng = np.random.default_rng(seed)
+    kinds = ["diffuse", "diffuse", "mirror", "dielectric", "emission"]
+    materials = []
+    for k in range(6):
+        kind = kinds[rng.integers(len(kinds))]
+        materials.append(Material(f"m{k}", kind=kind, base_color=tuple(rng.uniform(0.2, 0.9, 3)),
+                                  specular_color=tuple(rng.uniform(0.5, 1.0, 3)), ior=float(rng.uniform(1.2, 2.0)),
+                                  emission=tuple(rng.uniform(0, 4, 3)) if kind == "emission" else (0, 0, 0)))
+    tris = rng.uniform(-0.5, 0.5, (40, 3, 3)).astype(np.float32)
+    meshes = [Mesh("soup", tris.reshape(-1, 3), np.arange(120, dtype=np.int32).reshape(-1, 3))]
+    instances = []
+    for k in range(12):
+        shape = ["sphere", "box", "quad", 0][k % 4]
+        m = transforms.trs(rng.uniform(-2, 2, 3), rng.uniform(0, 360, 3), rng.uniform(0.4, 1.5, 3))
+        instances.append(Instance(f"i{k}", shape, m, [int(rng.integers(len(materials)))]))
+    return SceneDescription(meshes=meshes, instances=instances, materials=materials,
+                            camera=camera_looking_at((0, -7, 1), (0, 0, 0), half_fov_deg=25),
+                            world=World(color=tuple(rng.uniform(0, 0.5, 3))))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_cuda_agrees_with_cpu_on_random_scenes(seed):
+    desc = random_scene(seed)
+    kw = dict(width=64, height=64, samples=512, seed=seed, max_depth=8)
+    gpu, _ = render(desc, "cuda", **kw)
+    cpu, _ = render(desc, "cpu", threads=16, **kw)
+    g, c = gpu[..., :3].astype(np.float64), cpu[..., :3].astype(np.float64)
+    assert abs(g.mean() / c.mean() - 1) < 0.005
+    blocks = lambda a: a.reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
+
+
+def test_stage_times_are_reported():
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    _, stats = render(desc, "cuda", width=64, height=64, samples=8, sort_by_material=True, compaction_threshold=1.0)
+    stages = stats["stage_seconds"]
+    assert all(stages[k] > 0 for k in ("generate", "intersect", "sort", "shade", "compact", "accumulate"))
+
+
 def test_switches_change_the_schedule_not_the_image():
     desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
     kw = dict(width=96, height=64, samples=16, seed=3)

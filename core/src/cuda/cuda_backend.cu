@@ -152,6 +152,33 @@ struct IsAlive {
   __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
 };
 
+// Times device stages with events; read after the per-bounce synchronisation the loop does anyway.
+class StageTimer {
+ public:
+  StageTimer() {
+    for (auto& e : events_) CUDAPT_CUDA(cudaEventCreate(&e));
+  }
+  ~StageTimer() {
+    for (auto& e : events_) cudaEventDestroy(e);
+  }
+  void begin(Stage s) { CUDAPT_CUDA(cudaEventRecord(events_[2 * s])); used_[s] = true; }
+  void end(Stage s) { CUDAPT_CUDA(cudaEventRecord(events_[2 * s + 1])); }
+  // Adds the stages recorded since the last collect (the stream must have passed their end events).
+  void collect(BackendCounters& counters) {
+    for (int s = 0; s < kStageCount; ++s) {
+      if (!used_[s]) continue;
+      float ms = 0.0f;
+      CUDAPT_CUDA(cudaEventElapsedTime(&ms, events_[2 * s], events_[2 * s + 1]));
+      counters.stage_ns[s] += uint64_t(double(ms) * 1e6);
+      used_[s] = false;
+    }
+  }
+
+ private:
+  cudaEvent_t events_[2 * kStageCount];
+  bool used_[kStageCount] = {};
+};
+
 class CudaBackend : public Backend {
  public:
   explicit CudaBackend(int device) : device_(device) {
@@ -334,41 +361,57 @@ class CudaBackend : public Backend {
       segments_.allocate(1);
     }
     uint32_t f = settings.kernel_specialization ? features_ : kFeatureAll;
+    StageTimer timer;
+    timer.begin(kStageGenerate);
     dispatch_generate(f, [&](auto F) {
       generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin,
                                                           sample_count, paths_.data(), indices_.data(), alive_.data());
     });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
+    timer.end(kStageGenerate);
     uint32_t count = uint32_t(n);
     for (uint32_t bounce = 0; bounce < settings.max_depth && count > 0 && !cancel; ++bounce) {
       segments_.zero();
+      timer.begin(kStageIntersect);
       dispatch_intersect(f, [&](auto F) {
         intersect_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(),
                                                                  hits_.data(), found_.data(), keys_.data(),
                                                                  alive_.data(), segments_.data());
       });
       CUDAPT_CUDA_LAUNCH("intersect_kernel");
+      timer.end(kStageIntersect);
       if (settings.sort_by_material) {
+        timer.begin(kStageSort);
         thrust::stable_sort_by_key(thrust::device, keys_.data(), keys_.data() + count, indices_.data());
         CUDAPT_CUDA_LAUNCH("thrust::stable_sort_by_key");
+        timer.end(kStageSort);
       }
+      timer.begin(kStageShade);
       dispatch_shade(f, [&](auto F) {
         shade_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.data(),
                                                              hits_.data(), found_.data(), alive_.data());
       });
       CUDAPT_CUDA_LAUNCH("shade_kernel");
+      timer.end(kStageShade);
       unsigned long long traced = 0;
       CUDAPT_CUDA(cudaMemcpy(&traced, segments_.data(), sizeof traced, cudaMemcpyDeviceToHost));
+      timer.collect(counters);
       counters.segments += traced;
       if (traced == 0) break;
       // Compaction costs a partition and a host sync: worth it only once many slots are idle.
-      if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(count))
+      if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(count)) {
+        timer.begin(kStageCompact);
         count = compact(count);
+        timer.end(kStageCompact);
+      }
     }
+    timer.begin(kStageAccumulate);
     accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(pixel_count, sample_count, pixels, paths_.data(),
                                                            film_width_, sums_.data(), counts_.data(), dropped_.data());
     CUDAPT_CUDA_LAUNCH("accumulate_kernel");
+    timer.end(kStageAccumulate);
     CUDAPT_CUDA(cudaDeviceSynchronize());
+    timer.collect(counters);
     counters.samples += n;
   }
 
