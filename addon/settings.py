@@ -34,6 +34,7 @@ SETTINGS = [
     Setting("stream_compaction", bool, "CUDA: remove finished paths between bounces"),
     Setting("compaction_threshold", float, "CUDA: compact when fewer than this fraction of paths trace (1: every bounce)"),
     Setting("sort_by_material", bool, "CUDA: sort paths by material before shading"),
+    Setting("sort_window", int, "CUDA: sort within windows of this many paths (Cycles: 65536; 0: whole batch)"),
     Setting("kernel_specialization", bool, "CUDA: kernels compiled for the scene's features only (off: generic)"),
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
     Setting("tile_size", int, "tile edge in pixels"),

@@ -18,6 +18,7 @@ SWITCHES = {
     "no compaction": {"stream_compaction": False},
     "compact every bounce": {"compaction_threshold": 1.0},
     "sort by material": {"sort_by_material": True},
+    "sort in 64k windows": {"sort_by_material": True, "sort_window": 65536},
     "no roulette": {"russian_roulette": False},
     "generic kernels": {"kernel_specialization": False},
 }

@@ -24,6 +24,7 @@ struct RenderSettings {
   bool stream_compaction = true;
   float compaction_threshold = 0.5f;  // compact once fewer than this fraction of the slots still trace
   bool sort_by_material = false;
+  uint32_t sort_window = 0;  // sort within windows of this many paths (Cycles: 65536); 0 = the whole batch
   bool kernel_specialization = true;  // compile paths only for the scene's features (off: generic kernels)
   // Output: progressive passes of the whole frame, or finished tiles.
   bool progressive = true;

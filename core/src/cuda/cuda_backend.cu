@@ -138,6 +138,13 @@ void dispatch_shade(uint32_t f, Launch&& launch) {
   }
 }
 
+// Window-major keys: a stable sort by them orders paths by material inside each window only.
+__global__ void window_keys_kernel(uint32_t count, uint32_t window, const uint32_t* keys, unsigned long long* out) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= count) return;
+  out[k] = (static_cast<unsigned long long>(k / window) << 32) | keys[k];
+}
+
 template <bool AnyHit>
 __global__ void trace_kernel(SceneView scene, uint32_t n, const Ray* rays, float* t_out) {
   uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -356,6 +363,7 @@ class CudaBackend : public Backend {
       hits_.allocate(n);
       indices_.allocate(n);
       keys_.allocate(n);
+      wide_keys_.allocate(n);
       alive_.allocate(n);
       found_.allocate(n);
       segments_.allocate(1);
@@ -382,7 +390,13 @@ class CudaBackend : public Backend {
       timer.end(kStageIntersect);
       if (settings.sort_by_material) {
         timer.begin(kStageSort);
-        thrust::stable_sort_by_key(thrust::device, keys_.data(), keys_.data() + count, indices_.data());
+        if (settings.sort_window > 0 && settings.sort_window < count) {
+          window_keys_kernel<<<blocks_for(count), kBlock>>>(count, settings.sort_window, keys_.data(), wide_keys_.data());
+          CUDAPT_CUDA_LAUNCH("window_keys_kernel");
+          thrust::stable_sort_by_key(thrust::device, wide_keys_.data(), wide_keys_.data() + count, indices_.data());
+        } else {
+          thrust::stable_sort_by_key(thrust::device, keys_.data(), keys_.data() + count, indices_.data());
+        }
         CUDAPT_CUDA_LAUNCH("thrust::stable_sort_by_key");
         timer.end(kStageSort);
       }
@@ -447,7 +461,7 @@ class CudaBackend : public Backend {
   DeviceBuffer<PathState> paths_;
   DeviceBuffer<Hit> hits_;
   DeviceBuffer<uint32_t> indices_, keys_, alive_, found_;
-  DeviceBuffer<unsigned long long> segments_;
+  DeviceBuffer<unsigned long long> segments_, wide_keys_;
 };
 
 }  // namespace
