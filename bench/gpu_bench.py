@@ -53,6 +53,7 @@ def table(rows):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--peer", action="store_true")
+    ap.add_argument("--only", help="one scene file of the table (e.g. mitsuba_cornell.json)")
     args = ap.parse_args()
     print("device:", _core.cuda_devices()[0]["name"])
     rows = []
@@ -84,6 +85,8 @@ def main():
         return
     for name, res, spp in (("mitsuba_cornell.json", 1024, 256), ("cornell.json", 1024, 64), ("mesh.json", 1024, 64),
                            ("glass.json", 1024, 64), ("environment.json", 1024, 64)):
+        if args.only and name != args.only:
+            continue
         for label, switches in SWITCHES.items():
             _, st = run(name, res, spp, max_depth=8, **switches)
             rows.append((name, res, spp, label, f"{st['elapsed']:.3f}", f"{st['samples_per_second'] / 1e6:.1f}",

@@ -159,31 +159,48 @@ struct IsAlive {
   __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
 };
 
-// Times device stages with events; read after the per-bounce synchronisation the loop does anyway.
+// Times device stages with pairs of events from a pool, summed once per batch after its final
+// synchronisation, so timing adds no stall to the bounce loop.
 class StageTimer {
  public:
-  StageTimer() {
-    for (auto& e : events_) CUDAPT_CUDA(cudaEventCreate(&e));
-  }
   ~StageTimer() {
-    for (auto& e : events_) cudaEventDestroy(e);
+    for (cudaEvent_t e : pool_) cudaEventDestroy(e);
   }
-  void begin(Stage s) { CUDAPT_CUDA(cudaEventRecord(events_[2 * s])); used_[s] = true; }
-  void end(Stage s) { CUDAPT_CUDA(cudaEventRecord(events_[2 * s + 1])); }
-  // Adds the stages recorded since the last collect (the stream must have passed their end events).
+  void begin(Stage s) {
+    used_.push_back({s, next(), nullptr});
+    CUDAPT_CUDA(cudaEventRecord(used_.back().start));
+  }
+  void end() {
+    used_.back().end = next();
+    CUDAPT_CUDA(cudaEventRecord(used_.back().end));
+  }
+  // The stream must have passed every recorded event (call after a synchronisation).
   void collect(BackendCounters& counters) {
-    for (int s = 0; s < kStageCount; ++s) {
-      if (!used_[s]) continue;
+    for (const Record& r : used_) {
       float ms = 0.0f;
-      CUDAPT_CUDA(cudaEventElapsedTime(&ms, events_[2 * s], events_[2 * s + 1]));
-      counters.stage_ns[s] += uint64_t(double(ms) * 1e6);
-      used_[s] = false;
+      CUDAPT_CUDA(cudaEventElapsedTime(&ms, r.start, r.end));
+      counters.stage_ns[r.stage] += uint64_t(double(ms) * 1e6);
     }
+    used_.clear();
+    cursor_ = 0;
   }
 
  private:
-  cudaEvent_t events_[2 * kStageCount];
-  bool used_[kStageCount] = {};
+  struct Record {
+    Stage stage;
+    cudaEvent_t start, end;
+  };
+  cudaEvent_t next() {
+    if (cursor_ == pool_.size()) {
+      cudaEvent_t e;
+      CUDAPT_CUDA(cudaEventCreate(&e));
+      pool_.push_back(e);
+    }
+    return pool_[cursor_++];
+  }
+  std::vector<cudaEvent_t> pool_;
+  size_t cursor_ = 0;
+  std::vector<Record> used_;
 };
 
 class CudaBackend : public Backend {
@@ -196,6 +213,7 @@ class CudaBackend : public Backend {
   }
 
   ~CudaBackend() override {
+    for (cudaEvent_t e : bounce_done_) cudaEventDestroy(e);
     if (env_texture_) cudaDestroyTextureObject(env_texture_);
     if (env_array_) cudaFreeArray(env_array_);
   }
@@ -366,28 +384,39 @@ class CudaBackend : public Backend {
       wide_keys_.allocate(n);
       alive_.allocate(n);
       found_.allocate(n);
-      segments_.allocate(1);
     }
     uint32_t f = settings.kernel_specialization ? features_ : kFeatureAll;
-    StageTimer timer;
+    StageTimer& timer = timer_;
     timer.begin(kStageGenerate);
     dispatch_generate(f, [&](auto F) {
       generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin,
                                                           sample_count, paths_.data(), indices_.data(), alive_.data());
     });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
-    timer.end(kStageGenerate);
+    timer.end();
     uint32_t count = uint32_t(n);
+    if (traced_.size() < settings.max_depth) {
+      traced_.allocate(settings.max_depth);
+      traced_host_.allocate(settings.max_depth);
+      while (bounce_done_.size() < settings.max_depth) {
+        cudaEvent_t e;
+        CUDAPT_CUDA(cudaEventCreateWithFlags(&e, cudaEventDisableTiming));
+        bounce_done_.push_back(e);
+      }
+    }
+    traced_.zero();
+    // The host reads bounce b's traced count while bounce b + 1 already runs, so the GPU never waits
+    // for the host; compaction and the early exit act on that one-bounce-old count.
+    uint32_t bounces = 0;
     for (uint32_t bounce = 0; bounce < settings.max_depth && count > 0 && !cancel; ++bounce) {
-      segments_.zero();
       timer.begin(kStageIntersect);
       dispatch_intersect(f, [&](auto F) {
         intersect_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(),
                                                                  hits_.data(), found_.data(), keys_.data(),
-                                                                 alive_.data(), segments_.data());
+                                                                 alive_.data(), traced_.data() + bounce);
       });
       CUDAPT_CUDA_LAUNCH("intersect_kernel");
-      timer.end(kStageIntersect);
+      timer.end();
       if (settings.sort_by_material) {
         timer.begin(kStageSort);
         if (settings.sort_window > 0 && settings.sort_window < count) {
@@ -398,7 +427,7 @@ class CudaBackend : public Backend {
           thrust::stable_sort_by_key(thrust::device, keys_.data(), keys_.data() + count, indices_.data());
         }
         CUDAPT_CUDA_LAUNCH("thrust::stable_sort_by_key");
-        timer.end(kStageSort);
+        timer.end();
       }
       timer.begin(kStageShade);
       dispatch_shade(f, [&](auto F) {
@@ -406,26 +435,30 @@ class CudaBackend : public Backend {
                                                              hits_.data(), found_.data(), alive_.data());
       });
       CUDAPT_CUDA_LAUNCH("shade_kernel");
-      timer.end(kStageShade);
-      unsigned long long traced = 0;
-      CUDAPT_CUDA(cudaMemcpy(&traced, segments_.data(), sizeof traced, cudaMemcpyDeviceToHost));
-      timer.collect(counters);
-      counters.segments += traced;
-      if (traced == 0) break;
+      timer.end();
+      CUDAPT_CUDA(cudaMemcpyAsync(traced_host_.data() + bounce, traced_.data() + bounce, sizeof(unsigned long long),
+                                  cudaMemcpyDeviceToHost));
+      CUDAPT_CUDA(cudaEventRecord(bounce_done_[bounce]));
+      bounces = bounce + 1;
+      if (bounce == 0) continue;
+      CUDAPT_CUDA(cudaEventSynchronize(bounce_done_[bounce - 1]));
+      unsigned long long traced = traced_host_.data()[bounce - 1];
+      if (traced == 0) break;  // bounce `bounce` had nothing to do either
       // Compaction costs a partition and a host sync: worth it only once many slots are idle.
       if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(count)) {
         timer.begin(kStageCompact);
         count = compact(count);
-        timer.end(kStageCompact);
+        timer.end();
       }
     }
     timer.begin(kStageAccumulate);
     accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(pixel_count, sample_count, pixels, paths_.data(),
                                                            film_width_, sums_.data(), counts_.data(), dropped_.data());
     CUDAPT_CUDA_LAUNCH("accumulate_kernel");
-    timer.end(kStageAccumulate);
+    timer.end();
     CUDAPT_CUDA(cudaDeviceSynchronize());
     timer.collect(counters);
+    for (uint32_t b = 0; b < bounces; ++b) counters.segments += traced_host_.data()[b];
     counters.samples += n;
   }
 
@@ -461,7 +494,11 @@ class CudaBackend : public Backend {
   DeviceBuffer<PathState> paths_;
   DeviceBuffer<Hit> hits_;
   DeviceBuffer<uint32_t> indices_, keys_, alive_, found_;
-  DeviceBuffer<unsigned long long> segments_, wide_keys_;
+  DeviceBuffer<unsigned long long> wide_keys_;
+  DeviceBuffer<unsigned long long> traced_;  // segments traced per bounce of the current batch
+  PinnedBuffer<unsigned long long> traced_host_;
+  std::vector<cudaEvent_t> bounce_done_;
+  StageTimer timer_;
 };
 
 }  // namespace

@@ -62,4 +62,27 @@ class DeviceBuffer {
   size_t count_ = 0;
 };
 
+// Page-locked host memory, so device-to-host copies into it are truly asynchronous.
+template <typename T>
+class PinnedBuffer {
+ public:
+  PinnedBuffer() = default;
+  ~PinnedBuffer() { release(); }
+  PinnedBuffer(const PinnedBuffer&) = delete;
+  PinnedBuffer& operator=(const PinnedBuffer&) = delete;
+  void allocate(size_t count) {
+    release();
+    if (count == 0) return;
+    CUDAPT_CUDA(cudaMallocHost(reinterpret_cast<void**>(&data_), count * sizeof(T)));
+  }
+  void release() {
+    if (data_) cudaFreeHost(data_);
+    data_ = nullptr;
+  }
+  T* data() const { return data_; }
+
+ private:
+  T* data_ = nullptr;
+};
+
 }  // namespace cudapt
