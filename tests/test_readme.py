@@ -9,5 +9,6 @@ def test_settings_table_matches_the_code():
     readme = open(os.path.join(ROOT, "README.md")).read()
     for s in SETTINGS:
         assert f"| `{s.name}` | `{s.flag}` |" in readme, s.name
-    assert "bash scripts/setup.sh && python3 -m pytest" in readme
-    assert open(os.path.join(ROOT, ".ci", "run")).read().strip().endswith("bash scripts/setup.sh && python3 -m pytest")
+    command = "bash scripts/setup.sh && bash scripts/sanitize.sh && python3 -m pytest"
+    assert command in readme
+    assert open(os.path.join(ROOT, ".ci", "run")).read().strip().endswith(command)
