@@ -241,8 +241,8 @@ def load(path: str) -> SceneDescription:
         if not isinstance(names, list) or not names:
             raise SceneError(f"{path}: {where}: MATERIALS must be a non-empty list")
         for n in names:
-            if n not in index:
-                raise SceneError(f"{path}: {where}: material '{n}' is not defined in Materials")
+            if not isinstance(n, str) or n not in index:
+                raise SceneError(f"{path}: {where}: material {n!r} is not defined in Materials")
         to_world = _object_transform(reader, where, obj, shape, to_z_up)
         if shape == "mesh":
             if "FILE" not in obj:

@@ -7,6 +7,14 @@
 namespace cudapt {
 namespace {
 
+// The SAH bucket of a centroid coordinate, safe for any float (huge or non-finite bounds included).
+int bucket_of(float coordinate, float lo, float scale) {
+  float f = (coordinate - lo) * scale;
+  if (!(f > 0.0f)) return 0;
+  if (!(f < float(kSahBuckets))) return kSahBuckets - 1;
+  return int(f);
+}
+
 struct Builder {
   const std::vector<Aabb>& bounds;
   std::vector<vec3> centroids;
@@ -61,7 +69,7 @@ struct Builder {
       uint32_t bucket_count[kSahBuckets] = {};
       float scale = kSahBuckets / extent[a];
       for (uint32_t i = begin; i < end; ++i) {
-        int b = std::min(kSahBuckets - 1, int((centroids[refs[i]][a] - centroid_box.min[a]) * scale));
+        int b = bucket_of(centroids[refs[i]][a], centroid_box.min[a], scale);
         bucket_count[b]++;
         bucket_box[b].grow(bounds[refs[i]]);
       }
@@ -104,8 +112,7 @@ struct Builder {
     float scale = kSahBuckets / extent[axis];
     float lo = centroid_box.min[axis];
     auto mid_it = std::partition(refs.begin() + begin, refs.begin() + end, [&](uint32_t r) {
-      int b = std::min(kSahBuckets - 1, int((centroids[r][axis] - lo) * scale));
-      return b <= best_bucket;
+      return bucket_of(centroids[r][axis], lo, scale) <= best_bucket;
     });
     return uint32_t(mid_it - refs.begin());
   }

@@ -47,9 +47,18 @@ void Scene::check_transform(const std::string& name, const Matrix4d& m) const {
           << m[c][r] << ")";
         throw SceneError(s.str());
       }
+  // Instances are kept in float32 on the devices: the transform and its inverse must fit.
+  const double float_max = 3.0e38;
   double det = glm::determinant(glm::dmat3(m));
-  if (!(std::abs(det) > 1e-300))
-    throw SceneError("instance '" + name + "': transform is singular (determinant 0): a scale is zero");
+  if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
+    throw SceneError("instance '" + name + "': transform is singular or overflows (determinant " +
+                     std::to_string(det) + ")");
+  Matrix4d inv = glm::inverse(m);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!(std::abs(m[c][r]) < float_max) || !(std::abs(inv[c][r]) < float_max))
+        throw SceneError("instance '" + name + "': transform element [" + std::to_string(r) + "][" +
+                         std::to_string(c) + "] (or its inverse) is out of float range");
 }
 
 uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t vertex_count,

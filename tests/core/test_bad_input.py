@@ -66,6 +66,10 @@ def test_instance_errors():
         s.add_instance("i", "sphere", m, [0])
     with pytest.raises(cudapt.SceneError, match="singular"):
         s.add_instance("i", "sphere", np.diag([1.0, 0.0, 1.0, 1.0]), [0])
+    with pytest.raises(cudapt.SceneError, match="overflows|out of float range"):  # found by tests/core/test_fuzz.py
+        s.add_instance("i", "box", np.diag([10.0, 10.0, -1e308, 1.0]), [0])
+    with pytest.raises(cudapt.SceneError, match="out of float range"):
+        s.add_instance("i", "box", np.diag([1e-39, 1.0, 1.0, 1.0]), [0])
     with pytest.raises(cudapt.SceneError, match="unknown shape 'torus'"):
         s.add_instance("i", "torus", np.eye(4), [0])
 
