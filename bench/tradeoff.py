@@ -1,0 +1,150 @@
+"""The speed-accuracy trade: for each scene and each switch, render, time, and score against a converged
+reference: RMSE, relMSE = mean((x - r)^2 / (r^2 + 0.01)), ꟻLIP (flip-evaluator, on the sRGB previews) and
+efficiency = 1 / (relMSE x seconds). Writes bench/results/tradeoff_<device>.md, error-vs-time plots
+(tradeoff_<device>_<scene>.png) and a crop strip (reference / fast / slow).
+
+  python3 bench/tradeoff.py [--device cpu|cuda] [--quick] [--out DIR]
+
+References are rendered on demand with a different seed (cached under build/references/, outside git).
+--quick (CI) uses tiny images and sample counts: it checks that the harness runs and writes its outputs;
+its timings mean nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+
+import numpy as np
+
+from cudapt import native, scene_json
+from cudapt.image_io import read_image, to_srgb8, write_exr
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENES = ["cornell.json", "glass.json", "environment.json"]
+# Each switch: a label and the settings it changes from the defaults.
+SWITCHES = [
+    ("default", {}),
+    ("depth 3", {"max_depth": 3}),
+    ("no roulette", {"russian_roulette": False}),
+    ("roulette from 2", {"rr_start_depth": 2}),
+    ("schlick fresnel", {"fresnel": "schlick"}),
+    ("no anti-aliasing", {"anti_aliasing": False}),
+]
+CUDA_SWITCHES = [
+    ("no compaction", {"stream_compaction": False}),
+    ("sort by material", {"sort_by_material": True}),
+    ("generic kernels", {"kernel_specialization": False}),
+]
+
+
+def rel_mse(image, reference):
+    return float(np.mean((image - reference) ** 2 / (reference ** 2 + 1e-2)))
+
+
+def flip_error(image, reference):
+    try:
+        import flip_evaluator
+    except ImportError:
+        return float("nan")
+    ref = to_srgb8(reference).astype(np.float32) / 255.0
+    test = to_srgb8(image).astype(np.float32) / 255.0
+    return float(flip_evaluator.evaluate(ref, test, "LDR")[1])
+
+
+def render(name, device, **settings):
+    desc = scene_json.load(os.path.join(ROOT, "scenes", name))
+    scene = native.build(desc)
+    rs = native.settings_for(desc, device=device, progressive=False, **settings)
+    t0 = time.perf_counter()
+    image, stats = native.render(scene, rs)
+    return image[..., :3].astype(np.float64), time.perf_counter() - t0
+
+
+def reference(name, device, res, spp):
+    """A converged render, cached with the settings it was made with."""
+    folder = os.path.join(ROOT, "build", "references")
+    os.makedirs(folder, exist_ok=True)
+    stem = os.path.join(folder, f"{os.path.splitext(name)[0]}_{res}_{spp}")
+    meta = {"scene": name, "width": res, "height": res, "samples": spp, "seed": 987654321, "device": device}
+    if os.path.exists(stem + ".exr") and os.path.exists(stem + ".json") and json.load(open(stem + ".json")) == meta:
+        return read_image(stem + ".exr").astype(np.float64)
+    image, _ = render(name, device, width=res, height=res, samples=spp, seed=meta["seed"])
+    rgba = np.concatenate([image, np.ones(image.shape[:2] + (1,))], axis=-1).astype(np.float32)
+    write_exr(stem + ".exr", rgba)
+    json.dump(meta, open(stem + ".json", "w"))
+    return image
+
+
+def plot(rows, scene, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label in dict.fromkeys(r["switch"] for r in rows):
+        pts = sorted((r["seconds"], r["relmse"]) for r in rows if r["switch"] == label)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("seconds")
+    ax.set_ylabel("relMSE")
+    ax.set_title(scene)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def crop_strip(ref, fast, slow, path):
+    from PIL import Image
+    h, w = ref.shape[:2]
+    crop = lambda a: to_srgb8(a[h // 4:h // 4 + h // 2, w // 4:w // 4 + w // 2])
+    strip = np.concatenate([crop(ref), crop(fast), crop(slow)], axis=1)
+    Image.fromarray(strip).resize((strip.shape[1] * 2, strip.shape[0] * 2), Image.NEAREST).save(path)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--device", default="cpu", choices=("cpu", "cuda"))
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
+    args = ap.parse_args(argv)
+    res, ref_spp, ladder = (16, 64, (1, 4)) if args.quick else (128, 4096, (1, 4, 16, 64))
+    switches = SWITCHES + (CUDA_SWITCHES if args.device == "cuda" else [])
+    os.makedirs(args.out, exist_ok=True)
+    rows = []
+    for scene in SCENES:
+        ref = reference(scene, args.device, res, ref_spp)
+        scene_rows = []
+        images = {}
+        for label, switch in switches:
+            for spp in ladder:
+                image, seconds = render(scene, args.device, width=res, height=res, samples=spp, **switch)
+                e = rel_mse(image, ref)
+                row = {"scene": scene, "switch": label, "spp": spp, "seconds": seconds,
+                       "rmse": float(np.sqrt(np.mean((image - ref) ** 2))), "relmse": e,
+                       "flip": flip_error(image, ref), "efficiency": 1.0 / (e * seconds) if e > 0 else float("inf")}
+                scene_rows.append(row)
+                images[(label, spp)] = image
+        rows += scene_rows
+        stem = os.path.splitext(scene)[0]
+        plot(scene_rows, scene, os.path.join(args.out, f"tradeoff_{args.device}_{stem}.png"))
+        crop_strip(ref, images[("default", ladder[0])], images[("default", ladder[-1])],
+                   os.path.join(args.out, f"strip_{args.device}_{stem}.png"))
+    table = ["| scene | switch | spp | seconds | RMSE | relMSE | FLIP | efficiency |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    table += [f"| {r['scene']} | {r['switch']} | {r['spp']} | {r['seconds']:.3f} | {r['rmse']:.4f} | {r['relmse']:.4f} | "
+              f"{r['flip']:.4f} | {r['efficiency']:.1f} |" for r in rows]
+    header = (f"# Speed-accuracy trade, device {args.device}{' (quick: structure only)' if args.quick else ''}\n\n"
+              f"{res}x{res}, reference {ref_spp} spp (seed 987654321), tiles (no progressive passes), "
+              "relMSE = mean((x - r)^2 / (r^2 + 0.01)), efficiency = 1 / (relMSE x seconds).\n\n")
+    with open(os.path.join(args.out, f"tradeoff_{args.device}.md"), "w") as f:
+        f.write(header + "\n".join(table) + "\n")
+    json.dump(rows, open(os.path.join(args.out, f"tradeoff_{args.device}.json"), "w"), indent=1)
+    print("\n".join(table))
+    return rows
+
+
+if __name__ == "__main__":
+    main()

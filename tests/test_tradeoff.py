@@ -1,0 +1,30 @@
+"""bench/tradeoff.py --quick: the harness runs and writes its table, plots and strips (not timings)."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from tests.conftest import ROOT
+
+
+def test_tradeoff_quick_writes_table_plots_and_strips(tmp_path):
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "bench", "tradeoff.py"), "--quick", "--out", str(tmp_path)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    rows = json.load(open(tmp_path / "tradeoff_cpu.json"))
+    scenes = {row["scene"] for row in rows}
+    switches = {row["switch"] for row in rows}
+    assert scenes == {"cornell.json", "glass.json", "environment.json"}
+    assert {"default", "no roulette", "schlick fresnel", "no anti-aliasing"} <= switches
+    for row in rows:
+        assert row["seconds"] > 0 and np.isfinite(row["rmse"]) and np.isfinite(row["relmse"]) and row["relmse"] >= 0
+    table = open(tmp_path / "tradeoff_cpu.md").read()
+    assert table.count("\n| ") == len(rows) + 1  # header separator + one line per row
+    for scene in ("cornell", "glass", "environment"):
+        assert (tmp_path / f"tradeoff_cpu_{scene}.png").stat().st_size > 1000
+        assert (tmp_path / f"strip_cpu_{scene}.png").stat().st_size > 100
+    # More samples, less error: the harness measures what it says.
+    default = {row["spp"]: row["relmse"] for row in rows if row["scene"] == "cornell.json" and row["switch"] == "default"}
+    assert default[4] < default[1]
