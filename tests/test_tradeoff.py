@@ -21,7 +21,7 @@ def test_tradeoff_quick_writes_table_plots_and_strips(tmp_path):
     for row in rows:
         assert row["seconds"] > 0 and np.isfinite(row["rmse"]) and np.isfinite(row["relmse"]) and row["relmse"] >= 0
     table = open(tmp_path / "tradeoff_cpu.md").read()
-    assert table.count("\n| ") == len(rows) + 1  # header separator + one line per row
+    assert table.count("\n| ") == len(rows) + 2  # header, separator and one line per row
     for scene in ("cornell", "glass", "environment"):
         assert (tmp_path / f"tradeoff_cpu_{scene}.png").stat().st_size > 1000
         assert (tmp_path / f"strip_cpu_{scene}.png").stat().st_size > 100
