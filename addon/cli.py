@@ -177,7 +177,14 @@ def main(argv=None) -> int:
     try:
         if args.command == "info":
             return _info()
-        return _render(args)
+        code = _render(args)
+        if "bpy" in sys.modules and argv is None:
+            # The bpy module of Blender 4.2 can crash in its own teardown at interpreter exit, after all
+            # frames are written: leave without it so a farm sees the real exit status.
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+        return code
     except _core.Error as e:
         sys.stderr.write(f"\nerror: {e}\n")
         return 2
