@@ -53,13 +53,17 @@ def flip_error(image, reference):
     return float(flip_evaluator.evaluate(ref, test, "LDR")[1])
 
 
-def render(name, device, **settings):
+def render(name, device, repeats=1, **settings):
+    """The image and the best wall time of `repeats` identical renders (this machine is shared)."""
     desc = scene_json.load(os.path.join(ROOT, "scenes", name))
     scene = native.build(desc)
     rs = native.settings_for(desc, device=device, progressive=False, **settings)
-    t0 = time.perf_counter()
-    image, stats = native.render(scene, rs)
-    return image[..., :3].astype(np.float64), time.perf_counter() - t0
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        image, stats = native.render(scene, rs)
+        best = min(best, time.perf_counter() - t0)
+    return image[..., :3].astype(np.float64), best
 
 
 def reference(name, device, res, spp):
@@ -120,7 +124,8 @@ def main(argv=None):
         images = {}
         for label, switch in switches:
             for spp in ladder:
-                image, seconds = render(scene, args.device, width=res, height=res, samples=spp, **switch)
+                image, seconds = render(scene, args.device, repeats=1 if args.quick else 3, width=res, height=res,
+                                        samples=spp, **switch)
                 e = rel_mse(image, ref)
                 row = {"scene": scene, "switch": label, "spp": spp, "seconds": seconds,
                        "rmse": float(np.sqrt(np.mean((image - ref) ** 2))), "relmse": e,
@@ -137,7 +142,8 @@ def main(argv=None):
     table += [f"| {r['scene']} | {r['switch']} | {r['spp']} | {r['seconds']:.3f} | {r['rmse']:.4f} | {r['relmse']:.4f} | "
               f"{r['flip']:.4f} | {r['efficiency']:.1f} |" for r in rows]
     header = (f"# Speed-accuracy trade, device {args.device}{' (quick: structure only)' if args.quick else ''}\n\n"
-              f"{res}x{res}, reference {ref_spp} spp (seed 987654321), tiles (no progressive passes), "
+              f"{res}x{res}, reference {ref_spp} spp (seed 987654321), tiles (no progressive passes), best of "
+              f"{1 if args.quick else 3} timed renders, "
               "relMSE = mean((x - r)^2 / (r^2 + 0.01)), efficiency = 1 / (relMSE x seconds).\n\n")
     with open(os.path.join(args.out, f"tradeoff_{args.device}.md"), "w") as f:
         f.write(header + "\n".join(table) + "\n")
