@@ -2,7 +2,6 @@
 helper on top of the Renderer's start / poll / wait."""
 from __future__ import annotations
 
-import time
 from typing import Callable
 
 import numpy as np

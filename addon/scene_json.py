@@ -18,7 +18,7 @@ from . import transforms
 from ._core import SceneError
 from .image_io import read_image, write_exr
 from .mesh_io import load_obj, write_obj
-from .scene import Camera, Instance, Material, Mesh, SceneDescription, World
+from .scene import Camera, Instance, Material, SceneDescription, World
 from .warnings import warn
 
 MATERIAL_TYPES = {

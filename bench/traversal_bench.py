@@ -86,7 +86,6 @@ def time_mitsuba(fn, repeats=7):
 
 
 def main():
-    import drjit as dr
     import mitsuba as mi
     mi.set_variant("cuda_ad_rgb")
     print("device:", _core.cuda_devices()[0]["name"])

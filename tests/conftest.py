@@ -3,7 +3,6 @@ import os
 import numpy as np
 import pytest
 
-import cudapt
 from cudapt import native
 from cudapt.scene import Camera, Instance, Material, SceneDescription, World
 from cudapt.settings import make_settings

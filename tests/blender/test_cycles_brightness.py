@@ -1,6 +1,5 @@
 """Same .blend, same brightness as Cycles (DESIGN.md: light units match Cycles), on what cudapt models
 today: world light, emissive meshes, glass, mirrors, diffuse."""
-import numpy as np
 import pytest
 
 import blender_scenes

@@ -1,5 +1,4 @@
 """The render engine headless (bpy module): registration, F12-style renders, export, settings."""
-import os
 
 import bpy
 import numpy as np
@@ -69,7 +68,7 @@ def test_tiles_border_and_resolution_percentage(tmp_path):
 
 
 def test_export_round_trip_through_json(tmp_path):
-    scene = blender_scenes.instances_and_modifiers()
+    blender_scenes.instances_and_modifiers()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     exported = export.export_scene(depsgraph, 64, 48)
     a = exported.description

@@ -4,7 +4,6 @@ import time
 
 import bpy
 import numpy as np
-import pytest
 
 import blender_scenes
 from cudapt.blender.engine import ViewportSync, classify_updates

@@ -1,12 +1,11 @@
 """Every bad input gives a clear SceneError (or a warning where something sensible can render)."""
 import json
-import os
 
 import numpy as np
 import pytest
 
 import cudapt
-from cudapt import _core, native, scene_json
+from cudapt import _core, scene_json
 from cudapt.settings import make_settings
 
 TRI = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)

@@ -2,7 +2,6 @@
 import glob
 import json
 import os
-import shutil
 import warnings
 
 import numpy as np
@@ -11,7 +10,6 @@ import pytest
 import cudapt
 from cudapt import native, scene_json
 from cudapt.mesh_io import load_obj
-from cudapt.settings import make_settings
 from tests.conftest import SCENES
 
 

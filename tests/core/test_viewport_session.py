@@ -2,7 +2,6 @@
 import os
 import time
 
-import numpy as np
 
 from cudapt import scene_json
 from cudapt.viewport import DIVIDERS, ViewportSession

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import cudapt
-from cudapt import native, scene_json
+from cudapt import scene_json
 from cudapt.scene import Instance, Material, Mesh
 from tests.conftest import SCENES, furnace_scene, render
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...scene import Instance, Material, SceneDescription
+from ...scene import Instance, SceneDescription
 from . import camera, materials, meshes, world
 
 
