@@ -225,6 +225,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("rr_survival", &RenderSettings::rr_survival)
       .def_property("fresnel", [](const RenderSettings& s) { return fresnel_name(s.fresnel); },
                     [](RenderSettings& s, const std::string& v) { s.fresnel = fresnel_from(v); })
+      .def_readwrite("sample_clamp", &RenderSettings::sample_clamp)
       .def_readwrite("stream_compaction", &RenderSettings::stream_compaction)
       .def_readwrite("compaction_threshold", &RenderSettings::compaction_threshold)
       .def_readwrite("sort_by_material", &RenderSettings::sort_by_material)

@@ -46,6 +46,8 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
                                                            ("schlick", "Schlick", "Schlick's approximation: a "
                                                             "little faster, up to 0.04 off near grazing angles")],
                                     default="exact")
+    sample_clamp: bpy.props.FloatProperty(name="Sample Clamp", default=0.0, min=0.0,
+                                          description=SETTINGS_BY_NAME["sample_clamp"].help)
     stream_compaction: bpy.props.BoolProperty(name="Stream Compaction", default=True,
                                               description=SETTINGS_BY_NAME["stream_compaction"].help)
     compaction_threshold: bpy.props.FloatProperty(name="Compaction Threshold", default=0.5, min=0.0, max=1.0,
@@ -63,7 +65,7 @@ def settings_values(scene, preview: bool = False) -> dict:
     """The RenderSettings values (snake_case names) from scene.cudapt."""
     props = scene.cudapt
     names = ("seed", "progressive", "tile_size", "anti_aliasing", "depth_of_field", "russian_roulette",
-             "rr_start_depth", "rr_survival", "fresnel", "stream_compaction", "compaction_threshold",
+             "rr_start_depth", "rr_survival", "fresnel", "sample_clamp", "stream_compaction", "compaction_threshold",
              "sort_by_material", "sort_window",
              "kernel_specialization", "threads")
     values = {n: getattr(props, n) for n in names}

@@ -47,7 +47,7 @@ class CUDAPT_PT_tradeoffs(bpy.types.Panel):
         layout.use_property_split = True
         props = context.scene.cudapt
         for name in ("anti_aliasing", "depth_of_field", "russian_roulette", "rr_start_depth", "rr_survival",
-                     "fresnel", "stream_compaction", "compaction_threshold", "sort_by_material", "sort_window", "kernel_specialization", "threads"):
+                     "fresnel", "sample_clamp", "stream_compaction", "compaction_threshold", "sort_by_material", "sort_window", "kernel_specialization", "threads"):
             layout.prop(props, name)
 
 

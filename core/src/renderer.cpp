@@ -37,6 +37,8 @@ void validate_settings(const RenderSettings& s) {
                      " exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
   if (s.samples == 0) throw SceneError("settings: samples must be at least 1, got 0");
   if (s.tile_size == 0) throw SceneError("settings: tile_size must be at least 1, got 0");
+  if (!(s.sample_clamp >= 0.0f) || !std::isfinite(s.sample_clamp))
+    throw SceneError("settings: sample_clamp must be >= 0 (0 = off), got " + std::to_string(s.sample_clamp));
   if (!(s.compaction_threshold >= 0.0f && s.compaction_threshold <= 1.0f))
     throw SceneError("settings: compaction_threshold must be in [0, 1], got " + std::to_string(s.compaction_threshold));
   if (!(s.rr_survival > 0.0f && s.rr_survival <= 1.0f))

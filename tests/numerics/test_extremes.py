@@ -76,6 +76,17 @@ def test_coincident_faces_and_camera_inside_glass():
     assert np.all(np.isfinite(image)) and image[..., :3].mean() > 0.5
 
 
+def test_a_1e9_emitter_stays_finite_and_the_clamp_bounds_it():
+    from cudapt.scene import World
+    desc = furnace_scene(Material("sun", kind="emission", emission=(1e9, 1e9, 1e9)), radiance=0.0)
+    desc.instances[0].to_world = np.diag([0.05, 0.05, 0.05, 1.0])  # a tiny, very bright ball
+    desc.world = World(color=(0.0, 0.0, 0.0))
+    image, stats = render(desc, width=32, height=32, samples=4)
+    assert np.all(np.isfinite(image)) and image.max() > 1e8 and stats["dropped_samples"] == 0
+    clamped, _ = render(desc, width=32, height=32, samples=4, sample_clamp=10.0)
+    assert np.all(np.isfinite(clamped)) and clamped[..., :3].max() <= 10.0 + 1e-4
+
+
 def test_huge_depth_and_many_samples_without_drift():
     desc = furnace_scene(Material("d", base_color=(0.5, 0.5, 0.5)))
     deep, _ = render(desc, width=4, height=4, samples=4, max_depth=10000, russian_roulette=False)

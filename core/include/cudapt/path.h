@@ -69,4 +69,12 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   return true;
 }
 
+// The radiance a finished path adds to its pixel: scaled down to sample_clamp when that is set (a
+// non-finite value stays non-finite, so the film still drops and counts it).
+CUDAPT_HD inline vec3 sample_value(const PathState& s, const RenderSettings& settings) {
+  float m = max_component(s.radiance);
+  if (settings.sample_clamp > 0.0f && m > settings.sample_clamp) return s.radiance * (settings.sample_clamp / m);
+  return s.radiance;
+}
+
 }  // namespace cudapt

@@ -34,7 +34,7 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
             }
             if (!shade_hit(scene, settings, path, hit)) break;
           }
-          film.add(x, y, path.radiance);
+          film.add(x, y, sample_value(path, settings));
         }
       counters.samples.fetch_add(uint64_t(tile.w) * tile.h, std::memory_order_relaxed);
     }

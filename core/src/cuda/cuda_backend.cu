@@ -81,7 +81,7 @@ __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t 
 }
 
 // One thread per pixel adds its samples in sample order: the same order as the CPU backend.
-__global__ void accumulate_kernel(uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
+__global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
                                   const PathState* paths, uint32_t width, double* sums, uint32_t* counts,
                                   unsigned long long* dropped) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
@@ -91,7 +91,7 @@ __global__ void accumulate_kernel(uint32_t pixel_count, uint32_t sample_count, c
   double r = sums[3 * f], g = sums[3 * f + 1], b = sums[3 * f + 2];
   uint32_t n = counts[f], bad = 0;
   for (uint32_t s = 0; s < sample_count; ++s) {
-    vec3 L = paths[size_t(p) * sample_count + s].radiance;
+    vec3 L = sample_value(paths[size_t(p) * sample_count + s], settings);
     if (!is_finite(L)) {
       bad++;
       continue;
@@ -452,7 +452,7 @@ class CudaBackend : public Backend {
       }
     }
     timer.begin(kStageAccumulate);
-    accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(pixel_count, sample_count, pixels, paths_.data(),
+    accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(settings, pixel_count, sample_count, pixels, paths_.data(),
                                                            film_width_, sums_.data(), counts_.data(), dropped_.data());
     CUDAPT_CUDA_LAUNCH("accumulate_kernel");
     timer.end();
