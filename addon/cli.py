@@ -103,17 +103,23 @@ def _render_blend(args) -> int:
             sys.stderr.write(f"warning: {m}\n")
         values.update({k: v for k, v in _overrides(args).items() if v is not None})
         settings = make_settings(values)
-        _render_one(args, native.build(desc), settings, headless.frame_path(pattern, frame))
+        output = headless.frame_path(pattern, frame)
+        _check_output(output)
+        _render_one(args, native.build(desc), settings, output)
     return 0
 
 
-def _render_one(args, native_scene, settings, output) -> None:
-    from . import image_io, native
+def _check_output(output: str) -> None:
+    """Refuses an output that cannot be written, before anything is built or rendered."""
     ext = os.path.splitext(output)[1].lower()
     if ext not in (".exr", ".png"):
         raise _core.SceneError(f"output {output}: unsupported extension '{ext}' (use .exr or .png)")
     if not os.path.isdir(os.path.dirname(os.path.abspath(output))):
         raise _core.SceneError(f"output {output}: folder does not exist")
+
+
+def _render_one(args, native_scene, settings, output) -> None:
+    from . import image_io, native
     start = time.perf_counter()
     image, stats = native.render(native_scene, settings, _progress(start, args.quiet))
     if not args.quiet:
@@ -122,7 +128,7 @@ def _render_one(args, native_scene, settings, output) -> None:
         sys.stderr.write(stats["message"] + "\n")
     image_io.write_image(output, image)
     written = [output]
-    if ext == ".exr":
+    if output.lower().endswith(".exr"):
         preview = os.path.splitext(output)[0] + ".png"
         image_io.write_png(preview, image)
         written.append(preview)
@@ -150,9 +156,7 @@ def _render(args) -> int:
         overrides["device"] = "auto"
     settings = native.settings_for(desc, **overrides)
     output = args.output or os.path.join(os.getcwd(), desc.settings.get("output", "render") + ".exr")
-    ext = os.path.splitext(output)[1].lower()
-    if ext not in (".exr", ".png"):
-        raise _core.SceneError(f"output {output}: unsupported extension '{ext}' (use .exr or .png)")
+    _check_output(output)
     _render_one(args, native.build(desc), settings, output)
     return 0
 

@@ -7,16 +7,30 @@ from typing import Callable
 import numpy as np
 
 from . import _core
-from .scene import SceneDescription
+from .scene import Camera, Material, SceneDescription, World
 from .settings import make_settings
+
+
+def material_args(m: Material) -> dict:
+    """The keyword arguments of Scene.add_material / set_material for m."""
+    return dict(name=m.name, kind=m.kind, base_color=m.base_color, specular_color=m.specular_color,
+                emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
+                transmission=m.transmission, one_sided_emission=m.one_sided)
+
+
+def set_camera(scene: _core.Scene, cam: Camera) -> None:
+    scene.set_camera(np.asarray(cam.to_world, dtype=np.float64), list(cam.window), cam.lens_radius,
+                     cam.focus_distance, cam.clip[0], cam.clip[1])
+
+
+def set_world(scene: _core.Scene, w: World) -> None:
+    scene.set_world(w.color, w.strength, w.image, np.asarray(w.rotation, dtype=np.float64))
 
 
 def build(desc: SceneDescription) -> _core.Scene:
     scene = _core.Scene()
     for m in desc.materials:
-        scene.add_material(m.name, m.kind, base_color=m.base_color, specular_color=m.specular_color,
-                           emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
-                           transmission=m.transmission, one_sided_emission=m.one_sided)
+        scene.add_material(**material_args(m))
     for mesh in desc.meshes:
         scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids)
     for inst in desc.instances:
@@ -24,11 +38,8 @@ def build(desc: SceneDescription) -> _core.Scene:
             scene.add_instance(inst.name, inst.shape, np.asarray(inst.to_world), list(inst.materials))
         else:
             scene.add_instance(inst.name, "mesh", np.asarray(inst.to_world), list(inst.materials), mesh=inst.shape)
-    cam = desc.camera
-    scene.set_camera(np.asarray(cam.to_world, dtype=np.float64), list(cam.window), cam.lens_radius,
-                     cam.focus_distance, cam.clip[0], cam.clip[1])
-    w = desc.world
-    scene.set_world(w.color, w.strength, w.image, np.asarray(w.rotation, dtype=np.float64))
+    set_camera(scene, desc.camera)
+    set_world(scene, desc.world)
     return scene
 
 

@@ -39,9 +39,7 @@ class ViewportSession:
         """A view change: the top-level BVH is rebuilt at most (the render origin moves), meshes never."""
         self._stop()
         self.desc.camera = camera
-        cam = camera
-        self.scene.set_camera(np.asarray(cam.to_world, np.float64), list(cam.window), cam.lens_radius,
-                              cam.focus_distance, cam.clip[0], cam.clip[1])
+        native.set_camera(self.scene, camera)
         self.restart()
 
     def set_transforms(self, transforms: list) -> None:
@@ -53,14 +51,12 @@ class ViewportSession:
     def set_materials(self, materials: list) -> None:
         self._stop()
         for i, m in enumerate(materials):
-            self.scene.set_material(i, m.name, m.kind, base_color=m.base_color, specular_color=m.specular_color,
-                                    emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
-                                    transmission=m.transmission, one_sided_emission=m.one_sided)
+            self.scene.set_material(i, **native.material_args(m))
         self.restart()
 
     def set_world(self, world) -> None:
         self._stop()
-        self.scene.set_world(world.color, world.strength, world.image, np.asarray(world.rotation, np.float64))
+        native.set_world(self.scene, world)
         self.restart()
 
     def replace_scene(self, desc: SceneDescription) -> None:

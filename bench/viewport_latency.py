@@ -16,20 +16,6 @@ import blender_scenes  # noqa: E402
 from cudapt.blender.engine import ViewportSync  # noqa: E402
 
 
-class Update:
-    def __init__(self, id, transform=False):
-        self.id, self.is_updated_geometry, self.is_updated_transform, self.is_updated_shading = id, False, transform, False
-
-
-class Depsgraph:
-    def __init__(self, updates):
-        self._real = bpy.context.evaluated_depsgraph_get()
-        self.updates = updates
-
-    def __getattr__(self, name):
-        return getattr(self._real, name)
-
-
 def first_pass(view, start):
     while True:
         if view.update(0.001):
@@ -47,7 +33,8 @@ def main():
     width, height = 960, 540
     sync = ViewportSync(lambda *a: None)
     t0 = time.perf_counter()
-    sync.update(Depsgraph([]), width, height)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    sync.update(depsgraph, width, height)
     view = sync.draw_state(width, height, sync.viewport.desc.camera)
     t_first = first_pass(view, t0)
     tris = sum(len(m.indices) for m in sync.viewport.desc.meshes)
@@ -57,12 +44,12 @@ def main():
         ball.location.x += 0.1
         bpy.context.view_layer.update()
         t0 = time.perf_counter()
-        sync.update(Depsgraph([Update(ball, transform=True)]), width, height)
+        sync.update(depsgraph, width, height, kinds={"transform"})
         results["move an object"].append(first_pass(view, t0))
         mat = bpy.data.materials["clay"]
         mat.node_tree.nodes["Diffuse BSDF"].inputs["Color"].default_value = (0.1 * trial, 0.5, 0.5, 1)
         t0 = time.perf_counter()
-        sync.update(Depsgraph([Update(mat)]), width, height)
+        sync.update(depsgraph, width, height, kinds={"material"})
         results["edit a material"].append(first_pass(view, t0))
         cam = sync.viewport.desc.camera
         cam.to_world = cam.to_world.copy()

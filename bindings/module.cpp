@@ -134,6 +134,29 @@ Material make_material(const std::string& name, const std::string& kind, py::han
       py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f, py::arg("roughness") = 0.0f, \
       py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f, py::arg("one_sided_emission") = false
 
+// World-space rays (origins float64 (N, 3), directions float32 (N, 3), tmax float32 (N,) or None for
+// unbounded) as rays relative to the scene's render origin, the space the backends trace in.
+std::vector<Ray> render_space_rays(Scene& scene, py::handle origins, py::handle directions, py::handle tmax,
+                                   const std::string& what) {
+  auto o = checked_array<double>(origins, what + ": origins", {-1, 3});
+  py::ssize_t n = o.shape(0);
+  auto d = checked_array<float>(directions, what + ": directions", {n, 3});
+  py::array_t<float, py::array::c_style> tm;
+  if (!tmax.is_none()) tm = checked_array<float>(tmax, what + ": tmax", {n});
+  scene.prepare();
+  glm::dvec3 origin = scene.render_origin();
+  std::vector<Ray> rays(static_cast<size_t>(n));
+  const double* op = o.data();
+  const float* dp = d.data();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    rays[k].origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y), float(op[3 * k + 2] - origin.z));
+    rays[k].direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
+    rays[k].tmax = tmax.is_none() ? kInfinity : tm.data()[k];
+    rays[k].pad = 0.0f;
+  }
+  return rays;
+}
+
 py::array_t<float> rgba_array(std::vector<float>&& data, uint32_t w, uint32_t h) {
   auto* heap = new std::vector<float>(std::move(data));
   py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<float>*>(p); });
@@ -183,21 +206,8 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("cuda_trace_rays", [](Scene& scene, py::handle origins, py::handle directions, py::handle tmax, bool any_hit,
                               int repeats) {
-    auto o = checked_array<double>(origins, "cuda_trace_rays: origins", {-1, 3});
-    py::ssize_t n = o.shape(0);
-    auto d = checked_array<float>(directions, "cuda_trace_rays: directions", {n, 3});
-    auto tm = checked_array<float>(tmax, "cuda_trace_rays: tmax", {n});
-    scene.prepare();
-    glm::dvec3 origin = scene.render_origin();
-    std::vector<Ray> rays(static_cast<size_t>(n));
-    const double* op = o.data();
-    const float* dp = d.data();
-    for (py::ssize_t k = 0; k < n; ++k) {
-      rays[k].origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y), float(op[3 * k + 2] - origin.z));
-      rays[k].direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
-      rays[k].tmax = tm.data()[k];
-      rays[k].pad = 0.0f;
-    }
+    std::vector<Ray> rays = render_space_rays(scene, origins, directions, tmax, "cuda_trace_rays");
+    py::ssize_t n = py::ssize_t(rays.size());
     std::vector<float> t;
     TraceTiming timing;
     {
@@ -355,27 +365,18 @@ PYBIND11_MODULE(_core, m) {
       })
       .def("trace", [](Scene& s, py::handle origins, py::handle directions, bool any_hit) {
              // Batch ray queries in world space, for tests and benchmarks of traversal.
-             auto o = checked_array<double>(origins, "trace: origins", {-1, 3});
-             auto d = checked_array<float>(directions, "trace: directions", {o.shape(0), 3});
+             std::vector<Ray> rays = render_space_rays(s, origins, directions, py::none(), "trace");
              const SceneView& view = s.prepare();
-             glm::dvec3 origin = s.render_origin();
-             py::ssize_t n = o.shape(0);
+             py::ssize_t n = py::ssize_t(rays.size());
              py::array_t<float> t({n});
              py::array_t<int32_t> inst({n});
              auto tv = t.mutable_unchecked<1>();
              auto iv = inst.mutable_unchecked<1>();
-             const double* op = o.data();
-             const float* dp = d.data();
              {
                py::gil_scoped_release release;
                for (py::ssize_t k = 0; k < n; ++k) {
-                 Ray ray;
-                 ray.origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y),
-                                   float(op[3 * k + 2] - origin.z));
-                 ray.direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
-                 ray.tmax = kInfinity;
                  Hit hit;
-                 bool found = any_hit ? trace<true>(view, ray, hit) : trace<false>(view, ray, hit);
+                 bool found = any_hit ? trace<true>(view, rays[k], hit) : trace<false>(view, rays[k], hit);
                  tv(k) = found ? hit.t : kInfinity;
                  iv(k) = found ? int32_t(hit.instance) : -1;
                }

@@ -149,7 +149,8 @@ class ViewportSync:
         self.exported = None
         self.camera = None
 
-    def update(self, depsgraph, width, height):
+    def update(self, depsgraph, width, height, kinds: set | None = None):
+        """kinds: what changed (see classify_updates), read from depsgraph.updates when not given."""
         scene = depsgraph.scene
         values = properties.settings_values(scene, preview=True)
         if self.viewport is None:
@@ -158,7 +159,7 @@ class ViewportSync:
                 self.report({"WARNING"}, message)
             self.viewport = ViewportSession(self.exported.description, values, width, height)
             return
-        kinds = classify_updates(depsgraph)
+        kinds = classify_updates(depsgraph) if kinds is None else kinds
         if not kinds:
             return
         previous = self.exported

@@ -84,24 +84,24 @@ void test_render(uint32_t seed) {
   check(r.statistics().finished, "random scene " + std::to_string(seed) + " finishes");
 }
 
+template <typename F>
+void check_scene_error(F&& f, const std::string& what) {
+  try {
+    f();
+    check(false, what);
+  } catch (const SceneError&) {
+    check(true, what);
+  }
+}
+
 void test_bad_input() {
   Scene scene;
   float p[9] = {0, 0, 0, 1, 0, 0, 0, NAN, 0};
   int32_t idx[3] = {0, 1, 2};
-  try {
-    scene.add_mesh("nan", p, 3, idx, 1, nullptr, nullptr);
-    check(false, "NaN vertex rejected");
-  } catch (const SceneError&) {
-    check(true, "NaN vertex rejected");
-  }
+  check_scene_error([&] { scene.add_mesh("nan", p, 3, idx, 1, nullptr, nullptr); }, "NaN vertex rejected");
   p[7] = 1.0f;
   int32_t bad[3] = {0, 1, 7};
-  try {
-    scene.add_mesh("index", p, 3, bad, 1, nullptr, nullptr);
-    check(false, "out-of-range index rejected");
-  } catch (const SceneError&) {
-    check(true, "out-of-range index rejected");
-  }
+  check_scene_error([&] { scene.add_mesh("index", p, 3, bad, 1, nullptr, nullptr); }, "out-of-range index rejected");
 }
 
 void test_cancel() {

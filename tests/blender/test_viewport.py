@@ -16,14 +16,10 @@ class Update:
 
 
 class Depsgraph:
-    """The real evaluated depsgraph, with the update list a depsgraph handler would see."""
+    """The update list a depsgraph handler would see."""
 
     def __init__(self, updates):
-        self._real = bpy.context.evaluated_depsgraph_get()
         self.updates = updates
-
-    def __getattr__(self, name):
-        return getattr(self._real, name)
 
 
 def settle(viewport, limit_s=60):
@@ -48,7 +44,8 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     scene.cudapt.device = "CPU"
     reports = []
     sync = ViewportSync(lambda kind, message: reports.append(message))
-    sync.update(Depsgraph([]), 32, 24)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    sync.update(depsgraph, 32, 24)
     view = sync.draw_state(32, 24, sync.viewport.desc.camera)
     settle(view)
     first = view.image.copy()
@@ -60,15 +57,15 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     ball.location.x += 1.0
     bpy.context.view_layer.update()
     restarts = view.restarts
-    sync.update(Depsgraph([Update(ball, transform=True)]), 32, 24)
+    sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(ball, transform=True)])))
     assert converted == [] and view.restarts == restarts + 1
     bpy.data.materials["clay"].node_tree.nodes["Diffuse BSDF"].inputs["Color"].default_value = (0.1, 0.9, 0.1, 1)
-    sync.update(Depsgraph([Update(bpy.data.materials["clay"])]), 32, 24)
+    sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(bpy.data.materials["clay"])])))
     assert converted == []
     settle(view)
     assert not np.array_equal(first, view.image)
     assert view.scene.bvh_statistics()["mesh_bvh_builds"] == 2  # the ball and the floor, built once
-    sync.update(Depsgraph([Update(ball.data, geometry=True)]), 32, 24)
+    sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(ball.data, geometry=True)])))
     assert "Ball" in converted
     sync.close()
 
