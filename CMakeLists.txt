@@ -40,10 +40,13 @@ endif()
 message(STATUS "cudapt: CUDA backend ${CUDAPT_WITH_CUDA}")
 
 set(CUDAPT_CORE_SOURCES
+  core/src/alias_table.cpp
   core/src/bvh_build.cpp
+  core/src/environment_distribution.cpp
   core/src/film.cpp
   core/src/renderer.cpp
   core/src/scene.cpp
+  core/src/scene_lights.cpp
   core/src/cpu/cpu_backend.cpp
   core/src/cpu/thread_pool.cpp)
 if(CUDAPT_WITH_CUDA)

@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from . import _core
-from .scene import Camera, Material, SceneDescription, World
+from .scene import Camera, Light, Material, SceneDescription, World
 from .settings import make_settings
 
 
@@ -27,6 +27,13 @@ def set_world(scene: _core.Scene, w: World) -> None:
     scene.set_world(w.color, w.strength, w.image, np.asarray(w.rotation, dtype=np.float64))
 
 
+def add_light(scene: _core.Scene, light: Light) -> None:
+    scene.add_light(light.name, light.kind, np.asarray(light.to_world, dtype=np.float64),
+                    tuple(c * light.power for c in light.color), radius=light.radius,
+                    soft_falloff=light.soft_falloff, spot_angle=light.spot_angle, spot_blend=light.spot_blend,
+                    sun_angle=light.sun_angle, size_x=light.size[0], size_y=light.size[1])
+
+
 def build(desc: SceneDescription) -> _core.Scene:
     scene = _core.Scene()
     for m in desc.materials:
@@ -38,6 +45,8 @@ def build(desc: SceneDescription) -> _core.Scene:
             scene.add_instance(inst.name, inst.shape, np.asarray(inst.to_world), list(inst.materials))
         else:
             scene.add_instance(inst.name, "mesh", np.asarray(inst.to_world), list(inst.materials), mesh=inst.shape)
+    for light in desc.lights:
+        add_light(scene, light)
     set_camera(scene, desc.camera)
     set_world(scene, desc.world)
     return scene

@@ -45,6 +45,23 @@ class Instance:
 
 
 @dataclass
+class Light:
+    """A lamp in Cycles' units. It shines down the -Z axis of to_world (spot, sun, area); an area
+    light's X and Y axes, with their scale, span its shape."""
+    name: str
+    kind: str                             # point | spot | sun | rectangle | ellipse
+    to_world: np.ndarray = field(default_factory=lambda: np.eye(4))
+    color: tuple = (1.0, 1.0, 1.0)
+    power: float = 10.0                   # watts; a sun: irradiance, W/m^2
+    radius: float = 0.0                   # point, spot
+    soft_falloff: bool = False            # Blender's default True: darkens the near field
+    spot_angle: float = 0.7853981633974483  # full cone angle, radians
+    spot_blend: float = 0.15
+    sun_angle: float = 0.0                # angular diameter, radians
+    size: tuple = (1.0, 1.0)              # area: edge lengths (rectangle) or diameters (ellipse)
+
+
+@dataclass
 class Camera:
     """Looks down -Z of its own frame; window = (l, r, b, t) of the image at distance 1."""
     to_world: np.ndarray = field(default_factory=lambda: np.eye(4))
@@ -67,6 +84,7 @@ class SceneDescription:
     meshes: list = field(default_factory=list)
     instances: list = field(default_factory=list)
     materials: list = field(default_factory=list)
+    lights: list = field(default_factory=list)
     camera: Camera = field(default_factory=Camera)
     world: World = field(default_factory=World)
     # Render settings the scene file carries (samples, max_depth, width, height, output).

@@ -4,7 +4,10 @@ extra keys below; any other file is a seed file, Y up, converted once on load: (
 
 Keys beyond the seed's, accepted in any file: materials EMISSION (radiance RGB), ONESIDED (emit from the
 front only), ROUGHNESS, METALLIC, TRANSMISSION; objects TYPE "quad" (unit square [-0.5, 0.5]^2 facing
-+z), NAME, TRANSFORM (row-major 4x4, replaces TRANS/ROTAT/SCALE), MATERIALS (one per mesh slot).
++z), NAME, TRANSFORM (row-major 4x4, replaces TRANS/ROTAT/SCALE), MATERIALS (one per mesh slot); a
+top-level "Lights" list of lamps in Cycles' units: TYPE point | spot | sun | rectangle | ellipse, NAME,
+COLOR, POWER (watts; a sun's irradiance in W/m^2), TRANSFORM (the lamp shines down its -Z) or POSITION
+and DIRECTION, RADIUS, SOFT_FALLOFF, SPOT_ANGLE and ANGLE (degrees, full), SPOT_BLEND, SIZE [x, y].
 """
 from __future__ import annotations
 
@@ -18,7 +21,7 @@ from . import transforms
 from ._core import SceneError
 from .image_io import read_image, write_exr
 from .mesh_io import load_obj, write_obj
-from .scene import Camera, Instance, Material, SceneDescription, World
+from .scene import Camera, Instance, Light, Material, SceneDescription, World
 from .warnings import warn
 
 MATERIAL_TYPES = {
@@ -39,7 +42,10 @@ CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "U
                "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE"}
 OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM"}
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
-TOP_KEYS = {"Materials", "Camera", "Objects", "EnvMap", "EnvironmentMap", "cudapt"}
+LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
+              "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE"}
+LIGHT_TYPES = ("point", "spot", "sun", "rectangle", "ellipse")
+TOP_KEYS = {"Materials", "Camera", "Objects", "Lights", "EnvMap", "EnvironmentMap", "cudapt"}
 
 
 class _Reader:
@@ -122,6 +128,44 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
     if m.roughness > 0 and kind in ("mirror", "dielectric"):
         warn(f"{reader.path}: {where}: ROUGHNESS {m.roughness} is not modelled yet; rendered smooth")
     return m
+
+
+def _light(reader: _Reader, i: int, data, to_z_up: np.ndarray) -> Light:
+    if not isinstance(data, dict):
+        raise SceneError(f"{reader.path}: light {i}: expected an object")
+    name = str(data.get("NAME", f"light{i}"))
+    where = f"{reader.path}: light {i} ('{name}')"
+    reader.unknown_keys("light", data, LIGHT_KEYS)
+    kind = str(data.get("TYPE", "point")).lower()
+    if kind not in LIGHT_TYPES:
+        raise SceneError(f"{where}: TYPE must be one of {', '.join(LIGHT_TYPES)}, got {data.get('TYPE')!r}")
+    if "TRANSFORM" in data:
+        m = np.asarray(data["TRANSFORM"], dtype=np.float64)
+        if m.shape != (4, 4) or not np.all(np.isfinite(m)):
+            raise SceneError(f"{where}: TRANSFORM must be 4x4 finite numbers")
+    else:
+        position = np.array(_vec(f"{where}: POSITION", data.get("POSITION", (0.0, 0.0, 0.0))))
+        direction = np.array(_vec(f"{where}: DIRECTION", data.get("DIRECTION", (0.0, 0.0, -1.0))))
+        if not np.linalg.norm(direction) > 0:
+            raise SceneError(f"{where}: DIRECTION must not be zero")
+        up = (0.0, 0.0, 1.0) if abs(direction[2]) < 0.999 * np.linalg.norm(direction) else (0.0, 1.0, 0.0)
+        m = transforms.look_at(position, position + direction, up)
+    light = Light(name=name, kind=kind, to_world=to_z_up @ m)
+    light.color = _vec(f"{where}: COLOR", data.get("COLOR", (1.0, 1.0, 1.0)))
+    light.power = _number(f"{where}: POWER", data.get("POWER", light.power))
+    light.radius = _number(f"{where}: RADIUS", data.get("RADIUS", 0.0))
+    light.soft_falloff = bool(data.get("SOFT_FALLOFF", False))
+    light.spot_angle = math.radians(_number(f"{where}: SPOT_ANGLE", data.get("SPOT_ANGLE", math.degrees(light.spot_angle))))
+    light.spot_blend = _number(f"{where}: SPOT_BLEND", data.get("SPOT_BLEND", light.spot_blend))
+    light.sun_angle = math.radians(_number(f"{where}: ANGLE", data.get("ANGLE", 0.0)))
+    light.size = _vec(f"{where}: SIZE", data.get("SIZE", light.size), 2)
+    if light.power < 0 or min(light.color) < 0:
+        raise SceneError(f"{where}: COLOR and POWER must be >= 0")
+    if light.power == 0 or max(light.color) == 0:
+        warn(f"{where}: has no power; it gives no light")
+    if kind == "spot" and light.spot_angle <= 0:
+        warn(f"{where}: SPOT_ANGLE is 0; it gives no light")
+    return light
 
 
 def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> tuple[Camera, dict]:
@@ -263,6 +307,11 @@ def load(path: str) -> SceneDescription:
         desc.instances.append(Instance(name=name, shape=shape_ref, to_world=to_world,
                                        materials=[index[n] for n in names]))
 
+    lights = data.get("Lights", [])
+    if not isinstance(lights, list):
+        raise SceneError(f"{path}: 'Lights' must be a list")
+    desc.lights = [_light(reader, i, light, to_z_up) for i, light in enumerate(lights)]
+
     env = data.get("EnvMap", data.get("EnvironmentMap"))
     world = marker.get("world", {})
     desc.world = World(color=tuple(world.get("color", (0.0, 0.0, 0.0))), strength=float(world.get("strength", 1.0)))
@@ -345,6 +394,12 @@ def write(desc: SceneDescription, path: str) -> None:
         "settings": {k: v for k, v in s.items() if k not in ("width", "height", "samples", "max_depth", "output")},
     }
     data = {"Materials": materials, "Camera": camera, "Objects": objects, "cudapt": marker}
+    if desc.lights:
+        data["Lights"] = [{"NAME": light.name, "TYPE": light.kind, "TRANSFORM": np.asarray(light.to_world).tolist(),
+                           "COLOR": list(light.color), "POWER": light.power, "RADIUS": light.radius,
+                           "SOFT_FALLOFF": light.soft_falloff, "SPOT_ANGLE": math.degrees(light.spot_angle),
+                           "SPOT_BLEND": light.spot_blend, "ANGLE": math.degrees(light.sun_angle),
+                           "SIZE": list(light.size)} for light in desc.lights]
     if desc.world.image is not None:
         file = f"{assets}/environment.exr"
         img = desc.world.image

@@ -31,6 +31,9 @@ SETTINGS = [
     Setting("rr_start_depth", int, "segments before roulette starts"),
     Setting("rr_survival", float, "survival probability cap: p = min(rr_survival, max throughput)"),
     Setting("fresnel", ("exact", "schlick"), "dielectric Fresnel: exact equations or Schlick's approximation"),
+    Setting("next_event_estimation", bool, "sample a light at every non-specular bounce, weighted by MIS "
+            "(off: light only when a path hits an emitter; lamps then go dark)"),
+    Setting("environment_sampling", bool, "sample the world map in proportion to its brightness (off: uniformly)"),
     Setting("sample_clamp", float, "largest value a sample may add (fewer fireflies, biased darker); 0: off"),
     Setting("stream_compaction", bool, "CUDA: remove finished paths between bounces"),
     Setting("compaction_threshold", float, "CUDA: compact when fewer than this fraction of paths trace (1: every bounce)"),

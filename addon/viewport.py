@@ -59,6 +59,13 @@ class ViewportSession:
         native.set_world(self.scene, world)
         self.restart()
 
+    def set_lights(self, lights: list) -> None:
+        self._stop()
+        self.scene.clear_lights()
+        for light in lights:
+            native.add_light(self.scene, light)
+        self.restart()
+
     def replace_scene(self, desc: SceneDescription) -> None:
         """Geometry changed: a new native scene (mesh BVHs rebuilt)."""
         self._stop()

@@ -76,6 +76,15 @@ ShapeKind shape_from(const std::string& s) {
   throw SceneError("unknown shape '" + s + "' (expected mesh, sphere, box or quad)");
 }
 
+LightKind light_kind_from(const std::string& name, const std::string& s) {
+  if (s == "point") return LightKind::kPoint;
+  if (s == "spot") return LightKind::kSpot;
+  if (s == "sun") return LightKind::kSun;
+  if (s == "rectangle") return LightKind::kRectangle;
+  if (s == "ellipse") return LightKind::kEllipse;
+  throw SceneError("light '" + name + "': unknown kind '" + s + "' (expected point, spot, sun, rectangle or ellipse)");
+}
+
 MaterialKind material_kind_from(const std::string& s) {
   if (s == "diffuse") return MaterialKind::kDiffuse;
   if (s == "mirror") return MaterialKind::kMirror;
@@ -236,6 +245,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property("fresnel", [](const RenderSettings& s) { return fresnel_name(s.fresnel); },
                     [](RenderSettings& s, const std::string& v) { s.fresnel = fresnel_from(v); })
       .def_readwrite("sample_clamp", &RenderSettings::sample_clamp)
+      .def_readwrite("next_event_estimation", &RenderSettings::next_event_estimation)
+      .def_readwrite("environment_sampling", &RenderSettings::environment_sampling)
       .def_readwrite("stream_compaction", &RenderSettings::stream_compaction)
       .def_readwrite("compaction_threshold", &RenderSettings::compaction_threshold)
       .def_readwrite("sort_by_material", &RenderSettings::sort_by_material)
@@ -328,6 +339,41 @@ PYBIND11_MODULE(_core, m) {
            },
            py::arg("color"), py::arg("strength") = 1.0f, py::arg("image") = py::none(),
            py::arg("rotation") = py::none())
+      .def("add_light", [](Scene& s, const std::string& name, const std::string& kind, py::handle to_world,
+                           py::handle power, float radius, bool soft_falloff, float spot_angle, float spot_blend,
+                           float sun_angle, float size_x, float size_y) {
+             LightData l;
+             l.name = name;
+             l.kind = light_kind_from(name, kind);
+             l.to_world = to_matrix(to_world, "light '" + name + "': to_world");
+             l.power = to_vec3(power, "light '" + name + "': power");
+             l.radius = radius;
+             l.soft_falloff = soft_falloff;
+             l.spot_angle = spot_angle;
+             l.spot_blend = spot_blend;
+             l.sun_angle = sun_angle;
+             l.size_x = size_x;
+             l.size_y = size_y;
+             return s.add_light(l);
+           },
+           py::arg("name"), py::arg("kind"), py::arg("to_world"), py::arg("power"), py::arg("radius") = 0.0f,
+           py::arg("soft_falloff") = false, py::arg("spot_angle") = 0.0f, py::arg("spot_blend") = 0.0f,
+           py::arg("sun_angle") = 0.0f, py::arg("size_x") = 0.0f, py::arg("size_y") = 0.0f,
+           "Adds a lamp. power: colour x watts (sun: colour x irradiance W/m^2); angles in radians, sizes "
+           "full lengths; the lamp shines down the -Z axis of to_world.")
+      .def("clear_lights", &Scene::clear_lights, "Removes every lamp (emissive surfaces and the world stay).")
+      .def("light_statistics", [](Scene& s) {
+        s.prepare();
+        static const char* names[kLightKindCount] = {"point", "spot", "sun", "rectangle", "ellipse",
+                                                      "triangle", "shape", "environment"};
+        py::dict counts;
+        for (const char* n : names) counts[n] = 0;
+        for (const Light& l : s.lights()) counts[names[uint32_t(l.kind)]] = counts[names[uint32_t(l.kind)]].cast<int>() + 1;
+        py::dict d;
+        d["count"] = s.lights().size();
+        d["kinds"] = counts;
+        return d;
+      }, "The lights next-event estimation samples, by kind (emissive triangles and shapes included).")
       .def("features", [](const Scene& s) {
         SceneFeatures f = s.features();
         py::dict d;
@@ -341,6 +387,7 @@ PYBIND11_MODULE(_core, m) {
         d["emission"] = f.emission;
         d["environment_map"] = f.environment_map;
         d["depth_of_field"] = f.depth_of_field;
+        d["lamps"] = f.lamps;
         return d;
       })
       .def("bvh_statistics", [](Scene& s) {

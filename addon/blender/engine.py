@@ -178,6 +178,8 @@ class ViewportSync:
             self.viewport.set_materials(desc.materials)
         if "world" in kinds:
             self.viewport.set_world(desc.world)
+        if kinds & {"light", "transform"}:
+            self.viewport.set_lights(desc.lights)
 
     def draw_state(self, width, height, camera) -> ViewportSession:
         self.viewport.resize(width, height)
@@ -193,12 +195,14 @@ class ViewportSync:
 
 
 def classify_updates(depsgraph) -> set:
-    """What the depsgraph says changed: geometry, transform, material, world (a set of those words)."""
+    """What the depsgraph says changed: geometry, transform, material, world, light (a set of those words)."""
     kinds = set()
     for update in depsgraph.updates:
         data = update.id
         if isinstance(data, bpy.types.Material):
             kinds.add("material")
+        elif isinstance(data, bpy.types.Light):
+            kinds.add("light")
         elif isinstance(data, bpy.types.World):
             kinds.add("world")
         elif isinstance(data, bpy.types.Object) or isinstance(data, bpy.types.Mesh):

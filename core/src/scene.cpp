@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "alias_table.h"
 #include "errors.h"
 
 namespace cudapt {
@@ -215,6 +216,37 @@ void Scene::set_world(const WorldData& world) {
   for (vec4& p : world_.pixels)
     for (int c = 0; c < 4; ++c)
       if (!std::isfinite(p[c]) || p[c] < 0.0f) p[c] = 0.0f;
+  environment_distribution_ = build_environment_distribution(world_.pixels, world_.width, world_.height);
+}
+
+void Scene::clear_lights() {
+  check_not_rendering("remove lights");
+  lamps_.clear();
+}
+
+uint32_t Scene::add_light(const LightData& light) {
+  check_not_rendering("add a light");
+  const std::string where = "light '" + light.name + "': ";
+  if (light.kind != LightKind::kPoint && light.kind != LightKind::kSpot && light.kind != LightKind::kSun &&
+      light.kind != LightKind::kRectangle && light.kind != LightKind::kEllipse)
+    throw SceneError(where + "unknown kind " + std::to_string(uint32_t(light.kind)));
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(light.to_world[c][r])) throw SceneError(where + "transform is not finite");
+  if (!is_finite(light.power) || light.power.x < 0.0f || light.power.y < 0.0f || light.power.z < 0.0f)
+    throw SceneError(where + "power must be finite and >= 0, got " + format_vec(&light.power.x, 3));
+  auto check = [&](const char* field, float v, float hi) {
+    if (!(v >= 0.0f) || !(v <= hi))
+      throw SceneError(where + field + " must be in [0, " + std::to_string(hi) + "], got " + std::to_string(v));
+  };
+  check("radius", light.radius, 3e38f);
+  check("spot_angle", light.spot_angle, float(M_PI));
+  check("spot_blend", light.spot_blend, 1.0f);
+  check("sun_angle", light.sun_angle, float(M_PI));
+  check("size_x", light.size_x, 3e38f);
+  check("size_y", light.size_y, 3e38f);
+  lamps_.push_back(light);
+  return uint32_t(lamps_.size() - 1);
 }
 
 const SceneView& Scene::prepare() {
@@ -291,6 +323,18 @@ const SceneView& Scene::prepare() {
   glm::dmat3 world_to_map = glm::transpose(world_.rotation);
   for (int r = 0; r < 3; ++r)
     env.world_to_map.rows[r] = vec4(float(world_to_map[0][r]), float(world_to_map[1][r]), float(world_to_map[2][r]), 0.0f);
+  env.marginal_cdf = environment_distribution_.empty() ? nullptr : environment_distribution_.marginal.data();
+  env.conditional_cdf = environment_distribution_.empty() ? nullptr : environment_distribution_.conditional.data();
+  build_lights();
+  v.instances = instance_views_.data();
+  v.lights.lights = lights_.data();
+  v.lights.alias = light_table_.data();
+  v.lights.count = uint32_t(lights_.size());
+  v.lights.environment = kNoLight;
+  v.lights.power_scale = 0.0f;
+  for (uint32_t i = 0; i < lights_.size(); ++i)
+    if (lights_[i].kind == LightKind::kEnvironment) v.lights.environment = i;
+  if (!lights_.empty()) v.lights.power_scale = light_power_scale_;
   CameraView& cam = v.camera;
   Matrix4d ct = camera_.to_world;
   cam.origin = vec3(glm::dvec3(ct[3]) - origin_);
@@ -338,6 +382,7 @@ SceneFeatures Scene::features() const {
     f.emission |= has_emission(m);
   }
   f.environment_map = !world_.pixels.empty();
+  f.lamps = uint32_t(lamps_.size());
   f.depth_of_field = camera_.lens_radius > 0.0f;
   return f;
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bvh_build.h"
+#include "environment_distribution.h"
 
 namespace cudapt {
 
@@ -54,6 +55,22 @@ struct WorldData {
   glm::dmat3 rotation = glm::dmat3(1.0);  // map -> world
 };
 
+// A Blender lamp, in world space. The light's frame is to_world: it sits at the translation and, like
+// Blender's lamps, shines down its -Z axis (spot, sun, area); an area light's X and Y axes (with the
+// object's scale) span its shape.
+struct LightData {
+  std::string name;
+  LightKind kind = LightKind::kPoint;  // point, spot, sun, rectangle or ellipse
+  Matrix4d to_world = Matrix4d(1.0);
+  vec3 power = vec3(0.0f);  // colour x watts; a sun: colour x irradiance (W/m^2)
+  float radius = 0.0f;      // point, spot
+  bool soft_falloff = false;
+  float spot_angle = 0.0f;  // full cone angle, radians
+  float spot_blend = 0.0f;
+  float sun_angle = 0.0f;   // angular diameter, radians
+  float size_x = 0.0f, size_y = 0.0f;  // area lights: full edge lengths or diameters
+};
+
 // What the scene contains: only these are uploaded and compiled for.
 struct SceneFeatures {
   bool triangles = false, spheres = false, boxes = false, quads = false;
@@ -61,6 +78,7 @@ struct SceneFeatures {
   bool mirror = false, dielectric = false, emission = false;
   bool environment_map = false;
   bool depth_of_field = false;
+  uint32_t lamps = 0;
 };
 
 // The compile-time feature bits (core/include/cudapt/features.h) a scene with these features needs.
@@ -85,6 +103,8 @@ class Scene {
   void set_instance_transform(uint32_t instance, const Matrix4d& to_world);
   void set_camera(const CameraData& camera);
   void set_world(const WorldData& world);
+  uint32_t add_light(const LightData& light);
+  void clear_lights();
   uint32_t instance_count() const { return uint32_t(instances_.size()); }
 
   // Rebuilds what changed (the top level only) and returns the view backends render from.
@@ -99,6 +119,10 @@ class Scene {
   const WorldData& world() const { return world_; }
   glm::dvec3 render_origin() const { return origin_; }
   uint32_t material_count() const { return uint32_t(materials_.size()); }
+  // What next-event estimation samples, rebuilt by prepare(); the alias table matches lights().
+  const std::vector<Light>& lights() const { return lights_; }
+  const std::vector<AliasEntry>& light_table() const { return light_table_; }
+  const EnvironmentDistribution& environment_distribution() const { return environment_distribution_; }
   const std::vector<BvhNode>& top_level_nodes() const { return tlas_nodes_; }
   const std::vector<uint32_t>& material_slot_table() const { return slot_table_; }
   // instance_order()[leaf slot] = index returned by add_instance.
@@ -112,6 +136,7 @@ class Scene {
   void check_not_rendering(const char* what) const;
   void check_transform(const std::string& name, const Matrix4d& m) const;
   void validate_material(const std::string& name, const Material& m) const;
+  void build_lights();
 
   std::vector<MeshData> meshes_;
   std::vector<InstanceData> instances_;
@@ -119,6 +144,11 @@ class Scene {
   std::vector<std::string> material_names_;
   CameraData camera_;
   WorldData world_;
+  EnvironmentDistribution environment_distribution_;
+  std::vector<LightData> lamps_;
+  std::vector<Light> lights_;
+  std::vector<AliasEntry> light_table_;
+  float light_power_scale_ = 0.0f;
 
   bool top_level_dirty_ = true;
   glm::dvec3 origin_ = glm::dvec3(0.0);

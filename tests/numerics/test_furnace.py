@@ -13,11 +13,23 @@ def centre(image, half=3):
 
 @pytest.mark.parametrize("albedo", [1.0, 0.5])
 def test_diffuse_sphere_in_furnace(albedo):
-    # A convex object reflects each path at most once: the sphere shows albedo x environment exactly.
+    # A convex object reflects each path at most once: with BSDF sampling alone the sphere shows
+    # albedo x environment exactly (every sample carries the same value).
     image, stats = render(furnace_scene(Material("d", base_color=(albedo,) * 3)), width=32, height=32, samples=16,
-                          max_depth=16, russian_roulette=False)
+                          max_depth=16, russian_roulette=False, next_event_estimation=False)
     np.testing.assert_allclose(centre(image), albedo, rtol=1e-5)
     assert stats["dropped_samples"] == 0
+
+
+@pytest.mark.parametrize("albedo", [1.0, 0.5])
+def test_diffuse_sphere_in_furnace_with_light_sampling(albedo):
+    # With NEE the world is also sampled as a light and MIS-weighted: no longer zero-variance, but the
+    # mean must still be albedo x environment, and no sample may exceed what MIS can give.
+    image, stats = render(furnace_scene(Material("d", base_color=(albedo,) * 3)), width=32, height=32, samples=256,
+                          max_depth=16, russian_roulette=False)
+    c = centre(image)
+    assert c.mean() == pytest.approx(albedo, rel=0.01)
+    assert image[..., :3].max() < 2.5 * albedo + 1e-6 and stats["dropped_samples"] == 0
 
 
 @pytest.mark.parametrize("fresnel", ["exact", "schlick"])
@@ -32,9 +44,9 @@ def test_glass_and_mirror_conserve_energy_in_furnace(fresnel):
 def test_russian_roulette_is_unbiased():
     m = Material("d", base_color=(0.8, 0.8, 0.8))
     on, _ = render(furnace_scene(m), width=16, height=16, samples=2048, max_depth=64, rr_start_depth=1,
-                   rr_survival=0.5, anti_aliasing=False)
+                   rr_survival=0.5, anti_aliasing=False, next_event_estimation=False)
     off, _ = render(furnace_scene(m), width=16, height=16, samples=64, max_depth=64, russian_roulette=False,
-                    anti_aliasing=False)
+                    anti_aliasing=False, next_event_estimation=False)
     # RR multiplies by 1/p = 2 or kills: each pixel is a mean of 2048 samples in {0, 1.6}: std 0.8/sqrt(2048).
     c_on, c_off = centre(on).mean(), centre(off).mean()
     assert c_off == pytest.approx(0.8, rel=1e-5)

@@ -1,5 +1,5 @@
 """Blender depsgraph -> SceneDescription, all through numpy (foreach_get): meshes with modifiers
-applied, instances shared, materials mapped onto the core's models, camera, world. Problems are
+applied, instances shared, materials mapped onto the core's models, lamps, camera, world. Problems are
 collected as warnings (object, material, node named once each), never raised, unless nothing sensible
 can be rendered."""
 from __future__ import annotations
@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...scene import Instance, SceneDescription
-from . import camera, materials, meshes, world
+from . import camera, lights, materials, meshes, world
 
 
 @dataclass
@@ -46,11 +46,12 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
             desc.materials.append(materials.convert(mat, warn))
         return material_index[key]
 
-    lights = 0
     for inst in depsgraph.object_instances:
         obj = inst.object
         if obj.type == "LIGHT":
-            lights += 1
+            light = lights.convert(obj, np.array(inst.matrix_world, dtype=np.float64), warn)
+            if light is not None:
+                desc.lights.append(light)
             continue
         if obj.type not in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
             continue
@@ -83,9 +84,6 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
         if mesh.material_ids is not None and mesh.material_ids.max() >= len(slots):
             mesh.material_ids = np.minimum(mesh.material_ids, len(slots) - 1)
         desc.instances.append(Instance(name=obj.name, shape=m, to_world=matrix, materials=slots))
-    if lights:
-        warn(f"{lights} light object(s) not rendered: lamps come with next-event estimation (not yet supported); "
-             "use emissive materials or the world")
     desc.camera = camera.convert(scene, width, height, border, warn)
     desc.world = world.convert(scene.world, warn)
     return Export(desc, warn.messages, {k: v for k, v in mesh_index.items() if v is not None})

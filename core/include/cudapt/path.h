@@ -1,9 +1,11 @@
 // The path tracer as small steps over a PathState, shared by the CPU loop and the CUDA wavefront
-// kernels: start a camera path, account for a miss, shade a hit (emission, scattering, roulette).
+// kernels: start a camera path, account for a miss, shade a hit (emission, light sample, scattering,
+// roulette). The light sample's shadow ray is handed back to the caller to trace: the CPU traces it at
+// once, the CUDA backend in its own kernel.
 #pragma once
 #include "bsdf.h"
 #include "camera.h"
-#include "environment.h"
+#include "emitters.h"
 #include "surface.h"
 
 namespace cudapt {
@@ -14,7 +16,20 @@ struct PathState {
   uint32_t depth;  // segments traced so far, the camera ray included once it is traced
   vec3 radiance;
   PathRng rng;
+  float mis_pdf;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
 };
+
+// Next-event estimation's shadow ray: when the ray reaches its end unoccluded, `contribution` is added
+// to the path's radiance. Zero contribution: no shadow ray.
+struct ShadowRay {
+  Ray ray;
+  vec3 contribution;
+};
+
+CUDAPT_HD inline bool shadow_wanted(const ShadowRay& s) { return max_component(s.contribution) > 0.0f; }
+
+// Stops a shadow ray just short of a sampled light point, so the emitter itself does not occlude it.
+constexpr float kShadowRayEnd = 1.0f - 1e-4f;
 
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettings& settings,
@@ -25,6 +40,7 @@ CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettin
   s.throughput = vec3(1.0f);
   s.radiance = vec3(0.0f);
   s.depth = 0;
+  s.mis_pdf = 0.0f;
   return s;
 }
 
@@ -33,28 +49,67 @@ CUDAPT_HD inline bool path_wants_segment(const PathState& s, const RenderSetting
   return s.depth < settings.max_depth;
 }
 
-template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline void shade_miss(const SceneView& scene, PathState& s) {
-  s.radiance += s.throughput * environment_radiance<F>(scene, s.ray.direction);
+// MIS weight of light found by a BSDF sample whose direction light sampling had pdf light_pdf.
+CUDAPT_HD inline float bsdf_sample_weight(const PathState& s, const RenderSettings& settings, float light_pdf) {
+  if (!settings.next_event_estimation || s.mis_pdf == 0.0f) return 1.0f;
+  return power_heuristic(s.mis_pdf, light_pdf);
 }
 
-// Shades the hit of segment s.depth (already counted). Returns false when the path ends.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& settings, PathState& s) {
+  vec3 emitted = environment_radiance<F>(scene, s.ray.direction);
+  if (max_component(emitted) <= 0.0f) return;
+  float w = bsdf_sample_weight(s, settings, s.mis_pdf > 0.0f ? environment_light_pdf<F>(scene, settings, s.ray.direction) : 0.0f);
+  s.radiance += s.throughput * emitted * w;
+}
+
+// The light sample at a non-delta vertex: its contribution, weighted against BSDF sampling, and the
+// shadow ray that decides whether it arrives.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSettings& settings, const PathState& s,
+                                          const SurfaceInteraction& si, const Material& m, ShadowRay& shadow) {
+  LightSample ls;
+  if (!sample_light<F>(scene, settings, si.position, s.rng, s.depth, ls)) return;
+  float bsdf_pdf;
+  vec3 f = eval_bsdf(m, ls.direction, si.shading_normal, si.geometric_normal, bsdf_pdf);
+  vec3 contribution = s.throughput * f * ls.radiance * ((ls.light_only ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf)) / ls.pdf);
+  if (!(max_component(contribution) > 0.0f)) return;
+  Ray& r = shadow.ray;
+  r.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, ls.direction);
+  if (ls.distance < kInfinity) {
+    r.direction = (si.position + ls.direction * ls.distance) - r.origin;
+    r.tmax = kShadowRayEnd;
+  } else {
+    r.direction = ls.direction;
+    r.tmax = kInfinity;
+  }
+  shadow.contribution = contribution;
+}
+
+// Shades the hit of segment s.depth (already counted). Returns false when the path ends. A light
+// sample, when taken, is left in shadow for the caller to trace.
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& settings,
-                                PathState& s, const Hit& hit) {
+                                PathState& s, const Hit& hit, ShadowRay& shadow) {
+  shadow.contribution = vec3(0.0f);
   SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
   const Material& m = scene.materials[si.material];
-  if (has_emission(m) && (si.front_face || !(m.flags & kMaterialOneSidedEmission)))
-    s.radiance += s.throughput * m.emission;
+  if (has_emission(m) && (si.front_face || !(m.flags & kMaterialOneSidedEmission))) {
+    float w = bsdf_sample_weight(s, settings, s.mis_pdf > 0.0f ? emitter_hit_pdf(scene, s.ray, hit, m) : 0.0f);
+    s.radiance += s.throughput * m.emission * w;
+  }
   if (m.kind == MaterialKind::kEmission || s.depth >= settings.max_depth) return false;
 
   uint32_t bounce = s.depth;
   vec3 wo = -s.ray.direction;
+  if (settings.next_event_estimation && scene.lights.count > 0 && !is_delta(m))
+    sample_direct_light<F>(scene, settings, s, si, m, shadow);
   vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),
          s.rng.uniform(bounce, kDimBsdfV));
   BsdfSample bs = scatter<F>(m, wo, si.shading_normal, si.geometric_normal, si.front_face, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
+  s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
 
   if (settings.russian_roulette && s.depth >= settings.rr_start_depth) {
     float survive = glm::min(settings.rr_survival, max_component(s.throughput));

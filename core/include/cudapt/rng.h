@@ -39,6 +39,10 @@ enum RngDimension : uint32_t {
   kDimBsdfU = 5,
   kDimBsdfV = 6,
   kDimRoulette = 7,
+  kDimLightSelect = 8,
+  kDimLightU = 9,
+  kDimLightV = 10,
+  kDimLightFace = 11,
 };
 
 }  // namespace cudapt

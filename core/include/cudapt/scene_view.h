@@ -3,6 +3,7 @@
 #pragma once
 #include "bvh_node.h"
 #include "material.h"
+#include "light.h"
 #include "math.h"
 
 namespace cudapt {
@@ -27,6 +28,7 @@ struct InstanceView {
   uint32_t mesh;           // for kMesh
   uint32_t material_base;  // first entry of this instance's slots in SceneView::material_slots
   uint32_t material_count;
+  uint32_t light;          // an emissive sphere, box or quad: its entry in LightsView (else kNoLight)
 };
 
 struct EnvironmentView {
@@ -36,6 +38,10 @@ struct EnvironmentView {
   uint64_t texture;    // cudaTextureObject_t on the CUDA backend (point filtering), 0 elsewhere
   uint32_t width, height;
   Affine3 world_to_map;  // rotation applied to directions before the lookup
+  // Importance-sampling distribution of the map (environment.h): marginal over rows (height + 1
+  // entries), conditional per row (height x (width + 1)); null where the map is black.
+  const float* marginal_cdf;
+  const float* conditional_cdf;
 };
 
 struct CameraView {
@@ -59,6 +65,7 @@ struct SceneView {
   uint32_t has_environment_map;
   EnvironmentView environment;
   CameraView camera;
+  LightsView lights;
 };
 
 }  // namespace cudapt

@@ -20,7 +20,9 @@ struct RenderSettings {
   uint32_t rr_start_depth = 5;  // segments traced before roulette may end a path
   float rr_survival = 0.95f;    // survival probability = min(rr_survival, max throughput)
   FresnelModel fresnel = FresnelModel::kExact;
-  float sample_clamp = 0.0f;  // largest component a sample may have (bounds fireflies, biased); 0 = off
+  float sample_clamp = 0.0f;
+  bool next_event_estimation = true;  // sample a light at every non-delta vertex, MIS with the BSDF sample
+  bool environment_sampling = true;   // world map sampled by luminance (off: uniform directions)  // largest component a sample may have (bounds fireflies, biased); 0 = off
   // Wavefront (CUDA) scheduling switches; the CPU's per-path loop has no use for them.
   bool stream_compaction = true;
   float compaction_threshold = 0.5f;  // compact once fewer than this fraction of the slots still trace

@@ -29,10 +29,14 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
             segments++;
             Hit hit;
             if (!trace<false>(scene, path.ray, hit)) {
-              shade_miss(scene, path);
+              shade_miss(scene, settings, path);
               break;
             }
-            if (!shade_hit(scene, settings, path, hit)) break;
+            ShadowRay shadow;
+            bool more = shade_hit(scene, settings, path, hit, shadow);
+            Hit blocker;
+            if (shadow_wanted(shadow) && !trace<true>(scene, shadow.ray, blocker)) path.radiance += shadow.contribution;
+            if (!more) break;
           }
           film.add(x, y, sample_value(path, settings));
         }

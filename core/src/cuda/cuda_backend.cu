@@ -1,5 +1,7 @@
 // The CUDA backend: a wavefront path tracer over the shared path steps (core/include/cudapt/path.h).
-// Per batch of paths: generate -> (intersect -> [sort by material] -> shade -> [compact])* -> accumulate.
+// Per batch of paths: generate -> (intersect -> [sort by material] -> shade -> shadow -> [compact])* ->
+// accumulate. Shading leaves each light sample's shadow ray in a queue slot; the shadow kernel traces
+// them (any hit) and adds the unoccluded contributions, so shading carries no traversal code.
 // Every path owns a slot; a pixel's samples sit next to each other and one thread adds them to the
 // film in sample order, so images do not depend on the schedule (compaction, sorting, batch size).
 #include <thrust/execution_policy.h>
@@ -65,19 +67,38 @@ __global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t
 
 template <uint32_t F>
 __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t count, const uint32_t* indices,
-                             PathState* paths, const Hit* hits, const uint32_t* found, uint32_t* alive) {
+                             PathState* paths, const Hit* hits, const uint32_t* found, uint32_t* alive,
+                             ShadowRay* shadows) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= count) return;
   uint32_t i = indices[k];
-  if (!alive[i]) return;
+  if (!alive[i]) {
+    shadows[i].contribution = vec3(0.0f);
+    return;
+  }
   PathState& path = paths[i];
   if (!found[i]) {
-    shade_miss<F>(scene, path);
+    shade_miss<F>(scene, settings, path);
+    shadows[i].contribution = vec3(0.0f);
     alive[i] = 0;
     return;
   }
-  bool more = shade_hit<F>(scene, settings, path, hits[i]);
+  ShadowRay shadow;
+  bool more = shade_hit<F>(scene, settings, path, hits[i], shadow);
+  shadows[i] = shadow;
   alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
+}
+
+template <uint32_t F>
+__global__ void shadow_kernel(SceneView scene, uint32_t count, const uint32_t* indices, PathState* paths,
+                              const ShadowRay* shadows) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= count) return;
+  uint32_t i = indices[k];
+  const ShadowRay& shadow = shadows[i];
+  if (!shadow_wanted(shadow)) return;
+  Hit blocker;
+  if (!trace<true, F>(scene, shadow.ray, blocker)) paths[i].radiance += shadow.contribution;
 }
 
 // One thread per pixel adds its samples in sample order: the same order as the CPU backend.
@@ -253,7 +274,20 @@ class CudaBackend : public Backend {
     view_.material_slots = slots_.data();
     view_.environment.pixels = nullptr;
     view_.environment.texture = 0;
+    view_.environment.marginal_cdf = nullptr;
+    view_.environment.conditional_cdf = nullptr;
     if (host.has_environment_map) upload_environment(host.environment);
+    const EnvironmentDistribution& distribution = scene.environment_distribution();
+    if (!distribution.empty()) {
+      env_marginal_.upload(distribution.marginal);
+      env_conditional_.upload(distribution.conditional);
+      view_.environment.marginal_cdf = env_marginal_.data();
+      view_.environment.conditional_cdf = env_conditional_.data();
+    }
+    lights_.upload(scene.lights());
+    light_table_.upload(scene.light_table());
+    view_.lights.lights = lights_.data();
+    view_.lights.alias = light_table_.data();
   }
 
   // Traversal alone, for the micro-benchmark: rays in render space, timed with events over repeats.
@@ -384,6 +418,7 @@ class CudaBackend : public Backend {
       wide_keys_.allocate(n);
       alive_.allocate(n);
       found_.allocate(n);
+      shadows_.allocate(n);
     }
     uint32_t f = settings.kernel_specialization ? features_ : kFeatureAll;
     StageTimer& timer = timer_;
@@ -432,10 +467,20 @@ class CudaBackend : public Backend {
       timer.begin(kStageShade);
       dispatch_shade(f, [&](auto F) {
         shade_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.data(),
-                                                             hits_.data(), found_.data(), alive_.data());
+                                                             hits_.data(), found_.data(), alive_.data(),
+                                                             shadows_.data());
       });
       CUDAPT_CUDA_LAUNCH("shade_kernel");
       timer.end();
+      if (view_.lights.count > 0 && settings.next_event_estimation) {
+        timer.begin(kStageShadow);
+        dispatch_intersect(f, [&](auto F) {
+          shadow_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(),
+                                                                shadows_.data());
+        });
+        CUDAPT_CUDA_LAUNCH("shadow_kernel");
+        timer.end();
+      }
       CUDAPT_CUDA(cudaMemcpyAsync(traced_host_.data() + bounce, traced_.data() + bounce, sizeof(unsigned long long),
                                   cudaMemcpyDeviceToHost));
       CUDAPT_CUDA(cudaEventRecord(bounce_done_[bounce]));
@@ -482,6 +527,9 @@ class CudaBackend : public Backend {
   DeviceBuffer<Material> materials_;
   DeviceBuffer<uint32_t> slots_;
   DeviceBuffer<vec4> env_pixels_;
+  DeviceBuffer<float> env_marginal_, env_conditional_;
+  DeviceBuffer<Light> lights_;
+  DeviceBuffer<AliasEntry> light_table_;
   cudaArray_t env_array_ = nullptr;
   cudaTextureObject_t env_texture_ = 0;
 
@@ -494,6 +542,7 @@ class CudaBackend : public Backend {
   DeviceBuffer<PathState> paths_;
   DeviceBuffer<Hit> hits_;
   DeviceBuffer<uint32_t> indices_, keys_, alive_, found_;
+  DeviceBuffer<ShadowRay> shadows_;
   DeviceBuffer<unsigned long long> wide_keys_;
   DeviceBuffer<unsigned long long> traced_;  // segments traced per bounce of the current batch
   PinnedBuffer<unsigned long long> traced_host_;

@@ -1,0 +1,160 @@
+// Next-event estimation over the scene's lights: choosing a light, sampling a direction towards it,
+// and the pdf with which light sampling would have produced a direction that a BSDF sample took (the
+// other half of multiple importance sampling).
+#pragma once
+#include "environment.h"
+#include "light.h"
+#include "rng.h"
+#include "traversal.h"
+
+namespace cudapt {
+
+// The unit shapes' surface areas: quad 1, box 6, sphere of diameter 1 pi.
+CUDAPT_HD inline float unit_shape_area(ShapeKind shape) {
+  return shape == ShapeKind::kQuad ? 1.0f : shape == ShapeKind::kBox ? 6.0f : kPi;
+}
+
+// A uniform point on a unit shape (object space) and its unit outward normal; w picks a box's face.
+CUDAPT_HD inline vec3 sample_unit_shape(ShapeKind shape, vec2 u, float w, vec3& normal) {
+  if (shape == ShapeKind::kSphere) {
+    normal = sample_uniform_sphere(u);
+    return 0.5f * normal;
+  }
+  if (shape == ShapeKind::kQuad) {
+    normal = vec3(0.0f, 0.0f, 1.0f);
+    return vec3(u.x - 0.5f, u.y - 0.5f, 0.0f);
+  }
+  int face = glm::min(int(w * 6.0f), 5);
+  int axis = face >> 1;
+  float side = (face & 1) ? 0.5f : -0.5f;
+  vec3 p;
+  p[axis] = side;
+  p[(axis + 1) % 3] = u.x - 0.5f;
+  p[(axis + 2) % 3] = u.y - 0.5f;
+  normal = vec3(0.0f);
+  normal[axis] = side * 2.0f;
+  return p;
+}
+
+// Area pdf in render space of a uniform object-space sample on a shape light: object area times the
+// area scale of the transform at that normal (|det M| |M^-T n|).
+CUDAPT_HD inline float shape_area_pdf(const Light& l, const InstanceView& inst, vec3 object_normal, vec3& render_normal) {
+  vec3 n = inst.to_object.transpose_vector(object_normal);
+  float scale = glm::length(n);
+  render_normal = n / scale;
+  return 1.0f / (unit_shape_area(inst.shape) * l.area * scale);
+}
+
+CUDAPT_HD inline uint32_t choose_light(const LightsView& lights, float u) {
+  float scaled = u * float(lights.count);
+  uint32_t i = glm::min(uint32_t(scaled), lights.count - 1);
+  return scaled - float(i) < lights.alias[i].threshold ? i : lights.alias[i].alias;
+}
+
+// Picks a light and samples it from receiver point p. Returns false when it adds nothing.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings& settings, vec3 p,
+                                   const PathRng& rng, uint32_t bounce, LightSample& ls) {
+  const LightsView& lights = scene.lights;
+  const Light& l = lights.lights[choose_light(lights, rng.uniform(bounce, kDimLightSelect))];
+  vec2 u(rng.uniform(bounce, kDimLightU), rng.uniform(bounce, kDimLightV));
+  bool ok = false;
+  switch (l.kind) {
+    case LightKind::kPoint:
+    case LightKind::kSpot: ok = sample_point_light(l, p, u, ls); break;
+    case LightKind::kSun: ok = sample_sun(l, u, ls); break;
+    case LightKind::kRectangle: {
+      vec3 q = l.position + (2.0f * u.x - 1.0f) * l.axis_u + (2.0f * u.y - 1.0f) * l.axis_v;
+      ok = area_to_solid_angle(p, q, l.direction, l.area, false, l.radiance, ls);
+      break;
+    }
+    case LightKind::kEllipse: {
+      vec2 d = sample_uniform_disk(u);
+      ok = area_to_solid_angle(p, l.position + d.x * l.axis_u + d.y * l.axis_v, l.direction, l.area, false,
+                               l.radiance, ls);
+      break;
+    }
+    case LightKind::kTriangle: {
+      vec2 b = sample_uniform_triangle(u);
+      vec3 n = glm::cross(l.axis_u, l.axis_v);
+      ok = area_to_solid_angle(p, l.position + b.x * l.axis_u + b.y * l.axis_v, n / glm::length(n), l.area,
+                               l.flags & kLightTwoSided, l.radiance, ls);
+      break;
+    }
+    case LightKind::kShape: {
+      const InstanceView& inst = scene.instances[l.instance];
+      vec3 object_normal, render_normal;
+      vec3 q = inst.to_render.point(sample_unit_shape(inst.shape, u, rng.uniform(bounce, kDimLightFace), object_normal));
+      float area_pdf = shape_area_pdf(l, inst, object_normal, render_normal);
+      ok = area_to_solid_angle(p, q, render_normal, 1.0f / area_pdf, l.flags & kLightTwoSided, l.radiance, ls);
+      break;
+    }
+    case LightKind::kEnvironment: {
+      float pdf;
+      const EnvironmentView& env = scene.environment;
+      if ((F & kFeatureEnvironmentMap) && settings.environment_sampling && env.marginal_cdf) {
+        ls.direction = sample_environment_map(env, u, pdf);
+      } else {
+        ls.direction = sample_uniform_sphere(u);
+        pdf = 0.25f * kInvPi;
+      }
+      if (!(pdf > 0.0f)) return false;
+      ls.distance = kInfinity;
+      ls.pdf = pdf;
+      ls.radiance = environment_radiance<F>(scene, ls.direction);
+      ok = true;
+      break;
+    }
+  }
+  if (!ok || !(ls.pdf > 0.0f)) return false;
+  ls.pdf *= l.select_pdf;
+  ls.light_only = is_lamp(l.kind);
+  return true;
+}
+
+// The solid-angle pdf with which sample_light picks `direction` towards the world.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline float environment_light_pdf(const SceneView& scene, const RenderSettings& settings, vec3 direction) {
+  const LightsView& lights = scene.lights;
+  if (lights.environment == kNoLight) return 0.0f;
+  const EnvironmentView& env = scene.environment;
+  float pdf = (F & kFeatureEnvironmentMap) && settings.environment_sampling && env.marginal_cdf
+                  ? environment_map_pdf(env, direction)
+                  : 0.25f * kInvPi;
+  return pdf * lights.lights[lights.environment].select_pdf;
+}
+
+// The solid-angle pdf with which sample_light picks the emitter point a ray hit (0: not a light).
+CUDAPT_HD inline float emitter_hit_pdf(const SceneView& scene, const Ray& ray, const Hit& hit, const Material& m) {
+  const InstanceView& inst = scene.instances[hit.instance];
+  float distance = hit.t * glm::length(ray.direction);
+  vec3 d = glm::normalize(ray.direction);
+  if (inst.shape == ShapeKind::kMesh) {
+    const vec3* v = scene.meshes[inst.mesh].vertices + 3 * hit.primitive;
+    vec3 n = glm::cross(inst.to_render.vector(v[1] - v[0]), inst.to_render.vector(v[2] - v[0]));
+    float length = glm::length(n);
+    float area = 0.5f * length;
+    float cos_light = glm::abs(glm::dot(d, n)) / length;
+    bool two_sided = !(m.flags & kMaterialOneSidedEmission);
+    float select = emitter_power(m.emission, area, two_sided) * scene.lights.power_scale;
+    return cos_light > 0.0f ? select * distance * distance / (cos_light * area) : 0.0f;
+  }
+  if (inst.light == kNoLight) return 0.0f;
+  const Light& l = scene.lights.lights[inst.light];
+  vec3 p = inst.to_object.point(ray.origin) + hit.t * inst.to_object.vector(ray.direction);
+  vec3 object_normal;
+  if (inst.shape == ShapeKind::kSphere) {
+    object_normal = glm::normalize(p);
+  } else if (inst.shape == ShapeKind::kBox) {
+    object_normal = vec3(0.0f);
+    object_normal[hit.primitive] = p[hit.primitive] >= 0.0f ? 1.0f : -1.0f;
+  } else {
+    object_normal = vec3(0.0f, 0.0f, 1.0f);
+  }
+  vec3 render_normal;
+  float area_pdf = shape_area_pdf(l, inst, object_normal, render_normal);
+  float cos_light = glm::abs(glm::dot(d, render_normal));
+  return cos_light > 0.0f ? l.select_pdf * area_pdf * distance * distance / cos_light : 0.0f;
+}
+
+}  // namespace cudapt

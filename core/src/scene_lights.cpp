@@ -1,0 +1,173 @@
+// Scene::build_lights: everything next-event estimation samples, in render space, with each light's
+// selection probability proportional to its power (Cycles' units: see DESIGN.md and LightData).
+#include <cmath>
+
+#include "alias_table.h"
+#include "scene.h"
+
+namespace cudapt {
+namespace {
+
+vec3 axis(const Matrix4d& m, int c) { return vec3(glm::dvec3(m[c])); }
+
+// 1 - cos(x) without cancellation for small angles.
+float one_minus_cos(float x) {
+  float s = std::sin(0.5f * x);
+  return 2.0f * s * s;
+}
+
+// A lamp in render space; its power (for selection) in `power`.
+Light lamp_light(const LightData& d, const glm::dvec3& origin, float scene_radius, double& power) {
+  Light l{};
+  l.kind = d.kind;
+  l.instance = kNoLight;
+  l.position = vec3(glm::dvec3(d.to_world[3]) - origin);
+  vec3 z = axis(d.to_world, 2);
+  float z_length = glm::length(z);
+  vec3 down = z_length > 0.0f ? -z / z_length : vec3(0.0f, 0.0f, -1.0f);
+  switch (d.kind) {
+    case LightKind::kPoint:
+    case LightKind::kSpot: {
+      // Intensity P / (4 pi) W/sr; with a radius, the radiance of a sphere (or disk) of that intensity.
+      vec3 intensity = d.power * float(0.25 / M_PI);
+      l.radius = d.radius;
+      l.radiance = d.radius > 0.0f ? intensity / (kPi * d.radius * d.radius) : intensity;
+      l.flags = d.soft_falloff ? kLightSoftFalloff : 0u;
+      l.direction = down;
+      power = average(d.power);
+      if (d.kind == LightKind::kSpot) {
+        l.spot_cos_half_angle = std::cos(0.5f * d.spot_angle);
+        l.spot_blend = d.spot_blend;
+        power *= 0.5 * one_minus_cos(0.5f * d.spot_angle);  // the cone's share of the sphere
+      }
+      break;
+    }
+    case LightKind::kSun: {
+      // Irradiance E; the disk of angular radius a has radiance E / (pi sin^2 a).
+      float half = 0.5f * d.sun_angle;
+      l.direction = -down;
+      l.sun_one_minus_cos = one_minus_cos(half);
+      float sin_half = std::sin(half);
+      l.radiance = l.sun_one_minus_cos > 0.0f ? d.power / (kPi * sin_half * sin_half) : d.power;
+      power = average(d.power) * M_PI * double(scene_radius) * scene_radius;
+      break;
+    }
+    case LightKind::kRectangle:
+    case LightKind::kEllipse: {
+      l.axis_u = axis(d.to_world, 0) * (0.5f * d.size_x);
+      l.axis_v = axis(d.to_world, 1) * (0.5f * d.size_y);
+      vec3 n = glm::cross(l.axis_u, l.axis_v);
+      float n_length = glm::length(n);
+      l.area = (d.kind == LightKind::kRectangle ? 4.0f : kPi) * n_length;
+      l.direction = n_length > 0.0f ? n / n_length : down;
+      if (glm::dot(l.direction, down) < 0.0f) l.direction = -l.direction;
+      // One-sided radiance P / (pi A).
+      l.radiance = l.area > 0.0f ? d.power / (kPi * l.area) : vec3(0.0f);
+      power = l.area > 0.0f ? average(d.power) : 0.0;
+      break;
+    }
+    default: power = 0.0; break;
+  }
+  if (!is_finite(l.radiance)) power = 0.0;  // a radius or size so small the radiance overflows
+  return l;
+}
+
+// Area of the unit shape under the linear part m: exact for quads and boxes; for a sphere pi |det|^(2/3)
+// (exact under uniform scale), enough for choosing lights.
+float shape_area(ShapeKind shape, const glm::mat3& m) {
+  auto face = [&](int a, int b) { return glm::length(glm::cross(m[a], m[b])); };
+  if (shape == ShapeKind::kQuad) return face(0, 1);
+  if (shape == ShapeKind::kBox) return 2.0f * (face(0, 1) + face(1, 2) + face(2, 0));
+  return kPi * std::pow(std::abs(glm::determinant(m)), 2.0f / 3.0f);
+}
+
+glm::mat3 linear_part(const Affine3& a) {
+  glm::mat3 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[c][r] = a.rows[r][c];
+  return m;
+}
+
+}  // namespace
+
+void Scene::build_lights() {
+  lights_.clear();
+  light_table_.clear();
+  light_power_scale_ = 0.0f;
+  std::vector<double> powers;
+  auto add = [&](const Light& l, double power) {
+    if (!(power > 0.0) || !std::isfinite(power)) return kNoLight;
+    lights_.push_back(l);
+    powers.push_back(power);
+    return uint32_t(lights_.size() - 1);
+  };
+  // The scene's extent sizes the power of the sun and the world, which light all of it.
+  float scene_radius = 1.0f;
+  if (!tlas_nodes_.empty()) {
+    vec3 extent = tlas_nodes_[0].bounds_max - tlas_nodes_[0].bounds_min;
+    float r = 0.5f * glm::length(extent);
+    if (r > 0.0f && std::isfinite(r)) scene_radius = r;
+  }
+  for (const LightData& d : lamps_) {
+    double power;
+    Light l = lamp_light(d, origin_, scene_radius, power);
+    add(l, power);
+  }
+  for (uint32_t i = 0; i < instance_views_.size(); ++i) {
+    InstanceView& inst = instance_views_[i];
+    inst.light = kNoLight;
+    bool emissive = false;
+    for (uint32_t k = 0; k < inst.material_count; ++k)
+      emissive |= has_emission(materials_[slot_table_[inst.material_base + k]]);
+    if (!emissive) continue;
+    if (inst.shape != ShapeKind::kMesh) {
+      const Material& m = materials_[slot_table_[inst.material_base]];
+      if (!has_emission(m)) continue;
+      glm::mat3 lin = linear_part(inst.to_render);
+      Light l{};
+      l.kind = LightKind::kShape;
+      l.flags = (m.flags & kMaterialOneSidedEmission) ? 0u : kLightTwoSided;
+      l.instance = i;
+      l.radiance = m.emission;
+      l.area = std::abs(glm::determinant(lin));
+      inst.light = add(l, emitter_power(m.emission, shape_area(inst.shape, lin), l.flags & kLightTwoSided));
+      continue;
+    }
+    const MeshData& mesh = meshes_[inst.mesh];
+    for (uint32_t k = 0; k < mesh.slots.size(); ++k) {
+      uint32_t slot = mesh.slots[k] < inst.material_count ? mesh.slots[k] : 0;
+      const Material& m = materials_[slot_table_[inst.material_base + slot]];
+      if (!has_emission(m)) continue;
+      const vec3* v = mesh.vertices.data() + 3 * size_t(k);
+      // The same float arithmetic as emitter_hit_pdf, so both sides of MIS agree.
+      Light l{};
+      l.kind = LightKind::kTriangle;
+      l.flags = (m.flags & kMaterialOneSidedEmission) ? 0u : kLightTwoSided;
+      l.instance = i;
+      l.position = inst.to_render.point(v[0]);
+      l.axis_u = inst.to_render.vector(v[1] - v[0]);
+      l.axis_v = inst.to_render.vector(v[2] - v[0]);
+      l.area = 0.5f * glm::length(glm::cross(l.axis_u, l.axis_v));
+      l.radiance = m.emission;
+      add(l, emitter_power(m.emission, l.area, l.flags & kLightTwoSided));
+    }
+  }
+  vec3 world = world_.color * world_.strength;
+  double world_luminance = world_.pixels.empty() ? average(world)
+                                                 : environment_distribution_.average_luminance * world_.strength;
+  if (world_luminance > 0.0) {
+    Light l{};
+    l.kind = LightKind::kEnvironment;
+    l.instance = kNoLight;
+    // Radiance L from every direction crosses a disk of the scene's radius with power pi L (pi r^2).
+    add(l, M_PI * world_luminance * M_PI * double(scene_radius) * scene_radius);
+  }
+  if (lights_.empty()) return;
+  double total = 0.0;
+  for (double p : powers) total += p;
+  for (size_t i = 0; i < lights_.size(); ++i) lights_[i].select_pdf = float(powers[i] / total);
+  light_power_scale_ = float(1.0 / total);
+  light_table_ = build_alias_table(powers);
+}
+
+}  // namespace cudapt
