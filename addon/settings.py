@@ -22,6 +22,9 @@ class Setting:
 SETTINGS = [
     Setting("samples", int, "samples per pixel"),
     Setting("max_depth", int, "path segments traced: 1 = emitters seen directly (= Cycles' max bounces + 2)"),
+    Setting("max_diffuse_bounces", int, "diffuse bounces as Cycles counts them (Blender: scene.cycles' value)"),
+    Setting("max_glossy_bounces", int, "mirror and glass reflections as Cycles counts them"),
+    Setting("max_transmission_bounces", int, "refractions as Cycles counts them"),
     Setting("seed", int, "seed of the hashed random numbers"),
     Setting("width", int, "image width in pixels"),
     Setting("height", int, "image height in pixels"),

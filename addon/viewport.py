@@ -42,29 +42,23 @@ class ViewportSession:
         native.set_camera(self.scene, camera)
         self.restart()
 
-    def set_transforms(self, transforms: list) -> None:
+    def apply(self, transforms: list | None = None, materials: list | None = None, world=None,
+              lights: list | None = None) -> None:
+        """Edits that keep the geometry, applied together with one restart."""
         self._stop()
-        for i, m in enumerate(transforms):
+        for i, m in enumerate(transforms or []):
             self.scene.set_instance_transform(i, np.asarray(m, np.float64))
-        self.restart()
-
-    def set_materials(self, materials: list) -> None:
-        self._stop()
-        for i, m in enumerate(materials):
+        for i, m in enumerate(materials or []):
             self.scene.set_material(i, **native.material_args(m))
+        if world is not None:
+            native.set_world(self.scene, world)
+        if lights is not None:
+            self.desc.lights = lights
+            self.scene.clear_lights()
+            for light in lights:
+                native.add_light(self.scene, light)
         self.restart()
 
-    def set_world(self, world) -> None:
-        self._stop()
-        native.set_world(self.scene, world)
-        self.restart()
-
-    def set_lights(self, lights: list) -> None:
-        self._stop()
-        self.scene.clear_lights()
-        for light in lights:
-            native.add_light(self.scene, light)
-        self.restart()
 
     def replace_scene(self, desc: SceneDescription) -> None:
         """Geometry changed: a new native scene (mesh BVHs rebuilt)."""

@@ -125,5 +125,42 @@ def hdri_lit(image_path):
     return scene
 
 
+def _lamp(scene, kind, name, location, rotation=(0.0, 0.0, 0.0), **settings):
+    light = bpy.data.lights.new(name, kind)
+    for k, v in settings.items():
+        setattr(light, k, v)
+    obj = bpy.data.objects.new(name, light)
+    obj.location, obj.rotation_euler = location, rotation
+    scene.collection.objects.link(obj)
+    return obj
+
+
+def lamp_room(soft_falloff=True):
+    """A room lit only by lamps: a point light near a wall (where soft falloff matters), a spot, a
+    rectangular area light in the ceiling and a sun through the open front. Diffuse surfaces only."""
+    scene = _reset()
+    _world(scene, color=(0.0, 0.0, 0.0))
+    walls = _material("walls", "BSDF_DIFFUSE", {"Color": (0.75, 0.72, 0.7, 1)})
+    bpy.ops.mesh.primitive_cube_add(size=6, location=(0, 0, 3))
+    room = bpy.context.active_object
+    room.name = "Room"
+    room.data.materials.append(walls)
+    import bmesh
+    bm = bmesh.new()
+    bm.from_mesh(room.data)
+    bmesh.ops.delete(bm, geom=[f for f in bm.faces if f.normal.y < -0.5], context="FACES")  # open to the camera
+    bm.to_mesh(room.data)
+    bm.free()
+    _add("uv_sphere", "Ball", _material("clay", "BSDF_DIFFUSE", {"Color": (0.8, 0.3, 0.2, 1)}), radius=0.8,
+         location=(0.8, 0.5, 0.8))
+    _lamp(scene, "POINT", "Bulb", (-2.2, 1.5, 1.2), energy=300.0, shadow_soft_size=0.4, use_soft_falloff=soft_falloff)
+    _lamp(scene, "SPOT", "Spot", (2.0, -1.0, 5.0), rotation=(0.5, 0.3, 0.0), energy=500.0, spot_size=0.9,
+          spot_blend=0.3, shadow_soft_size=0.1, use_soft_falloff=soft_falloff)
+    _lamp(scene, "AREA", "Panel", (0.0, 1.0, 5.9), shape="RECTANGLE", size=1.5, size_y=0.6, energy=200.0)
+    _lamp(scene, "SUN", "Sun", (0, -5, 5), rotation=(-1.1, 0.0, 0.3), energy=2.0, angle=0.1)
+    _camera(scene, (0, -9, 3), (0, 0, 2.5), lens=30.0)
+    return scene
+
+
 def save(path):
     bpy.ops.wm.save_as_mainfile(filepath=path)

@@ -172,14 +172,11 @@ class ViewportSync:
         if "geometry" in kinds or not same_layout:
             self.viewport.replace_scene(desc)
             return
-        if "transform" in kinds:
-            self.viewport.set_transforms([i.to_world for i in desc.instances])
-        if "material" in kinds:
-            self.viewport.set_materials(desc.materials)
-        if "world" in kinds:
-            self.viewport.set_world(desc.world)
-        if kinds & {"light", "transform"}:
-            self.viewport.set_lights(desc.lights)
+        lights_changed = kinds & {"light", "transform"} and lights_key(desc.lights) != lights_key(old.lights)
+        self.viewport.apply(transforms=[i.to_world for i in desc.instances] if "transform" in kinds else None,
+                            materials=desc.materials if "material" in kinds else None,
+                            world=desc.world if "world" in kinds else None,
+                            lights=desc.lights if lights_changed else None)
 
     def draw_state(self, width, height, camera) -> ViewportSession:
         self.viewport.resize(width, height)
@@ -192,6 +189,13 @@ class ViewportSync:
     def close(self):
         if self.viewport is not None:
             self.viewport.close()
+
+
+def lights_key(lights: list) -> list:
+    """A comparable form of a light list (their matrices are numpy arrays)."""
+    return [(light.to_world.tobytes(), light.name, light.kind, tuple(light.color), light.power, light.radius,
+             light.soft_falloff, light.spot_angle, light.spot_blend, light.sun_angle, tuple(light.size))
+            for light in lights]
 
 
 def classify_updates(depsgraph) -> set:

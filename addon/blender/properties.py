@@ -4,12 +4,16 @@ import bpy
 from ..settings import SETTINGS_BY_NAME
 
 
-def _max_bounces_default():
-    return 12  # Cycles' default; follows scene.cycles.max_bounces until the user sets it
+# Bounce limits follow Cycles' (scene.cycles.<name>) until the user sets ours: (ours, Cycles', default).
+FOLLOWS_CYCLES = (("max_bounces", "max_bounces", 12), ("diffuse_bounces", "diffuse_bounces", 4),
+                  ("glossy_bounces", "glossy_bounces", 4), ("transmission_bounces", "transmission_bounces", 12))
 
 
-def _mark_max_bounces_set(self, _context):
-    self.max_bounces_set = True
+def _bounce_property(name, label, default, what):
+    def mark_set(self, _context):
+        self[name + "_set"] = True
+    return bpy.props.IntProperty(name=label, default=default, min=0, max=1024, update=mark_set,
+                                 description=f"{what} as Cycles counts them; follows Cycles' setting until set here")
 
 
 class CudaptSceneSettings(bpy.types.PropertyGroup):
@@ -22,11 +26,15 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
                                    description="Samples per pixel for final renders: more is less noise, linearly slower")
     viewport_samples: bpy.props.IntProperty(name="Viewport Samples", default=32, min=1, soft_max=1024,
                                             description="Samples per pixel of the viewport preview")
-    max_bounces: bpy.props.IntProperty(name="Max Bounces", default=_max_bounces_default(), min=0, max=1024,
-                                       description="Bounces as Cycles counts them (max depth = bounces + 2): "
-                                                   "fewer is faster and darker",
-                                       update=_mark_max_bounces_set)
-    max_bounces_set: bpy.props.BoolProperty(default=False, options={"HIDDEN"})
+    max_bounces: _bounce_property("max_bounces", "Max Bounces", 12,
+                                  "Bounces (max depth = bounces + 2; fewer is faster and darker)")
+    diffuse_bounces: _bounce_property("diffuse_bounces", "Diffuse", 4, "Diffuse bounces")
+    glossy_bounces: _bounce_property("glossy_bounces", "Glossy", 4, "Mirror and glass reflections")
+    transmission_bounces: _bounce_property("transmission_bounces", "Transmission", 12, "Refractions")
+    next_event_estimation: bpy.props.BoolProperty(name="Light Sampling", default=True,
+                                                  description=SETTINGS_BY_NAME["next_event_estimation"].help)
+    environment_sampling: bpy.props.BoolProperty(name="World Importance Sampling", default=True,
+                                                 description=SETTINGS_BY_NAME["environment_sampling"].help)
     seed: bpy.props.IntProperty(name="Seed", default=0, min=0, description=SETTINGS_BY_NAME["seed"].help)
     progressive: bpy.props.BoolProperty(name="Progressive", default=True,
                                         description=SETTINGS_BY_NAME["progressive"].help)
@@ -65,23 +73,27 @@ def settings_values(scene, preview: bool = False) -> dict:
     """The RenderSettings values (snake_case names) from scene.cudapt."""
     props = scene.cudapt
     names = ("seed", "progressive", "tile_size", "anti_aliasing", "depth_of_field", "russian_roulette",
-             "rr_start_depth", "rr_survival", "fresnel", "sample_clamp", "stream_compaction", "compaction_threshold",
+             "rr_start_depth", "rr_survival", "fresnel", "sample_clamp", "next_event_estimation",
+             "environment_sampling", "stream_compaction", "compaction_threshold",
              "sort_by_material", "sort_window",
              "kernel_specialization", "threads")
     values = {n: getattr(props, n) for n in names}
     values["samples"] = props.viewport_samples if preview else props.samples
-    values["max_depth"] = max_bounces(scene) + 2
+    values["max_depth"] = bounce_limit(scene, "max_bounces") + 2
+    for kind in ("diffuse", "glossy", "transmission"):
+        values[f"max_{kind}_bounces"] = bounce_limit(scene, f"{kind}_bounces")
     values["device"] = props.device.lower()
     return values
 
 
-def max_bounces(scene) -> int:
-    """scene.cudapt.max_bounces, or Cycles' until the user has set ours."""
+def bounce_limit(scene, name: str) -> int:
+    """scene.cudapt.<name>, or Cycles' until the user has set ours."""
     props = scene.cudapt
     cycles = getattr(scene, "cycles", None)
-    if not props.max_bounces_set and cycles is not None and hasattr(cycles, "max_bounces"):
-        return int(cycles.max_bounces)
-    return props.max_bounces
+    cycles_name = next(c for n, c, _ in FOLLOWS_CYCLES if n == name)
+    if not props.get(name + "_set", False) and cycles is not None and hasattr(cycles, cycles_name):
+        return int(getattr(cycles, cycles_name))
+    return getattr(props, name)
 
 
 def register():

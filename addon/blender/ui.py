@@ -26,7 +26,9 @@ class CUDAPT_PT_render(bpy.types.Panel):
         col = layout.column(align=True)
         col.prop(props, "samples")
         col.prop(props, "viewport_samples")
-        layout.prop(props, "max_bounces")
+        col = layout.column(align=True)
+        for name in ("max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces"):
+            col.prop(props, name)
         layout.prop(props, "seed")
         layout.prop(props, "progressive")
         if not props.progressive:
@@ -46,8 +48,9 @@ class CUDAPT_PT_tradeoffs(bpy.types.Panel):
         layout = self.layout
         layout.use_property_split = True
         props = context.scene.cudapt
-        for name in ("anti_aliasing", "depth_of_field", "russian_roulette", "rr_start_depth", "rr_survival",
-                     "fresnel", "sample_clamp", "stream_compaction", "compaction_threshold", "sort_by_material", "sort_window", "kernel_specialization", "threads"):
+        for name in ("next_event_estimation", "environment_sampling", "anti_aliasing", "depth_of_field",
+                     "russian_roulette", "rr_start_depth", "rr_survival", "fresnel", "sample_clamp", "stream_compaction",
+                     "compaction_threshold", "sort_by_material", "sort_window", "kernel_specialization", "threads"):
             layout.prop(props, name)
 
 

@@ -250,6 +250,7 @@ uint32_t Scene::add_light(const LightData& light) {
 }
 
 const SceneView& Scene::prepare() {
+  if (users_.load() > 0) return view_;  // the scene cannot have changed: every edit is refused meanwhile
   if (top_level_dirty_) {
     origin_ = glm::dvec3(camera_.to_world[3]);
     std::vector<Aabb> boxes(instances_.size());

@@ -107,7 +107,8 @@ class Scene {
   void clear_lights();
   uint32_t instance_count() const { return uint32_t(instances_.size()); }
 
-  // Rebuilds what changed (the top level only) and returns the view backends render from.
+  // Rebuilds what changed (the top level only) and returns the view backends render from. While a
+  // render holds the scene nothing is rebuilt: the view it renders from stays valid.
   const SceneView& prepare();
 
   SceneFeatures features() const;

@@ -1,5 +1,7 @@
 """Same .blend, same brightness as Cycles (DESIGN.md: light units match Cycles), on what cudapt models
-today: world light, emissive meshes, glass, mirrors, diffuse."""
+today: world light, lamps (with and without soft falloff), emissive meshes, glass, mirrors, diffuse."""
+import functools
+
 import pytest
 
 import blender_scenes
@@ -13,10 +15,15 @@ def cycles_settings(scene, samples):
     scene.cycles.use_adaptive_sampling = False
     scene.cycles.sample_clamp_indirect = 0.0  # cudapt does not clamp
     scene.cycles.sample_clamp_direct = 0.0
+    scene.cycles.blur_glossy = 0.0  # Filter Glossy roughens sharp glass after diffuse bounces: not modelled
 
 
-@pytest.mark.parametrize("build, tolerance", [(blender_scenes.world_lit, 0.02),
-                                              (blender_scenes.emitter_glass_mirror, 0.02)])
+@pytest.mark.parametrize("build, tolerance", [
+    (blender_scenes.world_lit, 0.02),
+    (blender_scenes.emitter_glass_mirror, 0.02),
+    (functools.partial(blender_scenes.lamp_room, soft_falloff=True), 0.02),
+    (functools.partial(blender_scenes.lamp_room, soft_falloff=False), 0.02),
+], ids=["world_lit", "emitter_glass_mirror", "lamp_room_soft_falloff", "lamp_room_sharp_falloff"])
 def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     scene = build()
     scene.render.resolution_x, scene.render.resolution_y = 48, 36
@@ -26,5 +33,5 @@ def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     scene.cudapt.device = "CPU"
     ours = render_to_array(tmp_path, scene, name="cudapt")
     ratio = ours.mean() / reference.mean()
-    print(f"{build.__name__}: cudapt / Cycles mean brightness {ratio:.4f}")
+    print(f"cudapt / Cycles mean brightness {ratio:.4f}")
     assert abs(ratio - 1) < tolerance, f"cudapt / Cycles mean brightness {ratio:.4f}"

@@ -87,16 +87,32 @@ def test_export_round_trip_through_json(tmp_path):
     assert image[..., :3].mean() > 0
 
 
-def test_unsupported_node_and_lamp_warn(tmp_path):
+def test_unsupported_node_warns_and_lamps_export(tmp_path):
     scene = blender_scenes.world_lit()
     toon = blender_scenes._material("toon", "BSDF_TOON")
     bpy.data.objects["Ball"].data.materials[0] = toon
     exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
     assert any("material 'toon', node" in w and "not supported" in w for w in exported.warnings)
-    light = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
-    scene.collection.objects.link(light)
+    point = bpy.data.lights.new("Lamp", "POINT")
+    point.energy, point.shadow_soft_size, point.color = 100.0, 0.25, (1.0, 0.5, 0.25)
+    lamp = bpy.data.objects.new("Lamp", point)
+    lamp.location = (1, 2, 3)
+    scene.collection.objects.link(lamp)
+    area = bpy.data.lights.new("Panel", "AREA")
+    area.shape, area.size, area.size_y, area.energy = "RECTANGLE", 2.0, 0.5, 40.0
+    scene.collection.objects.link(bpy.data.objects.new("Panel", area))
+    dark = bpy.data.lights.new("Dark", "SPOT")
+    dark.energy = 0.0
+    scene.collection.objects.link(bpy.data.objects.new("Dark", dark))
     exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
-    assert any("light object" in w for w in exported.warnings)
+    lights = {light.name: light for light in exported.description.lights}
+    assert sorted(lights) == ["Lamp", "Panel"]
+    assert (lights["Lamp"].kind, lights["Lamp"].power, lights["Lamp"].radius) == ("point", 100.0, 0.25)
+    assert lights["Lamp"].color == pytest.approx((1.0, 0.5, 0.25))
+    assert lights["Lamp"].soft_falloff == bool(getattr(point, "use_soft_falloff", False))
+    np.testing.assert_allclose(lights["Lamp"].to_world[:3, 3], (1, 2, 3))
+    assert (lights["Panel"].kind, lights["Panel"].size) == ("rectangle", (2.0, 0.5))
+    assert any("light 'Dark'" in w and "no power" in w for w in exported.warnings)
 
 
 def test_bad_scenes_render_with_warnings(tmp_path):

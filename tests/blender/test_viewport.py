@@ -4,6 +4,7 @@ import time
 
 import bpy
 import numpy as np
+import pytest
 
 import blender_scenes
 from cudapt.blender.engine import ViewportSync, classify_updates
@@ -67,6 +68,20 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     assert view.scene.bvh_statistics()["mesh_bvh_builds"] == 2  # the ball and the floor, built once
     sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(ball.data, geometry=True)])))
     assert "Ball" in converted
+    # A lamp moved: the lights are replaced, no mesh is converted, one restart.
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    scene.collection.objects.link(lamp)
+    bpy.context.view_layer.update()
+    depsgraph = bpy.context.evaluated_depsgraph_get()  # a new object: Blender hands view_update a new one
+    sync.update(depsgraph, 32, 24, {"geometry"})  # a new object is a geometry change
+    assert view.scene.light_statistics()["kinds"]["point"] == 1
+    converted.clear()
+    lamp.location.z += 1.0
+    bpy.context.view_layer.update()
+    restarts = view.restarts
+    sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(lamp, transform=True)])))
+    assert converted == [] and view.restarts == restarts + 1
+    assert sync.viewport.desc.lights[0].to_world[2, 3] == pytest.approx(lamp.location.z)
     sync.close()
 
 

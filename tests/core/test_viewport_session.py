@@ -40,7 +40,7 @@ def test_camera_and_material_changes_restart_without_rebuilding_meshes():
     cam.to_world[:3, 3] += (0.5, 0, 0)
     session.set_camera(cam)
     desc.materials[-1].base_color = (0.9, 0.1, 0.1)
-    session.set_materials(desc.materials)
+    session.apply(materials=desc.materials)
     run_until_done(session)
     after = session.scene.bvh_statistics()
     assert session.restarts == restarts + 2

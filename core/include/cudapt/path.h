@@ -17,6 +17,8 @@ struct PathState {
   vec3 radiance;
   PathRng rng;
   float mis_pdf;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
+  uint16_t diffuse_bounces, glossy_bounces, transmission_bounces;
+  uint16_t emission_only;  // a lobe's bounce limit is spent: the next hit adds its emission, then the path ends
 };
 
 // Next-event estimation's shadow ray: when the ray reaches its end unoccluded, `contribution` is added
@@ -41,12 +43,34 @@ CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettin
   s.radiance = vec3(0.0f);
   s.depth = 0;
   s.mis_pdf = 0.0f;
+  s.diffuse_bounces = s.glossy_bounces = s.transmission_bounces = 0;
+  s.emission_only = 0;
   return s;
 }
 
 // Whether the path may trace another segment.
 CUDAPT_HD inline bool path_wants_segment(const PathState& s, const RenderSettings& settings) {
   return s.depth < settings.max_depth;
+}
+
+// Counts the bounce by lobe, as Cycles does, and marks the path to end after the next hit's emission
+// once a count passes its limit. Counts saturate, so a limit of 65535 or more never ends a path.
+CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings, const Material& m,
+                                   const BsdfSample& bs) {
+  uint16_t* count;
+  uint32_t limit;
+  if (bs.transmitted) {
+    count = &s.transmission_bounces;
+    limit = settings.max_transmission_bounces;
+  } else if (m.kind == MaterialKind::kDiffuse) {
+    count = &s.diffuse_bounces;
+    limit = settings.max_diffuse_bounces;
+  } else {
+    count = &s.glossy_bounces;
+    limit = settings.max_glossy_bounces;
+  }
+  if (*count < 0xffffu) ++*count;
+  if (*count > limit) s.emission_only = 1;
 }
 
 // MIS weight of light found by a BSDF sample whose direction light sampling had pdf light_pdf.
@@ -98,7 +122,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
     float w = bsdf_sample_weight(s, settings, s.mis_pdf > 0.0f ? emitter_hit_pdf(scene, s.ray, hit, m) : 0.0f);
     s.radiance += s.throughput * m.emission * w;
   }
-  if (m.kind == MaterialKind::kEmission || s.depth >= settings.max_depth) return false;
+  if (m.kind == MaterialKind::kEmission || s.depth >= settings.max_depth || s.emission_only) return false;
 
   uint32_t bounce = s.depth;
   vec3 wo = -s.ray.direction;
@@ -110,6 +134,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
   s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
+  count_bounce(s, settings, m, bs);
 
   if (settings.russian_roulette && s.depth >= settings.rr_start_depth) {
     float survive = glm::min(settings.rr_survival, max_component(s.throughput));

@@ -13,6 +13,11 @@ struct RenderSettings {
   uint32_t height = 512;
   uint32_t samples = 64;      // samples per pixel
   uint32_t max_depth = 8;     // path segments: 1 = emitters seen directly (= max_bounces + 2)
+  // Per-lobe bounce limits counted as Cycles counts them: a path goes on from a vertex while it has made
+  // at most this many bounces of each kind (the last bounce past a limit still collects emission).
+  uint32_t max_diffuse_bounces = 1024;
+  uint32_t max_glossy_bounces = 1024;       // mirror reflection and glass reflection
+  uint32_t max_transmission_bounces = 1024; // refraction through glass
   uint32_t seed = 0;
   bool anti_aliasing = true;  // jitter inside the pixel; off = through the pixel centre
   bool depth_of_field = true; // use the camera's lens radius; off = pinhole
