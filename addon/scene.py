@@ -22,7 +22,7 @@ class Mesh:
 @dataclass
 class Material:
     name: str
-    kind: str = "diffuse"                 # diffuse | mirror | dielectric | emission
+    kind: str = "diffuse"                 # diffuse | mirror | dielectric | principled | emission
     base_color: tuple = (0.8, 0.8, 0.8)   # diffuse albedo; transmission tint of a dielectric
     specular_color: tuple = (1.0, 1.0, 1.0)  # mirror tint; reflection tint of a dielectric
     metallic: float = 0.0

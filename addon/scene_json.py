@@ -32,8 +32,10 @@ MATERIAL_TYPES = {
     "transmissive": "dielectric", "glass": "dielectric", "dielectric": "dielectric",
     "puretransmission": "dielectric",
     "emitting": "emission", "emissive": "emission", "light": "emission",
+    "principled": "principled", "pbr": "principled", "plastic": "principled",
 }
-SEED_TYPE_NAMES = {"diffuse": "Diffuse", "mirror": "Specular", "dielectric": "Refractive", "emission": "Emitting"}
+SEED_TYPE_NAMES = {"diffuse": "Diffuse", "mirror": "Specular", "dielectric": "Refractive", "emission": "Emitting",
+                   "principled": "Principled"}
 OBJECT_TYPES = {"sphere": "sphere", "cube": "box", "box": "box", "quad": "quad", "rectangle": "quad",
                 "mesh": "mesh", "obj_file": "mesh", "obj": "mesh"}
 MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION", "ONESIDED", "ROUGHNESS",
@@ -125,8 +127,8 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
     m.roughness = _number(f"{where}: ROUGHNESS", data.get("ROUGHNESS", 0.0))
     m.metallic = _number(f"{where}: METALLIC", data.get("METALLIC", 0.0))
     m.transmission = _number(f"{where}: TRANSMISSION", data.get("TRANSMISSION", 0.0))
-    if m.roughness > 0 and kind in ("mirror", "dielectric"):
-        warn(f"{reader.path}: {where}: ROUGHNESS {m.roughness} is not modelled yet; rendered smooth")
+    if not all(0.0 <= v <= 1.0 for v in (m.roughness, m.metallic, m.transmission)):
+        raise SceneError(f"{reader.path}: {where}: ROUGHNESS, METALLIC and TRANSMISSION must be in [0, 1]")
     return m
 
 

@@ -90,7 +90,8 @@ MaterialKind material_kind_from(const std::string& s) {
   if (s == "mirror") return MaterialKind::kMirror;
   if (s == "dielectric") return MaterialKind::kDielectric;
   if (s == "emission") return MaterialKind::kEmission;
-  throw SceneError("unknown material kind '" + s + "' (expected diffuse, mirror, dielectric or emission)");
+  if (s == "principled") return MaterialKind::kPrincipled;
+  throw SceneError("unknown material kind '" + s + "' (expected diffuse, mirror, dielectric, principled or emission)");
 }
 
 const char* fresnel_name(FresnelModel f) { return f == FresnelModel::kSchlick ? "schlick" : "exact"; }
@@ -107,6 +108,21 @@ DeviceKind device_from(const std::string& s) {
   if (s == "cpu") return DeviceKind::kCpu;
   if (s == "cuda") return DeviceKind::kCuda;
   throw SceneError("settings: device must be 'auto', 'cpu' or 'cuda', got '" + s + "'");
+}
+
+Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
+                       py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
+                       float transmission, bool one_sided_emission);
+
+// A Material from the keyword arguments of Scene.add_material (for the probes).
+Material make_material_from(const py::dict& d) {
+  auto get = [&](const char* key, py::object fallback) { return d.contains(key) ? py::object(d[key]) : fallback; };
+  py::tuple grey = py::make_tuple(0.8, 0.8, 0.8), white = py::make_tuple(1.0, 1.0, 1.0), black = py::make_tuple(0, 0, 0);
+  return make_material(get("name", py::str("probe")).cast<std::string>(), get("kind", py::str("diffuse")).cast<std::string>(),
+                       get("base_color", grey), get("specular_color", white), get("emission", black),
+                       get("ior", py::float_(1.5)).cast<float>(), get("roughness", py::float_(0.0)).cast<float>(),
+                       get("metallic", py::float_(0.0)).cast<float>(), get("transmission", py::float_(0.0)).cast<float>(),
+                       false);
 }
 
 py::dict bvh_dict(const BvhStatistics& s) {
@@ -387,6 +403,7 @@ PYBIND11_MODULE(_core, m) {
         d["smooth_normals"] = f.smooth_normals;
         d["mirror"] = f.mirror;
         d["dielectric"] = f.dielectric;
+        d["principled"] = f.principled;
         d["emission"] = f.emission;
         d["environment_map"] = f.environment_map;
         d["depth_of_field"] = f.depth_of_field;
@@ -525,6 +542,53 @@ PYBIND11_MODULE(_core, m) {
     return py::make_tuple(py::make_tuple(s.direction.x, s.direction.y, s.direction.z),
                           py::make_tuple(s.weight.x, s.weight.y, s.weight.z), s.transmitted);
   });
+  // The BSDF in a frame with normal +z (shading = geometric), over arrays: for the chi-square,
+  // reciprocity and furnace tests. material: the keyword arguments of Scene.add_material.
+  probes.def("bsdf_sample", [](py::dict material, std::vector<float> wo, py::handle u, bool front_face,
+                               const std::string& fresnel) {
+    Material mat = make_material_from(material);
+    RenderSettings settings;
+    settings.fresnel = fresnel_from(fresnel);
+    auto uu = checked_array<float>(u, "u", {-1, 3}).unchecked<2>();
+    py::ssize_t n = uu.shape(0);
+    py::array_t<float> dirs({n, py::ssize_t(3)}), weights({n, py::ssize_t(3)}), pdfs({n});
+    py::array_t<int32_t> flags({n});  // 0 invalid, 1 sampled, 2 delta
+    auto d = dirs.mutable_unchecked<2>();
+    auto w = weights.mutable_unchecked<2>();
+    auto p = pdfs.mutable_unchecked<1>();
+    auto f = flags.mutable_unchecked<1>();
+    vec3 normal(0.0f, 0.0f, 1.0f), o(wo[0], wo[1], wo[2]);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      BsdfSample s = scatter(mat, o, normal, normal, front_face, vec3(uu(k, 0), uu(k, 1), uu(k, 2)), settings);
+      for (int c = 0; c < 3; ++c) {
+        d(k, c) = s.direction[c];
+        w(k, c) = s.weight[c];
+      }
+      p(k) = s.pdf;
+      f(k) = s.valid ? (s.delta ? 2 : 1) : 0;
+    }
+    return py::make_tuple(dirs, weights, pdfs, flags);
+  }, py::arg("material"), py::arg("wo"), py::arg("u"), py::arg("front_face") = true, py::arg("fresnel") = "exact");
+  probes.def("bsdf_eval", [](py::dict material, std::vector<float> wo, py::handle wi, bool front_face,
+                             const std::string& fresnel) {
+    Material mat = make_material_from(material);
+    RenderSettings settings;
+    settings.fresnel = fresnel_from(fresnel);
+    auto ww = checked_array<float>(wi, "wi", {-1, 3}).unchecked<2>();
+    py::ssize_t n = ww.shape(0);
+    py::array_t<float> values({n, py::ssize_t(3)}), pdfs({n});
+    auto v = values.mutable_unchecked<2>();
+    auto p = pdfs.mutable_unchecked<1>();
+    vec3 normal(0.0f, 0.0f, 1.0f), o(wo[0], wo[1], wo[2]);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      float pdf;
+      vec3 f = eval_bsdf(mat, o, vec3(ww(k, 0), ww(k, 1), ww(k, 2)), normal, normal, front_face, settings, pdf);
+      for (int c = 0; c < 3; ++c) v(k, c) = f[c];
+      p(k) = pdf;
+    }
+    return py::make_tuple(values, pdfs);
+  }, py::arg("material"), py::arg("wo"), py::arg("wi"), py::arg("front_face") = true, py::arg("fresnel") = "exact",
+     "f |cos(wi)| of the non-delta lobes and the pdf of sampling wi.");
   probes.def("camera_rays", [](std::shared_ptr<Scene> scene, const RenderSettings& settings, uint32_t x,
                                uint32_t y, uint32_t samples) {
     const SceneView& view = scene->prepare();

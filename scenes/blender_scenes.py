@@ -162,5 +162,34 @@ def lamp_room(soft_falloff=True):
     return scene
 
 
+def default_cube():
+    """Blender's startup scene: the grey Principled cube (roughness 0.5), a 1000 W point light of
+    radius 0.1 with soft falloff, the grey world."""
+    bpy.ops.wm.read_factory_settings(use_empty=False)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 64, 36, 100
+    return scene
+
+
+def rough_metal_and_glass():
+    """A rough gold-coloured metal sphere (Principled) and a rough glass sphere on a diffuse floor, under an
+    area light and a dim world."""
+    scene = _reset()
+    _world(scene, color=(0.05, 0.06, 0.08))
+    _add("uv_sphere", "Metal", _material("metal", inputs={"Base Color": (0.9, 0.6, 0.3, 1), "Metallic": 1.0,
+                                                          "Roughness": 0.4}),
+         segments=48, ring_count=24, radius=0.8, location=(-1, 0, 0.8))
+    _add("uv_sphere", "Glass", _material("glass", "BSDF_GLASS", {"IOR": 1.5, "Roughness": 0.3}),
+         segments=48, ring_count=24, radius=0.8, location=(1, 0, 0.8))
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.6, 0.6, 0.6, 1)}), size=12)
+    for obj in bpy.data.objects:
+        if obj.type == "MESH" and obj.name != "Floor":
+            for p in obj.data.polygons:
+                p.use_smooth = True
+    _lamp(scene, "AREA", "Panel", (0.0, -1.5, 4.0), rotation=(0.35, 0.0, 0.0), shape="SQUARE", size=2.0, energy=400.0)
+    _camera(scene, (0, -6, 2.2), (0, 0, 0.7))
+    return scene
+
+
 def save(path):
     bpy.ops.wm.save_as_mainfile(filepath=path)

@@ -148,6 +148,13 @@ void Scene::validate_material(const std::string& name, const Material& m) const 
   check_color("emission", m.emission);
   if (!(m.ior > 0.0f) || !std::isfinite(m.ior))
     throw SceneError("material '" + name + "': ior must be a finite number > 0, got " + std::to_string(m.ior));
+  auto check_unit = [&](const char* field, float v) {
+    if (!(v >= 0.0f && v <= 1.0f))
+      throw SceneError("material '" + name + "': " + field + " must be in [0, 1], got " + std::to_string(v));
+  };
+  check_unit("roughness", m.roughness);
+  check_unit("metallic", m.metallic);
+  check_unit("transmission", m.transmission);
   if (uint32_t(m.kind) >= kMaterialKindCount)
     throw SceneError("material '" + name + "': unknown kind " + std::to_string(uint32_t(m.kind)));
 }
@@ -354,7 +361,7 @@ uint32_t feature_mask(const SceneFeatures& f) {
   uint32_t m = 0;
   if (f.triangles) m |= kFeatureTriangles;
   if (f.spheres || f.boxes || f.quads) m |= kFeatureAnalytic;
-  if (f.mirror || f.dielectric) m |= kFeatureSpecular;
+  if (f.mirror || f.dielectric || f.principled) m |= kFeatureSpecular;
   if (f.environment_map) m |= kFeatureEnvironmentMap;
   if (f.depth_of_field) m |= kFeatureDepthOfField;
   return m;
@@ -380,6 +387,7 @@ SceneFeatures Scene::features() const {
     const Material& m = materials_[i];
     f.mirror |= m.kind == MaterialKind::kMirror;
     f.dielectric |= m.kind == MaterialKind::kDielectric;
+    f.principled |= m.kind == MaterialKind::kPrincipled;
     f.emission |= has_emission(m);
   }
   f.environment_map = !world_.pixels.empty();

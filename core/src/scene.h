@@ -75,7 +75,7 @@ struct LightData {
 struct SceneFeatures {
   bool triangles = false, spheres = false, boxes = false, quads = false;
   bool smooth_normals = false;
-  bool mirror = false, dielectric = false, emission = false;
+  bool mirror = false, dielectric = false, principled = false, emission = false;
   bool environment_map = false;
   bool depth_of_field = false;
   uint32_t lamps = 0;

@@ -2,6 +2,7 @@
 today: world light, lamps (with and without soft falloff), emissive meshes, glass, mirrors, diffuse."""
 import functools
 
+import bpy
 import pytest
 
 import blender_scenes
@@ -23,9 +24,19 @@ def cycles_settings(scene, samples):
     (blender_scenes.emitter_glass_mirror, 0.02),
     (functools.partial(blender_scenes.lamp_room, soft_falloff=True), 0.02),
     (functools.partial(blender_scenes.lamp_room, soft_falloff=False), 0.02),
-], ids=["world_lit", "emitter_glass_mirror", "lamp_room_soft_falloff", "lamp_room_sharp_falloff"])
+    (blender_scenes.default_cube, 0.02),
+    (blender_scenes.rough_metal_and_glass, 0.02),
+], ids=["world_lit", "emitter_glass_mirror", "lamp_room_soft_falloff", "lamp_room_sharp_falloff", "default_cube",
+        "rough_metal_and_glass"])
 def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     scene = build()
+    # cudapt's GGX is single-scattering (no multiple-scattering energy compensation yet): compare with
+    # Cycles' single-scattering GGX. Against Cycles' default Multiscatter GGX rough metal and glass
+    # come out about 5% dark (bench/NOTES.md).
+    for mat in bpy.data.materials:
+        for node in mat.node_tree.nodes if mat.node_tree else []:
+            if getattr(node, "distribution", None) == "MULTI_GGX":
+                node.distribution = "GGX"
     scene.render.resolution_x, scene.render.resolution_y = 48, 36
     cycles_settings(scene, 256)
     reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")

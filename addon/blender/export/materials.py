@@ -1,4 +1,4 @@
-"""Blender materials onto the core's models (diffuse, mirror, dielectric, emission). The node tree is
+"""Blender materials onto the core's models (diffuse, mirror, dielectric, principled, emission). The node tree is
 followed from the Material Output's Surface input; what the core cannot model yet is approximated by its
 closest model and named once in a warning (material, node), never dropped and never an error."""
 from __future__ import annotations
@@ -37,19 +37,14 @@ def _principled(node, m: Material, warn, where) -> Material:
     transmission = float(_value(node, warn, where, "Transmission Weight", "Transmission", default=0.0))
     emission = _color(_value(node, warn, where, "Emission Color", "Emission", default=(0, 0, 0, 1)))
     strength = float(_value(node, warn, where, "Emission Strength", default=1.0))
-    m.base_color, m.metallic, m.roughness, m.ior, m.transmission = base, metallic, roughness, ior, transmission
+    m.kind = "principled"
+    m.base_color = base
+    m.metallic, m.roughness, m.transmission = (min(max(v, 0.0), 1.0) for v in (metallic, roughness, transmission))
+    m.ior = max(ior, 1.0001)
     m.emission = tuple(c * strength for c in emission)
-    if transmission >= 0.5:
-        m.kind, m.specular_color = "dielectric", (1.0, 1.0, 1.0)
-    elif metallic >= 0.5:
-        m.kind, m.specular_color = "mirror", base
-    else:
-        m.kind = "diffuse"
-    if m.kind != "diffuse" and roughness > 0.05:
-        warn(f"{where}: roughness {roughness:.2f} is not modelled yet (GGX comes with the lighting work); "
-             "rendered smooth")
-    if m.kind == "diffuse" and (0.0 < metallic < 0.5 or 0.0 < transmission < 0.5):
-        warn(f"{where}: partial metallic/transmission approximated as diffuse")
+    for layer in ("Coat Weight", "Sheen Weight", "Subsurface Weight"):
+        if float(_value(node, warn, where, layer, default=0.0)) > 0.0:
+            warn(f"{where}: '{layer}' is not modelled; that layer is left out")
     return m
 
 
@@ -64,13 +59,13 @@ def _shader(node, m: Material, warn, where, depth=0) -> Material:
     if t in ("BSDF_GLOSSY", "BSDF_ANISOTROPIC"):
         m.kind = "mirror"
         m.specular_color = m.base_color = _color(_value(node, warn, where_node, "Color", default=(0.8, 0.8, 0.8, 1)))
-        if float(_value(node, warn, where_node, "Roughness", default=0.5)) > 0.05:
-            warn(f"{where_node}: glossy roughness is not modelled yet; rendered as a mirror")
+        m.roughness = min(max(float(_value(node, warn, where_node, "Roughness", default=0.5)), 0.0), 1.0)
         return m
     if t in ("BSDF_GLASS", "BSDF_REFRACTION"):
         m.kind, m.specular_color = "dielectric", (1.0, 1.0, 1.0)
         m.base_color = _color(_value(node, warn, where_node, "Color", default=(1, 1, 1, 1)))
         m.ior = float(_value(node, warn, where_node, "IOR", default=1.45))
+        m.roughness = min(max(float(_value(node, warn, where_node, "Roughness", default=0.0)), 0.0), 1.0)
         return m
     if t == "EMISSION":
         color = _color(_value(node, warn, where_node, "Color", default=(1, 1, 1, 1)))

@@ -1,10 +1,14 @@
-// Sampling the scattered direction of every material kind. One routine for both backends: the CPU's
-// per-path loop and the CUDA shading kernel both call scatter().
+// Sampling and evaluating the BSDF of every material kind: one routine each for both backends (the
+// CPU's per-path loop and the CUDA shading kernel call scatter() and eval_bsdf()). Work happens in
+// the shading frame, where the normal is +z and wo.z > 0.
+//
+// A material is a mix of lobes: diffuse (Lambert), specular (GGX reflection with dielectric Fresnel,
+// over the diffuse), metal (GGX conductor), glass (rough dielectric, Walter et al. 2007). Roughness 0
+// makes the GGX lobes delta lobes: exactly the seed's mirror and smooth glass.
 #pragma once
 #include "features.h"
-#include "fresnel.h"
 #include "material.h"
-#include "sampling.h"
+#include "microfacet.h"
 #include "settings.h"
 
 namespace cudapt {
@@ -16,77 +20,243 @@ struct BsdfSample {
   bool valid;
   bool transmitted;  // crossed the surface: spawn on the far side
   bool delta;        // a specular lobe: light sampling cannot produce this direction
+  bool diffuse;      // the diffuse lobe (bounce limits count it apart)
 };
+
+// Below this roughness a GGX lobe is a delta lobe (alpha = 1e-6 is numerically a mirror anyway).
+constexpr float kSmoothRoughness = 1e-3f;
+
+CUDAPT_HD inline bool is_smooth(const Material& m) { return m.roughness < kSmoothRoughness; }
+
+// Energy weights and sampling probabilities of the four lobes for an outgoing cosine.
+struct Lobes {
+  vec3 diffuse;  // colour weights
+  float specular, metal, glass;
+  float p_diffuse, p_specular, p_metal, p_glass;  // sum to 1
+  // Principled: the diffuse under the specular layer gets (1 - F(cos_o)) (1 - F(cos_i)) / (1 - F_avg),
+  // which is reciprocal and, with the layer's reflection F(cos_o), adds up to 1 for a white base.
+  float layer_eta;           // 0: no layer
+  float fresnel_o;
+  float inv_one_minus_favg;
+};
+
+// Hemispherical average of the dielectric Fresnel reflectance, 2 int F(mu) mu dmu (Gauss-Legendre, 6 points).
+CUDAPT_HD inline float average_fresnel(float eta, FresnelModel model) {
+  const float x[6] = {0.0337652429f, 0.1693953068f, 0.3806904070f, 0.6193095930f, 0.8306046932f, 0.9662347571f};
+  const float w[6] = {0.0856622462f, 0.1803807865f, 0.2339569673f, 0.2339569673f, 0.1803807865f, 0.0856622462f};
+  float sum = 0.0f;
+  for (int i = 0; i < 6; ++i) sum += w[i] * fresnel_dielectric(x[i], eta, model) * x[i];
+  return 2.0f * sum;
+}
+
+CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const RenderSettings& settings) {
+  Lobes l;
+  l.diffuse = vec3(0.0f);
+  l.specular = l.metal = l.glass = 0.0f;
+  l.layer_eta = 0.0f;
+  l.fresnel_o = 0.0f;
+  l.inv_one_minus_favg = 1.0f;
+  switch (m.kind) {
+    case MaterialKind::kDiffuse: l.diffuse = m.base_color; break;
+    case MaterialKind::kMirror: l.metal = 1.0f; break;
+    case MaterialKind::kDielectric: l.glass = 1.0f; break;
+    case MaterialKind::kPrincipled: {
+      float metallic = glm::clamp(m.metallic, 0.0f, 1.0f), transmission = glm::clamp(m.transmission, 0.0f, 1.0f);
+      float base = (1.0f - metallic) * (1.0f - transmission);
+      // The specular layer reflects F of the light; the diffuse below gets what it lets through.
+      l.layer_eta = glm::max(m.ior, 1.0001f);
+      l.fresnel_o = fresnel_dielectric(cos_o, l.layer_eta, settings.fresnel);
+      l.inv_one_minus_favg = 1.0f / (1.0f - average_fresnel(l.layer_eta, settings.fresnel));
+      l.specular = base;
+      l.diffuse = m.base_color * base;
+      l.metal = metallic;
+      l.glass = (1.0f - metallic) * transmission;
+      break;
+    }
+    case MaterialKind::kEmission: break;
+  }
+  float wd = glm::max(average(l.diffuse), 0.0f) * (1.0f - l.fresnel_o), ws = l.specular * l.fresnel_o;
+  float wm = l.metal, wg = l.glass;
+  float total = wd + ws + wm + wg;
+  if (!(total > 0.0f)) {
+    l.p_diffuse = l.p_specular = l.p_metal = l.p_glass = 0.0f;
+    return l;
+  }
+  l.p_diffuse = wd / total;
+  l.p_specular = ws / total;
+  l.p_metal = wm / total;
+  l.p_glass = wg / total;
+  return l;
+}
 
 // Whether every lobe of m is a delta (no light sampling at its vertices).
 CUDAPT_HD inline bool is_delta(const Material& m) {
-  return m.kind == MaterialKind::kMirror || m.kind == MaterialKind::kDielectric;
+  switch (m.kind) {
+    case MaterialKind::kMirror:
+    case MaterialKind::kDielectric: return is_smooth(m);
+    case MaterialKind::kPrincipled:
+      return is_smooth(m) && (m.metallic >= 1.0f || m.transmission >= 1.0f);
+    default: return false;
+  }
 }
 
-// f * |cos(wi, n)| and the pdf scatter() would give wi, for the non-delta lobes of m (delta lobes
-// contribute nothing to a given direction). wi and the normals as in scatter().
-CUDAPT_HD inline vec3 eval_bsdf(const Material& m, vec3 wi, vec3 n, vec3 ng, float& pdf) {
+CUDAPT_HD inline vec3 schlick_conductor(vec3 f0, float cos_theta) {
+  float m = glm::clamp(1.0f - cos_theta, 0.0f, 1.0f);
+  float m5 = m * m * m * m * m;
+  return f0 + (vec3(1.0f) - f0) * m5;
+}
+
+// The metal lobe's reflectance: the seed's mirror tint, or Schlick's from the base colour (Principled).
+CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
+  return m.kind == MaterialKind::kPrincipled ? schlick_conductor(m.base_color, cos_theta) : m.specular_color;
+}
+
+// The sum of the non-delta lobes' f |cos_i| for local directions, and their mixture pdf.
+CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec3 wi, bool front_face,
+                                 const RenderSettings& settings, float& pdf) {
   pdf = 0.0f;
-  if (m.kind != MaterialKind::kDiffuse) return vec3(0.0f);
-  float cos_i = glm::dot(wi, n);
-  if (!(cos_i > 0.0f) || !(glm::dot(wi, ng) > 0.0f)) return vec3(0.0f);
-  pdf = cosine_hemisphere_pdf(cos_i);
-  return m.base_color * (cos_i * kInvPi);
+  vec3 f(0.0f);
+  float eta = front_face ? m.ior : 1.0f / m.ior;  // n_transmitted / n_incident
+  if (l.p_diffuse > 0.0f && wi.z > 0.0f) {
+    float layer = l.layer_eta > 0.0f ? (1.0f - l.fresnel_o) * (1.0f - fresnel_dielectric(wi.z, l.layer_eta, settings.fresnel)) *
+                                           l.inv_one_minus_favg
+                                     : 1.0f;
+    f += l.diffuse * (wi.z * kInvPi * layer);
+    pdf += l.p_diffuse * cosine_hemisphere_pdf(wi.z);
+  }
+  if (is_smooth(m)) return f;
+  float alpha = ggx_alpha(m.roughness);
+  if ((l.p_specular > 0.0f || l.p_metal > 0.0f) && wi.z > 0.0f) {
+    float lobe_pdf;
+    float value = rough_conductor_eval(wo, wi, alpha, lobe_pdf);
+    if (value > 0.0f) {
+      float wo_m = glm::dot(wo, glm::normalize(wo + wi));
+      if (l.p_specular > 0.0f) {
+        f += vec3(l.specular * value * fresnel_dielectric(wo_m, l.layer_eta, settings.fresnel));
+        pdf += l.p_specular * lobe_pdf;
+      }
+      if (l.p_metal > 0.0f) {
+        f += l.metal * value * metal_reflectance(m, wo_m);
+        pdf += l.p_metal * lobe_pdf;
+      }
+    }
+  }
+  if (l.p_glass > 0.0f) {
+    float lobe_pdf;
+    float value = rough_dielectric_eval(wo, wi, alpha, eta, settings.fresnel, lobe_pdf);
+    vec3 tint = wi.z > 0.0f ? m.specular_color : m.base_color;
+    f += l.glass * value * tint;
+    pdf += l.p_glass * lobe_pdf;
+  }
+  return f;
 }
 
-CUDAPT_HD inline vec3 reflect_about(vec3 wo, vec3 n) { return 2.0f * glm::dot(wo, n) * n - wo; }
+// f |cos(wi, n)| of the non-delta lobes and the pdf scatter() gives wi. n is the shading normal and ng
+// the geometric normal, both on wo's side.
+CUDAPT_HD inline vec3 eval_bsdf(const Material& m, vec3 wo, vec3 wi, vec3 n, vec3 ng, bool front_face,
+                                const RenderSettings& settings, float& pdf) {
+  pdf = 0.0f;
+  Frame frame = Frame::from_normal(n);
+  vec3 wo_l = frame.to_local(wo), wi_l = frame.to_local(wi);
+  if (!(wo_l.z > 0.0f)) return vec3(0.0f);
+  // A shading normal must not send light through the true surface (or block it): the sides agree.
+  if ((wi_l.z > 0.0f) != (glm::dot(wi, ng) > 0.0f)) return vec3(0.0f);
+  Lobes l = material_lobes(m, wo_l.z, settings);
+  return eval_local(m, l, wo_l, wi_l, front_face, settings, pdf);
+}
 
 // wo points away from the surface (towards the previous vertex); n is the shading normal and ng the
 // geometric normal, both already flipped to wo's side. u holds three uniform numbers. Without
 // kFeatureSpecular in F only the diffuse lobe is compiled.
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face,
-                                    vec3 u, const RenderSettings& settings) {
+CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face, vec3 u,
+                                    const RenderSettings& settings) {
   BsdfSample s;
   s.valid = false;
   s.transmitted = false;
-  s.delta = m.kind != MaterialKind::kDiffuse;
+  s.delta = false;
+  s.diffuse = false;
   s.pdf = 0.0f;
   s.weight = vec3(0.0f);
-  switch (m.kind) {
-    case MaterialKind::kDiffuse: {
-      vec3 local = sample_cosine_hemisphere(vec2(u.y, u.z));
-      s.direction = Frame::from_normal(n).to_world(local);
-      s.weight = m.base_color;
-      s.pdf = cosine_hemisphere_pdf(local.z);
-      // A shading normal can send the sample below the true surface: that would leak light.
-      s.valid = glm::dot(s.direction, ng) > 0.0f;
-      return s;
-    }
-    case MaterialKind::kMirror: {
-      if constexpr (!(F & kFeatureSpecular)) return s;
-      s.direction = reflect_about(wo, n);
-      s.weight = m.specular_color;
-      s.valid = glm::dot(s.direction, ng) > 0.0f;
-      return s;
-    }
-    case MaterialKind::kDielectric: {
-      if constexpr (!(F & kFeatureSpecular)) return s;
-      float eta = front_face ? m.ior : 1.0f / m.ior;  // n_transmitted / n_incident
-      float cos_i = glm::min(glm::dot(wo, n), 1.0f);
-      float reflectance = fresnel_dielectric(cos_i, eta, settings.fresnel);
-      if (u.x < reflectance) {
-        s.direction = reflect_about(wo, n);
-        s.weight = m.specular_color;
-        s.valid = glm::dot(s.direction, ng) > 0.0f;
-        return s;
-      }
-      float sin2_t = (1.0f - cos_i * cos_i) / (eta * eta);
-      float cos_t = glm::sqrt(glm::max(0.0f, 1.0f - sin2_t));
-      s.direction = glm::normalize(-wo / eta + (cos_i / eta - cos_t) * n);
-      s.weight = m.base_color;
-      s.transmitted = true;
-      s.valid = glm::dot(s.direction, ng) < 0.0f;
-      return s;
-    }
-    case MaterialKind::kEmission:
-      return s;
+  Frame frame = Frame::from_normal(n);
+  vec3 wo_l = frame.to_local(wo);
+  wo_l.z = glm::max(wo_l.z, 1e-7f);
+  Lobes l = material_lobes(m, wo_l.z, settings);
+  if constexpr (!(F & kFeatureSpecular)) {
+    if (l.p_diffuse < 1.0f) return s;
   }
+  // Pick a lobe with u.x, then reuse what is left of u.x inside the chosen interval.
+  float pick = u.x;
+  vec3 wi_l;
+  float lobe_p;
+  enum { kDiffuse, kSpecular, kMetal, kGlass } lobe;
+  if (pick < l.p_diffuse) {
+    lobe = kDiffuse;
+    lobe_p = l.p_diffuse;
+  } else if ((pick -= l.p_diffuse) < l.p_specular) {
+    lobe = kSpecular;
+    lobe_p = l.p_specular;
+  } else if ((pick -= l.p_specular) < l.p_metal) {
+    lobe = kMetal;
+    lobe_p = l.p_metal;
+  } else {
+    pick -= l.p_metal;
+    lobe = kGlass;
+    lobe_p = l.p_glass;
+  }
+  if (!(lobe_p > 0.0f)) return s;
+  float u_rest = glm::min(pick / lobe_p, 0.99999994f);
+  float eta = front_face ? m.ior : 1.0f / m.ior;
+  if (lobe == kDiffuse) {
+    wi_l = sample_cosine_hemisphere(vec2(u.y, u.z));
+    s.diffuse = true;
+  } else if (is_smooth(m)) {
+    // Delta lobes: the mirror direction, or Fresnel's choice between reflection and refraction.
+    if constexpr (!(F & kFeatureSpecular)) return s;
+    s.delta = true;
+    vec3 normal(0.0f, 0.0f, 1.0f);
+    if (lobe == kGlass) {
+      float reflectance = fresnel_dielectric(glm::min(wo_l.z, 1.0f), eta, settings.fresnel);
+      if (u_rest < reflectance || !refract_local(wo_l, normal, eta, wi_l)) {
+        wi_l = reflect_local(wo_l, normal);
+        s.weight = m.specular_color;
+      } else {
+        s.weight = m.base_color;
+        s.transmitted = true;
+      }
+    } else {
+      wi_l = reflect_local(wo_l, normal);
+      s.weight = lobe == kMetal ? metal_reflectance(m, wo_l.z)
+                                : vec3(l.fresnel_o);
+      s.weight *= (lobe == kMetal ? l.metal : l.specular);
+    }
+    // A delta lobe's share of the mixture: divide by the probability of having picked it.
+    if (lobe == kGlass) s.weight *= l.glass;
+    s.weight /= lobe_p;
+    s.pdf = lobe_p;
+    s.direction = frame.to_world(wi_l);
+    s.valid = s.transmitted ? glm::dot(s.direction, ng) < 0.0f : glm::dot(s.direction, ng) > 0.0f;
+    return s;
+  } else {
+    if constexpr (!(F & kFeatureSpecular)) return s;
+    float alpha = ggx_alpha(m.roughness);
+    vec3 micro = ggx_sample_visible(wo_l, alpha, vec2(u.y, u.z));
+    bool reflected = true;
+    if (lobe == kGlass) {
+      float reflectance = fresnel_dielectric(glm::dot(wo_l, micro), eta, settings.fresnel);
+      reflected = u_rest < reflectance || !refract_local(wo_l, micro, eta, wi_l);
+    }
+    if (reflected) wi_l = reflect_local(wo_l, micro);
+    // A facet can send the sample to the wrong side: that energy is lost (the single-scattering model;
+    // its pdf then stays the true sampling density, so the estimate stays unbiased).
+    if (reflected ? wi_l.z <= 0.0f : wi_l.z >= 0.0f) return s;
+  }
+  s.transmitted = wi_l.z < 0.0f;
+  vec3 f = eval_local(m, l, wo_l, wi_l, front_face, settings, s.pdf);
+  if (!(s.pdf > 0.0f)) return s;
+  s.weight = f / s.pdf;
+  s.direction = frame.to_world(wi_l);
+  s.valid = s.transmitted ? glm::dot(s.direction, ng) < 0.0f : glm::dot(s.direction, ng) > 0.0f;
   return s;
 }
 

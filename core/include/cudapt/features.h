@@ -8,7 +8,7 @@ namespace cudapt {
 enum FeatureBits : uint32_t {
   kFeatureTriangles = 1u << 0,
   kFeatureAnalytic = 1u << 1,   // spheres, boxes, quads
-  kFeatureSpecular = 1u << 2,   // mirror or dielectric materials
+  kFeatureSpecular = 1u << 2,   // mirror, dielectric or Principled materials (specular and GGX lobes)
   kFeatureEnvironmentMap = 1u << 3,
   kFeatureDepthOfField = 1u << 4,
   kFeatureAll = (1u << 5) - 1,

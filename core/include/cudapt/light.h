@@ -70,8 +70,6 @@ struct LightSample {
 // Lamps are reached by light sampling only; emissive surfaces and the world by BSDF samples too.
 CUDAPT_HD inline bool is_lamp(LightKind kind) { return uint32_t(kind) <= uint32_t(LightKind::kEllipse); }
 
-CUDAPT_HD inline float average(vec3 c) { return (c.x + c.y + c.z) * (1.0f / 3.0f); }
-
 // The power that selects an emissive triangle: one formula for the host's table and the hit's MIS.
 CUDAPT_HD inline float emitter_power(vec3 radiance, float area, bool two_sided) {
   return kPi * average(radiance) * area * (two_sided ? 2.0f : 1.0f);

@@ -1,5 +1,4 @@
-// The material record shared by both backends. It is a plain struct with room for what the
-// Principled BSDF will need (roughness, metallic, transmission, texture slots).
+// The material record shared by both backends. Mirror and dielectric take a roughness (GGX) too.
 #pragma once
 #include "math.h"
 
@@ -10,8 +9,9 @@ enum class MaterialKind : uint32_t {
   kMirror = 1,      // perfect specular reflection tinted by specular_color
   kDielectric = 2,  // smooth glass: reflection tinted by specular_color, transmission by base_color
   kEmission = 3,    // emits and absorbs: the path ends there
+  kPrincipled = 4,  // Blender's Principled BSDF: base_color, metallic, roughness, ior, transmission
 };
-constexpr uint32_t kMaterialKindCount = 4;
+constexpr uint32_t kMaterialKindCount = 5;
 
 enum MaterialFlags : uint32_t {
   kMaterialOneSidedEmission = 1u << 0,  // emits only on the side the geometric normal faces

@@ -60,6 +60,8 @@ CUDAPT_HD constexpr float gamma_bound(int n) {
   return (n * kMachineEpsilon) / (1.0f - n * kMachineEpsilon);
 }
 
+CUDAPT_HD inline float average(vec3 c) { return (c.x + c.y + c.z) * (1.0f / 3.0f); }
+
 CUDAPT_HD inline float max_component(vec3 v) { return glm::max(v.x, glm::max(v.y, v.z)); }
 
 CUDAPT_HD inline bool is_finite(vec3 v) {
@@ -115,6 +117,7 @@ struct Frame {
     return f;
   }
   CUDAPT_HD vec3 to_world(vec3 v) const { return v.x * s + v.y * t + v.z * n; }
+  CUDAPT_HD vec3 to_local(vec3 v) const { return vec3(glm::dot(v, s), glm::dot(v, t), glm::dot(v, n)); }
 };
 
 }  // namespace cudapt

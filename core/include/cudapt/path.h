@@ -55,14 +55,13 @@ CUDAPT_HD inline bool path_wants_segment(const PathState& s, const RenderSetting
 
 // Counts the bounce by lobe, as Cycles does, and marks the path to end after the next hit's emission
 // once a count passes its limit. Counts saturate, so a limit of 65535 or more never ends a path.
-CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings, const Material& m,
-                                   const BsdfSample& bs) {
+CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings, const BsdfSample& bs) {
   uint16_t* count;
   uint32_t limit;
   if (bs.transmitted) {
     count = &s.transmission_bounces;
     limit = settings.max_transmission_bounces;
-  } else if (m.kind == MaterialKind::kDiffuse) {
+  } else if (bs.diffuse) {
     count = &s.diffuse_bounces;
     limit = settings.max_diffuse_bounces;
   } else {
@@ -95,7 +94,8 @@ CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSe
   LightSample ls;
   if (!sample_light<F>(scene, settings, si.position, s.rng, s.depth, ls)) return;
   float bsdf_pdf;
-  vec3 f = eval_bsdf(m, ls.direction, si.shading_normal, si.geometric_normal, bsdf_pdf);
+  vec3 f = eval_bsdf(m, -s.ray.direction, ls.direction, si.shading_normal, si.geometric_normal, si.front_face,
+                     settings, bsdf_pdf);
   vec3 contribution = s.throughput * f * ls.radiance * ((ls.light_only ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf)) / ls.pdf);
   if (!(max_component(contribution) > 0.0f)) return;
   Ray& r = shadow.ray;
@@ -134,7 +134,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
   s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
-  count_bounce(s, settings, m, bs);
+  count_bounce(s, settings, bs);
 
   if (settings.russian_roulette && s.depth >= settings.rr_start_depth) {
     float survive = glm::min(settings.rr_survival, max_component(s.throughput));

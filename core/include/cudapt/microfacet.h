@@ -1,0 +1,104 @@
+// The GGX (Trowbridge-Reitz) microfacet distribution in the shading frame (normal +z): its normal
+// distribution, Smith masking, sampling of the normals visible from a direction, and the rough
+// conductor and rough dielectric (Walter et al. 2007) lobes built on it. Directions are local and
+// unit; wo.z > 0 always (the shading frame is flipped to the outgoing side).
+#pragma once
+#include "fresnel.h"
+#include "sampling.h"
+
+namespace cudapt {
+
+// Blender's roughness is perceptual: alpha = roughness^2 (Cycles, Principled BSDF).
+CUDAPT_HD inline float ggx_alpha(float roughness) { return glm::max(roughness * roughness, 1e-4f); }
+
+CUDAPT_HD inline float ggx_d(vec3 m, float alpha) {
+  if (m.z <= 0.0f) return 0.0f;
+  float a2 = alpha * alpha;
+  float t = m.z * m.z * (a2 - 1.0f) + 1.0f;
+  return a2 / (kPi * t * t);
+}
+
+CUDAPT_HD inline float ggx_lambda(vec3 w, float alpha) {
+  float cos2 = w.z * w.z;
+  if (cos2 >= 1.0f) return 0.0f;
+  float tan2 = (1.0f - cos2) / glm::max(cos2, 1e-20f);
+  return 0.5f * (glm::sqrt(1.0f + alpha * alpha * tan2) - 1.0f);
+}
+
+CUDAPT_HD inline float ggx_g1(vec3 w, float alpha) { return 1.0f / (1.0f + ggx_lambda(w, alpha)); }
+
+// Height-correlated masking-shadowing.
+CUDAPT_HD inline float ggx_g2(vec3 wo, vec3 wi, float alpha) {
+  return 1.0f / (1.0f + ggx_lambda(wo, alpha) + ggx_lambda(wi, alpha));
+}
+
+// Density of the normals visible from wo: G1(wo) max(0, wo.m) D(m) / wo.z.
+CUDAPT_HD inline float ggx_visible_pdf(vec3 wo, vec3 m, float alpha) {
+  return ggx_g1(wo, alpha) * glm::max(0.0f, glm::dot(wo, m)) * ggx_d(m, alpha) / wo.z;
+}
+
+// A visible normal: wo is stretched to the unit-roughness configuration, where visible normals are
+// sampled as a spherical cap (Dupuy & Benyoub 2023, equivalent to Heitz 2018), then unstretched.
+CUDAPT_HD inline vec3 ggx_sample_visible(vec3 wo, float alpha, vec2 u) {
+  vec3 wh = glm::normalize(vec3(alpha * wo.x, alpha * wo.y, wo.z));
+  float phi = 2.0f * kPi * u.x;
+  float z = (1.0f - u.y) * (1.0f + wh.z) - wh.z;
+  float sin_theta = glm::sqrt(glm::clamp(1.0f - z * z, 0.0f, 1.0f));
+  vec3 c = vec3(sin_theta * glm::cos(phi), sin_theta * glm::sin(phi), z) + wh;
+  return glm::normalize(vec3(alpha * c.x, alpha * c.y, glm::max(c.z, 1e-7f)));
+}
+
+CUDAPT_HD inline vec3 reflect_local(vec3 wo, vec3 m) { return 2.0f * glm::dot(wo, m) * m - wo; }
+
+// Refraction of wo through a facet m (wo.m > 0), eta = n_transmitted / n_incident; false under total
+// internal reflection.
+CUDAPT_HD inline bool refract_local(vec3 wo, vec3 m, float eta, vec3& wi) {
+  float cos_i = glm::dot(wo, m);
+  float sin2_t = (1.0f - cos_i * cos_i) / (eta * eta);
+  if (sin2_t >= 1.0f) return false;
+  float cos_t = glm::sqrt(1.0f - sin2_t);
+  wi = glm::normalize(-wo / eta + (cos_i / eta - cos_t) * m);
+  return true;
+}
+
+// The rough dielectric's value f |cos_i| and pdf for a given pair (wo.z > 0; wi below for refraction).
+// Reflection is weighted by F and refraction by 1 - F, so sampling by F picks between them.
+// Radiance crossing into a denser medium is scaled by 1 / eta^2.
+CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, float alpha, float eta, FresnelModel model,
+                                             float& pdf) {
+  pdf = 0.0f;
+  bool reflect = wi.z > 0.0f;
+  vec3 m = reflect ? wo + wi : wo + wi * eta;
+  float len2 = glm::dot(m, m);
+  if (!(len2 > 0.0f)) return 0.0f;
+  m /= glm::sqrt(len2);
+  if (m.z < 0.0f) m = -m;
+  float wo_m = glm::dot(wo, m), wi_m = glm::dot(wi, m);
+  // Facets seen from the wrong side cannot scatter this pair.
+  if (wo_m <= 0.0f || (reflect ? wi_m <= 0.0f : wi_m >= 0.0f)) return 0.0f;
+  float F = fresnel_dielectric(wo_m, eta, model);
+  float visible = ggx_visible_pdf(wo, m, alpha);
+  float d = ggx_d(m, alpha), g = ggx_g2(wo, wi, alpha);
+  if (reflect) {
+    pdf = F * visible / (4.0f * wo_m);
+    return F * d * g / (4.0f * wo.z);
+  }
+  float denom = wi_m + wo_m / eta;
+  denom *= denom;
+  float dm_dwi = glm::abs(wi_m) / denom;
+  pdf = (1.0f - F) * visible * dm_dwi;
+  return (1.0f - F) * d * g * wo_m * dm_dwi / (wo.z * eta * eta);
+}
+
+// f |cos_i| and pdf of the rough conductor with reflectance F (constant: the seed's mirror tint).
+CUDAPT_HD inline float rough_conductor_eval(vec3 wo, vec3 wi, float alpha, float& pdf) {
+  pdf = 0.0f;
+  if (wi.z <= 0.0f) return 0.0f;
+  vec3 m = glm::normalize(wo + wi);
+  float wo_m = glm::dot(wo, m);
+  if (wo_m <= 0.0f) return 0.0f;
+  pdf = ggx_visible_pdf(wo, m, alpha) / (4.0f * wo_m);
+  return ggx_d(m, alpha) * ggx_g2(wo, wi, alpha) / (4.0f * wo.z);
+}
+
+}  // namespace cudapt
