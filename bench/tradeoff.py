@@ -22,10 +22,12 @@ from cudapt import native, scene_json
 from cudapt.image_io import read_image, to_srgb8, write_exr
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENES = ["cornell.json", "glass.json", "environment.json"]
+SCENES = ["cornell.json", "lamp_room.json", "glass.json", "environment.json"]
 # Each switch: a label and the settings it changes from the defaults.
 SWITCHES = [
     ("default", {}),
+    ("no NEE", {"next_event_estimation": False}),
+    ("uniform world", {"environment_sampling": False}),
     ("depth 3", {"max_depth": 3}),
     ("no roulette", {"russian_roulette": False}),
     ("roulette from 2", {"rr_start_depth": 2}),
@@ -79,6 +81,16 @@ def reference(name, device, res, spp):
     write_exr(stem + ".exr", rgba)
     json.dump(meta, open(stem + ".json", "w"))
     return image
+
+
+def equal_time_ratio(rows, label):
+    """relMSE at equal time, switch over default: with relMSE proportional to 1 / time (Monte Carlo),
+    that is the ratio of relMSE x seconds (inverse efficiency), each a geometric mean over the ladder.
+    Below 1: the switch gives less error for the time."""
+    def cost(name):
+        values = [r["relmse"] * r["seconds"] for r in rows if r["switch"] == name]
+        return float(np.exp(np.mean(np.log(values)))) if values and min(values) > 0 else float("nan")
+    return cost(label) / cost("default")
 
 
 def plot(rows, scene, path):
@@ -137,6 +149,11 @@ def main(argv=None):
         plot(scene_rows, scene, os.path.join(args.out, f"tradeoff_{args.device}_{stem}.png"))
         crop_strip(ref, images[("default", ladder[0])], images[("default", ladder[-1])],
                    os.path.join(args.out, f"strip_{args.device}_{stem}.png"))
+    summary = ["| scene | switch | equal-time relMSE / default's |", "| --- | --- | --- |"]
+    for scene in SCENES:
+        for label, _ in switches[1:]:
+            ratio = equal_time_ratio([r for r in rows if r["scene"] == scene], label)
+            summary.append(f"| {scene} | {label} | {ratio:.2f} |")
     table = ["| scene | switch | spp | seconds | RMSE | relMSE | FLIP | efficiency |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     table += [f"| {r['scene']} | {r['switch']} | {r['spp']} | {r['seconds']:.3f} | {r['rmse']:.4f} | {r['relmse']:.4f} | "
@@ -146,7 +163,8 @@ def main(argv=None):
               f"{1 if args.quick else 3} timed renders, "
               "relMSE = mean((x - r)^2 / (r^2 + 0.01)), efficiency = 1 / (relMSE x seconds).\n\n")
     with open(os.path.join(args.out, f"tradeoff_{args.device}.md"), "w") as f:
-        f.write(header + "\n".join(table) + "\n")
+        f.write(header + "Equal-time relMSE, switch / default (from relMSE x seconds over the sample ladder; "
+                "below 1: the switch is worth it):\n\n" + "\n".join(summary) + "\n\nEvery render:\n\n" + "\n".join(table) + "\n")
     json.dump(rows, open(os.path.join(args.out, f"tradeoff_{args.device}.json"), "w"), indent=1)
     print("\n".join(table))
     return rows

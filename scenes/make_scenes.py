@@ -88,6 +88,26 @@ def main():
     variant("mesh", {"blue": {"TYPE": "Diffuse", "RGB": [0.3, 0.4, 0.9]}},
             [{"TYPE": "mesh", "FILE": "meshes/icosphere.obj", "MATERIAL": "blue", "TRANS": [0, 3, 0],
               "ROTAT": [20, 30, 0], "SCALE": [5, 5, 5]}])
+    # The Cornell walls lit by lamps only (no emissive box): a soft-falloff bulb near the red wall, a
+    # spot from the ceiling and a rectangular panel; rough Principled and metal spheres.
+    lamps = {
+        "Materials": {**{k: v for k, v in base["Materials"].items() if k != "light"},
+                      "rough_plastic": {"TYPE": "Principled", "RGB": [0.8, 0.7, 0.3], "ROUGHNESS": 0.4},
+                      "rough_metal": {"TYPE": "Principled", "RGB": [0.9, 0.9, 0.95], "METALLIC": 1.0,
+                                      "ROUGHNESS": 0.25}},
+        "Camera": dict(base["Camera"], RES=[400, 400], ITERATIONS=256, FILE="lamp_room"),
+        "Objects": base["Objects"][1:6] + [
+            dict(sphere, MATERIAL="rough_plastic", TRANS=[-1.8, 1.5, -1], SCALE=[3, 3, 3]),
+            dict(sphere, MATERIAL="rough_metal", TRANS=[2, 1.5, 0.5], SCALE=[3, 3, 3])],
+        "Lights": [
+            {"NAME": "bulb", "TYPE": "point", "POSITION": [-4, 7, 1], "POWER": 200, "RADIUS": 0.4, "SOFT_FALLOFF": True},
+            {"NAME": "spot", "TYPE": "spot", "POSITION": [2, 9.5, 2], "DIRECTION": [0, -1, 0], "POWER": 300,
+             "SPOT_ANGLE": 50, "SPOT_BLEND": 0.3, "RADIUS": 0.1},
+            {"NAME": "panel", "TYPE": "rectangle", "POSITION": [0, 9.9, -3], "DIRECTION": [0, -1, 0], "POWER": 100,
+             "SIZE": [3, 1]}],
+    }
+    with open(os.path.join(HERE, "lamp_room.json"), "w") as out:
+        json.dump(lamps, out, indent=2)
     env = {
         "Materials": {"ground": {"TYPE": "Diffuse", "RGB": [0.7, 0.7, 0.7]},
                       "chrome": {"TYPE": "Specular", "RGB": [0.95, 0.95, 0.95]},

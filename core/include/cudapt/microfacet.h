@@ -62,8 +62,9 @@ CUDAPT_HD inline bool refract_local(vec3 wo, vec3 m, float eta, vec3& wi) {
 }
 
 // The rough dielectric's value f |cos_i| and pdf for a given pair (wo.z > 0; wi below for refraction).
-// Reflection is weighted by F and refraction by 1 - F, so sampling by F picks between them.
-// Radiance crossing into a denser medium is scaled by 1 / eta^2.
+// Reflection is weighted by F and refraction by 1 - F, so sampling by F picks between them. Like the
+// smooth glass (and Cycles), refraction does not scale radiance by 1 / eta^2: closed glass objects
+// conserve energy.
 CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, float alpha, float eta, FresnelModel model,
                                              float& pdf) {
   pdf = 0.0f;
@@ -87,7 +88,7 @@ CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, float alpha, floa
   denom *= denom;
   float dm_dwi = glm::abs(wi_m) / denom;
   pdf = (1.0f - F) * visible * dm_dwi;
-  return (1.0f - F) * d * g * wo_m * dm_dwi / (wo.z * eta * eta);
+  return (1.0f - F) * d * g * wo_m * dm_dwi / wo.z;
 }
 
 // f |cos_i| and pdf of the rough conductor with reflectance F (constant: the seed's mirror tint).
