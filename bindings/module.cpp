@@ -264,6 +264,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property("fresnel", [](const RenderSettings& s) { return fresnel_name(s.fresnel); },
                     [](RenderSettings& s, const std::string& v) { s.fresnel = fresnel_from(v); })
       .def_readwrite("sample_clamp", &RenderSettings::sample_clamp)
+      .def_readwrite("multiscatter_ggx", &RenderSettings::multiscatter_ggx)
       .def_readwrite("next_event_estimation", &RenderSettings::next_event_estimation)
       .def_readwrite("environment_sampling", &RenderSettings::environment_sampling)
       .def_readwrite("stream_compaction", &RenderSettings::stream_compaction)
@@ -545,10 +546,11 @@ PYBIND11_MODULE(_core, m) {
   // The BSDF in a frame with normal +z (shading = geometric), over arrays: for the chi-square,
   // reciprocity and furnace tests. material: the keyword arguments of Scene.add_material.
   probes.def("bsdf_sample", [](py::dict material, std::vector<float> wo, py::handle u, bool front_face,
-                               const std::string& fresnel) {
+                               const std::string& fresnel, bool multiscatter) {
     Material mat = make_material_from(material);
     RenderSettings settings;
     settings.fresnel = fresnel_from(fresnel);
+    settings.multiscatter_ggx = multiscatter;
     auto uu = checked_array<float>(u, "u", {-1, 3}).unchecked<2>();
     py::ssize_t n = uu.shape(0);
     py::array_t<float> dirs({n, py::ssize_t(3)}), weights({n, py::ssize_t(3)}), pdfs({n});
@@ -568,12 +570,14 @@ PYBIND11_MODULE(_core, m) {
       f(k) = s.valid ? (s.delta ? 2 : 1) : 0;
     }
     return py::make_tuple(dirs, weights, pdfs, flags);
-  }, py::arg("material"), py::arg("wo"), py::arg("u"), py::arg("front_face") = true, py::arg("fresnel") = "exact");
+  }, py::arg("material"), py::arg("wo"), py::arg("u"), py::arg("front_face") = true, py::arg("fresnel") = "exact",
+     py::arg("multiscatter") = true);
   probes.def("bsdf_eval", [](py::dict material, std::vector<float> wo, py::handle wi, bool front_face,
-                             const std::string& fresnel) {
+                             const std::string& fresnel, bool multiscatter) {
     Material mat = make_material_from(material);
     RenderSettings settings;
     settings.fresnel = fresnel_from(fresnel);
+    settings.multiscatter_ggx = multiscatter;
     auto ww = checked_array<float>(wi, "wi", {-1, 3}).unchecked<2>();
     py::ssize_t n = ww.shape(0);
     py::array_t<float> values({n, py::ssize_t(3)}), pdfs({n});
@@ -588,7 +592,7 @@ PYBIND11_MODULE(_core, m) {
     }
     return py::make_tuple(values, pdfs);
   }, py::arg("material"), py::arg("wo"), py::arg("wi"), py::arg("front_face") = true, py::arg("fresnel") = "exact",
-     "f |cos(wi)| of the non-delta lobes and the pdf of sampling wi.");
+     py::arg("multiscatter") = true, "f |cos(wi)| of the non-delta lobes and the pdf of sampling wi.");
   probes.def("camera_rays", [](std::shared_ptr<Scene> scene, const RenderSettings& settings, uint32_t x,
                                uint32_t y, uint32_t samples) {
     const SceneView& view = scene->prepare();

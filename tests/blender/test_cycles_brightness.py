@@ -30,12 +30,11 @@ def cycles_settings(scene, samples):
         "rough_metal_and_glass"])
 def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     scene = build()
-    # cudapt's GGX is single-scattering (no multiple-scattering energy compensation yet): compare with
-    # Cycles' single-scattering GGX. Against Cycles' default Multiscatter GGX rough metal and glass
-    # come out about 5% dark (bench/NOTES.md).
+    # cudapt compensates multiple scattering on metal (Cycles' default Multiscatter GGX) but not on
+    # glass yet: its Glass BSDFs are compared with Cycles' single-scattering GGX (bench/NOTES.md).
     for mat in bpy.data.materials:
         for node in mat.node_tree.nodes if mat.node_tree else []:
-            if getattr(node, "distribution", None) == "MULTI_GGX":
+            if node.type == "BSDF_GLASS" and node.distribution == "MULTI_GGX":
                 node.distribution = "GGX"
     scene.render.resolution_x, scene.render.resolution_y = 48, 36
     cycles_settings(scene, 256)

@@ -118,11 +118,27 @@ def test_sampling_matches_pdf_chi_square(name, theta_o, roughness):
     np.testing.assert_allclose(weights[sampled][:2000] * pdf[:, None], f, rtol=2e-3, atol=1e-6)
 
 
-def albedo(material, theta_o, front=True, n=100_000):
+def albedo(material, theta_o, front=True, n=100_000, multiscatter=True):
     """Directional albedo: the mean sample weight (lost samples count 0), per channel."""
     rng = np.random.default_rng(3)
-    _, weights, _, flags = probes.bsdf_sample(material, direction(theta_o), rng.random((n, 3), dtype=np.float32), front)
+    _, weights, _, flags = probes.bsdf_sample(material, direction(theta_o), rng.random((n, 3), dtype=np.float32), front,
+                                              "exact", multiscatter)
     return np.where((flags > 0)[:, None], weights, 0.0).mean(axis=0)
+
+
+@pytest.mark.parametrize("roughness", [0.1, 0.5, 1.0])
+def test_multiscatter_ggx_metal_conserves_energy(roughness):
+    # Single scattering loses up to ~40% at roughness 1 (the table it is compensated with comes from
+    # this very sampling: scripts/make_ggx_albedo.py); with the compensation a white metal is 1.
+    metal = dict(kind="principled", base_color=(1, 1, 1), metallic=1.0, roughness=roughness)
+    for theta_o in (0.2, 0.8, 1.3):
+        single = albedo(metal, theta_o, multiscatter=False).max()
+        multi = albedo(metal, theta_o).max()
+        assert multi == pytest.approx(1.0, abs=0.025), (theta_o, single, multi)
+        assert single <= multi
+    # A coloured metal gains less than its colour's share: the added energy is weighted by F0.
+    gold = albedo(dict(metal, base_color=(1.0, 0.5, 0.1)), 0.8)
+    assert gold[0] > gold[1] > gold[2]
 
 
 @pytest.mark.parametrize("ior", [1.0001, 1.5, 4.0])

@@ -136,7 +136,14 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
         pdf += l.p_specular * lobe_pdf;
       }
       if (l.p_metal > 0.0f) {
-        f += l.metal * value * metal_reflectance(m, wo_m);
+        vec3 reflectance = metal_reflectance(m, wo_m);
+        if (settings.multiscatter_ggx) {
+          // Energy the single-scattering model loses between facets, added back in proportion to the
+          // reflectance (Turquin 2019): a white rough metal then reflects everything.
+          float e = ggx_albedo(wo.z, m.roughness);
+          reflectance *= vec3(1.0f) + metal_reflectance(m, 1.0f) * ((1.0f - e) / e);
+        }
+        f += l.metal * value * reflectance;
         pdf += l.p_metal * lobe_pdf;
       }
     }

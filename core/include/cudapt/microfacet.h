@@ -4,6 +4,7 @@
 // unit; wo.z > 0 always (the shading frame is flipped to the outgoing side).
 #pragma once
 #include "fresnel.h"
+#include "ggx_albedo.h"
 #include "sampling.h"
 
 namespace cudapt {
@@ -89,6 +90,17 @@ CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, float alpha, floa
   float dm_dwi = glm::abs(wi_m) / denom;
   pdf = (1.0f - F) * visible * dm_dwi;
   return (1.0f - F) * d * g * wo_m * dm_dwi / wo.z;
+}
+
+// E(mu, roughness) of the single-scattering conductor with F = 1, bilinear in the generated table.
+CUDAPT_HD inline float ggx_albedo(float mu, float roughness) {
+  float x = glm::clamp(mu * kGgxAlbedoSize - 0.5f, 0.0f, float(kGgxAlbedoSize - 1));
+  float y = glm::clamp(roughness * (kGgxAlbedoSize - 1), 0.0f, float(kGgxAlbedoSize - 1));
+  int x0 = glm::min(int(x), kGgxAlbedoSize - 2), y0 = glm::min(int(y), kGgxAlbedoSize - 2);
+  float tx = x - float(x0), ty = y - float(y0);
+  float top = (1.0f - tx) * ggx_albedo_entry(y0, x0) + tx * ggx_albedo_entry(y0, x0 + 1);
+  float bottom = (1.0f - tx) * ggx_albedo_entry(y0 + 1, x0) + tx * ggx_albedo_entry(y0 + 1, x0 + 1);
+  return (1.0f - ty) * top + ty * bottom;
 }
 
 // f |cos_i| and pdf of the rough conductor with reflectance F (constant: the seed's mirror tint).
