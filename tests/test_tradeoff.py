@@ -16,13 +16,15 @@ def test_tradeoff_quick_writes_table_plots_and_strips(tmp_path):
     rows = json.load(open(tmp_path / "tradeoff_cpu.json"))
     scenes = {row["scene"] for row in rows}
     switches = {row["switch"] for row in rows}
-    assert scenes == {"cornell.json", "glass.json", "environment.json"}
-    assert {"default", "no roulette", "schlick fresnel", "no anti-aliasing"} <= switches
+    assert scenes == {"cornell.json", "lamp_room.json", "glass.json", "environment.json"}
+    assert {"default", "no NEE", "uniform world", "no roulette", "schlick fresnel", "no anti-aliasing"} <= switches
     for row in rows:
         assert row["seconds"] > 0 and np.isfinite(row["rmse"]) and np.isfinite(row["relmse"]) and row["relmse"] >= 0
     table = open(tmp_path / "tradeoff_cpu.md").read()
-    assert table.count("\n| ") == len(rows) + 2  # header, separator and one line per row
-    for scene in ("cornell", "glass", "environment"):
+    # The equal-time summary (header, separator, a line per scene and non-default switch), then every render.
+    summary_lines = 2 + len(scenes) * (len(switches) - 1)
+    assert table.count("\n| ") == summary_lines + len(rows) + 2
+    for scene in ("cornell", "lamp_room", "glass", "environment"):
         assert (tmp_path / f"tradeoff_cpu_{scene}.png").stat().st_size > 1000
         assert (tmp_path / f"strip_cpu_{scene}.png").stat().st_size > 100
     # More samples, less error: the harness measures what it says.

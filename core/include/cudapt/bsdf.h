@@ -126,6 +126,19 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   }
   if (is_smooth(m)) return f;
   float alpha = ggx_alpha(m.roughness);
+  if (l.p_metal > 0.0f && wi.z > 0.0f && settings.multiscatter_ggx) {
+    // The energy single scattering loses between facets, as a reciprocal lobe (Kulla & Conty 2017):
+    // (1 - E(mu_o)) (1 - E(mu_i)) / (pi (1 - E_avg)) integrates to exactly what E(mu_o) misses, and
+    // F_ms tints it for a coloured metal. It is sampled by the single-scattering lobe's directions.
+    float e_o = ggx_albedo(wo.z, m.roughness), e_i = ggx_albedo(wi.z, m.roughness);
+    float e_avg = ggx_average_albedo(m.roughness);
+    if (e_avg < 1.0f) {
+      vec3 f0 = metal_reflectance(m, 1.0f);
+      vec3 f_avg = m.kind == MaterialKind::kPrincipled ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) : f0;
+      vec3 f_ms = f_avg * f_avg * e_avg / (vec3(1.0f) - f_avg * (1.0f - e_avg));
+      f += l.metal * f_ms * ((1.0f - e_o) * (1.0f - e_i) / (kPi * (1.0f - e_avg)) * wi.z);
+    }
+  }
   if ((l.p_specular > 0.0f || l.p_metal > 0.0f) && wi.z > 0.0f) {
     float lobe_pdf;
     float value = rough_conductor_eval(wo, wi, alpha, lobe_pdf);
@@ -136,14 +149,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
         pdf += l.p_specular * lobe_pdf;
       }
       if (l.p_metal > 0.0f) {
-        vec3 reflectance = metal_reflectance(m, wo_m);
-        if (settings.multiscatter_ggx) {
-          // Energy the single-scattering model loses between facets, added back in proportion to the
-          // reflectance (Turquin 2019): a white rough metal then reflects everything.
-          float e = ggx_albedo(wo.z, m.roughness);
-          reflectance *= vec3(1.0f) + metal_reflectance(m, 1.0f) * ((1.0f - e) / e);
-        }
-        f += l.metal * value * reflectance;
+        f += l.metal * value * metal_reflectance(m, wo_m);
         pdf += l.p_metal * lobe_pdf;
       }
     }

@@ -28,4 +28,10 @@ CUDAPT_HD inline float ggx_albedo_entry(int roughness_index, int mu_index) {
   return table[roughness_index * kGgxAlbedoSize + mu_index];
 }
 
+// 2 int E(mu) mu dmu per roughness row.
+CUDAPT_HD inline float ggx_average_albedo_entry(int roughness_index) {
+  static const float table[kGgxAlbedoSize] = {1.000000f, 0.999887f, 0.998496f, 0.994083f, 0.984052f, 0.966834f, 0.940351f, 0.904220f, 0.858136f, 0.802998f, 0.740566f, 0.673467f, 0.604598f, 0.535813f, 0.470349f, 0.409287f};
+  return table[roughness_index];
+}
+
 }  // namespace cudapt

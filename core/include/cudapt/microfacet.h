@@ -103,6 +103,13 @@ CUDAPT_HD inline float ggx_albedo(float mu, float roughness) {
   return (1.0f - ty) * top + ty * bottom;
 }
 
+CUDAPT_HD inline float ggx_average_albedo(float roughness) {
+  float y = glm::clamp(roughness * (kGgxAlbedoSize - 1), 0.0f, float(kGgxAlbedoSize - 1));
+  int y0 = glm::min(int(y), kGgxAlbedoSize - 2);
+  float ty = y - float(y0);
+  return (1.0f - ty) * ggx_average_albedo_entry(y0) + ty * ggx_average_albedo_entry(y0 + 1);
+}
+
 // f |cos_i| and pdf of the rough conductor with reflectance F (constant: the seed's mirror tint).
 CUDAPT_HD inline float rough_conductor_eval(vec3 wo, vec3 wi, float alpha, float& pdf) {
   pdf = 0.0f;
