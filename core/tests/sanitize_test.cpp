@@ -1,6 +1,7 @@
 // A C++-only run of the core under AddressSanitizer and UndefinedBehaviorSanitizer (CI builds it with
-// -DCUDAPT_SANITIZE=ON): random scenes through the BVH builder, traversal and the CPU renderer,
-// bad input rejected, a cancelled render. Prints "N passed, N failed" and exits non-zero on a failure.
+// -DCUDAPT_SANITIZE=ON): random scenes (every shape, GGX and Principled materials, emissive surfaces,
+// every kind of lamp, the world) through the BVH builder, light sampling and the CPU renderer, bad input
+// rejected, a cancelled render. Prints "N passed, N failed" and exits non-zero on a failure.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -39,12 +40,35 @@ std::shared_ptr<Scene> random_scene(uint32_t seed) {
   diffuse.ior = 1.5f;
   Material glass = diffuse;
   glass.kind = MaterialKind::kDielectric;
+  glass.roughness = 0.3f;
   Material light = diffuse;
   light.kind = MaterialKind::kEmission;
   light.emission = vec3(4.0f);
+  Material principled = diffuse;
+  principled.kind = MaterialKind::kPrincipled;
+  principled.roughness = 0.5f;
+  principled.metallic = 0.5f;
+  principled.transmission = 0.3f;
   scene->add_material("diffuse", diffuse);
   scene->add_material("glass", glass);
   scene->add_material("light", light);
+  scene->add_material("principled", principled);
+  const LightKind lamps[] = {LightKind::kPoint, LightKind::kSpot, LightKind::kSun, LightKind::kRectangle,
+                             LightKind::kEllipse};
+  for (LightKind kind : lamps) {
+    LightData lamp;
+    lamp.name = "lamp";
+    lamp.kind = kind;
+    lamp.to_world[3] = glm::dvec4(u(rng), u(rng), 4.0 + u(rng), 1.0);
+    lamp.power = vec3(50.0f);
+    lamp.radius = seed % 2 ? 0.2f : 0.0f;
+    lamp.soft_falloff = seed % 3 == 0;
+    lamp.spot_angle = 1.0f;
+    lamp.spot_blend = 0.2f;
+    lamp.sun_angle = 0.05f;
+    lamp.size_x = lamp.size_y = 0.5f;
+    scene->add_light(lamp);
+  }
   const int triangles = 500;
   std::vector<float> positions(9 * triangles);
   for (float& p : positions) p = u(rng);
@@ -55,7 +79,7 @@ std::shared_ptr<Scene> random_scene(uint32_t seed) {
   for (int i = 0; i < 16; ++i) {
     Matrix4d m(1.0);
     m[3] = glm::dvec4(3.0 * u(rng), 3.0 * u(rng), 3.0 * u(rng), 1.0);
-    scene->add_instance("i" + std::to_string(i), shapes[i % 4], mesh, m, {uint32_t(i % 3)});
+    scene->add_instance("i" + std::to_string(i), shapes[i % 4], mesh, m, {uint32_t((i + i / 4) % 4)});
   }
   CameraData camera;
   camera.to_world[3] = glm::dvec4(0.0, 0.0, 8.0, 1.0);
