@@ -20,8 +20,9 @@ def linear_to_srgb(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
 
 
-def read_image(path: str) -> np.ndarray:
-    """float32 (H, W, 3) linear RGB, row 0 at the top."""
+def read_image(path: str, colour: bool = True) -> np.ndarray:
+    """float32 (H, W, 3) linear RGB, row 0 at the top. 8-bit images are decoded from sRGB unless they
+    hold data (colour=False: roughness or metallic maps), whose values are used as stored."""
     if not os.path.isfile(path):
         raise SceneError(f"image {path}: file not found")
     ext = os.path.splitext(path)[1].lower()
@@ -47,7 +48,7 @@ def read_image(path: str) -> np.ndarray:
         from PIL import Image
         with Image.open(path) as im:
             rgb = np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0
-        return srgb_to_linear(rgb).astype(np.float32)
+        return (srgb_to_linear(rgb) if colour else rgb).astype(np.float32)
     except SceneError:
         raise
     except Exception as e:  # the libraries raise many types; the message names the file either way

@@ -15,7 +15,7 @@ def material_args(m: Material) -> dict:
     """The keyword arguments of Scene.add_material / set_material for m."""
     return dict(name=m.name, kind=m.kind, base_color=m.base_color, specular_color=m.specular_color,
                 emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
-                transmission=m.transmission, one_sided_emission=m.one_sided)
+                transmission=m.transmission, one_sided_emission=m.one_sided, textures=dict(m.textures))
 
 
 def set_camera(scene: _core.Scene, cam: Camera) -> None:
@@ -36,10 +36,15 @@ def add_light(scene: _core.Scene, light: Light) -> None:
 
 def build(desc: SceneDescription) -> _core.Scene:
     scene = _core.Scene()
+    for t in desc.textures:
+        image = np.asarray(t.image, dtype=np.float32)
+        if image.ndim == 3 and image.shape[2] == 3:
+            image = np.concatenate([image, np.ones(image.shape[:2] + (1,), np.float32)], axis=-1)
+        scene.add_texture(t.name, np.ascontiguousarray(image), t.wrap)
     for m in desc.materials:
         scene.add_material(**material_args(m))
     for mesh in desc.meshes:
-        scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids)
+        scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids, mesh.uvs)
     for inst in desc.instances:
         if isinstance(inst.shape, str):
             scene.add_instance(inst.name, inst.shape, np.asarray(inst.to_world), list(inst.materials))

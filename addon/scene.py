@@ -31,7 +31,16 @@ class Material:
     transmission: float = 0.0
     emission: tuple = (0.0, 0.0, 0.0)     # radiance, W / (sr m^2)
     one_sided: bool = False               # emit only on the front side
-    textures: dict = field(default_factory=dict)
+    textures: dict = field(default_factory=dict)  # slot (base_color | roughness | metallic) -> texture index
+
+
+@dataclass
+class Texture:
+    """An image a material samples at the mesh's UVs: linear RGB(A) float32 (H, W, 3 or 4), row 0 at the
+    top (colour images are decoded from sRGB on load, data images are not)."""
+    name: str
+    image: np.ndarray
+    wrap: str = "repeat"                  # repeat | extend | clip | mirror (Blender's extension modes)
 
 
 @dataclass
@@ -84,6 +93,7 @@ class SceneDescription:
     meshes: list = field(default_factory=list)
     instances: list = field(default_factory=list)
     materials: list = field(default_factory=list)
+    textures: list = field(default_factory=list)
     lights: list = field(default_factory=list)
     camera: Camera = field(default_factory=Camera)
     world: World = field(default_factory=World)

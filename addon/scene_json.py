@@ -21,7 +21,7 @@ from . import transforms
 from ._core import SceneError
 from .image_io import read_image, write_exr
 from .mesh_io import load_obj, write_obj
-from .scene import Camera, Instance, Light, Material, SceneDescription, World
+from .scene import Camera, Instance, Light, Material, SceneDescription, Texture, World
 from .warnings import warn
 
 MATERIAL_TYPES = {
@@ -39,7 +39,12 @@ SEED_TYPE_NAMES = {"diffuse": "Diffuse", "mirror": "Specular", "dielectric": "Re
 OBJECT_TYPES = {"sphere": "sphere", "cube": "box", "box": "box", "quad": "quad", "rectangle": "quad",
                 "mesh": "mesh", "obj_file": "mesh", "obj": "mesh"}
 MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION", "ONESIDED", "ROUGHNESS",
-                 "METALLIC", "TRANSMISSION", "SPECEX", "REFL", "REFR", "REFRIOR"}
+                 "METALLIC", "TRANSMISSION", "SPECEX", "REFL", "REFR", "REFRIOR", "TEXTURE", "ROUGHNESS_TEXTURE",
+                 "METALLIC_TEXTURE", "TEXTURE_WRAP"}
+# Texture keys of a material: the slot each fills, and whether the image holds colour (sRGB-decoded).
+TEXTURE_KEYS = {"TEXTURE": ("base_color", True), "ROUGHNESS_TEXTURE": ("roughness", False),
+                "METALLIC_TEXTURE": ("metallic", False)}
+WRAPS = ("repeat", "extend", "clip", "mirror")
 CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
                "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE"}
 OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM"}
@@ -55,6 +60,8 @@ class _Reader:
         self.path = path
         self.folder = os.path.dirname(os.path.abspath(path))
         self.warned: set = set()
+        self.textures: list = []
+        self.texture_index: dict = {}  # (file, wrap, colour) -> index into textures
 
     def unknown_keys(self, where: str, data: dict, known: set) -> None:
         for key in data:
@@ -127,6 +134,26 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
     m.roughness = _number(f"{where}: ROUGHNESS", data.get("ROUGHNESS", 0.0))
     m.metallic = _number(f"{where}: METALLIC", data.get("METALLIC", 0.0))
     m.transmission = _number(f"{where}: TRANSMISSION", data.get("TRANSMISSION", 0.0))
+    wrap = str(data.get("TEXTURE_WRAP", "repeat")).lower()
+    if wrap not in WRAPS:
+        raise SceneError(f"{reader.path}: {where}: TEXTURE_WRAP must be one of {', '.join(WRAPS)}, got {wrap!r}")
+    for key, (slot, colour) in TEXTURE_KEYS.items():
+        if key not in data:
+            continue
+        try:
+            file = reader.resolve(f"{where}: {key}", str(data[key]))
+            cache_key = (file, wrap, colour)
+            if cache_key not in reader.texture_index:
+                image = read_image(file, colour=colour)
+                bad = ~np.isfinite(image)
+                if bad.any():
+                    warn(f"{reader.path}: {where}: {key}: {int(bad.any(axis=-1).sum())} non-finite pixels rendered black")
+                    image = np.where(bad, 0.0, image).astype(np.float32)
+                reader.texture_index[cache_key] = len(reader.textures)
+                reader.textures.append(Texture(name=os.path.basename(file), image=image, wrap=wrap))
+            m.textures[slot] = reader.texture_index[cache_key]
+        except SceneError as e:
+            warn(f"{e}; {where} is rendered without it")
     if not all(0.0 <= v <= 1.0 for v in (m.roughness, m.metallic, m.transmission)):
         raise SceneError(f"{reader.path}: {where}: ROUGHNESS, METALLIC and TRANSMISSION must be in [0, 1]")
     return m
@@ -314,6 +341,8 @@ def load(path: str) -> SceneDescription:
         raise SceneError(f"{path}: 'Lights' must be a list")
     desc.lights = [_light(reader, i, light, to_z_up) for i, light in enumerate(lights)]
 
+    desc.textures = reader.textures
+
     env = data.get("EnvMap", data.get("EnvironmentMap"))
     world = marker.get("world", {})
     desc.world = World(color=tuple(world.get("color", (0.0, 0.0, 0.0))), strength=float(world.get("strength", 1.0)))
@@ -358,6 +387,15 @@ def write(desc: SceneDescription, path: str) -> None:
             "IOR": m.ior, "EMITTANCE": 1.0, "EMISSION": list(m.emission), "ONESIDED": m.one_sided,
             "ROUGHNESS": m.roughness, "METALLIC": m.metallic, "TRANSMISSION": m.transmission,
         }
+        for key, (slot, _) in TEXTURE_KEYS.items():
+            if slot in m.textures:
+                texture = desc.textures[m.textures[slot]]
+                file = f"{assets}/texture_{m.textures[slot]}_{_safe(os.path.splitext(texture.name)[0])}.exr"
+                img = np.asarray(texture.image, np.float32)
+                rgba = img if img.shape[2] == 4 else np.concatenate([img, np.ones(img.shape[:2] + (1,), np.float32)], -1)
+                write_exr(os.path.join(folder, file), rgba)
+                materials[unique[i]][key] = file
+                materials[unique[i]]["TEXTURE_WRAP"] = texture.wrap
     s = desc.settings
     cam = desc.camera
     eye = cam.to_world[:3, 3]

@@ -112,7 +112,7 @@ DeviceKind device_from(const std::string& s) {
 
 Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
                        py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
-                       float transmission, bool one_sided_emission);
+                       float transmission, bool one_sided_emission, const py::dict& textures);
 
 // A Material from the keyword arguments of Scene.add_material (for the probes).
 Material make_material_from(const py::dict& d) {
@@ -122,7 +122,7 @@ Material make_material_from(const py::dict& d) {
                        get("base_color", grey), get("specular_color", white), get("emission", black),
                        get("ior", py::float_(1.5)).cast<float>(), get("roughness", py::float_(0.0)).cast<float>(),
                        get("metallic", py::float_(0.0)).cast<float>(), get("transmission", py::float_(0.0)).cast<float>(),
-                       false);
+                       false, py::dict());
 }
 
 py::dict bvh_dict(const BvhStatistics& s) {
@@ -138,7 +138,7 @@ py::dict bvh_dict(const BvhStatistics& s) {
 
 Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
                        py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
-                       float transmission, bool one_sided_emission) {
+                       float transmission, bool one_sided_emission, const py::dict& textures) {
   Material mat{};
   mat.kind = material_kind_from(kind);
   mat.base_color = to_vec3(base_color, "material '" + name + "': base_color");
@@ -149,7 +149,15 @@ Material make_material(const std::string& name, const std::string& kind, py::han
   mat.metallic = metallic;
   mat.transmission = transmission;
   mat.flags = one_sided_emission ? kMaterialOneSidedEmission : 0u;
-  mat.base_color_texture = kNoTexture;
+  mat.base_color_texture = mat.roughness_texture = mat.metallic_texture = kNoTexture;
+  for (auto item : textures) {
+    std::string slot = py::str(item.first);
+    int32_t index = item.second.cast<int32_t>();
+    if (slot == "base_color") mat.base_color_texture = index;
+    else if (slot == "roughness") mat.roughness_texture = index;
+    else if (slot == "metallic") mat.metallic_texture = index;
+    else throw SceneError("material '" + name + "': unknown texture slot '" + slot + "' (expected base_color, roughness or metallic)");
+  }
   return mat;
 }
 
@@ -157,7 +165,8 @@ Material make_material(const std::string& name, const std::string& kind, py::han
   py::arg("name"), py::arg("kind"), py::arg("base_color") = std::vector<double>{0.8, 0.8, 0.8},            \
       py::arg("specular_color") = std::vector<double>{1, 1, 1},                                            \
       py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f, py::arg("roughness") = 0.0f, \
-      py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f, py::arg("one_sided_emission") = false
+      py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f, py::arg("one_sided_emission") = false,     \
+      py::arg("textures") = py::dict()
 
 // World-space rays (origins float64 (N, 3), directions float32 (N, 3), tmax float32 (N,) or None for
 // unbounded) as rays relative to the scene's render origin, the space the backends trace in.
@@ -282,7 +291,7 @@ PYBIND11_MODULE(_core, m) {
   py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")
       .def(py::init<>())
       .def("add_mesh", [](Scene& s, const std::string& name, py::handle positions, py::handle indices,
-                          py::handle normals, py::handle material_ids) {
+                          py::handle normals, py::handle material_ids, py::handle uvs) {
              auto p = checked_array<float>(positions, "mesh '" + name + "': positions", {-1, 3});
              auto i = checked_array<int32_t>(indices, "mesh '" + name + "': indices", {-1, 3});
              py::ssize_t t = i.shape(0);
@@ -291,26 +300,30 @@ PYBIND11_MODULE(_core, m) {
              if (!normals.is_none()) n = checked_array<float>(normals, "mesh '" + name + "': normals", {t, 3, 3});
              if (!material_ids.is_none())
                mid = checked_array<int32_t>(material_ids, "mesh '" + name + "': material_ids", {t});
+             py::array_t<float, py::array::c_style> uv;
+             if (!uvs.is_none()) uv = checked_array<float>(uvs, "mesh '" + name + "': uvs", {t, 3, 2});
              const float* np = normals.is_none() ? nullptr : n.data();
              const int32_t* mp = material_ids.is_none() ? nullptr : mid.data();
+             const float* up = uvs.is_none() ? nullptr : uv.data();
              py::gil_scoped_release release;
-             return s.add_mesh(name, p.data(), size_t(p.shape(0)), i.data(), size_t(t), np, mp);
+             return s.add_mesh(name, p.data(), size_t(p.shape(0)), i.data(), size_t(t), np, mp, up);
            },
            py::arg("name"), py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none(),
-           py::arg("material_ids") = py::none(),
+           py::arg("material_ids") = py::none(), py::arg("uvs") = py::none(),
            "Adds a triangle mesh (object space) and builds its BVH; returns its index.")
       .def("add_material", [](Scene& s, const std::string& name, const std::string& kind, py::handle base_color,
                               py::handle specular_color, py::handle emission, float ior, float roughness,
-                              float metallic, float transmission, bool one_sided_emission) {
+                              float metallic, float transmission, bool one_sided_emission, py::dict textures) {
              return s.add_material(name, make_material(name, kind, base_color, specular_color, emission, ior,
-                                                       roughness, metallic, transmission, one_sided_emission));
+                                                       roughness, metallic, transmission, one_sided_emission, textures));
            },
            MATERIAL_ARGS)
       .def("set_material", [](Scene& s, uint32_t index, const std::string& name, const std::string& kind,
                               py::handle base_color, py::handle specular_color, py::handle emission, float ior,
-                              float roughness, float metallic, float transmission, bool one_sided_emission) {
+                              float roughness, float metallic, float transmission, bool one_sided_emission,
+                              py::dict textures) {
              s.set_material(index, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
-                                                 metallic, transmission, one_sided_emission));
+                                                 metallic, transmission, one_sided_emission, textures));
            },
            py::arg("index"), MATERIAL_ARGS, "Replaces material `index` (geometry and BVHs are untouched).")
       .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,
@@ -381,6 +394,27 @@ PYBIND11_MODULE(_core, m) {
            py::arg("sun_angle") = 0.0f, py::arg("size_x") = 0.0f, py::arg("size_y") = 0.0f,
            "Adds a lamp. power: colour x watts (sun: colour x irradiance W/m^2); angles in radians, sizes "
            "full lengths; the lamp shines down the -Z axis of to_world.")
+      .def("add_texture", [](Scene& s, const std::string& name, py::handle image, const std::string& wrap) {
+             TextureData t;
+             t.name = name;
+             auto img = checked_array<float>(image, "texture '" + name + "': image", {-1, -1, 4});
+             t.height = uint32_t(img.shape(0));
+             t.width = uint32_t(img.shape(1));
+             const float* src = img.data();
+             t.pixels.resize(size_t(t.width) * t.height);
+             for (size_t i = 0; i < t.pixels.size(); ++i)
+               t.pixels[i] = vec4(src[4 * i], src[4 * i + 1], src[4 * i + 2], src[4 * i + 3]);
+             if (wrap == "repeat") t.wrap = TextureWrap::kRepeat;
+             else if (wrap == "extend") t.wrap = TextureWrap::kExtend;
+             else if (wrap == "clip") t.wrap = TextureWrap::kClip;
+             else if (wrap == "mirror") t.wrap = TextureWrap::kMirror;
+             else throw SceneError("texture '" + name + "': unknown wrap '" + wrap + "' (expected repeat, extend, clip or mirror)");
+             return s.add_texture(std::move(t));
+           },
+           py::arg("name"), py::arg("image"), py::arg("wrap") = "repeat",
+           "Adds an image texture: float32 (H, W, 4) linear RGBA, row 0 at the top; returns its index.")
+      .def("used_textures", &Scene::used_textures, "Per texture: whether a material of some instance uses it "
+           "(only those are uploaded to a device).")
       .def("clear_lights", &Scene::clear_lights, "Removes every lamp (emissive surfaces and the world stay).")
       .def("light_statistics", [](Scene& s) {
         s.prepare();

@@ -168,6 +168,7 @@ class ViewportSync:
         desc.camera = self.viewport.desc.camera  # the view's camera, not the scene camera
         old = previous.description
         same_layout = (len(desc.materials) == len(old.materials) and
+                       [t.name for t in desc.textures] == [t.name for t in old.textures] and
                        [(i.shape, i.materials) for i in desc.instances] == [(i.shape, i.materials) for i in old.instances])
         if "geometry" in kinds or not same_layout:
             self.viewport.replace_scene(desc)

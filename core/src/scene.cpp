@@ -64,7 +64,7 @@ void Scene::check_transform(const std::string& name, const Matrix4d& m) const {
 
 uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t vertex_count,
                          const int32_t* indices, size_t triangle_count, const float* corner_normals,
-                         const int32_t* material_ids) {
+                         const int32_t* material_ids, const float* corner_uvs) {
   check_not_rendering("add a mesh");
   if (triangle_count == 0) throw SceneError("mesh '" + name + "': has no triangles");
   if (triangle_count >= (1u << 31) || vertex_count >= (1u << 31))
@@ -86,6 +86,9 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
                          " vertices");
       const float* p = positions + 3 * size_t(i);
       boxes[t].grow(vec3(p[0], p[1], p[2]));
+      if (corner_uvs && !(std::isfinite(corner_uvs[6 * t + 2 * k]) && std::isfinite(corner_uvs[6 * t + 2 * k + 1])))
+        throw SceneError("mesh '" + name + "': UV of triangle " + std::to_string(t) + " corner " + std::to_string(k) +
+                         " is not finite " + format_vec(corner_uvs + 6 * t + 2 * k, 2));
       if (corner_normals && !finite3(corner_normals + 9 * t + 3 * k))
         throw SceneError("mesh '" + name + "': normal of triangle " + std::to_string(t) + " corner " +
                          std::to_string(k) + " is not finite " + format_vec(corner_normals + 9 * t + 3 * k, 3));
@@ -105,6 +108,7 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
   mesh.vertices.resize(3 * triangle_count);
   mesh.slots.resize(triangle_count);
   if (mesh.smooth) mesh.normals.resize(3 * triangle_count);
+  if (corner_uvs) mesh.uvs.resize(3 * triangle_count);
   for (size_t j = 0; j < triangle_count; ++j) {
     uint32_t t = mesh.triangle_index[j];
     for (int k = 0; k < 3; ++k) {
@@ -114,6 +118,7 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
         const float* n = corner_normals + 9 * size_t(t) + 3 * k;
         mesh.normals[3 * j + k] = vec3(n[0], n[1], n[2]);
       }
+      if (corner_uvs) mesh.uvs[3 * j + k] = vec2(corner_uvs[6 * size_t(t) + 2 * k], corner_uvs[6 * size_t(t) + 2 * k + 1]);
     }
     mesh.slots[j] = material_ids ? uint32_t(material_ids[t]) : 0;
   }
@@ -137,6 +142,30 @@ void Scene::set_material(uint32_t index, const Material& m) {
   materials_[index] = m;
 }
 
+uint32_t Scene::add_texture(TextureData texture) {
+  check_not_rendering("add a texture");
+  const std::string where = "texture '" + texture.name + "': ";
+  if (texture.width == 0 || texture.height == 0) throw SceneError(where + "image is empty");
+  if (texture.pixels.size() != size_t(texture.width) * texture.height)
+    throw SceneError(where + "has " + std::to_string(texture.pixels.size()) + " pixels, expected " +
+                     std::to_string(size_t(texture.width) * texture.height));
+  if (uint32_t(texture.wrap) > uint32_t(TextureWrap::kMirror)) throw SceneError(where + "unknown wrap mode");
+  for (vec4& p : texture.pixels)
+    for (int c = 0; c < 4; ++c)
+      if (!std::isfinite(p[c])) p[c] = 0.0f;  // the loaders warn first
+  textures_.push_back(std::move(texture));
+  return uint32_t(textures_.size() - 1);
+}
+
+std::vector<bool> Scene::used_textures() const {
+  std::vector<bool> used(textures_.size(), false);
+  for (const InstanceData& inst : instances_)
+    for (uint32_t i : inst.materials)
+      for (int32_t t : {materials_[i].base_color_texture, materials_[i].roughness_texture, materials_[i].metallic_texture})
+        if (t >= 0) used[size_t(t)] = true;
+  return used;
+}
+
 void Scene::validate_material(const std::string& name, const Material& m) const {
   auto check_color = [&](const char* field, vec3 c) {
     if (!is_finite(c) || c.x < 0.0f || c.y < 0.0f || c.z < 0.0f)
@@ -155,6 +184,10 @@ void Scene::validate_material(const std::string& name, const Material& m) const 
   check_unit("roughness", m.roughness);
   check_unit("metallic", m.metallic);
   check_unit("transmission", m.transmission);
+  for (int32_t t : {m.base_color_texture, m.roughness_texture, m.metallic_texture})
+    if (t != kNoTexture && (t < 0 || size_t(t) >= textures_.size()))
+      throw SceneError("material '" + name + "': texture index " + std::to_string(t) + " out of range (" +
+                       std::to_string(textures_.size()) + " textures)");
   if (uint32_t(m.kind) >= kMaterialKindCount)
     throw SceneError("material '" + name + "': unknown kind " + std::to_string(uint32_t(m.kind)));
 }
@@ -310,8 +343,13 @@ const SceneView& Scene::prepare() {
   mesh_views_.clear();
   for (const MeshData& m : meshes_)
     mesh_views_.push_back(MeshView{m.nodes.data(), m.vertices.data(), m.smooth ? m.normals.data() : nullptr,
-                                   m.slots.data(), uint32_t(m.slots.size()), 0});
+                                   m.uvs.empty() ? nullptr : m.uvs.data(), m.slots.data(), uint32_t(m.slots.size()), 0});
   SceneView& v = view_;
+  texture_views_.clear();
+  for (const TextureData& t : textures_)
+    texture_views_.push_back(TextureView{t.pixels.data(), 0, t.width, t.height, t.wrap, t.wrap});
+  v.textures = texture_views_.data();
+  v.texture_count = uint32_t(texture_views_.size());
   v.tlas_nodes = tlas_nodes_.data();
   v.instances = instance_views_.data();
   v.instance_count = uint32_t(instance_views_.size());
@@ -324,10 +362,8 @@ const SceneView& Scene::prepare() {
   EnvironmentView& env = v.environment;
   env.color = world_.color * world_.strength;
   env.strength = world_.strength;
-  env.pixels = world_.pixels.empty() ? nullptr : world_.pixels.data();
-  env.texture = 0;
-  env.width = world_.width;
-  env.height = world_.height;
+  env.image = TextureView{world_.pixels.empty() ? nullptr : world_.pixels.data(), 0, world_.width, world_.height,
+                          TextureWrap::kRepeat, TextureWrap::kExtend};
   glm::dmat3 world_to_map = glm::transpose(world_.rotation);
   for (int r = 0; r < 3; ++r)
     env.world_to_map.rows[r] = vec4(float(world_to_map[0][r]), float(world_to_map[1][r]), float(world_to_map[2][r]), 0.0f);

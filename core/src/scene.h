@@ -26,6 +26,7 @@ struct MeshData {
   std::vector<vec3> vertices;
   std::vector<vec3> normals;
   std::vector<uint32_t> slots;
+  std::vector<vec2> uvs;                 // 3 per triangle, or empty
   std::vector<uint32_t> triangle_index;  // original index of each reordered triangle
   BvhStatistics bvh;
 };
@@ -53,6 +54,13 @@ struct WorldData {
   std::vector<vec4> pixels;
   uint32_t width = 0, height = 0;
   glm::dmat3 rotation = glm::dmat3(1.0);  // map -> world
+};
+
+struct TextureData {
+  std::string name;
+  std::vector<vec4> pixels;  // linear RGBA, row 0 at the top
+  uint32_t width = 0, height = 0;
+  TextureWrap wrap = TextureWrap::kRepeat;
 };
 
 // A Blender lamp, in world space. The light's frame is to_world: it sits at the translation and, like
@@ -92,9 +100,14 @@ struct BuildCounters {
 class Scene {
  public:
   // Each add_* validates its input and throws SceneError naming the object, field and value.
+  // corner_normals, corner_uvs and material_ids may be null.
   uint32_t add_mesh(const std::string& name, const float* positions, size_t vertex_count,
                     const int32_t* indices, size_t triangle_count, const float* corner_normals,
-                    const int32_t* material_ids);
+                    const int32_t* material_ids, const float* corner_uvs = nullptr);
+  uint32_t add_texture(TextureData texture);
+  const std::vector<TextureData>& textures() const { return textures_; }
+  // Which textures a material of some instance refers to: only those are uploaded to a device.
+  std::vector<bool> used_textures() const;
   uint32_t add_material(const std::string& name, const Material& m);
   // Replaces material i: a material edit never touches geometry or BVHs.
   void set_material(uint32_t index, const Material& m);
@@ -142,6 +155,8 @@ class Scene {
   std::vector<MeshData> meshes_;
   std::vector<InstanceData> instances_;
   std::vector<Material> materials_;
+  std::vector<TextureData> textures_;
+  std::vector<TextureView> texture_views_;
   std::vector<std::string> material_names_;
   CameraData camera_;
   WorldData world_;

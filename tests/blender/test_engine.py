@@ -163,3 +163,27 @@ def test_max_bounces_follows_cycles_until_set():
     assert properties.settings_values(scene)["max_depth"] == 9
     scene.cudapt.max_bounces = 3
     assert properties.settings_values(scene)["max_depth"] == 5
+
+
+def test_image_texture_exports_and_renders(tmp_path):
+    scene = blender_scenes.world_lit()
+    image = bpy.data.images.new("checker", 2, 2, float_buffer=False)
+    # Blender's pixel rows start at the bottom: bottom row red, green; top row blue, white.
+    image.pixels.foreach_set(np.array([1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1], np.float32))
+    mat = bpy.data.objects["Ball"].data.materials[0]
+    tex = mat.node_tree.nodes.new("ShaderNodeTexImage")
+    tex.image, tex.extension = image, "MIRROR"
+    diffuse = next(n for n in mat.node_tree.nodes if n.type == "BSDF_DIFFUSE")
+    mat.node_tree.links.new(tex.outputs["Color"], diffuse.inputs["Color"])
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 32, 24)
+    desc = exported.description
+    assert len(desc.textures) == 1 and desc.textures[0].wrap == "mirror"
+    assert not any("Color" in w and "node link" in w for w in exported.warnings)
+    clay = next(m for m in desc.materials if m.name == "clay")
+    assert clay.textures == {"base_color": 0}
+    np.testing.assert_allclose(desc.textures[0].image[0, 0, :3], (0, 0, 1), atol=1e-6)  # row 0 at the top: blue
+    np.testing.assert_allclose(desc.textures[0].image[1, 1, :3], (0, 1, 0), atol=1e-6)
+    ball = next(m for m in desc.meshes if m.name == "Ball")
+    assert ball.uvs is not None
+    image, _ = native.render(native.build(desc), native.settings_for(desc, width=32, height=24, samples=4, device="cpu"))
+    assert np.all(np.isfinite(image)) and image[..., :3].mean() > 0

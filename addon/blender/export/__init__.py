@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...scene import Instance, SceneDescription
-from . import camera, lights, materials, meshes, world
+from . import camera, lights, materials, meshes, textures, world
 
 
 @dataclass
@@ -38,12 +38,13 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
     desc = SceneDescription()
     material_index: dict = {}
     mesh_index: dict = {}
+    texture_cache = textures.TextureCache(desc.textures)
 
     def material_slot(mat) -> int:
         key = mat.name if mat is not None else None
         if key not in material_index:
             material_index[key] = len(desc.materials)
-            desc.materials.append(materials.convert(mat, warn))
+            desc.materials.append(materials.convert(mat, warn, texture_cache))
         return material_index[key]
 
     for inst in depsgraph.object_instances:

@@ -20,19 +20,38 @@ def _color(value):
     return tuple(float(c) for c in list(value)[:3])
 
 
+def _textured(node, m: Material, slot, textures, warn, where, name, colour):
+    """When input `name` is driven by an Image Texture, records it in m.textures[slot]; True if so."""
+    sock = node.inputs.get(name)
+    if sock is None or not sock.is_linked or textures is None:
+        return False
+    source = sock.links[0].from_node
+    if source.type != "TEX_IMAGE":
+        return False
+    index = textures(source, colour, warn, where)
+    if index is not None:
+        m.textures[slot] = index
+    return True
+
+
 def _value(node, warn, where, *names, default=0.0):
     v, linked = _input(node, *names, default=default)
     if linked:
-        warn(f"{where}: input '{names[0]}' is driven by a texture or node link, not supported yet; "
+        warn(f"{where}: input '{names[0]}' is driven by a node link cudapt does not model (only Image Textures "
+             "on base colour, roughness and metallic are); "
              f"its default value is used")
         v = v.default_value if hasattr(v, "default_value") else default
     return v
 
 
-def _principled(node, m: Material, warn, where) -> Material:
-    base = _color(_value(node, warn, where, "Base Color", default=(0.8, 0.8, 0.8, 1)))
-    metallic = float(_value(node, warn, where, "Metallic", default=0.0))
-    roughness = float(_value(node, warn, where, "Roughness", default=0.5))
+def _principled(node, m: Material, warn, where, textures) -> Material:
+    quiet = lambda message: None  # a textured input's link is not a problem: its default stays the fallback
+    base_textured = _textured(node, m, "base_color", textures, warn, where, "Base Color", True)
+    metallic_textured = _textured(node, m, "metallic", textures, warn, where, "Metallic", False)
+    rough_textured = _textured(node, m, "roughness", textures, warn, where, "Roughness", False)
+    base = _color(_value(node, quiet if base_textured else warn, where, "Base Color", default=(0.8, 0.8, 0.8, 1)))
+    metallic = float(_value(node, quiet if metallic_textured else warn, where, "Metallic", default=0.0))
+    roughness = float(_value(node, quiet if rough_textured else warn, where, "Roughness", default=0.5))
     ior = float(_value(node, warn, where, "IOR", default=1.5))
     transmission = float(_value(node, warn, where, "Transmission Weight", "Transmission", default=0.0))
     emission = _color(_value(node, warn, where, "Emission Color", "Emission", default=(0, 0, 0, 1)))
@@ -48,13 +67,16 @@ def _principled(node, m: Material, warn, where) -> Material:
     return m
 
 
-def _shader(node, m: Material, warn, where, depth=0) -> Material:
+def _shader(node, m: Material, warn, where, textures=None, depth=0) -> Material:
     where_node = f"{where}, node '{node.name}'"
     t = node.type
     if t == "BSDF_PRINCIPLED":
-        return _principled(node, m, warn, where_node)
+        return _principled(node, m, warn, where_node, textures)
     if t == "BSDF_DIFFUSE":
-        m.kind, m.base_color = "diffuse", _color(_value(node, warn, where_node, "Color", default=(0.8, 0.8, 0.8, 1)))
+        textured = _textured(node, m, "base_color", textures, warn, where_node, "Color", True)
+        m.kind = "diffuse"
+        m.base_color = _color(_value(node, (lambda _: None) if textured else warn, where_node, "Color",
+                                     default=(0.8, 0.8, 0.8, 1)))
         return m
     if t in ("BSDF_GLOSSY", "BSDF_ANISOTROPIC"):
         m.kind = "mirror"
@@ -79,14 +101,15 @@ def _shader(node, m: Material, warn, where, depth=0) -> Material:
         warn(f"{where_node}: {node.bl_label} approximated by its {'second' if pick is shaders[-1] else 'first'} "
              "shader (the one with more weight)")
         if pick.is_linked:
-            return _shader(pick.links[0].from_node, m, warn, where, depth + 1)
+            return _shader(pick.links[0].from_node, m, warn, where, textures, depth + 1)
         return m
     warn(f"{where_node}: shader '{node.bl_label}' is not supported; rendered as grey diffuse")
     m.kind, m.base_color = "diffuse", (0.8, 0.8, 0.8)
     return m
 
 
-def convert(mat, warn) -> Material:
+def convert(mat, warn, textures=None) -> Material:
+    """textures: a TextureCache (export/textures.py) that Image Texture nodes are read into."""
     if mat is None:
         return Material(name="(none)", kind="diffuse", base_color=(0.8, 0.8, 0.8))
     m = Material(name=mat.name, kind="diffuse", base_color=tuple(mat.diffuse_color)[:3])
@@ -99,4 +122,4 @@ def convert(mat, warn) -> Material:
         warn(f"{where}: no surface shader connected; rendered black")
         m.base_color = (0.0, 0.0, 0.0)
         return m
-    return _shader(output.inputs["Surface"].links[0].from_node, m, warn, where)
+    return _shader(output.inputs["Surface"].links[0].from_node, m, warn, where, textures)

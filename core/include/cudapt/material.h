@@ -29,7 +29,9 @@ struct Material {
   float roughness;
   float metallic;
   float transmission;
-  int32_t base_color_texture;
+  int32_t base_color_texture;  // index into SceneView::textures, or kNoTexture
+  int32_t roughness_texture;   // luminance of the image replaces roughness
+  int32_t metallic_texture;    // luminance of the image replaces metallic
 };
 
 CUDAPT_HD inline bool has_emission(const Material& m) {

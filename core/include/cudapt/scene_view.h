@@ -5,6 +5,7 @@
 #include "material.h"
 #include "light.h"
 #include "math.h"
+#include "texture.h"
 
 namespace cudapt {
 
@@ -13,6 +14,7 @@ struct MeshView {
   const BvhNode* nodes;
   const vec3* vertices;        // 3 per triangle (p0, p1, p2), object space
   const vec3* normals;         // 3 per triangle (corner normals), or null for flat shading
+  const vec2* uvs;             // 3 per triangle (corner UVs), or null
   const uint32_t* material_slots;  // per triangle: index into the instance's slot table
   uint32_t triangle_count;
   uint32_t pad;
@@ -34,9 +36,7 @@ struct InstanceView {
 struct EnvironmentView {
   vec3 color;  // constant background radiance when there is no image (already times strength)
   float strength;
-  const vec4* pixels;  // RGBA float, row 0 at the top (the CPU path and the device fallback)
-  uint64_t texture;    // cudaTextureObject_t on the CUDA backend (point filtering), 0 elsewhere
-  uint32_t width, height;
+  TextureView image;  // wraps in u (longitude), extends in v
   Affine3 world_to_map;  // rotation applied to directions before the lookup
   // Importance-sampling distribution of the map (environment.h): marginal over rows (height + 1
   // entries), conditional per row (height x (width + 1)); null where the map is black.
@@ -62,6 +62,8 @@ struct SceneView {
   const Material* materials;
   const uint32_t* material_slots;
   uint32_t material_count;
+  uint32_t texture_count;
+  const TextureView* textures;  // a texture no used material refers to may be left empty
   uint32_t has_environment_map;
   EnvironmentView environment;
   CameraView camera;

@@ -1,7 +1,9 @@
 // What a path needs to know about the point it hit: position with its error bound, normals, and the
 // material, in render space.
 #pragma once
+#include "material.h"
 #include "ray.h"
+#include "texture.h"
 #include "traversal.h"
 
 namespace cudapt {
@@ -13,6 +15,7 @@ struct SurfaceInteraction {
   vec3 shading_normal;    // unit, on the same side as geometric_normal
   bool front_face;        // the ray arrived against the surface's outward normal
   uint32_t material;
+  vec2 uv;                // texture coordinates: the mesh's UVs, or the shape's own mapping
 };
 
 // The material of a hit: the instance's slot table, indexed by the triangle's slot for meshes. The
@@ -24,10 +27,12 @@ CUDAPT_HD inline uint32_t hit_material(const SceneView& scene, const Hit& hit) {
   return scene.material_slots[inst.material_base + slot];
 }
 
-// Object-space point, error bound and normal of the hit, per shape.
+// Object-space point, error bound, normals and texture coordinates of the hit, per shape. Shapes map
+// their surface as Blender's generated coordinates would: the quad and box faces over [0, 1]^2, the
+// sphere by longitude and latitude.
 CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceView& inst,
                                        const Ray& ray, const Hit& hit, vec3& p, vec3& p_error,
-                                       vec3& ng, vec3& ns) {
+                                       vec3& ng, vec3& ns, vec2& uv) {
   switch (inst.shape) {
     case ShapeKind::kMesh: {
       const MeshView& mesh = scene.meshes[inst.mesh];
@@ -42,6 +47,12 @@ CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceVie
         vec3 interpolated = b0 * n[0] + hit.b1 * n[1] + hit.b2 * n[2];
         if (glm::dot(interpolated, interpolated) > 0.0f) ns = interpolated;
       }
+      if (mesh.uvs) {
+        const vec2* t = mesh.uvs + 3 * hit.primitive;
+        uv = b0 * t[0] + hit.b1 * t[1] + hit.b2 * t[2];
+      } else {
+        uv = vec2(hit.b1, hit.b2);
+      }
       return;
     }
     case ShapeKind::kSphere: {
@@ -52,6 +63,7 @@ CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceVie
       p_error = gamma_bound(5) * glm::abs(p);
       ng = p;
       ns = p;
+      uv = vec2(0.5f + glm::atan(p.y, p.x) * (0.5f * kInvPi), 0.5f + glm::asin(glm::clamp(2.0f * p.z, -1.0f, 1.0f)) * kInvPi);
       return;
     }
     case ShapeKind::kBox: {
@@ -66,6 +78,7 @@ CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceVie
       ng = vec3(0.0f);
       ng[axis] = side;
       ns = ng;
+      uv = vec2(p[(axis + 1) % 3] + 0.5f, p[(axis + 2) % 3] + 0.5f);
       return;
     }
     case ShapeKind::kQuad: {
@@ -77,16 +90,32 @@ CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceVie
       p_error.z = 0.0f;
       ng = vec3(0.0f, 0.0f, 1.0f);
       ns = ng;
+      uv = vec2(p.x + 0.5f, p.y + 0.5f);
       return;
     }
   }
+}
+
+CUDAPT_HD inline float luminance(vec4 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+// The material at the hit with its textures applied: an image replaces base colour, roughness or
+// metallic (the last two by the image's luminance), as an Image Texture linked to those inputs does.
+CUDAPT_HD inline Material textured_material(const SceneView& scene, const SurfaceInteraction& si) {
+  Material m = scene.materials[si.material];
+  if (m.base_color_texture >= 0) m.base_color = vec3(sample_texture(scene.textures[m.base_color_texture], si.uv));
+  if (m.roughness_texture >= 0)
+    m.roughness = glm::clamp(luminance(sample_texture(scene.textures[m.roughness_texture], si.uv)), 0.0f, 1.0f);
+  if (m.metallic_texture >= 0)
+    m.metallic = glm::clamp(luminance(sample_texture(scene.textures[m.metallic_texture], si.uv)), 0.0f, 1.0f);
+  return m;
 }
 
 CUDAPT_HD inline SurfaceInteraction surface_interaction(const SceneView& scene, const Ray& ray,
                                                         const Hit& hit) {
   const InstanceView& inst = scene.instances[hit.instance];
   vec3 p, p_error, ng, ns;
-  object_space_hit(scene, inst, ray, hit, p, p_error, ng, ns);
+  vec2 uv(0.0f);
+  object_space_hit(scene, inst, ray, hit, p, p_error, ng, ns, uv);
   SurfaceInteraction si;
   si.position = inst.to_render.point(p);
   si.position_error = inst.to_render.point_error(p, p_error);
@@ -99,6 +128,7 @@ CUDAPT_HD inline SurfaceInteraction surface_interaction(const SceneView& scene, 
   si.geometric_normal = n_geo;
   si.shading_normal = n_sh;
   si.material = hit_material(scene, hit);
+  si.uv = uv;
   return si;
 }
 

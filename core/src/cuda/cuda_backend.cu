@@ -19,6 +19,7 @@
 #include "cuda_check.h"
 #include "cuda_device.h"
 #include "device_buffer.h"
+#include "device_texture.h"
 
 namespace cudapt {
 namespace {
@@ -235,8 +236,6 @@ class CudaBackend : public Backend {
 
   ~CudaBackend() override {
     for (cudaEvent_t e : bounce_done_) cudaEventDestroy(e);
-    if (env_texture_) cudaDestroyTextureObject(env_texture_);
-    if (env_array_) cudaFreeArray(env_array_);
   }
 
   std::string name() const override { return name_; }
@@ -252,16 +251,19 @@ class CudaBackend : public Backend {
     mesh_vertices_.resize(host.mesh_count);
     mesh_normals_.resize(host.mesh_count);
     mesh_slots_.resize(host.mesh_count);
+    mesh_uvs_.resize(host.mesh_count);
     for (uint32_t m = 0; m < host.mesh_count; ++m) {
       const MeshData& data = scene.meshes()[m];
       mesh_nodes_[m].upload(data.nodes);
       mesh_vertices_[m].upload(data.vertices);
       mesh_slots_[m].upload(data.slots);
       if (data.smooth) mesh_normals_[m].upload(data.normals);
+      mesh_uvs_[m].upload(data.uvs);
       meshes[m] = host.meshes[m];
       meshes[m].nodes = mesh_nodes_[m].data();
       meshes[m].vertices = mesh_vertices_[m].data();
       meshes[m].normals = data.smooth ? mesh_normals_[m].data() : nullptr;
+      meshes[m].uvs = data.uvs.empty() ? nullptr : mesh_uvs_[m].data();
       meshes[m].material_slots = mesh_slots_[m].data();
     }
     meshes_.upload(meshes);
@@ -272,11 +274,19 @@ class CudaBackend : public Backend {
     view_.meshes = meshes_.data();
     view_.materials = materials_.data();
     view_.material_slots = slots_.data();
-    view_.environment.pixels = nullptr;
-    view_.environment.texture = 0;
     view_.environment.marginal_cdf = nullptr;
     view_.environment.conditional_cdf = nullptr;
-    if (host.has_environment_map) upload_environment(host.environment);
+    view_.environment.image.pixels = nullptr;
+    view_.environment.image.texture = 0;
+    if (host.has_environment_map) view_.environment.image = env_image_.upload(host.environment.image);
+    // Only the textures some instance's material uses go to the device; the others stay empty views.
+    std::vector<bool> used = scene.used_textures();
+    textures_ = std::vector<DeviceTexture>(host.texture_count);
+    std::vector<TextureView> texture_views(host.texture_count, TextureView{});
+    for (uint32_t t = 0; t < host.texture_count; ++t)
+      if (used[t]) texture_views[t] = textures_[t].upload(host.textures[t]);
+    texture_views_.upload(texture_views);
+    view_.textures = texture_views_.data();
     const EnvironmentDistribution& distribution = scene.environment_distribution();
     if (!distribution.empty()) {
       env_marginal_.upload(distribution.marginal);
@@ -365,26 +375,6 @@ class CudaBackend : public Backend {
   }
 
  private:
-  void upload_environment(const EnvironmentView& env) {
-    env_pixels_.upload(env.pixels, size_t(env.width) * env.height);
-    cudaChannelFormatDesc desc = cudaCreateChannelDesc<float4>();
-    CUDAPT_CUDA(cudaMallocArray(&env_array_, &desc, env.width, env.height));
-    CUDAPT_CUDA(cudaMemcpy2DToArray(env_array_, 0, 0, env.pixels, env.width * sizeof(vec4), env.width * sizeof(vec4),
-                                    env.height, cudaMemcpyHostToDevice));
-    cudaResourceDesc res = {};
-    res.resType = cudaResourceTypeArray;
-    res.res.array.array = env_array_;
-    cudaTextureDesc tex = {};
-    tex.addressMode[0] = cudaAddressModeWrap;  // longitude wraps
-    tex.addressMode[1] = cudaAddressModeClamp;
-    tex.filterMode = cudaFilterModePoint;       // the shared code does the bilinear weights
-    tex.readMode = cudaReadModeElementType;
-    tex.normalizedCoords = 1;
-    CUDAPT_CUDA(cudaCreateTextureObject(&env_texture_, &res, &tex, nullptr));
-    view_.environment.pixels = env_pixels_.data();
-    view_.environment.texture = uint64_t(env_texture_);
-  }
-
   void ensure_film(uint32_t width, uint32_t height) {
     if (film_width_ == width && film_height_ == height && sums_.size()) return;
     film_width_ = width;
@@ -523,15 +513,16 @@ class CudaBackend : public Backend {
   std::vector<DeviceBuffer<BvhNode>> mesh_nodes_;
   std::vector<DeviceBuffer<vec3>> mesh_vertices_, mesh_normals_;
   std::vector<DeviceBuffer<uint32_t>> mesh_slots_;
+  std::vector<DeviceBuffer<vec2>> mesh_uvs_;
   DeviceBuffer<MeshView> meshes_;
   DeviceBuffer<Material> materials_;
   DeviceBuffer<uint32_t> slots_;
-  DeviceBuffer<vec4> env_pixels_;
+  DeviceTexture env_image_;
+  std::vector<DeviceTexture> textures_;
+  DeviceBuffer<TextureView> texture_views_;
   DeviceBuffer<float> env_marginal_, env_conditional_;
   DeviceBuffer<Light> lights_;
   DeviceBuffer<AliasEntry> light_table_;
-  cudaArray_t env_array_ = nullptr;
-  cudaTextureObject_t env_texture_ = 0;
 
   uint32_t film_width_ = 0, film_height_ = 0;
   DeviceBuffer<double> sums_;
