@@ -15,7 +15,8 @@ def material_args(m: Material) -> dict:
     """The keyword arguments of Scene.add_material / set_material for m."""
     return dict(name=m.name, kind=m.kind, base_color=m.base_color, specular_color=m.specular_color,
                 emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
-                transmission=m.transmission, one_sided_emission=m.one_sided, textures=dict(m.textures))
+                transmission=m.transmission, one_sided_emission=m.one_sided, textures=dict(m.textures),
+                normal_strength=m.normal_strength)
 
 
 def set_camera(scene: _core.Scene, cam: Camera) -> None:

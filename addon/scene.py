@@ -31,7 +31,8 @@ class Material:
     transmission: float = 0.0
     emission: tuple = (0.0, 0.0, 0.0)     # radiance, W / (sr m^2)
     one_sided: bool = False               # emit only on the front side
-    textures: dict = field(default_factory=dict)  # slot (base_color | roughness | metallic) -> texture index
+    textures: dict = field(default_factory=dict)  # slot (base_color | roughness | metallic | normal) -> texture
+    normal_strength: float = 1.0          # of the normal map (Blender's Normal Map node)
 
 
 @dataclass

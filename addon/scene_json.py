@@ -40,10 +40,10 @@ OBJECT_TYPES = {"sphere": "sphere", "cube": "box", "box": "box", "quad": "quad",
                 "mesh": "mesh", "obj_file": "mesh", "obj": "mesh"}
 MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION", "ONESIDED", "ROUGHNESS",
                  "METALLIC", "TRANSMISSION", "SPECEX", "REFL", "REFR", "REFRIOR", "TEXTURE", "ROUGHNESS_TEXTURE",
-                 "METALLIC_TEXTURE", "TEXTURE_WRAP"}
+                 "METALLIC_TEXTURE", "NORMAL_TEXTURE", "NORMAL_STRENGTH", "TEXTURE_WRAP"}
 # Texture keys of a material: the slot each fills, and whether the image holds colour (sRGB-decoded).
 TEXTURE_KEYS = {"TEXTURE": ("base_color", True), "ROUGHNESS_TEXTURE": ("roughness", False),
-                "METALLIC_TEXTURE": ("metallic", False)}
+                "METALLIC_TEXTURE": ("metallic", False), "NORMAL_TEXTURE": ("normal", False)}
 WRAPS = ("repeat", "extend", "clip", "mirror")
 CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
                "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE"}
@@ -154,6 +154,7 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
             m.textures[slot] = reader.texture_index[cache_key]
         except SceneError as e:
             warn(f"{e}; {where} is rendered without it")
+    m.normal_strength = _number(f"{where}: NORMAL_STRENGTH", data.get("NORMAL_STRENGTH", 1.0))
     if not all(0.0 <= v <= 1.0 for v in (m.roughness, m.metallic, m.transmission)):
         raise SceneError(f"{reader.path}: {where}: ROUGHNESS, METALLIC and TRANSMISSION must be in [0, 1]")
     return m
@@ -396,6 +397,8 @@ def write(desc: SceneDescription, path: str) -> None:
                 write_exr(os.path.join(folder, file), rgba)
                 materials[unique[i]][key] = file
                 materials[unique[i]]["TEXTURE_WRAP"] = texture.wrap
+        if "normal" in m.textures:
+            materials[unique[i]]["NORMAL_STRENGTH"] = m.normal_strength
     s = desc.settings
     cam = desc.camera
     eye = cam.to_world[:3, 3]

@@ -112,7 +112,8 @@ DeviceKind device_from(const std::string& s) {
 
 Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
                        py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
-                       float transmission, bool one_sided_emission, const py::dict& textures);
+                       float transmission, bool one_sided_emission, const py::dict& textures,
+                       float normal_strength);
 
 // A Material from the keyword arguments of Scene.add_material (for the probes).
 Material make_material_from(const py::dict& d) {
@@ -122,7 +123,7 @@ Material make_material_from(const py::dict& d) {
                        get("base_color", grey), get("specular_color", white), get("emission", black),
                        get("ior", py::float_(1.5)).cast<float>(), get("roughness", py::float_(0.0)).cast<float>(),
                        get("metallic", py::float_(0.0)).cast<float>(), get("transmission", py::float_(0.0)).cast<float>(),
-                       false, py::dict());
+                       false, py::dict(), 1.0f);
 }
 
 py::dict bvh_dict(const BvhStatistics& s) {
@@ -138,7 +139,8 @@ py::dict bvh_dict(const BvhStatistics& s) {
 
 Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
                        py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
-                       float transmission, bool one_sided_emission, const py::dict& textures) {
+                       float transmission, bool one_sided_emission, const py::dict& textures,
+                       float normal_strength) {
   Material mat{};
   mat.kind = material_kind_from(kind);
   mat.base_color = to_vec3(base_color, "material '" + name + "': base_color");
@@ -149,14 +151,17 @@ Material make_material(const std::string& name, const std::string& kind, py::han
   mat.metallic = metallic;
   mat.transmission = transmission;
   mat.flags = one_sided_emission ? kMaterialOneSidedEmission : 0u;
-  mat.base_color_texture = mat.roughness_texture = mat.metallic_texture = kNoTexture;
+  mat.base_color_texture = mat.roughness_texture = mat.metallic_texture = mat.normal_texture = kNoTexture;
+  mat.normal_strength = normal_strength;
   for (auto item : textures) {
     std::string slot = py::str(item.first);
     int32_t index = item.second.cast<int32_t>();
     if (slot == "base_color") mat.base_color_texture = index;
     else if (slot == "roughness") mat.roughness_texture = index;
     else if (slot == "metallic") mat.metallic_texture = index;
-    else throw SceneError("material '" + name + "': unknown texture slot '" + slot + "' (expected base_color, roughness or metallic)");
+    else if (slot == "normal") mat.normal_texture = index;
+    else throw SceneError("material '" + name + "': unknown texture slot '" + slot +
+                          "' (expected base_color, roughness, metallic or normal)");
   }
   return mat;
 }
@@ -166,7 +171,7 @@ Material make_material(const std::string& name, const std::string& kind, py::han
       py::arg("specular_color") = std::vector<double>{1, 1, 1},                                            \
       py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f, py::arg("roughness") = 0.0f, \
       py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f, py::arg("one_sided_emission") = false,     \
-      py::arg("textures") = py::dict()
+      py::arg("textures") = py::dict(), py::arg("normal_strength") = 1.0f
 
 // World-space rays (origins float64 (N, 3), directions float32 (N, 3), tmax float32 (N,) or None for
 // unbounded) as rays relative to the scene's render origin, the space the backends trace in.
@@ -313,17 +318,19 @@ PYBIND11_MODULE(_core, m) {
            "Adds a triangle mesh (object space) and builds its BVH; returns its index.")
       .def("add_material", [](Scene& s, const std::string& name, const std::string& kind, py::handle base_color,
                               py::handle specular_color, py::handle emission, float ior, float roughness,
-                              float metallic, float transmission, bool one_sided_emission, py::dict textures) {
-             return s.add_material(name, make_material(name, kind, base_color, specular_color, emission, ior,
-                                                       roughness, metallic, transmission, one_sided_emission, textures));
+                              float metallic, float transmission, bool one_sided_emission, py::dict textures,
+                              float normal_strength) {
+             return s.add_material(name, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
+                                                       metallic, transmission, one_sided_emission, textures,
+                                                       normal_strength));
            },
            MATERIAL_ARGS)
       .def("set_material", [](Scene& s, uint32_t index, const std::string& name, const std::string& kind,
                               py::handle base_color, py::handle specular_color, py::handle emission, float ior,
                               float roughness, float metallic, float transmission, bool one_sided_emission,
-                              py::dict textures) {
+                              py::dict textures, float normal_strength) {
              s.set_material(index, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
-                                                 metallic, transmission, one_sided_emission, textures));
+                                                 metallic, transmission, one_sided_emission, textures, normal_strength));
            },
            py::arg("index"), MATERIAL_ARGS, "Replaces material `index` (geometry and BVHs are untouched).")
       .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,

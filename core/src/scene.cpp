@@ -161,7 +161,8 @@ std::vector<bool> Scene::used_textures() const {
   std::vector<bool> used(textures_.size(), false);
   for (const InstanceData& inst : instances_)
     for (uint32_t i : inst.materials)
-      for (int32_t t : {materials_[i].base_color_texture, materials_[i].roughness_texture, materials_[i].metallic_texture})
+      for (int32_t t : {materials_[i].base_color_texture, materials_[i].roughness_texture, materials_[i].metallic_texture,
+                        materials_[i].normal_texture})
         if (t >= 0) used[size_t(t)] = true;
   return used;
 }
@@ -184,7 +185,10 @@ void Scene::validate_material(const std::string& name, const Material& m) const 
   check_unit("roughness", m.roughness);
   check_unit("metallic", m.metallic);
   check_unit("transmission", m.transmission);
-  for (int32_t t : {m.base_color_texture, m.roughness_texture, m.metallic_texture})
+  if (!(m.normal_strength >= 0.0f) || !std::isfinite(m.normal_strength))
+    throw SceneError("material '" + name + "': normal_strength must be finite and >= 0, got " +
+                     std::to_string(m.normal_strength));
+  for (int32_t t : {m.base_color_texture, m.roughness_texture, m.metallic_texture, m.normal_texture})
     if (t != kNoTexture && (t < 0 || size_t(t) >= textures_.size()))
       throw SceneError("material '" + name + "': texture index " + std::to_string(t) + " out of range (" +
                        std::to_string(textures_.size()) + " textures)");

@@ -98,3 +98,25 @@ def test_json_textures_load_warn_and_round_trip(tmp_path):
     assert back.materials[0].textures == {"base_color": 0}
     image, _ = render(back, width=8, height=8, samples=2)
     assert np.all(np.isfinite(image))
+
+
+@pytest.mark.parametrize("strength", [1.0, 0.5])
+def test_tangent_space_normal_map_bends_the_shading_normal(strength):
+    # A sun 60 degrees off the quad's normal, towards +x (the direction of increasing u); a constant
+    # normal map tilting the normal 30 degrees towards +x: cos 30 instead of cos 60 of direct light.
+    from cudapt.scene import Light
+    tilt = np.radians(30)
+    mapped = np.array([np.sin(tilt), 0.0, np.cos(tilt)])
+    texel = np.concatenate([(mapped + 1) / 2, [1.0]]).astype(np.float32)
+    desc = textured_quad()
+    desc.world = World()
+    desc.textures = [Texture("normals", np.tile(texel, (2, 2, 1)))]
+    desc.materials = [Material("bumpy", base_color=(0.5, 0.5, 0.5), textures={"normal": 0}, normal_strength=strength)]
+    sun = np.radians(60)
+    towards = np.array([np.sin(sun), 0.0, np.cos(sun)])
+    desc.lights = [Light("sun", "sun", to_world=transforms.look_at((0, 0, 0), -towards, (0, 1, 0)), power=2.0)]
+    image, _ = render(desc, width=8, height=8, samples=1, max_depth=2, anti_aliasing=False)
+    n = np.array([0.0, 0.0, 1.0]) + strength * (mapped - np.array([0.0, 0.0, 1.0]))
+    n /= np.linalg.norm(n)
+    expected = 0.5 / np.pi * 2.0 * float(n @ towards)
+    np.testing.assert_allclose(image[2:6, 2:6, :3], expected, rtol=1e-4)

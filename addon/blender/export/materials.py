@@ -56,6 +56,14 @@ def _principled(node, m: Material, warn, where, textures) -> Material:
     transmission = float(_value(node, warn, where, "Transmission Weight", "Transmission", default=0.0))
     emission = _color(_value(node, warn, where, "Emission Color", "Emission", default=(0, 0, 0, 1)))
     strength = float(_value(node, warn, where, "Emission Strength", default=1.0))
+    normal = node.inputs.get("Normal")
+    if normal is not None and normal.is_linked:
+        source = normal.links[0].from_node
+        if source.type == "NORMAL_MAP" and source.space == "TANGENT" and \
+                _textured(source, m, "normal", textures, warn, where, "Color", False):
+            m.normal_strength = max(float(source.inputs["Strength"].default_value), 0.0)
+        else:
+            warn(f"{where}: only a tangent-space Normal Map with an Image Texture is supported on 'Normal'; ignored")
     m.kind = "principled"
     m.base_color = base
     m.metallic, m.roughness, m.transmission = (min(max(v, 0.0), 1.0) for v in (metallic, roughness, transmission))

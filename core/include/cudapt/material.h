@@ -32,6 +32,8 @@ struct Material {
   int32_t base_color_texture;  // index into SceneView::textures, or kNoTexture
   int32_t roughness_texture;   // luminance of the image replaces roughness
   int32_t metallic_texture;    // luminance of the image replaces metallic
+  int32_t normal_texture;      // tangent-space normal map (meshes with UVs)
+  float normal_strength;       // Blender's Normal Map strength: 0 = the surface's own normal
 };
 
 CUDAPT_HD inline bool has_emission(const Material& m) {

@@ -118,6 +118,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   shadow.contribution = vec3(0.0f);
   SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
   const Material m = textured_material(scene, si);
+  apply_normal_map(scene, m, si);
   if (has_emission(m) && (si.front_face || !(m.flags & kMaterialOneSidedEmission))) {
     float w = bsdf_sample_weight(s, settings, s.mis_pdf > 0.0f ? emitter_hit_pdf(scene, s.ray, hit, m) : 0.0f);
     s.radiance += s.throughput * m.emission * w;

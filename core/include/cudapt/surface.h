@@ -16,6 +16,8 @@ struct SurfaceInteraction {
   bool front_face;        // the ray arrived against the surface's outward normal
   uint32_t material;
   vec2 uv;                // texture coordinates: the mesh's UVs, or the shape's own mapping
+  vec3 dpdu;              // render-space tangent along u (meshes with UVs; zero elsewhere)
+  vec3 dpdv;
 };
 
 // The material of a hit: the instance's slot table, indexed by the triangle's slot for meshes. The
@@ -32,7 +34,7 @@ CUDAPT_HD inline uint32_t hit_material(const SceneView& scene, const Hit& hit) {
 // sphere by longitude and latitude.
 CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceView& inst,
                                        const Ray& ray, const Hit& hit, vec3& p, vec3& p_error,
-                                       vec3& ng, vec3& ns, vec2& uv) {
+                                       vec3& ng, vec3& ns, vec2& uv, vec3& dpdu, vec3& dpdv) {
   switch (inst.shape) {
     case ShapeKind::kMesh: {
       const MeshView& mesh = scene.meshes[inst.mesh];
@@ -50,6 +52,14 @@ CUDAPT_HD inline void object_space_hit(const SceneView& scene, const InstanceVie
       if (mesh.uvs) {
         const vec2* t = mesh.uvs + 3 * hit.primitive;
         uv = b0 * t[0] + hit.b1 * t[1] + hit.b2 * t[2];
+        // The triangle's position derivatives along u and v: the tangent frame of normal maps.
+        vec2 d1 = t[1] - t[0], d2 = t[2] - t[0];
+        float det = d1.x * d2.y - d1.y * d2.x;
+        if (glm::abs(det) > 1e-20f) {
+          vec3 e1 = v[1] - v[0], e2 = v[2] - v[0];
+          dpdu = (d2.y * e1 - d1.y * e2) / det;
+          dpdv = (d1.x * e2 - d2.x * e1) / det;
+        }
       } else {
         uv = vec2(hit.b1, hit.b2);
       }
@@ -110,12 +120,37 @@ CUDAPT_HD inline Material textured_material(const SceneView& scene, const Surfac
   return m;
 }
 
+// Bends the shading normal by a tangent-space normal map (Blender's Normal Map node, tangent space):
+// the texel's (2 rgb - 1) in the frame of dpdu, dpdv and the normal, mixed with the normal by strength.
+// The result stays on the geometric normal's side (a map cannot turn a surface inside out).
+CUDAPT_HD inline void apply_normal_map(const SceneView& scene, const Material& m, SurfaceInteraction& si) {
+  if (m.normal_texture < 0 || !(glm::dot(si.dpdu, si.dpdu) > 0.0f)) return;
+  vec3 n = si.front_face ? si.shading_normal : -si.shading_normal;  // the outward normal
+  vec3 t = si.dpdu - n * glm::dot(n, si.dpdu);
+  float t_length = glm::length(t);
+  if (!(t_length > 0.0f)) return;
+  t /= t_length;
+  vec3 b = glm::cross(n, t);
+  if (glm::dot(b, si.dpdv) < 0.0f) b = -b;  // mirrored UVs
+  vec4 texel = sample_texture(scene.textures[m.normal_texture], si.uv);
+  vec3 local = 2.0f * vec3(texel) - vec3(1.0f);
+  vec3 mapped = local.x * t + local.y * b + local.z * n;
+  vec3 mixed = n + m.normal_strength * (mapped - n);
+  float length = glm::length(mixed);
+  if (!(length > 0.0f)) return;
+  vec3 shading = mixed / length;
+  if (!si.front_face) shading = -shading;
+  if (glm::dot(shading, si.geometric_normal) <= 0.0f) return;
+  si.shading_normal = shading;
+}
+
 CUDAPT_HD inline SurfaceInteraction surface_interaction(const SceneView& scene, const Ray& ray,
                                                         const Hit& hit) {
   const InstanceView& inst = scene.instances[hit.instance];
   vec3 p, p_error, ng, ns;
   vec2 uv(0.0f);
-  object_space_hit(scene, inst, ray, hit, p, p_error, ng, ns, uv);
+  vec3 dpdu(0.0f), dpdv(0.0f);
+  object_space_hit(scene, inst, ray, hit, p, p_error, ng, ns, uv, dpdu, dpdv);
   SurfaceInteraction si;
   si.position = inst.to_render.point(p);
   si.position_error = inst.to_render.point_error(p, p_error);
@@ -129,6 +164,8 @@ CUDAPT_HD inline SurfaceInteraction surface_interaction(const SceneView& scene, 
   si.shading_normal = n_sh;
   si.material = hit_material(scene, hit);
   si.uv = uv;
+  si.dpdu = inst.to_render.vector(dpdu);
+  si.dpdv = inst.to_render.vector(dpdv);
   return si;
 }
 
