@@ -27,6 +27,8 @@ def test_tradeoff_quick_writes_table_plots_and_strips(tmp_path):
     for scene in ("cornell", "lamp_room", "glass", "environment"):
         assert (tmp_path / f"tradeoff_cpu_{scene}.png").stat().st_size > 1000
         assert (tmp_path / f"strip_cpu_{scene}.png").stat().st_size > 100
-    # More samples, less error: the harness measures what it says.
-    default = {row["spp"]: row["relmse"] for row in rows if row["scene"] == "cornell.json" and row["switch"] == "default"}
-    assert default[4] < default[1]
+    # More samples, less error: the harness measures what it says. FLIP, not relMSE: at 16x16 against a
+    # 64-spp reference one caustic firefly (a sun seen through glass) decides relMSE.
+    for scene in scenes:
+        flip = {row["spp"]: row["flip"] for row in rows if row["scene"] == scene and row["switch"] == "default"}
+        assert flip[4] < flip[1], (scene, flip)
