@@ -166,7 +166,7 @@ def test_max_bounces_follows_cycles_until_set():
 
 
 def test_image_texture_exports_and_renders(tmp_path):
-    scene = blender_scenes.world_lit()
+    blender_scenes.world_lit()
     image = bpy.data.images.new("checker", 2, 2, float_buffer=False)
     # Blender's pixel rows start at the bottom: bottom row red, green; top row blue, white.
     image.pixels.foreach_set(np.array([1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1], np.float32))
