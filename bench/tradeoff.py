@@ -28,6 +28,7 @@ SWITCHES = [
     ("default", {}),
     ("no NEE", {"next_event_estimation": False}),
     ("uniform world", {"environment_sampling": False}),
+    ("sobol sampler", {"sampler": "sobol"}),
     ("depth 3", {"max_depth": 3}),
     ("no roulette", {"russian_roulette": False}),
     ("roulette from 2", {"rr_start_depth": 2}),

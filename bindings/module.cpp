@@ -100,6 +100,12 @@ FresnelModel fresnel_from(const std::string& s) {
   if (s == "schlick") return FresnelModel::kSchlick;
   throw SceneError("settings: fresnel must be 'exact' or 'schlick', got '" + s + "'");
 }
+const char* sampler_name(Sampler s) { return s == Sampler::kSobol ? "sobol" : "independent"; }
+Sampler sampler_from(const std::string& s) {
+  if (s == "independent") return Sampler::kIndependent;
+  if (s == "sobol") return Sampler::kSobol;
+  throw SceneError("settings: sampler must be 'independent' or 'sobol', got '" + s + "'");
+}
 const char* device_name(DeviceKind d) {
   return d == DeviceKind::kCpu ? "cpu" : d == DeviceKind::kCuda ? "cuda" : "auto";
 }
@@ -277,6 +283,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("rr_survival", &RenderSettings::rr_survival)
       .def_property("fresnel", [](const RenderSettings& s) { return fresnel_name(s.fresnel); },
                     [](RenderSettings& s, const std::string& v) { s.fresnel = fresnel_from(v); })
+      .def_property("sampler", [](const RenderSettings& s) { return sampler_name(s.sampler); },
+                    [](RenderSettings& s, const std::string& v) { s.sampler = sampler_from(v); })
       .def_readwrite("sample_clamp", &RenderSettings::sample_clamp)
       .def_readwrite("multiscatter_ggx", &RenderSettings::multiscatter_ggx)
       .def_readwrite("next_event_estimation", &RenderSettings::next_event_estimation)
@@ -651,5 +659,8 @@ PYBIND11_MODULE(_core, m) {
     return out;
   }, "World-space (origin, direction) of camera rays through pixel (x, y) for samples 0..n-1.");
   probes.def("rng_uniform", [](uint32_t x, uint32_t y, uint32_t sample, uint32_t seed, uint32_t bounce,
-                               uint32_t dim) { return PathRng::make(x, y, sample, seed).uniform(bounce, dim); });
+                               uint32_t dim, const std::string& sampler) {
+    return PathRng::make(x, y, sample, seed, sampler_from(sampler)).uniform(bounce, dim);
+  }, py::arg("x"), py::arg("y"), py::arg("sample"), py::arg("seed"), py::arg("bounce"), py::arg("dim"),
+     py::arg("sampler") = "independent");
 }

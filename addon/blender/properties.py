@@ -50,6 +50,10 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
                                           description=SETTINGS_BY_NAME["rr_start_depth"].help)
     rr_survival: bpy.props.FloatProperty(name="Roulette Survival", default=0.95, min=0.01, max=1.0,
                                          description=SETTINGS_BY_NAME["rr_survival"].help)
+    sampler: bpy.props.EnumProperty(name="Sampler", items=[("independent", "Independent", "Hashed random numbers"),
+                                                           ("sobol", "Sobol-Burley", "Owen-scrambled Sobol points: "
+                                                            "less noise at low sample counts")],
+                                    default="independent")
     fresnel: bpy.props.EnumProperty(name="Fresnel", items=[("exact", "Exact", "The dielectric Fresnel equations"),
                                                            ("schlick", "Schlick", "Schlick's approximation: a "
                                                             "little faster, up to 0.04 off near grazing angles")],
@@ -73,7 +77,7 @@ def settings_values(scene, preview: bool = False) -> dict:
     """The RenderSettings values (snake_case names) from scene.cudapt."""
     props = scene.cudapt
     names = ("seed", "progressive", "tile_size", "anti_aliasing", "depth_of_field", "russian_roulette",
-             "rr_start_depth", "rr_survival", "fresnel", "sample_clamp", "next_event_estimation",
+             "rr_start_depth", "rr_survival", "sampler", "fresnel", "sample_clamp", "next_event_estimation",
              "environment_sampling", "stream_compaction", "compaction_threshold",
              "sort_by_material", "sort_window",
              "kernel_specialization", "threads")

@@ -29,11 +29,11 @@ struct Material {
   float roughness;
   float metallic;
   float transmission;
-  int32_t base_color_texture;  // index into SceneView::textures, or kNoTexture
-  int32_t roughness_texture;   // luminance of the image replaces roughness
-  int32_t metallic_texture;    // luminance of the image replaces metallic
-  int32_t normal_texture;      // tangent-space normal map (meshes with UVs)
-  float normal_strength;       // Blender's Normal Map strength: 0 = the surface's own normal
+  int32_t base_color_texture = kNoTexture;  // index into SceneView::textures
+  int32_t roughness_texture = kNoTexture;   // luminance of the image replaces roughness
+  int32_t metallic_texture = kNoTexture;    // luminance of the image replaces metallic
+  int32_t normal_texture = kNoTexture;      // tangent-space normal map (meshes with UVs)
+  float normal_strength = 1.0f;             // Blender's Normal Map strength: 0 = the surface's own normal
 };
 
 CUDAPT_HD inline bool has_emission(const Material& m) {

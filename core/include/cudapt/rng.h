@@ -1,7 +1,12 @@
-// Hashed random numbers: every number is a pure function of (pixel, sample, bounce, dimension, seed),
-// so images do not depend on thread count, schedule or backend.
+// Random numbers: every number is a pure function of (pixel, sample, bounce, dimension, seed), so
+// images do not depend on thread count, schedule or backend. Two samplers: independent hashed numbers,
+// and Owen-scrambled Sobol points (Burley 2020, as Cycles' Sobol-Burley): the dimensions of a bounce
+// form 4D groups (camera, BSDF, light), each drawn from the first four Sobol dimensions with the sample
+// order shuffled and the digits scrambled per pixel and group.
 #pragma once
 #include "config.h"
+#include "settings.h"
+#include "sobol_matrices.h"
 
 namespace cudapt {
 
@@ -13,35 +18,83 @@ CUDAPT_HD inline uint32_t pcg_hash(uint32_t v) {
   return (word >> 22u) ^ word;
 }
 
+CUDAPT_HD inline uint32_t reverse_bits(uint32_t v) {
+#if defined(__CUDA_ARCH__)
+  return __brev(v);
+#else
+  v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
+  v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
+  v = ((v >> 4) & 0x0f0f0f0fu) | ((v & 0x0f0f0f0fu) << 4);
+  v = ((v >> 8) & 0x00ff00ffu) | ((v & 0x00ff00ffu) << 8);
+  return (v >> 16) | (v << 16);
+#endif
+}
+
+// A random permutation of 32-bit words in which each bit depends only on the bits below it (the
+// Laine-Karras form, with Burley's constants): applied to bit-reversed values it is an Owen scramble,
+// which keeps a (t, s)-sequence's stratification.
+CUDAPT_HD inline uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
+  x ^= x * 0x3d20adeau;
+  x += seed;
+  x *= (seed >> 16) | 1u;
+  x ^= x * 0x05526c56u;
+  x ^= x * 0x53a22864u;
+  return x;
+}
+
+CUDAPT_HD inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
+  return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+}
+
+CUDAPT_HD inline uint32_t sobol(uint32_t index, uint32_t dimension) {
+  uint32_t x = 0;
+  for (uint32_t bit = 0; index != 0; ++bit, index >>= 1)
+    if (index & 1u) x ^= sobol_direction(dimension, bit);
+  return x;
+}
+
 // The per-path key: hashing each coordinate in turn keeps distinct tuples from colliding the way a
 // packed sum such as index + (iter << 16) does once images exceed 65536 pixels.
 struct PathRng {
-  uint32_t key;
+  uint32_t key;     // independent: of (pixel, sample, seed); Sobol: of (pixel, seed)
+  uint32_t sample;  // Sobol: the point's index
+  Sampler kind;
 
-  CUDAPT_HD static PathRng make(uint32_t x, uint32_t y, uint32_t sample, uint32_t seed) {
-    return PathRng{pcg_hash(x ^ pcg_hash(y ^ pcg_hash(sample ^ pcg_hash(seed))))};
+  CUDAPT_HD static PathRng make(uint32_t x, uint32_t y, uint32_t sample, uint32_t seed,
+                                Sampler kind = Sampler::kIndependent) {
+    uint32_t pixel = pcg_hash(x ^ pcg_hash(y ^ pcg_hash(seed)));
+    if (kind == Sampler::kSobol) return PathRng{pixel, sample, kind};
+    return PathRng{pcg_hash(x ^ pcg_hash(y ^ pcg_hash(sample ^ pcg_hash(seed)))), sample, kind};
   }
 
   // A uniform float in [0, 1) for one dimension of one bounce.
   CUDAPT_HD float uniform(uint32_t bounce, uint32_t dimension) const {
+    if (kind == Sampler::kSobol) {
+      uint32_t group_seed = pcg_hash(key ^ pcg_hash((bounce << 3) ^ (dimension >> 2)));
+      uint32_t index = nested_uniform_scramble(sample, group_seed);  // one shuffle for the whole 4D group
+      uint32_t component = dimension & 3u;
+      uint32_t x = nested_uniform_scramble(sobol(index, component), pcg_hash(group_seed ^ (component + 1u)));
+      return float(x >> 8) * (1.0f / 16777216.0f);
+    }
     uint32_t h = pcg_hash(key ^ pcg_hash((bounce << 5) ^ dimension));
     return float(h >> 8) * (1.0f / 16777216.0f);
   }
 };
 
-// Dimensions used per bounce; bounce 0 is the camera ray.
+// Dimensions used per bounce; bounce 0 is the camera ray. Each 4D group puts its most important 2D
+// pair first: Sobol's first two dimensions are the best stratified together.
 enum RngDimension : uint32_t {
   kDimPixelX = 0,
   kDimPixelY = 1,
   kDimLensU = 2,
   kDimLensV = 3,
-  kDimBsdfLobe = 4,
-  kDimBsdfU = 5,
-  kDimBsdfV = 6,
+  kDimBsdfU = 4,
+  kDimBsdfV = 5,
+  kDimBsdfLobe = 6,
   kDimRoulette = 7,
-  kDimLightSelect = 8,
-  kDimLightU = 9,
-  kDimLightV = 10,
+  kDimLightU = 8,
+  kDimLightV = 9,
+  kDimLightSelect = 10,
   kDimLightFace = 11,
 };
 

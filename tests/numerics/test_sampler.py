@@ -1,0 +1,47 @@
+"""The Owen-scrambled Sobol sampler against independent numbers: unbiased, deterministic, and less
+noise at low sample counts where the integrand is smooth."""
+import math
+
+import numpy as np
+import pytest
+
+from cudapt._core import probes
+from tests.numerics.test_lights import ALBEDO, lamp, plane_scene
+from tests.conftest import render
+
+
+def disk_lit(sampler, samples, seed=0):
+    # Every pixel estimates the same irradiance from a disk light: pi L r^2 / (r^2 + d^2).
+    power, r, d = 50.0, 0.5, 1.0
+    image, _ = render(plane_scene(lamp("ellipse", d, power=power, size=(2 * r, 2 * r))), width=32, height=32,
+                      samples=samples, max_depth=2, sampler=sampler, seed=seed)
+    expected = ALBEDO / math.pi * math.pi * power / (math.pi * math.pi * r * r) * r * r / (r * r + d * d)
+    return image[..., 0], expected
+
+
+@pytest.mark.parametrize("samples, ratio", [(4, 0.6), (16, 0.3)])
+def test_sobol_is_unbiased_and_less_noisy(samples, ratio):
+    sobol, expected = disk_lit("sobol", samples)
+    independent, _ = disk_lit("independent", samples)
+    assert sobol.mean() == pytest.approx(expected, rel=0.01)
+    assert independent.mean() == pytest.approx(expected, rel=0.02)
+    # Per-pixel error: scrambled-net light samples converge faster than independent ones (Owen: variance
+    # O(N^-3 log N) for a smooth integrand against N^-1), so the gain grows with the sample count.
+    assert np.mean((sobol - expected) ** 2) < ratio * np.mean((independent - expected) ** 2)
+
+
+def test_sobol_is_deterministic_and_seeded():
+    a, _ = disk_lit("sobol", 4, seed=1)
+    b, _ = disk_lit("sobol", 4, seed=1)
+    c, _ = disk_lit("sobol", 4, seed=2)
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+
+
+def test_sobol_points_are_stratified_per_pixel():
+    # The first 16 points of one pixel's 2D group fill the 16 cells of a 4x4 grid once each (an
+    # Owen-scrambled (0, 2)-sequence), while independent numbers leave cells empty.
+    pts = np.array([[probes.rng_uniform(3, 5, s, 0, 1, 4, "sobol"), probes.rng_uniform(3, 5, s, 0, 1, 5, "sobol")]
+                    for s in range(16)])
+    cells = {(int(x * 4), int(y * 4)) for x, y in pts}
+    assert len(cells) == 16
+    assert np.all((pts >= 0) & (pts < 1))
