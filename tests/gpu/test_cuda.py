@@ -104,10 +104,14 @@ def test_generic_kernels_agree_with_specialised():
 
 
 def test_furnace_on_gpu():
-    image, stats = render(furnace_scene(cudapt.Material("d", base_color=(0.5, 0.5, 0.5))), "cuda", width=32,
-                          height=32, samples=8, russian_roulette=False)
+    # Exact with BSDF sampling alone (every sample the same value); with light sampling the mean.
+    material = cudapt.Material("d", base_color=(0.5, 0.5, 0.5))
+    image, stats = render(furnace_scene(material), "cuda", width=32, height=32, samples=8, russian_roulette=False,
+                          next_event_estimation=False)
     assert image[16, 16, 0] == pytest.approx(0.5, rel=1e-5)
     assert stats["segments"] > 0
+    image, _ = render(furnace_scene(material), "cuda", width=32, height=32, samples=256, russian_roulette=False)
+    assert image[13:19, 13:19, :3].mean() == pytest.approx(0.5, rel=0.01)
 
 
 def test_environment_texture_matches_cpu():
