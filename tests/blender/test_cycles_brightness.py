@@ -36,6 +36,10 @@ def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
         for node in mat.node_tree.nodes if mat.node_tree else []:
             if node.type == "BSDF_GLASS" and node.distribution == "MULTI_GGX":
                 node.distribution = "GGX"
+    assert_brightness_matches_cycles(tmp_path, scene, tolerance)
+
+
+def assert_brightness_matches_cycles(tmp_path, scene, tolerance):
     scene.render.resolution_x, scene.render.resolution_y = 48, 36
     cycles_settings(scene, 256)
     reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
@@ -45,3 +49,11 @@ def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     ratio = ours.mean() / reference.mean()
     print(f"cudapt / Cycles mean brightness {ratio:.4f}")
     assert abs(ratio - 1) < tolerance, f"cudapt / Cycles mean brightness {ratio:.4f}"
+
+
+def test_hdri_lit_scene_matches_cycles(tmp_path, assets):
+    # A clay ball and a chrome ball under a measured HDRI with a Mapping rotation (importance-sampled
+    # by both renderers).
+    import os
+    scene = blender_scenes.hdri_lit(os.path.join(assets, "hdri", "venice_sunset_1k.hdr"))
+    assert_brightness_matches_cycles(tmp_path, scene, 0.02)
