@@ -132,6 +132,14 @@ Material make_material_from(const py::dict& d) {
                        false, py::dict(), 1.0f);
 }
 
+// The settings the BSDF probes evaluate under.
+RenderSettings probe_settings(const std::string& fresnel, bool multiscatter) {
+  RenderSettings settings;
+  settings.fresnel = fresnel_from(fresnel);
+  settings.multiscatter_ggx = multiscatter;
+  return settings;
+}
+
 py::dict bvh_dict(const BvhStatistics& s) {
   py::dict d;
   d["seconds"] = s.seconds;
@@ -597,9 +605,7 @@ PYBIND11_MODULE(_core, m) {
   probes.def("bsdf_sample", [](py::dict material, std::vector<float> wo, py::handle u, bool front_face,
                                const std::string& fresnel, bool multiscatter) {
     Material mat = make_material_from(material);
-    RenderSettings settings;
-    settings.fresnel = fresnel_from(fresnel);
-    settings.multiscatter_ggx = multiscatter;
+    RenderSettings settings = probe_settings(fresnel, multiscatter);
     auto uu = checked_array<float>(u, "u", {-1, 3}).unchecked<2>();
     py::ssize_t n = uu.shape(0);
     py::array_t<float> dirs({n, py::ssize_t(3)}), weights({n, py::ssize_t(3)}), pdfs({n});
@@ -624,9 +630,7 @@ PYBIND11_MODULE(_core, m) {
   probes.def("bsdf_eval", [](py::dict material, std::vector<float> wo, py::handle wi, bool front_face,
                              const std::string& fresnel, bool multiscatter) {
     Material mat = make_material_from(material);
-    RenderSettings settings;
-    settings.fresnel = fresnel_from(fresnel);
-    settings.multiscatter_ggx = multiscatter;
+    RenderSettings settings = probe_settings(fresnel, multiscatter);
     auto ww = checked_array<float>(wi, "wi", {-1, 3}).unchecked<2>();
     py::ssize_t n = ww.shape(0);
     py::array_t<float> values({n, py::ssize_t(3)}), pdfs({n});

@@ -45,6 +45,12 @@ CUDAPT_HD inline float shape_area_pdf(const Light& l, const InstanceView& inst, 
   return 1.0f / (unit_shape_area(inst.shape) * l.area * scale);
 }
 
+// Whether the world is sampled through its map's distribution (else uniformly over the sphere).
+template <uint32_t F>
+CUDAPT_HD inline bool samples_environment_map(const SceneView& scene, const RenderSettings& settings) {
+  return (F & kFeatureEnvironmentMap) && settings.environment_sampling && scene.environment.marginal_cdf;
+}
+
 CUDAPT_HD inline uint32_t choose_light(const LightsView& lights, float u) {
   float scaled = u * float(lights.count);
   uint32_t i = glm::min(uint32_t(scaled), lights.count - 1);
@@ -91,9 +97,8 @@ CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings&
     }
     case LightKind::kEnvironment: {
       float pdf;
-      const EnvironmentView& env = scene.environment;
-      if ((F & kFeatureEnvironmentMap) && settings.environment_sampling && env.marginal_cdf) {
-        ls.direction = sample_environment_map(env, u, pdf);
+      if (samples_environment_map<F>(scene, settings)) {
+        ls.direction = sample_environment_map(scene.environment, u, pdf);
       } else {
         ls.direction = sample_uniform_sphere(u);
         pdf = 0.25f * kInvPi;
@@ -117,10 +122,8 @@ template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline float environment_light_pdf(const SceneView& scene, const RenderSettings& settings, vec3 direction) {
   const LightsView& lights = scene.lights;
   if (lights.environment == kNoLight) return 0.0f;
-  const EnvironmentView& env = scene.environment;
-  float pdf = (F & kFeatureEnvironmentMap) && settings.environment_sampling && env.marginal_cdf
-                  ? environment_map_pdf(env, direction)
-                  : 0.25f * kInvPi;
+  float pdf = samples_environment_map<F>(scene, settings) ? environment_map_pdf(scene.environment, direction)
+                                                         : 0.25f * kInvPi;
   return pdf * lights.lights[lights.environment].select_pdf;
 }
 

@@ -72,17 +72,19 @@ CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings,
   if (*count > limit) s.emission_only = 1;
 }
 
-// MIS weight of light found by a BSDF sample whose direction light sampling had pdf light_pdf.
-CUDAPT_HD inline float bsdf_sample_weight(const PathState& s, const RenderSettings& settings, float light_pdf) {
-  if (!settings.next_event_estimation || s.mis_pdf == 0.0f) return 1.0f;
-  return power_heuristic(s.mis_pdf, light_pdf);
+// Whether light that the BSDF sample making s.ray finds is MIS-weighted against light sampling (not for
+// camera rays, delta lobes or with NEE off): only then is the light-sampling pdf worth computing.
+CUDAPT_HD inline bool mis_weighted(const PathState& s, const RenderSettings& settings) {
+  return settings.next_event_estimation && s.mis_pdf > 0.0f;
 }
 
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& settings, PathState& s) {
   vec3 emitted = environment_radiance<F>(scene, s.ray.direction);
   if (max_component(emitted) <= 0.0f) return;
-  float w = bsdf_sample_weight(s, settings, s.mis_pdf > 0.0f ? environment_light_pdf<F>(scene, settings, s.ray.direction) : 0.0f);
+  float w = mis_weighted(s, settings)
+                ? power_heuristic(s.mis_pdf, environment_light_pdf<F>(scene, settings, s.ray.direction))
+                : 1.0f;
   s.radiance += s.throughput * emitted * w;
 }
 
@@ -120,7 +122,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   const Material m = textured_material(scene, si);
   apply_normal_map(scene, m, si);
   if (has_emission(m) && (si.front_face || !(m.flags & kMaterialOneSidedEmission))) {
-    float w = bsdf_sample_weight(s, settings, s.mis_pdf > 0.0f ? emitter_hit_pdf(scene, s.ray, hit, m) : 0.0f);
+    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, hit, m)) : 1.0f;
     s.radiance += s.throughput * m.emission * w;
   }
   if (m.kind == MaterialKind::kEmission || s.depth >= settings.max_depth || s.emission_only) return false;
