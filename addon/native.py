@@ -15,8 +15,8 @@ def material_args(m: Material) -> dict:
     """The keyword arguments of Scene.add_material / set_material for m."""
     return dict(name=m.name, kind=m.kind, base_color=m.base_color, specular_color=m.specular_color,
                 emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
-                transmission=m.transmission, one_sided_emission=m.one_sided, textures=dict(m.textures),
-                normal_strength=m.normal_strength)
+                transmission=m.transmission, one_sided_emission=m.one_sided, multiscatter=m.multiscatter,
+                textures=dict(m.textures), normal_strength=m.normal_strength)
 
 
 def set_camera(scene: _core.Scene, cam: Camera) -> None:
@@ -32,7 +32,8 @@ def add_light(scene: _core.Scene, light: Light) -> None:
     scene.add_light(light.name, light.kind, np.asarray(light.to_world, dtype=np.float64),
                     tuple(c * light.power for c in light.color), radius=light.radius,
                     soft_falloff=light.soft_falloff, spot_angle=light.spot_angle, spot_blend=light.spot_blend,
-                    sun_angle=light.sun_angle, size_x=light.size[0], size_y=light.size[1])
+                    sun_angle=light.sun_angle, size_x=light.size[0], size_y=light.size[1],
+                    visible_camera=light.visible_camera)
 
 
 def build(desc: SceneDescription) -> _core.Scene:

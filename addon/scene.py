@@ -31,6 +31,7 @@ class Material:
     transmission: float = 0.0
     emission: tuple = (0.0, 0.0, 0.0)     # radiance, W / (sr m^2)
     one_sided: bool = False               # emit only on the front side
+    multiscatter: bool = True             # rough lobes compensate multiple scattering (Blender's Multiscatter GGX)
     textures: dict = field(default_factory=dict)  # slot (base_color | roughness | metallic | normal) -> texture
     normal_strength: float = 1.0          # of the normal map (Blender's Normal Map node)
 
@@ -69,6 +70,7 @@ class Light:
     spot_blend: float = 0.15
     sun_angle: float = 0.0                # angular diameter, radians
     size: tuple = (1.0, 1.0)              # area: edge lengths (rectangle) or diameters (ellipse)
+    visible_camera: bool = False          # camera rays see it (Blender 5.0's default: not)
 
 
 @dataclass

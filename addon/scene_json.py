@@ -7,7 +7,8 @@ front only), ROUGHNESS, METALLIC, TRANSMISSION; objects TYPE "quad" (unit square
 +z), NAME, TRANSFORM (row-major 4x4, replaces TRANS/ROTAT/SCALE), MATERIALS (one per mesh slot); a
 top-level "Lights" list of lamps in Cycles' units: TYPE point | spot | sun | rectangle | ellipse, NAME,
 COLOR, POWER (watts; a sun's irradiance in W/m^2), TRANSFORM (the lamp shines down its -Z) or POSITION
-and DIRECTION, RADIUS, SOFT_FALLOFF, SPOT_ANGLE and ANGLE (degrees, full), SPOT_BLEND, SIZE [x, y].
+and DIRECTION, RADIUS, SOFT_FALLOFF, SPOT_ANGLE and ANGLE (degrees, full), SPOT_BLEND, SIZE [x, y],
+VISIBLE_CAMERA.
 """
 from __future__ import annotations
 
@@ -38,8 +39,8 @@ SEED_TYPE_NAMES = {"diffuse": "Diffuse", "mirror": "Specular", "dielectric": "Re
                    "principled": "Principled"}
 OBJECT_TYPES = {"sphere": "sphere", "cube": "box", "box": "box", "quad": "quad", "rectangle": "quad",
                 "mesh": "mesh", "obj_file": "mesh", "obj": "mesh"}
-MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION", "ONESIDED", "ROUGHNESS",
-                 "METALLIC", "TRANSMISSION", "SPECEX", "REFL", "REFR", "REFRIOR", "TEXTURE", "ROUGHNESS_TEXTURE",
+MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION", "ONESIDED", "MULTISCATTER",
+                 "ROUGHNESS", "METALLIC", "TRANSMISSION", "SPECEX", "REFL", "REFR", "REFRIOR", "TEXTURE", "ROUGHNESS_TEXTURE",
                  "METALLIC_TEXTURE", "NORMAL_TEXTURE", "NORMAL_STRENGTH", "TEXTURE_WRAP"}
 # Texture keys of a material: the slot each fills, and whether the image holds colour (sRGB-decoded).
 TEXTURE_KEYS = {"TEXTURE": ("base_color", True), "ROUGHNESS_TEXTURE": ("roughness", False),
@@ -50,7 +51,7 @@ CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "U
 OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM"}
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
 LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
-              "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE"}
+              "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE", "VISIBLE_CAMERA"}
 LIGHT_TYPES = ("point", "spot", "sun", "rectangle", "ellipse")
 TOP_KEYS = {"Materials", "Camera", "Objects", "Lights", "EnvMap", "EnvironmentMap", "cudapt"}
 
@@ -131,6 +132,7 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
     if any(c < 0 for c in m.emission) or any(c < 0 for c in m.base_color):
         raise SceneError(f"{reader.path}: {where}: colours and emission must be >= 0")
     m.one_sided = bool(data.get("ONESIDED", False))
+    m.multiscatter = bool(data.get("MULTISCATTER", True))
     m.roughness = _number(f"{where}: ROUGHNESS", data.get("ROUGHNESS", 0.0))
     m.metallic = _number(f"{where}: METALLIC", data.get("METALLIC", 0.0))
     m.transmission = _number(f"{where}: TRANSMISSION", data.get("TRANSMISSION", 0.0))
@@ -189,6 +191,7 @@ def _light(reader: _Reader, i: int, data, to_z_up: np.ndarray) -> Light:
     light.spot_blend = _number(f"{where}: SPOT_BLEND", data.get("SPOT_BLEND", light.spot_blend))
     light.sun_angle = math.radians(_number(f"{where}: ANGLE", data.get("ANGLE", 0.0)))
     light.size = _vec(f"{where}: SIZE", data.get("SIZE", light.size), 2)
+    light.visible_camera = bool(data.get("VISIBLE_CAMERA", False))
     if light.power < 0 or min(light.color) < 0:
         raise SceneError(f"{where}: COLOR and POWER must be >= 0")
     if light.power == 0 or max(light.color) == 0:
@@ -386,7 +389,7 @@ def write(desc: SceneDescription, path: str) -> None:
         materials[unique[i]] = {
             "TYPE": SEED_TYPE_NAMES[m.kind], "RGB": list(m.base_color), "SPECRGB": list(m.specular_color),
             "IOR": m.ior, "EMITTANCE": 1.0, "EMISSION": list(m.emission), "ONESIDED": m.one_sided,
-            "ROUGHNESS": m.roughness, "METALLIC": m.metallic, "TRANSMISSION": m.transmission,
+            "MULTISCATTER": m.multiscatter, "ROUGHNESS": m.roughness, "METALLIC": m.metallic, "TRANSMISSION": m.transmission,
         }
         for key, (slot, _) in TEXTURE_KEYS.items():
             if slot in m.textures:
@@ -442,7 +445,8 @@ def write(desc: SceneDescription, path: str) -> None:
                            "COLOR": list(light.color), "POWER": light.power, "RADIUS": light.radius,
                            "SOFT_FALLOFF": light.soft_falloff, "SPOT_ANGLE": math.degrees(light.spot_angle),
                            "SPOT_BLEND": light.spot_blend, "ANGLE": math.degrees(light.sun_angle),
-                           "SIZE": list(light.size)} for light in desc.lights]
+                           "SIZE": list(light.size), "VISIBLE_CAMERA": light.visible_camera}
+                          for light in desc.lights]
     if desc.world.image is not None:
         file = f"{assets}/environment.exr"
         img = desc.world.image

@@ -36,7 +36,7 @@ SETTINGS = [
     Setting("rr_start_depth", int, "segments before roulette starts"),
     Setting("rr_survival", float, "survival probability cap: p = min(rr_survival, max throughput)"),
     Setting("fresnel", ("exact", "schlick"), "dielectric Fresnel: exact equations or Schlick's approximation"),
-    Setting("multiscatter_ggx", bool, "rough metal keeps the energy single-scattering GGX loses, as Cycles' "
+    Setting("multiscatter_ggx", bool, "rough metal and glass keep the energy single-scattering GGX loses, as Cycles' "
             "Multiscatter GGX (off: single scattering, darker)"),
     Setting("next_event_estimation", bool, "sample a light at every non-specular bounce, weighted by MIS "
             "(off: light only when a path hits an emitter; lamps then go dark)"),

@@ -118,7 +118,7 @@ DeviceKind device_from(const std::string& s) {
 
 Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
                        py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
-                       float transmission, bool one_sided_emission, const py::dict& textures,
+                       float transmission, bool one_sided_emission, bool multiscatter, const py::dict& textures,
                        float normal_strength);
 
 // A Material from the keyword arguments of Scene.add_material (for the probes).
@@ -129,7 +129,7 @@ Material make_material_from(const py::dict& d) {
                        get("base_color", grey), get("specular_color", white), get("emission", black),
                        get("ior", py::float_(1.5)).cast<float>(), get("roughness", py::float_(0.0)).cast<float>(),
                        get("metallic", py::float_(0.0)).cast<float>(), get("transmission", py::float_(0.0)).cast<float>(),
-                       false, py::dict(), 1.0f);
+                       false, get("multiscatter", py::bool_(true)).cast<bool>(), py::dict(), 1.0f);
 }
 
 // The settings the BSDF probes evaluate under.
@@ -153,7 +153,7 @@ py::dict bvh_dict(const BvhStatistics& s) {
 
 Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
                        py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
-                       float transmission, bool one_sided_emission, const py::dict& textures,
+                       float transmission, bool one_sided_emission, bool multiscatter, const py::dict& textures,
                        float normal_strength) {
   Material mat{};
   mat.kind = material_kind_from(kind);
@@ -164,7 +164,7 @@ Material make_material(const std::string& name, const std::string& kind, py::han
   mat.roughness = roughness;
   mat.metallic = metallic;
   mat.transmission = transmission;
-  mat.flags = one_sided_emission ? kMaterialOneSidedEmission : 0u;
+  mat.flags = (one_sided_emission ? kMaterialOneSidedEmission : 0u) | (multiscatter ? 0u : kMaterialSingleScatter);
   mat.base_color_texture = mat.roughness_texture = mat.metallic_texture = mat.normal_texture = kNoTexture;
   mat.normal_strength = normal_strength;
   for (auto item : textures) {
@@ -185,7 +185,7 @@ Material make_material(const std::string& name, const std::string& kind, py::han
       py::arg("specular_color") = std::vector<double>{1, 1, 1},                                            \
       py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f, py::arg("roughness") = 0.0f, \
       py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f, py::arg("one_sided_emission") = false,     \
-      py::arg("textures") = py::dict(), py::arg("normal_strength") = 1.0f
+      py::arg("multiscatter") = true, py::arg("textures") = py::dict(), py::arg("normal_strength") = 1.0f
 
 // World-space rays (origins float64 (N, 3), directions float32 (N, 3), tmax float32 (N,) or None for
 // unbounded) as rays relative to the scene's render origin, the space the backends trace in.
@@ -334,19 +334,20 @@ PYBIND11_MODULE(_core, m) {
            "Adds a triangle mesh (object space) and builds its BVH; returns its index.")
       .def("add_material", [](Scene& s, const std::string& name, const std::string& kind, py::handle base_color,
                               py::handle specular_color, py::handle emission, float ior, float roughness,
-                              float metallic, float transmission, bool one_sided_emission, py::dict textures,
-                              float normal_strength) {
+                              float metallic, float transmission, bool one_sided_emission, bool multiscatter,
+                              py::dict textures, float normal_strength) {
              return s.add_material(name, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
-                                                       metallic, transmission, one_sided_emission, textures,
-                                                       normal_strength));
+                                                       metallic, transmission, one_sided_emission, multiscatter,
+                                                       textures, normal_strength));
            },
            MATERIAL_ARGS)
       .def("set_material", [](Scene& s, uint32_t index, const std::string& name, const std::string& kind,
                               py::handle base_color, py::handle specular_color, py::handle emission, float ior,
                               float roughness, float metallic, float transmission, bool one_sided_emission,
-                              py::dict textures, float normal_strength) {
+                              bool multiscatter, py::dict textures, float normal_strength) {
              s.set_material(index, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
-                                                 metallic, transmission, one_sided_emission, textures, normal_strength));
+                                                 metallic, transmission, one_sided_emission, multiscatter, textures,
+                                                 normal_strength));
            },
            py::arg("index"), MATERIAL_ARGS, "Replaces material `index` (geometry and BVHs are untouched).")
       .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,
@@ -397,7 +398,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("rotation") = py::none())
       .def("add_light", [](Scene& s, const std::string& name, const std::string& kind, py::handle to_world,
                            py::handle power, float radius, bool soft_falloff, float spot_angle, float spot_blend,
-                           float sun_angle, float size_x, float size_y) {
+                           float sun_angle, float size_x, float size_y, bool visible_camera) {
              LightData l;
              l.name = name;
              l.kind = light_kind_from(name, kind);
@@ -410,13 +411,16 @@ PYBIND11_MODULE(_core, m) {
              l.sun_angle = sun_angle;
              l.size_x = size_x;
              l.size_y = size_y;
+             l.visible_camera = visible_camera;
              return s.add_light(l);
            },
            py::arg("name"), py::arg("kind"), py::arg("to_world"), py::arg("power"), py::arg("radius") = 0.0f,
            py::arg("soft_falloff") = false, py::arg("spot_angle") = 0.0f, py::arg("spot_blend") = 0.0f,
            py::arg("sun_angle") = 0.0f, py::arg("size_x") = 0.0f, py::arg("size_y") = 0.0f,
+           py::arg("visible_camera") = false,
            "Adds a lamp. power: colour x watts (sun: colour x irradiance W/m^2); angles in radians, sizes "
-           "full lengths; the lamp shines down the -Z axis of to_world.")
+           "full lengths; the lamp shines down the -Z axis of to_world. A lamp with a size is found by BSDF "
+           "rays too (it blocks nothing); camera rays see it only when visible_camera.")
       .def("add_texture", [](Scene& s, const std::string& name, py::handle image, const std::string& wrap) {
              TextureData t;
              t.name = name;

@@ -171,9 +171,10 @@ def default_cube():
     return scene
 
 
-def rough_metal_and_glass():
+def rough_metal_and_glass(distribution="MULTI_GGX"):
     """A rough gold-coloured metal sphere (Principled) and a rough glass sphere on a diffuse floor, under an
-    area light and a dim world."""
+    area light and a dim world; distribution: the microfacet model both use (Blender's default
+    Multiscatter GGX, or GGX)."""
     scene = _reset()
     _world(scene, color=(0.05, 0.06, 0.08))
     _add("uv_sphere", "Metal", _material("metal", inputs={"Base Color": (0.9, 0.6, 0.3, 1), "Metallic": 1.0,
@@ -188,6 +189,8 @@ def rough_metal_and_glass():
                 p.use_smooth = True
     _lamp(scene, "AREA", "Panel", (0.0, -1.5, 4.0), rotation=(0.35, 0.0, 0.0), shape="SQUARE", size=2.0, energy=400.0)
     _camera(scene, (0, -6, 2.2), (0, 0, 0.7))
+    for name in ("metal", "glass"):
+        next(n for n in bpy.data.materials[name].node_tree.nodes if n.type.startswith("BSDF")).distribution = distribution
     return scene
 
 

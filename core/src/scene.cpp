@@ -380,8 +380,11 @@ const SceneView& Scene::prepare() {
   v.lights.count = uint32_t(lights_.size());
   v.lights.environment = kNoLight;
   v.lights.power_scale = 0.0f;
-  for (uint32_t i = 0; i < lights_.size(); ++i)
+  v.lights.lamp_count = 0;
+  for (uint32_t i = 0; i < lights_.size(); ++i) {
     if (lights_[i].kind == LightKind::kEnvironment) v.lights.environment = i;
+    if (is_lamp(lights_[i].kind)) v.lights.lamp_count = i + 1;  // build_lights puts them first
+  }
   if (!lights_.empty()) v.lights.power_scale = light_power_scale_;
   CameraView& cam = v.camera;
   Matrix4d ct = camera_.to_world;

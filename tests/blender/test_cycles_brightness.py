@@ -2,7 +2,6 @@
 today: world light, lamps (with and without soft falloff), emissive meshes, glass, mirrors, diffuse."""
 import functools
 
-import bpy
 import pytest
 
 import blender_scenes
@@ -26,17 +25,11 @@ def cycles_settings(scene, samples):
     (functools.partial(blender_scenes.lamp_room, soft_falloff=False), 0.02),
     (blender_scenes.default_cube, 0.02),
     (blender_scenes.rough_metal_and_glass, 0.02),
+    (functools.partial(blender_scenes.rough_metal_and_glass, distribution="GGX"), 0.02),
 ], ids=["world_lit", "emitter_glass_mirror", "lamp_room_soft_falloff", "lamp_room_sharp_falloff", "default_cube",
-        "rough_metal_and_glass"])
+        "rough_metal_and_glass", "rough_metal_and_glass_single_scattering"])
 def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
-    scene = build()
-    # cudapt compensates multiple scattering on metal (Cycles' default Multiscatter GGX) but not on
-    # glass yet: its Glass BSDFs are compared with Cycles' single-scattering GGX (bench/NOTES.md).
-    for mat in bpy.data.materials:
-        for node in mat.node_tree.nodes if mat.node_tree else []:
-            if node.type == "BSDF_GLASS" and node.distribution == "MULTI_GGX":
-                node.distribution = "GGX"
-    assert_brightness_matches_cycles(tmp_path, scene, tolerance)
+    assert_brightness_matches_cycles(tmp_path, build(), tolerance)
 
 
 def assert_brightness_matches_cycles(tmp_path, scene, tolerance):

@@ -100,7 +100,9 @@ def test_unsupported_node_warns_and_lamps_export(tmp_path):
     scene.collection.objects.link(lamp)
     area = bpy.data.lights.new("Panel", "AREA")
     area.shape, area.size, area.size_y, area.energy = "RECTANGLE", 2.0, 0.5, 40.0
-    scene.collection.objects.link(bpy.data.objects.new("Panel", area))
+    panel = bpy.data.objects.new("Panel", area)
+    panel.visible_camera = True
+    scene.collection.objects.link(panel)
     dark = bpy.data.lights.new("Dark", "SPOT")
     dark.energy = 0.0
     scene.collection.objects.link(bpy.data.objects.new("Dark", dark))
@@ -112,7 +114,26 @@ def test_unsupported_node_warns_and_lamps_export(tmp_path):
     assert lights["Lamp"].soft_falloff == bool(getattr(point, "use_soft_falloff", False))
     np.testing.assert_allclose(lights["Lamp"].to_world[:3, 3], (1, 2, 3))
     assert (lights["Panel"].kind, lights["Panel"].size) == ("rectangle", (2.0, 0.5))
+    # Ray visibility: the camera sees the panel because it asks, the point lamp as Blender's default says.
+    assert lights["Panel"].visible_camera and lights["Lamp"].visible_camera == bool(lamp.visible_camera)
     assert any("light 'Dark'" in w and "no power" in w for w in exported.warnings)
+
+
+def test_microfacet_distribution_exports_per_material():
+    # Multiscatter GGX (Blender's default) compensates multiple scattering; GGX asks for single
+    # scattering; Beckmann is drawn as GGX, with a warning.
+    blender_scenes.rough_metal_and_glass()
+    glass = next(n for n in bpy.data.materials["glass"].node_tree.nodes if n.type == "BSDF_GLASS")
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
+    materials = {m.name: m for m in exported.description.materials}
+    assert materials["metal"].multiscatter and materials["glass"].multiscatter
+    glass.distribution = "GGX"
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
+    assert not {m.name: m for m in exported.description.materials}["glass"].multiscatter
+    glass.distribution = "BECKMANN"
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 64, 48)
+    assert not {m.name: m for m in exported.description.materials}["glass"].multiscatter
+    assert any("material 'glass'" in w and "BECKMANN" in w for w in exported.warnings)
 
 
 def test_bad_scenes_render_with_warnings(tmp_path):

@@ -141,6 +141,25 @@ def test_multiscatter_ggx_metal_conserves_energy(roughness):
     assert gold[0] > gold[1] > gold[2]
 
 
+@pytest.mark.parametrize("ior", [1.0001, 1.5, 4.0, 10.0])
+def test_multiscatter_ggx_glass_conserves_energy(ior):
+    # White rough glass loses nothing in reality; single scattering loses up to ~70% from inside at
+    # roughness 1. Scaled by 1 / E(mu_o) (the table from this very sampling) it is 1 at every angle,
+    # from outside and from inside, except within a few degrees of grazing.
+    for roughness in (0.1, 0.5, 1.0):
+        glass = dict(kind="dielectric", ior=ior, base_color=(1, 1, 1), roughness=roughness)
+        for front in (True, False):
+            for theta_o in (0.2, 1.0, 1.45):
+                single = albedo(glass, theta_o, front, multiscatter=False).max()
+                multi = albedo(glass, theta_o, front).max()
+                assert multi == pytest.approx(1.0, abs=0.025), (roughness, front, theta_o, single, multi)
+                assert single <= multi + 0.005
+    # Blender's "GGX" distribution: the material asks for single scattering whatever the switch says.
+    glass = dict(kind="dielectric", ior=ior, base_color=(1, 1, 1), roughness=1.0)
+    assert albedo(dict(glass, multiscatter=False), 0.2).max() == pytest.approx(
+        albedo(glass, 0.2, multiscatter=False).max(), abs=1e-6)
+
+
 @pytest.mark.parametrize("ior", [1.0001, 1.5, 4.0])
 @pytest.mark.parametrize("roughness", [0.0, 0.3, 1.0])
 def test_white_furnace(ior, roughness):
@@ -167,10 +186,17 @@ def test_reflection_is_reciprocal(name):
     rng = np.random.default_rng(5)
     a = to_dirs(rng.uniform(0.05, 1, 200), rng.uniform(0, 2 * np.pi, 200))
     b = to_dirs(rng.uniform(0.05, 1, 200), rng.uniform(0, 2 * np.pi, 200))
-    f_ab = np.array([probes.bsdf_eval(material, list(map(float, x)), y[None], True)[0][0] for x, y in zip(a, b)])
-    f_ba = np.array([probes.bsdf_eval(material, list(map(float, y)), x[None], True)[0][0] for x, y in zip(a, b)])
-    # eval gives f |cos_i|: divide the cosines out before comparing f(a, b) with f(b, a).
-    np.testing.assert_allclose(f_ab / b[:, 2:3], f_ba / a[:, 2:3], rtol=2e-3, atol=1e-6)
+
+    def f(wo, wi, multiscatter=True):  # f(wo, wi) with the cosine divided out
+        return probes.bsdf_eval(material, list(map(float, wo)), wi[None], True, "exact", multiscatter)[0][0] / wi[2]
+
+    # The glass lobe's energy compensation scales by 1 / E(mu_o), as Cycles' Multiscatter GGX glass does:
+    # not reciprocal, so a material with transmission is checked with single scattering. Metal's
+    # compensation lobe is reciprocal and stays on.
+    multiscatter = MATERIALS[name].get("transmission", 0.0) == 0.0
+    f_ab = np.array([f(x, y, multiscatter) for x, y in zip(a, b)])
+    f_ba = np.array([f(y, x, multiscatter) for x, y in zip(a, b)])
+    np.testing.assert_allclose(f_ab, f_ba, rtol=2e-3, atol=1e-6)
 
 
 def test_smooth_lobes_are_exact_mirror_and_snell():

@@ -38,19 +38,25 @@ def test_cuda_agrees_with_cpu(path):
 
 
 def random_scene(seed):
-    """Spheres, boxes, quads and a triangle soup with random transforms and materials, lit by emitters
-    and a constant world."""
-    from cudapt.scene import Instance, Material, Mesh, SceneDescription, World
+    """Spheres, boxes, quads and a triangle soup with random transforms and materials (smooth and rough,
+    Principled mixes), lit by emitters, two lamps with a size and a constant world."""
+    from cudapt.scene import Instance, Light, Material, Mesh, SceneDescription, World
     from cudapt import transforms
     from tests.conftest import camera_looking_at
     rng = np.random.default_rng(seed)
-    kinds = ["diffuse", "diffuse", "mirror", "dielectric", "emission"]
+    kinds = ["diffuse", "diffuse", "mirror", "dielectric", "emission", "principled"]
     materials = []
     for k in range(6):
         kind = kinds[rng.integers(len(kinds))]
         materials.append(Material(f"m{k}", kind=kind, base_color=tuple(rng.uniform(0.2, 0.9, 3)),
                                   specular_color=tuple(rng.uniform(0.5, 1.0, 3)), ior=float(rng.uniform(1.2, 2.0)),
+                                  roughness=float(rng.choice([0.0, rng.uniform(0.05, 1.0)])),
+                                  metallic=float(rng.uniform()), transmission=float(rng.choice([0.0, 0.7])),
                                   emission=tuple(rng.uniform(0, 4, 3)) if kind == "emission" else (0, 0, 0)))
+    lights = [Light("panel", "rectangle", transforms.translate(rng.uniform(-1, 1, 3) + (0, 0, 3)), power=40.0,
+                    size=(1.5, 1.0)),
+              Light("bulb", "point", transforms.translate(rng.uniform(-2, 2, 3)), power=30.0, radius=0.3,
+                    soft_falloff=bool(seed % 2))]
     tris = rng.uniform(-0.5, 0.5, (40, 3, 3)).astype(np.float32)
     meshes = [Mesh("soup", tris.reshape(-1, 3), np.arange(120, dtype=np.int32).reshape(-1, 3))]
     instances = []
@@ -58,7 +64,7 @@ def random_scene(seed):
         shape = ["sphere", "box", "quad", 0][k % 4]
         m = transforms.trs(rng.uniform(-2, 2, 3), rng.uniform(0, 360, 3), rng.uniform(0.4, 1.5, 3))
         instances.append(Instance(f"i{k}", shape, m, [int(rng.integers(len(materials)))]))
-    return SceneDescription(meshes=meshes, instances=instances, materials=materials,
+    return SceneDescription(meshes=meshes, instances=instances, materials=materials, lights=lights,
                             camera=camera_looking_at((0, -7, 1), (0, 0, 0), half_fov_deg=25),
                             world=World(color=tuple(rng.uniform(0, 0.5, 3))))
 
@@ -71,6 +77,32 @@ def test_cuda_agrees_with_cpu_on_random_scenes(seed):
     cpu, _ = render(desc, "cpu", threads=16, **kw)
     g, c = gpu[..., :3].astype(np.float64), cpu[..., :3].astype(np.float64)
     assert abs(g.mean() / c.mean() - 1) < 0.005
+    blocks = lambda a: a.reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
+
+
+def test_cuda_agrees_with_cpu_on_textures():
+    # Every texture slot, as texture objects on the device: a mirrored checker on the base colour,
+    # roughness and metallic ramps and a normal map, on a Principled quad under a panel and a world.
+    from cudapt import transforms
+    from cudapt.scene import Light, Material, Texture
+    from tests.numerics.test_textures import textured_quad
+    desc = textured_quad(wrap="mirror", uv_scale=2.5)
+    ramp = np.linspace(0, 1, 16, dtype=np.float32)
+    grey = lambda a: np.ascontiguousarray(np.stack([a, a, a, np.ones_like(a)], axis=-1))
+    bumps = np.stack(np.meshgrid(0.5 + 0.3 * np.sin(np.arange(8) / 1.3), 0.5 + 0.3 * np.cos(np.arange(8) / 1.7)),
+                     axis=-1).astype(np.float32)
+    normals = np.concatenate([bumps, np.full((8, 8, 1), 0.9, np.float32), np.ones((8, 8, 1), np.float32)], axis=-1)
+    desc.textures += [Texture("rough", grey(np.tile(ramp, (16, 1)))), Texture("metal", grey(np.tile(ramp[:, None], (1, 16)))),
+                      Texture("normals", normals, "extend")]
+    desc.materials = [Material("paint", kind="principled", base_color=(0.5, 0.5, 0.5), roughness=0.5,
+                               textures={"base_color": 0, "roughness": 1, "metallic": 2, "normal": 3})]
+    desc.lights = [Light("panel", "rectangle", transforms.translate((0.3, 0.2, 2.0)), power=20.0, size=(1, 1))]
+    kw = dict(width=64, height=64, samples=256, seed=5)
+    gpu, _ = render(desc, "cuda", **kw)
+    cpu, _ = render(desc, "cpu", threads=16, **kw)
+    g, c = gpu[..., :3].astype(np.float64), cpu[..., :3].astype(np.float64)
+    assert np.all(np.isfinite(g)) and abs(g.mean() / c.mean() - 1) < 0.005
     blocks = lambda a: a.reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
     np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
 

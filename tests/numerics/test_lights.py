@@ -105,10 +105,29 @@ def mean_and_error(image):
     return blocks.mean(), blocks.std() / math.sqrt(blocks.size)
 
 
-@pytest.mark.parametrize("scene", ["cornell.json", "mesh.json", "environment.json"])
+def sized_lamps_scene() -> SceneDescription:
+    """A diffuse floor and a rough metal ball under every lamp that has a size: a sphere, a soft-falloff
+    point, a spot with a radius, a disk, and a sun of 10 degrees."""
+    desc = plane_scene(
+        lamp("point", 1.5, power=60.0, radius=0.3),
+        Light(name="soft", kind="point", power=60.0, radius=0.4, soft_falloff=True,
+              to_world=transforms.translate((1.5, 0.5, 1.0))),
+        Light(name="spot", kind="spot", power=80.0, radius=0.2, spot_angle=math.radians(70),
+              to_world=transforms.translate((-1.5, 0, 2.0))),
+        Light(name="disk", kind="ellipse", power=40.0, size=(0.8, 0.5),
+              to_world=transforms.translate((0, 1.5, 1.2)) @ transforms.rotate_x(-30)),
+        lamp("sun", 10.0, power=0.5, sun_angle=math.radians(10)))
+    desc.materials.append(Material("metal", kind="mirror", specular_color=(0.9, 0.7, 0.5), roughness=0.3))
+    desc.instances.append(Instance("ball", "sphere", transforms.translate((0, 0, 0.4)) @ transforms.scale((0.8, 0.8, 0.8)), [1]))
+    desc.camera = camera_looking_at((0, -4, 2.5), (0, 0, 0.3), half_fov_deg=30)
+    return desc
+
+
+@pytest.mark.parametrize("scene", ["cornell.json", "mesh.json", "environment.json", "lamp_room.json", "sized lamps"])
 def test_next_event_estimation_converges_to_the_same_image(scene):
     # The same estimate two ways: the means agree within their noise, and light sampling has less of it.
-    desc = scene_json.load(os.path.join(SCENES, scene))
+    # Lamps with a size are found by BSDF samples too, so they light the NEE-off image as much.
+    desc = sized_lamps_scene() if scene == "sized lamps" else scene_json.load(os.path.join(SCENES, scene))
     common = dict(width=48, height=48, max_depth=6, seed=3)
     on, _ = render(desc, samples=256, **common)
     off, _ = render(desc, samples=256, next_event_estimation=False, seed=4, **{k: v for k, v in common.items() if k != "seed"})
@@ -116,6 +135,42 @@ def test_next_event_estimation_converges_to_the_same_image(scene):
     (m_on, e_on), (m_off, e_off) = mean_and_error(on), mean_and_error(off)
     # Block means differ by the image's content too, so this error is an overestimate: 4 of them.
     assert abs(m_on - m_off) < 4 * math.hypot(e_on, e_off) + 0.005 * m_off, (m_on, m_off)
+
+
+def facing_camera(target=(0, 0, 0)):
+    return camera_looking_at((0, -3, 0), target, up=(0, 0, 1), half_fov_deg=1.0)
+
+
+@pytest.mark.parametrize("visible", [True, False])
+def test_camera_sees_a_lamp_only_when_it_is_visible_to_the_camera(visible):
+    # An area light facing the camera: its radiance P / (pi A) exactly, or nothing (Blender 5.0's
+    # default); a sphere light's P / (4 pi^2 r^2) likewise.
+    panel = Light(name="panel", kind="rectangle", power=20.0, size=(2, 2), visible_camera=visible,
+                  to_world=transforms.rotate_x(-90))  # shines down -Z of its frame: towards -Y, the camera
+    desc = SceneDescription(materials=[Material("m")], lights=[panel], camera=facing_camera())
+    value = centre_radiance(desc)
+    assert value == (pytest.approx(20.0 / (math.pi * 4.0), rel=1e-5) if visible else 0.0)
+    bulb = Light(name="bulb", kind="point", power=30.0, radius=0.5, visible_camera=visible)
+    value = centre_radiance(SceneDescription(materials=[Material("m")], lights=[bulb], camera=facing_camera()))
+    assert value == (pytest.approx(30.0 / (4 * math.pi ** 2 * 0.25), rel=1e-5) if visible else 0.0)
+    # Seen from behind, the one-sided panel is dark even when visible.
+    panel.to_world = transforms.rotate_x(90)
+    assert centre_radiance(SceneDescription(materials=[Material("m")], lights=[panel], camera=facing_camera())) == 0.0
+
+
+@pytest.mark.parametrize("nee", [True, False])
+def test_a_mirror_shows_an_area_light(nee):
+    # A smooth mirror (a delta lobe: light sampling cannot reach through it) reflects the panel above it;
+    # the camera ray does not see the panel itself, and the panel blocks nothing.
+    tint = (0.9, 0.8, 0.7)
+    panel = Light(name="panel", kind="rectangle", power=20.0, size=(4, 4), to_world=transforms.translate((0, 0, 1)))
+    desc = SceneDescription(materials=[Material("mirror", kind="mirror", specular_color=tint)],
+                            instances=[Instance("mirror", "quad", transforms.scale((10, 10, 1)), [0])],
+                            lights=[panel], camera=camera_looking_at((0, -0.5, 0.5), (0, 0, 0), half_fov_deg=1.0))
+    image, _ = render(desc, width=8, height=8, samples=1, max_depth=3, anti_aliasing=False,
+                      next_event_estimation=nee)
+    np.testing.assert_allclose(image[2:6, 2:6, :3].mean(axis=(0, 1)), np.array(tint) * 20.0 / (math.pi * 16.0),
+                               rtol=1e-5)
 
 
 def test_environment_importance_sampling_converges_to_the_same_image():
@@ -186,12 +241,14 @@ def test_bad_light_is_an_error_naming_it():
 
 def test_json_lights_round_trip(tmp_path):
     desc = plane_scene(lamp("spot", 2.0, power=30.0, radius=0.1, soft_falloff=True, spot_angle=0.5, spot_blend=0.3),
-                       lamp("ellipse", 1.0, power=5.0, size=(1.0, 2.0)))
+                       lamp("ellipse", 1.0, power=5.0, size=(1.0, 2.0), visible_camera=True))
+    desc.materials[0].multiscatter = False
     path = str(tmp_path / "lights.json")
     scene_json.write(desc, path)
     back = scene_json.load(path)
-    assert [(a.kind, a.power, a.radius, a.soft_falloff, a.size) for a in back.lights] == \
-           [(a.kind, a.power, a.radius, a.soft_falloff, tuple(a.size)) for a in desc.lights]
+    assert [(a.kind, a.power, a.radius, a.soft_falloff, a.size, a.visible_camera) for a in back.lights] == \
+           [(a.kind, a.power, a.radius, a.soft_falloff, tuple(a.size), a.visible_camera) for a in desc.lights]
+    assert not back.materials[0].multiscatter
     np.testing.assert_allclose(back.lights[0].to_world, desc.lights[0].to_world)
     assert back.lights[0].spot_angle == pytest.approx(0.5)
 

@@ -44,6 +44,14 @@ def _value(node, warn, where, *names, default=0.0):
     return v
 
 
+def _distribution(node, m: Material, warn, where):
+    """Blender's microfacet distribution: Multiscatter GGX (default) or GGX; others are drawn as GGX."""
+    distribution = getattr(node, "distribution", "MULTI_GGX")
+    m.multiscatter = distribution == "MULTI_GGX"
+    if distribution not in ("MULTI_GGX", "GGX"):
+        warn(f"{where}: distribution '{distribution}' is rendered as GGX")
+
+
 def _principled(node, m: Material, warn, where, textures) -> Material:
     quiet = lambda message: None  # a textured input's link is not a problem: its default stays the fallback
     base_textured = _textured(node, m, "base_color", textures, warn, where, "Base Color", True)
@@ -65,6 +73,7 @@ def _principled(node, m: Material, warn, where, textures) -> Material:
         else:
             warn(f"{where}: only a tangent-space Normal Map with an Image Texture is supported on 'Normal'; ignored")
     m.kind = "principled"
+    _distribution(node, m, warn, where)
     m.base_color = base
     m.metallic, m.roughness, m.transmission = (min(max(v, 0.0), 1.0) for v in (metallic, roughness, transmission))
     m.ior = max(ior, 1.0001)
@@ -90,12 +99,14 @@ def _shader(node, m: Material, warn, where, textures=None, depth=0) -> Material:
         m.kind = "mirror"
         m.specular_color = m.base_color = _color(_value(node, warn, where_node, "Color", default=(0.8, 0.8, 0.8, 1)))
         m.roughness = min(max(float(_value(node, warn, where_node, "Roughness", default=0.5)), 0.0), 1.0)
+        _distribution(node, m, warn, where_node)
         return m
     if t in ("BSDF_GLASS", "BSDF_REFRACTION"):
         m.kind, m.specular_color = "dielectric", (1.0, 1.0, 1.0)
         m.base_color = _color(_value(node, warn, where_node, "Color", default=(1, 1, 1, 1)))
         m.ior = float(_value(node, warn, where_node, "IOR", default=1.45))
         m.roughness = min(max(float(_value(node, warn, where_node, "Roughness", default=0.0)), 0.0), 1.0)
+        _distribution(node, m, warn, where_node)
         return m
     if t == "EMISSION":
         color = _color(_value(node, warn, where_node, "Color", default=(1, 1, 1, 1)))

@@ -3,8 +3,9 @@
 // the shading frame, where the normal is +z and wo.z > 0.
 //
 // A material is a mix of lobes: diffuse (Lambert), specular (GGX reflection with dielectric Fresnel,
-// over the diffuse), metal (GGX conductor), glass (rough dielectric, Walter et al. 2007). Roughness 0
-// makes the GGX lobes delta lobes: exactly the seed's mirror and smooth glass.
+// over the diffuse), metal (GGX conductor), glass (rough dielectric, Walter et al. 2007); metal and glass
+// add back what single scattering loses unless switched off. Roughness 0 makes the GGX lobes delta
+// lobes: exactly the seed's mirror and smooth glass.
 #pragma once
 #include "features.h"
 #include "material.h"
@@ -27,6 +28,19 @@ struct BsdfSample {
 constexpr float kSmoothRoughness = 1e-3f;
 
 CUDAPT_HD inline bool is_smooth(const Material& m) { return m.roughness < kSmoothRoughness; }
+
+// n_transmitted / n_incident of the glass lobe. An IOR of exactly 1 leaves rough refraction's half
+// vector undefined (wo + eta wi = 0): it is kept 1e-4 away, which renders the same.
+CUDAPT_HD inline float relative_eta(const Material& m, bool front_face) {
+  float ior = glm::abs(m.ior - 1.0f) < 1e-4f ? (m.ior < 1.0f ? 0.9999f : 1.0001f) : m.ior;
+  return front_face ? ior : 1.0f / ior;
+}
+
+// Whether the rough lobes add back what single scattering loses (the switch, unless the material asks
+// for single scattering as Blender's "GGX" distribution does).
+CUDAPT_HD inline bool uses_multiscatter(const Material& m, const RenderSettings& settings) {
+  return settings.multiscatter_ggx && !(m.flags & kMaterialSingleScatter);
+}
 
 // Energy weights and sampling probabilities of the four lobes for an outgoing cosine.
 struct Lobes {
@@ -116,7 +130,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
                                  const RenderSettings& settings, float& pdf) {
   pdf = 0.0f;
   vec3 f(0.0f);
-  float eta = front_face ? m.ior : 1.0f / m.ior;  // n_transmitted / n_incident
+  float eta = relative_eta(m, front_face);
   if (l.p_diffuse > 0.0f && wi.z > 0.0f) {
     float layer = l.layer_eta > 0.0f ? (1.0f - l.fresnel_o) * (1.0f - fresnel_dielectric(wi.z, l.layer_eta, settings.fresnel)) *
                                            l.inv_one_minus_favg
@@ -126,7 +140,8 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   }
   if (is_smooth(m)) return f;
   float alpha = ggx_alpha(m.roughness);
-  if (l.p_metal > 0.0f && wi.z > 0.0f && settings.multiscatter_ggx) {
+  bool multiscatter = uses_multiscatter(m, settings);
+  if (l.p_metal > 0.0f && wi.z > 0.0f && multiscatter) {
     // The energy single scattering loses between facets, as a reciprocal lobe (Kulla & Conty 2017):
     // (1 - E(mu_o)) (1 - E(mu_i)) / (pi (1 - E_avg)) integrates to exactly what E(mu_o) misses, and
     // F_ms tints it for a coloured metal. It is sampled by the single-scattering lobe's directions.
@@ -158,6 +173,10 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
     float lobe_pdf;
     float value = rough_dielectric_eval(wo, wi, alpha, eta, settings.fresnel, lobe_pdf);
     vec3 tint = wi.z > 0.0f ? m.specular_color : m.base_color;
+    // Multiple scattering inside rough glass loses no energy: scaling by 1 / E(mu_o) gives the white
+    // lobe albedo 1 at every angle (Turquin 2019; Cycles' Multiscatter GGX glass does the same). The
+    // scale depends on wo only, so sampling and pdf are unchanged.
+    if (multiscatter) value /= glm::max(ggx_glass_albedo(wo.z, m.roughness, eta), 0.05f);
     f += l.glass * value * tint;
     pdf += l.p_glass * lobe_pdf;
   }
@@ -219,7 +238,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng,
   }
   if (!(lobe_p > 0.0f)) return s;
   float u_rest = glm::min(pick / lobe_p, 0.99999994f);
-  float eta = front_face ? m.ior : 1.0f / m.ior;
+  float eta = relative_eta(m, front_face);
   if (lobe == kDiffuse) {
     wi_l = sample_cosine_hemisphere(vec2(u.y, u.z));
     s.diffuse = true;

@@ -3,6 +3,7 @@
 // other half of multiple importance sampling).
 #pragma once
 #include "environment.h"
+#include "lamp_hits.h"
 #include "light.h"
 #include "rng.h"
 #include "traversal.h"
@@ -113,7 +114,7 @@ CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings&
   }
   if (!ok || !(ls.pdf > 0.0f)) return false;
   ls.pdf *= l.select_pdf;
-  ls.light_only = is_lamp(l.kind);
+  ls.light_only = is_lamp(l.kind) && !lamp_is_hittable(l);
   return true;
 }
 

@@ -21,6 +21,7 @@ constexpr uint32_t kLightKindCount = 8;
 enum LightFlags : uint32_t {
   kLightTwoSided = 1u << 0,     // triangles and shapes: emit on both sides
   kLightSoftFalloff = 1u << 1,  // point and spot: Blender's "soft falloff" (a disk facing the receiver)
+  kLightVisibleCamera = 1u << 2,  // lamps: camera rays see it (Blender's Ray Visibility > Camera)
 };
 
 constexpr uint32_t kNoLight = 0xffffffffu;
@@ -54,7 +55,7 @@ struct LightsView {
   uint32_t count;
   uint32_t environment;  // index of the world light, or kNoLight
   float power_scale;     // 1 / total power: the selection pdf of an emissive triangle from its power
-  uint32_t pad;
+  uint32_t lamp_count;   // the lamps come first in `lights`
 };
 
 // A light's contribution to one receiver point: direction and distance to the sampled point, radiance
@@ -64,10 +65,9 @@ struct LightSample {
   float distance;  // kInfinity for the sun and the world
   vec3 radiance;
   float pdf;
-  bool light_only;  // a lamp: no BSDF sample can find it (lamps are not in the BVH), so no MIS weight
+  bool light_only;  // a point or a sun without size: no BSDF sample can find it, so no MIS weight
 };
 
-// Lamps are reached by light sampling only; emissive surfaces and the world by BSDF samples too.
 CUDAPT_HD inline bool is_lamp(LightKind kind) { return uint32_t(kind) <= uint32_t(LightKind::kEllipse); }
 
 // The power that selects an emissive triangle: one formula for the host's table and the hit's MIS.

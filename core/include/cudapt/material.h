@@ -15,6 +15,7 @@ constexpr uint32_t kMaterialKindCount = 5;
 
 enum MaterialFlags : uint32_t {
   kMaterialOneSidedEmission = 1u << 0,  // emits only on the side the geometric normal faces
+  kMaterialSingleScatter = 1u << 1,     // GGX lobes without multiple-scattering compensation (Cycles' "GGX")
 };
 
 constexpr int32_t kNoTexture = -1;

@@ -110,6 +110,29 @@ CUDAPT_HD inline float ggx_average_albedo(float roughness) {
   return (1.0f - ty) * ggx_average_albedo_entry(y0) + ty * ggx_average_albedo_entry(y0 + 1);
 }
 
+// E(mu, roughness, eta) of the white single-scattering rough dielectric (reflection + transmission),
+// trilinear in the generated table (its mu and IOR axes are square-root spaced); eta = n_transmitted /
+// n_incident picks the side.
+CUDAPT_HD inline float ggx_glass_albedo(float mu, float roughness, float eta) {
+  int side = eta >= 1.0f ? 0 : 1;
+  float ior = side == 0 ? eta : 1.0f / eta;
+  float last = float(kGgxAlbedoSize - 1), last_ior = float(kGlassAlbedoIorSize - 1);
+  float x = glm::clamp(glm::sqrt(glm::max(mu, 0.0f)) * last, 0.0f, last);
+  float y = glm::clamp(roughness * last, 0.0f, last);
+  float z = glm::clamp(glm::sqrt((ior - 1.0f) / (ior + 1.0f) / kGlassAlbedoZMax) * last_ior, 0.0f, last_ior);
+  int x0 = glm::min(int(x), kGgxAlbedoSize - 2), y0 = glm::min(int(y), kGgxAlbedoSize - 2);
+  int z0 = glm::min(int(z), kGlassAlbedoIorSize - 2);
+  float tx = x - float(x0), ty = y - float(y0), tz = z - float(z0);
+  float result = 0.0f;
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy) {
+      float row = (1.0f - tx) * ggx_glass_albedo_entry(side, z0 + dz, y0 + dy, x0) +
+                  tx * ggx_glass_albedo_entry(side, z0 + dz, y0 + dy, x0 + 1);
+      result += (dz ? tz : 1.0f - tz) * (dy ? ty : 1.0f - ty) * row;
+    }
+  return result;
+}
+
 // f |cos_i| and pdf of the rough conductor with reflectance F (constant: the seed's mirror tint).
 CUDAPT_HD inline float rough_conductor_eval(vec3 wo, vec3 wi, float alpha, float& pdf) {
   pdf = 0.0f;

@@ -78,8 +78,29 @@ CUDAPT_HD inline bool mis_weighted(const PathState& s, const RenderSettings& set
   return settings.next_event_estimation && s.mis_pdf > 0.0f;
 }
 
+// Adds the lamps that the segment of s meets before t_end (its hit's t, or the ray's tmax after a miss),
+// MIS-weighted like any emitter a BSDF sample finds. Camera rays see only lamps visible to the camera.
+CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings& settings, PathState& s, float t_end) {
+  const LightsView& lights = scene.lights;
+  if (lights.lamp_count == 0) return;
+  float length = glm::length(s.ray.direction);
+  vec3 d = s.ray.direction / length;
+  float t_max = t_end < kInfinity ? t_end * length : kInfinity;
+  bool camera_ray = s.depth == 1, weighted = mis_weighted(s, settings);
+  for (uint32_t i = 0; i < lights.lamp_count; ++i) {
+    const Light& l = lights.lights[i];
+    if (camera_ray && !(l.flags & kLightVisibleCamera)) continue;
+    vec3 radiance;
+    float pdf;
+    if (!intersect_lamp(l, s.ray.origin, d, t_max, radiance, pdf)) continue;
+    float w = weighted ? power_heuristic(s.mis_pdf, pdf * l.select_pdf) : 1.0f;
+    s.radiance += s.throughput * radiance * w;
+  }
+}
+
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& settings, PathState& s) {
+  add_lamp_hits(scene, settings, s, s.ray.tmax);
   vec3 emitted = environment_radiance<F>(scene, s.ray.direction);
   if (max_component(emitted) <= 0.0f) return;
   float w = mis_weighted(s, settings)
@@ -118,6 +139,7 @@ template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& settings,
                                 PathState& s, const Hit& hit, ShadowRay& shadow) {
   shadow.contribution = vec3(0.0f);
+  add_lamp_hits(scene, settings, s, hit.t);
   SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
   const Material m = textured_material(scene, si);
   apply_normal_map(scene, m, si);

@@ -28,7 +28,7 @@ struct RenderSettings {
   float rr_survival = 0.95f;    // survival probability = min(rr_survival, max throughput)
   FresnelModel fresnel = FresnelModel::kExact;
   float sample_clamp = 0.0f;
-  bool multiscatter_ggx = true;  // add back the energy single-scattering GGX metal loses (off: single scattering)
+  bool multiscatter_ggx = true;  // add back the energy single-scattering GGX metal and glass lose (off: single scattering)
   bool next_event_estimation = true;  // sample a light at every non-delta vertex, MIS with the BSDF sample
   bool environment_sampling = true;   // world map sampled by luminance (off: uniform directions)  // largest component a sample may have (bounds fireflies, biased); 0 = off
   // Wavefront (CUDA) scheduling switches; the CPU's per-path loop has no use for them.
