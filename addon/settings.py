@@ -50,7 +50,8 @@ SETTINGS = [
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
     Setting("tile_size", int, "tile edge in pixels"),
     Setting("threads", int, "CPU worker threads (0: every core)"),
-    Setting("device", ("auto", "cpu", "cuda"), "backend: auto picks CUDA when a device exists"),
+    Setting("device", str, "backend: auto (CUDA when a device exists, else the CPU), cpu, cuda (every visible "
+            "device together) or cuda:0,2 (those devices)"),
 ]
 SETTINGS_BY_NAME = {s.name: s for s in SETTINGS}
 

@@ -4,10 +4,20 @@
 # Carry .deps (GLM headers, ../shared/tools/mitsuba_cornell.py) and .whl (cp312 wheels): made here by
 #   bash ../shared/tools/device_prep.sh --peer && cp ../shared/tools/mitsuba_cornell.py .deps/ &&
 #   pip download ... tinyobjloader==2.0.0rc13 (see bench/NOTES.md)
+# The tradeoff part needs matplotlib, Pillow and flip-evaluator instead of the peer's wheels: carry
+# .whl_trade (openexr, tinyobjloader and those), made by
+#   pip download --only-binary=:all: --python-version 3.12 --platform manylinux2014_x86_64 \
+#     --platform manylinux_2_28_x86_64 --no-deps -d .whl_trade matplotlib contourpy cycler fonttools \
+#     kiwisolver packaging pyparsing python-dateutil six pillow flip-evaluator && cp .whl/openexr* .whl/tiny* .whl_trade/
+# and the results come back under $OUT/results.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PYTHONUNBUFFERED=1
-python3 -m pip install -q --upgrade --no-index --no-deps --no-compile --no-cache-dir --target /tmp/site .whl/*.whl 2>&1 | grep -v WARNING || true
+for wheels in .whl .whl_trade; do
+  if [ -d "$wheels" ]; then
+    python3 -m pip install -q --upgrade --no-index --no-deps --no-compile --no-cache-dir --target /tmp/site $wheels/*.whl 2>&1 | grep -v WARNING || true
+  fi
+done
 export PYTHONPATH=/tmp/site CPATH=$PWD/.deps/include CMAKE_PREFIX_PATH=$PWD/.deps
 start=$(date +%s)
 python3 -m pip install -q --upgrade --no-build-isolation --no-deps --no-compile --target /tmp/site \
@@ -22,6 +32,7 @@ for part in "$@"; do
     bench-box) python3 bench/gpu_bench.py --only mitsuba_cornell.json ;;
     peer) python3 bench/gpu_bench.py --peer ;;
     traversal) python3 bench/traversal_bench.py ;;
+    tradeoff) python3 bench/tradeoff.py --device cuda --out "${OUT:-bench/results}/results" | tail -5 ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
 done

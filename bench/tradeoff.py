@@ -3,9 +3,11 @@ reference: RMSE, relMSE = mean((x - r)^2 / (r^2 + 0.01)), ꟻLIP (flip-evaluator
 efficiency = 1 / (relMSE x seconds). Writes bench/results/tradeoff_<device>.md, error-vs-time plots
 (tradeoff_<device>_<scene>.png) and a crop strip (reference / fast / slow).
 
-  python3 bench/tradeoff.py [--device cpu|cuda] [--quick] [--out DIR]
+  python3 bench/tradeoff.py [--device cpu|cuda] [--res N] [--quick] [--out DIR]
 
-References are rendered on demand with a different seed (cached under build/references/, outside git).
+References are rendered on demand with a different seed (cached under build/references/, outside git,
+with the settings and the cudapt version that made them). The GPU's default resolution is 512: at 128
+a pass is too small to fill the card and launch latency would be all that is timed.
 --quick (CI) uses tiny images and sample counts: it checks that the harness runs and writes its outputs;
 its timings mean nothing.
 """
@@ -18,6 +20,7 @@ import time
 
 import numpy as np
 
+import cudapt
 from cudapt import native, scene_json
 from cudapt.image_io import read_image, to_srgb8, write_exr
 
@@ -74,7 +77,8 @@ def reference(name, device, res, spp):
     folder = os.path.join(ROOT, "build", "references")
     os.makedirs(folder, exist_ok=True)
     stem = os.path.join(folder, f"{os.path.splitext(name)[0]}_{res}_{spp}")
-    meta = {"scene": name, "width": res, "height": res, "samples": spp, "seed": 987654321, "device": device}
+    meta = {"scene": name, "width": res, "height": res, "samples": spp, "seed": 987654321, "device": device,
+            "cudapt": cudapt.__version__}
     if os.path.exists(stem + ".exr") and os.path.exists(stem + ".json") and json.load(open(stem + ".json")) == meta:
         return read_image(stem + ".exr").astype(np.float64)
     image, _ = render(name, device, width=res, height=res, samples=spp, seed=meta["seed"])
@@ -124,10 +128,15 @@ def crop_strip(ref, fast, slow, path):
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--device", default="cpu", choices=("cpu", "cuda"))
+    ap.add_argument("--res", type=int, help="image side (default 128 on the CPU, 512 on CUDA)")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
     args = ap.parse_args(argv)
     res, ref_spp, ladder = (16, 64, (1, 4)) if args.quick else (128, 4096, (1, 4, 16, 64))
+    if args.res:
+        res = args.res
+    elif args.device == "cuda" and not args.quick:
+        res = 512
     switches = SWITCHES + (CUDA_SWITCHES if args.device == "cuda" else [])
     os.makedirs(args.out, exist_ok=True)
     rows = []

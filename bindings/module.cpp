@@ -11,6 +11,8 @@
 #include "cuda/cuda_backend.h"
 #include "cuda/cuda_device.h"
 #include "errors.h"
+#include "fake_device.h"
+#include "multi_backend.h"
 #include "renderer.h"
 #include "scene.h"
 
@@ -106,14 +108,40 @@ Sampler sampler_from(const std::string& s) {
   if (s == "sobol") return Sampler::kSobol;
   throw SceneError("settings: sampler must be 'independent' or 'sobol', got '" + s + "'");
 }
-const char* device_name(DeviceKind d) {
-  return d == DeviceKind::kCpu ? "cpu" : d == DeviceKind::kCuda ? "cuda" : "auto";
+// "auto", "cpu", "cuda" (every visible device) or "cuda:0,2" (those, in that order).
+std::string device_name(const RenderSettings& s) {
+  if (s.device == DeviceKind::kCpu) return "cpu";
+  if (s.device == DeviceKind::kAuto) return "auto";
+  std::string name = "cuda";
+  for (uint32_t i = 0; i < s.cuda_device_count; ++i) name += (i ? "," : ":") + std::to_string(s.cuda_devices[i]);
+  return name;
 }
-DeviceKind device_from(const std::string& s) {
-  if (s == "auto") return DeviceKind::kAuto;
-  if (s == "cpu") return DeviceKind::kCpu;
-  if (s == "cuda") return DeviceKind::kCuda;
-  throw SceneError("settings: device must be 'auto', 'cpu' or 'cuda', got '" + s + "'");
+void set_device(RenderSettings& s, const std::string& v) {
+  auto bad = [&] {
+    return SceneError("settings: device must be 'auto', 'cpu', 'cuda' or 'cuda:' with device numbers such as "
+                      "'cuda:0,2', got '" + v + "'");
+  };
+  s.cuda_device_count = 0;
+  if (v == "auto" || v == "cpu" || v == "cuda") {
+    s.device = v == "auto" ? DeviceKind::kAuto : v == "cpu" ? DeviceKind::kCpu : DeviceKind::kCuda;
+    return;
+  }
+  if (v.rfind("cuda:", 0) != 0) throw bad();
+  std::vector<int32_t> list;
+  size_t at = 5;
+  while (at <= v.size()) {
+    size_t comma = std::min(v.find(',', at), v.size());
+    std::string number = v.substr(at, comma - at);
+    if (number.empty() || number.size() > 3 || number.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    list.push_back(std::stoi(number));
+    at = comma + 1;
+  }
+  if (list.size() > RenderSettings::kMaxDevices)
+    throw SceneError("settings: device lists at most " + std::to_string(RenderSettings::kMaxDevices) +
+                     " CUDA devices, got '" + v + "'");
+  s.device = DeviceKind::kCuda;
+  s.cuda_device_count = uint32_t(list.size());
+  std::copy(list.begin(), list.end(), s.cuda_devices);
 }
 
 Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
@@ -305,8 +333,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("progressive", &RenderSettings::progressive)
       .def_readwrite("tile_size", &RenderSettings::tile_size)
       .def_readwrite("threads", &RenderSettings::threads)
-      .def_property("device", [](const RenderSettings& s) { return device_name(s.device); },
-                    [](RenderSettings& s, const std::string& v) { s.device = device_from(v); })
+      .def_property("device", &device_name, &set_device)
       .def("validate", &validate_settings);
 
   py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")
@@ -570,6 +597,7 @@ PYBIND11_MODULE(_core, m) {
         py::dict stages;
         for (int k = 0; k < kStageCount; ++k) stages[kStageNames[k]] = s.stage_seconds[k];
         d["stage_seconds"] = stages;
+        d["device_samples"] = s.device_samples;
         d["finished"] = s.finished;
         d["cancelled"] = s.cancelled;
         return d;
@@ -650,6 +678,23 @@ PYBIND11_MODULE(_core, m) {
     return py::make_tuple(values, pdfs);
   }, py::arg("material"), py::arg("wo"), py::arg("wi"), py::arg("front_face") = true, py::arg("fresnel") = "exact",
      py::arg("multiscatter") = true, "f |cos(wi)| of the non-delta lobes and the pdf of sampling wi.");
+  // The multi-device split on stand-in devices (one CPU thread each, slowed down by the given factors).
+  probes.def("render_on_fake_devices", [](std::shared_ptr<Scene> scene, const RenderSettings& settings,
+                                          std::vector<double> slowdowns) {
+    std::vector<std::unique_ptr<Backend>> devices;
+    for (size_t i = 0; i < slowdowns.size(); ++i) devices.push_back(std::make_unique<FakeDevice>(int(i), slowdowns[i]));
+    Renderer r;
+    {
+      py::gil_scoped_release release;
+      r.start(scene, settings, std::make_unique<MultiBackend>(std::move(devices)));
+      r.wait();
+    }
+    std::vector<float> rgba = r.image();
+    py::array_t<float> image({py::ssize_t(settings.height), py::ssize_t(settings.width), py::ssize_t(4)});
+    std::copy(rgba.begin(), rgba.end(), image.mutable_data());
+    RenderStatistics s = r.statistics();
+    return py::make_tuple(image, s.device, s.device_samples);
+  }, py::arg("scene"), py::arg("settings"), py::arg("slowdowns"));
   probes.def("camera_rays", [](std::shared_ptr<Scene> scene, const RenderSettings& settings, uint32_t x,
                                uint32_t y, uint32_t samples) {
     const SceneView& view = scene->prepare();

@@ -20,8 +20,11 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
     device: bpy.props.EnumProperty(
         name="Device", items=[("AUTO", "Auto", "CUDA when a device exists, else the CPU"),
                               ("CPU", "CPU", "Every core of this machine"),
-                              ("CUDA", "CUDA", "The first NVIDIA GPU")],
+                              ("CUDA", "CUDA", "Every NVIDIA GPU together, or those listed below")],
         default="AUTO", description="Which backend renders")
+    cuda_devices: bpy.props.StringProperty(
+        name="CUDA Devices", default="",
+        description="Device numbers to render on together, such as 0,2 (empty: every visible GPU)")
     samples: bpy.props.IntProperty(name="Samples", default=64, min=1, soft_max=4096,
                                    description="Samples per pixel for final renders: more is less noise, linearly slower")
     viewport_samples: bpy.props.IntProperty(name="Viewport Samples", default=32, min=1, soft_max=1024,
@@ -87,6 +90,8 @@ def settings_values(scene, preview: bool = False) -> dict:
     for kind in ("diffuse", "glossy", "transmission"):
         values[f"max_{kind}_bounces"] = bounce_limit(scene, f"{kind}_bounces")
     values["device"] = props.device.lower()
+    if props.device == "CUDA" and props.cuda_devices.strip():
+        values["device"] = "cuda:" + props.cuda_devices.replace(" ", "")
     return values
 
 

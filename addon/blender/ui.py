@@ -22,7 +22,13 @@ class CUDAPT_PT_render(bpy.types.Panel):
         layout.prop(props, "device")
         devices = _core.cuda_devices()
         if props.device != "CPU":
-            layout.label(text=devices[0]["name"] if devices else "No CUDA device: the CPU renders")
+            if devices:
+                if props.device == "CUDA":
+                    layout.prop(props, "cuda_devices")
+                for d in devices:
+                    layout.label(text=f"cuda:{d['index']}: {d['name']}")
+            else:
+                layout.label(text="No CUDA device: the CPU renders")
         col = layout.column(align=True)
         col.prop(props, "samples")
         col.prop(props, "viewport_samples")

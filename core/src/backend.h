@@ -37,6 +37,8 @@ class Backend {
   virtual void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
                       const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
                       BackendCounters& counters, const std::function<void(size_t)>& tile_done) = 0;
+  // Pixel samples each device has finished, for a backend over several devices (empty: one device).
+  virtual std::vector<uint64_t> samples_per_device() const { return {}; }
 };
 
 }  // namespace cudapt

@@ -1,5 +1,7 @@
 #include "film.h"
 
+#include <algorithm>
+
 namespace cudapt {
 
 Film::Film(uint32_t width, uint32_t height)
@@ -8,6 +10,26 @@ Film::Film(uint32_t width, uint32_t height)
 void Film::load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped) {
   sum_ = sums;
   count_ = counts;
+  dropped_ = dropped;
+}
+
+void Film::copy(const Film& from, const TileRect& rect) {
+  for (uint32_t j = 0; j < rect.h; ++j) {
+    size_t p = size_t(rect.y + j) * width_ + rect.x;
+    std::copy_n(from.sum_.begin() + 3 * p, 3 * size_t(rect.w), sum_.begin() + 3 * p);
+    std::copy_n(from.count_.begin() + p, rect.w, count_.begin() + p);
+  }
+}
+
+void Film::sum_of(const std::vector<const Film*>& parts) {
+  std::fill(sum_.begin(), sum_.end(), 0.0);
+  std::fill(count_.begin(), count_.end(), 0u);
+  uint64_t dropped = 0;
+  for (const Film* part : parts) {
+    for (size_t i = 0; i < sum_.size(); ++i) sum_[i] += part->sum_[i];
+    for (size_t i = 0; i < count_.size(); ++i) count_[i] += part->count_[i];
+    dropped += part->dropped();
+  }
   dropped_ = dropped;
 }
 

@@ -35,6 +35,11 @@ class Film {
 
   // Replaces the whole film (a device backend's copy of its own accumulation).
   void load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped);
+  // Copies rect from another film of the same size (a tile one device rendered alone).
+  void copy(const Film& from, const TileRect& rect);
+  // Replaces the whole film by the sum of parts (per pixel: sums and sample counts add, so every device's
+  // samples count in proportion to how many it took).
+  void sum_of(const std::vector<const Film*>& parts);
 
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }

@@ -6,6 +6,7 @@
 #include "cpu/cpu_backend.h"
 #include "cuda/cuda_backend.h"
 #include "cuda/cuda_device.h"
+#include "multi_backend.h"
 #include "errors.h"
 
 namespace cudapt {
@@ -41,6 +42,8 @@ void validate_settings(const RenderSettings& s) {
     throw SceneError("settings: sample_clamp must be >= 0 (0 = off), got " + std::to_string(s.sample_clamp));
   if (!(s.compaction_threshold >= 0.0f && s.compaction_threshold <= 1.0f))
     throw SceneError("settings: compaction_threshold must be in [0, 1], got " + std::to_string(s.compaction_threshold));
+  if (s.cuda_device_count > RenderSettings::kMaxDevices)
+    throw SceneError("settings: at most " + std::to_string(RenderSettings::kMaxDevices) + " CUDA devices");
   if (!(s.rr_survival > 0.0f && s.rr_survival <= 1.0f))
     throw SceneError("settings: rr_survival must be in (0, 1], got " + std::to_string(s.rr_survival));
 }
@@ -49,7 +52,20 @@ std::unique_ptr<Backend> make_backend(const RenderSettings& settings, std::strin
   message.clear();
   if (settings.device != DeviceKind::kCpu) {
     std::string why;
-    if (cuda_available(why)) return make_cuda_backend(0);
+    if (cuda_available(why)) {
+      int visible = int(cuda_devices().size());
+      std::vector<int> chosen(settings.cuda_devices, settings.cuda_devices + settings.cuda_device_count);
+      if (chosen.empty())
+        for (int d = 0; d < visible; ++d) chosen.push_back(d);
+      for (int d : chosen)
+        if (d < 0 || d >= visible)
+          throw DeviceError("device cuda:" + std::to_string(d) + ": no such device (" + std::to_string(visible) +
+                            " visible: cuda:0 to cuda:" + std::to_string(visible - 1) + ")");
+      if (chosen.size() == 1) return make_cuda_backend(chosen[0]);
+      std::vector<std::unique_ptr<Backend>> devices;
+      for (int d : chosen) devices.push_back(make_cuda_backend(d));
+      return std::make_unique<MultiBackend>(std::move(devices));
+    }
     if (settings.device == DeviceKind::kCuda) throw DeviceError("device cuda: " + why);
     message = "device auto: no CUDA device (" + why + "); using the CPU";
   }
@@ -71,6 +87,10 @@ void Renderer::finish_thread() {
 }
 
 void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& settings) {
+  start(std::move(scene), settings, nullptr);
+}
+
+void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& settings, std::unique_ptr<Backend> backend) {
   if (running()) throw SceneError("renderer: a render is already running; cancel() or wait() first");
   finish_thread();
   validate_settings(settings);
@@ -79,7 +99,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   const SceneView& view = scene->prepare();
   double prepare_seconds = seconds_since(prepare_start);
   std::string message;
-  std::unique_ptr<Backend> backend = make_backend(settings, message);
+  if (!backend) backend = make_backend(settings, message);
   auto upload_start = std::chrono::steady_clock::now();
   backend->upload(*scene, view);
   double upload_seconds = seconds_since(upload_start);
@@ -201,6 +221,7 @@ RenderStatistics Renderer::statistics() const {
   s.segments = counters_.segments.load();
   for (int k = 0; k < kStageCount; ++k) s.stage_seconds[k] = double(counters_.stage_ns[k].load()) * 1e-9;
   s.dropped_samples = film_ ? film_->dropped() : 0;
+  if (backend_) s.device_samples = backend_->samples_per_device();
   s.elapsed = done_ ? s.seconds_render : seconds_since(start_time_);
   return s;
 }

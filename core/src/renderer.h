@@ -38,6 +38,7 @@ struct RenderStatistics {
   double stage_seconds[kStageCount] = {};  // device backends only
   bool finished = false;
   bool cancelled = false;
+  std::vector<uint64_t> device_samples;  // per device when several render together
 };
 
 // Returns the backend for settings.device; `message` tells of a fallback (auto without CUDA).
@@ -52,6 +53,8 @@ class Renderer {
 
   // Validates the settings, prepares the scene and starts rendering on a native thread.
   void start(std::shared_ptr<Scene> scene, const RenderSettings& settings);
+  // The same on a given backend (tests: fake devices).
+  void start(std::shared_ptr<Scene> scene, const RenderSettings& settings, std::unique_ptr<Backend> backend);
   // Waits up to timeout_s for at least one update (or the end) and returns all queued updates.
   std::vector<TileUpdate> poll(double timeout_s);
   void cancel();

@@ -177,6 +177,17 @@ def test_empty_scene_renders_the_world(tmp_path):
     np.testing.assert_allclose(image.mean(axis=(0, 1)), (0.25, 0.5, 0.75), rtol=1e-4)
 
 
+def test_cuda_device_list_reaches_the_settings():
+    from cudapt.blender.properties import settings_values
+    scene = blender_scenes.world_lit()
+    scene.cudapt.device, scene.cudapt.cuda_devices = "CUDA", "0, 2"
+    assert settings_values(scene)["device"] == "cuda:0,2"
+    scene.cudapt.cuda_devices = ""
+    assert settings_values(scene)["device"] == "cuda"
+    scene.cudapt.device, scene.cudapt.cuda_devices = "AUTO", "1"
+    assert settings_values(scene)["device"] == "auto"  # a list applies to CUDA only: auto may fall back
+
+
 def test_max_bounces_follows_cycles_until_set():
     from cudapt.blender import properties
     scene = bpy.context.scene

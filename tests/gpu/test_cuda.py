@@ -107,6 +107,21 @@ def test_cuda_agrees_with_cpu_on_textures():
     np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
 
 
+@pytest.mark.parametrize("progressive", [False, True])
+def test_one_card_named_twice_renders_the_one_device_image(progressive):
+    # Two backends, two copies of the scene, one card: the multi-device split and film combination on
+    # real CUDA backends (a several-GPU machine runs the same code with different cards).
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    kw = dict(width=64, height=64, samples=64, seed=2, progressive=progressive, tile_size=16)
+    one, _ = render(desc, "cuda:0", **kw)
+    two, stats = render(desc, "cuda:0,0", **kw)
+    assert stats["device"].count("cuda:0") == 2 and "+" in stats["device"]
+    assert sum(stats["device_samples"]) == 64 * 64 * 64 and min(stats["device_samples"]) > 0
+    np.testing.assert_allclose(two, one, rtol=1e-5, atol=1e-6)
+    with pytest.raises(cudapt.DeviceError, match="no such device"):
+        render(desc, "cuda:7", **kw)
+
+
 def test_stage_times_are_reported():
     desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
     _, stats = render(desc, "cuda", width=64, height=64, samples=8, sort_by_material=True, compaction_threshold=1.0)

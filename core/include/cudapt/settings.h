@@ -42,6 +42,11 @@ struct RenderSettings {
   uint32_t tile_size = 64;
   uint32_t threads = 0;  // CPU worker threads, 0 = every core
   DeviceKind device = DeviceKind::kAuto;
+  // CUDA devices to render on together ("cuda:0,2"); 0 = every visible one. A device may be named twice
+  // (two scene copies on one card: how one GPU tests the split).
+  static constexpr uint32_t kMaxDevices = 16;
+  uint32_t cuda_device_count = 0;
+  int32_t cuda_devices[kMaxDevices] = {};
 };
 
 }  // namespace cudapt
