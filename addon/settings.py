@@ -25,8 +25,9 @@ SETTINGS = [
     Setting("max_diffuse_bounces", int, "diffuse bounces as Cycles counts them (Blender: scene.cycles' value)"),
     Setting("max_glossy_bounces", int, "mirror and glass reflections as Cycles counts them"),
     Setting("max_transmission_bounces", int, "refractions as Cycles counts them"),
-    Setting("sampler", ("independent", "sobol"), "random numbers: independent hashes, or Owen-scrambled Sobol "
-            "points (Cycles' Sobol-Burley; less noise at low sample counts)"),
+    Setting("sampler", ("independent", "sobol", "cis565", "cis565_fasthash"), "random numbers: independent "
+            "hashes, Owen-scrambled Sobol points (Cycles' Sobol-Burley; less noise at low sample counts), or the "
+            "CIS 565 seed's LCG seeded by utilhash or by a hash of a packed sum (kept to be measured)"),
     Setting("seed", int, "seed of the hashed random numbers"),
     Setting("width", int, "image width in pixels"),
     Setting("height", int, "image height in pixels"),

@@ -32,6 +32,8 @@ SWITCHES = [
     ("no NEE", {"next_event_estimation": False}),
     ("uniform world", {"environment_sampling": False}),
     ("sobol sampler", {"sampler": "sobol"}),
+    ("CIS 565 LCG", {"sampler": "cis565"}),
+    ("CIS 565 packed hash", {"sampler": "cis565_fasthash"}),
     ("depth 3", {"max_depth": 3}),
     ("no roulette", {"russian_roulette": False}),
     ("roulette from 2", {"rr_start_depth": 2}),

@@ -102,11 +102,20 @@ FresnelModel fresnel_from(const std::string& s) {
   if (s == "schlick") return FresnelModel::kSchlick;
   throw SceneError("settings: fresnel must be 'exact' or 'schlick', got '" + s + "'");
 }
-const char* sampler_name(Sampler s) { return s == Sampler::kSobol ? "sobol" : "independent"; }
+const char* sampler_name(Sampler s) {
+  switch (s) {
+    case Sampler::kSobol: return "sobol";
+    case Sampler::kCis565: return "cis565";
+    case Sampler::kCis565FastHash: return "cis565_fasthash";
+    default: return "independent";
+  }
+}
 Sampler sampler_from(const std::string& s) {
   if (s == "independent") return Sampler::kIndependent;
   if (s == "sobol") return Sampler::kSobol;
-  throw SceneError("settings: sampler must be 'independent' or 'sobol', got '" + s + "'");
+  if (s == "cis565") return Sampler::kCis565;
+  if (s == "cis565_fasthash") return Sampler::kCis565FastHash;
+  throw SceneError("settings: sampler must be 'independent', 'sobol', 'cis565' or 'cis565_fasthash', got '" + s + "'");
 }
 // "auto", "cpu", "cuda" (every visible device) or "cuda:0,2" (those, in that order).
 std::string device_name(const RenderSettings& s) {
@@ -712,8 +721,8 @@ PYBIND11_MODULE(_core, m) {
     return out;
   }, "World-space (origin, direction) of camera rays through pixel (x, y) for samples 0..n-1.");
   probes.def("rng_uniform", [](uint32_t x, uint32_t y, uint32_t sample, uint32_t seed, uint32_t bounce,
-                               uint32_t dim, const std::string& sampler) {
-    return PathRng::make(x, y, sample, seed, sampler_from(sampler)).uniform(bounce, dim);
+                               uint32_t dim, const std::string& sampler, uint32_t width) {
+    return PathRng::make(x, y, sample, seed, sampler_from(sampler), width).uniform(bounce, dim);
   }, py::arg("x"), py::arg("y"), py::arg("sample"), py::arg("seed"), py::arg("bounce"), py::arg("dim"),
-     py::arg("sampler") = "independent");
+     py::arg("sampler") = "independent", py::arg("width") = 0);
 }

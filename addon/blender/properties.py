@@ -55,7 +55,11 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
                                          description=SETTINGS_BY_NAME["rr_survival"].help)
     sampler: bpy.props.EnumProperty(name="Sampler", items=[("independent", "Independent", "Hashed random numbers"),
                                                            ("sobol", "Sobol-Burley", "Owen-scrambled Sobol points: "
-                                                            "less noise at low sample counts")],
+                                                            "less noise at low sample counts"),
+                                                           ("cis565", "CIS 565 LCG", "The seed's LCG seeded by utilhash"),
+                                                           ("cis565_fasthash", "CIS 565 LCG, packed hash",
+                                                            "The seed's LCG seeded by a hash of index + (iter << 16) + "
+                                                            "(depth << 8)")],
                                     default="independent")
     fresnel: bpy.props.EnumProperty(name="Fresnel", items=[("exact", "Exact", "The dielectric Fresnel equations"),
                                                            ("schlick", "Schlick", "Schlick's approximation: a "

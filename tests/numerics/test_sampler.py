@@ -45,3 +45,39 @@ def test_sobol_points_are_stratified_per_pixel():
     cells = {(int(x * 4), int(y * 4)) for x, y in pts}
     assert len(cells) == 16
     assert np.all((pts >= 0) & (pts < 1))
+
+
+def utilhash(a):
+    """The CIS 565 seed's integer hash, written out again here to check the core's."""
+    m = 0xFFFFFFFF
+    for add, shift, left, xor_first in ((0x7ED55D16, 12, True, False), (0xC761C23C, 19, False, True),
+                                        (0x165667B1, 5, True, False), (0xD3A2646C, 9, True, None),
+                                        (0xFD7046C5, 3, True, False), (0xB55A4F09, 16, False, True)):
+        shifted = (a << shift) & m if left else a >> shift
+        if xor_first is None:  # (a + c) ^ (a << s)
+            a = ((a + add) & m) ^ shifted
+        elif xor_first:        # (a ^ c) ^ (a >> s)
+            a = (a ^ add) ^ shifted
+        else:                  # (a + c) + (a << s)
+            a = (a + add + shifted) & m
+    return a
+
+
+def test_cis565_seeding_is_the_seeds_formula():
+    # thrust::default_random_engine (minstd_rand, 48271 x mod 2^31 - 1) seeded with
+    # utilhash((1 << 31) | (depth << 22) | iter) ^ utilhash(index); each dimension is the next draw.
+    width, x, y, iteration, depth = 16, 5, 3, 7, 2
+    seed = utilhash((1 << 31) | (depth << 22) | iteration) ^ utilhash(y * width + x)
+    state = seed % 2147483647 or 1
+    for dim in range(4):
+        state = state * 48271 % 2147483647
+        got = probes.rng_uniform(x, y, iteration, 0, depth, dim, "cis565", width)
+        assert got == pytest.approx((state - 1) / 2147483646, abs=1e-7)
+
+
+@pytest.mark.parametrize("sampler", ["cis565", "cis565_fasthash"])
+def test_cis565_samplers_are_unbiased_and_deterministic(sampler):
+    image, expected = disk_lit(sampler, 16)
+    assert image.mean() == pytest.approx(expected, rel=0.02)
+    again, _ = disk_lit(sampler, 16)
+    assert np.array_equal(image, again)

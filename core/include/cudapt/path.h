@@ -37,7 +37,7 @@ template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettings& settings,
                                       uint32_t x, uint32_t y, uint32_t sample) {
   PathState s;
-  s.rng = PathRng::make(x, y, sample, settings.seed, settings.sampler);
+  s.rng = PathRng::make(x, y, sample, settings.seed, settings.sampler, settings.width);
   s.ray = generate_camera_ray<F>(scene.camera, settings, x, y, s.rng);
   s.throughput = vec3(1.0f);
   s.radiance = vec3(0.0f);

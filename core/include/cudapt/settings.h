@@ -7,7 +7,9 @@ namespace cudapt {
 
 enum class FresnelModel : uint32_t { kExact = 0, kSchlick = 1 };
 enum class DeviceKind : uint32_t { kAuto = 0, kCpu = 1, kCuda = 2 };
-enum class Sampler : uint32_t { kIndependent = 0, kSobol = 1 };
+// kCis565 and kCis565FastHash: the seed's two ways of seeding a minstd LCG per path vertex, kept to be
+// measured against (rng.h).
+enum class Sampler : uint32_t { kIndependent = 0, kSobol = 1, kCis565 = 2, kCis565FastHash = 3 };
 
 struct RenderSettings {
   uint32_t width = 512;
@@ -20,7 +22,7 @@ struct RenderSettings {
   uint32_t max_glossy_bounces = 1024;       // mirror reflection and glass reflection
   uint32_t max_transmission_bounces = 1024; // refraction through glass
   uint32_t seed = 0;
-  Sampler sampler = Sampler::kIndependent;  // independent hashed numbers, or Owen-scrambled Sobol
+  Sampler sampler = Sampler::kIndependent;  // independent hashed numbers, Owen-scrambled Sobol, or the seed's
   bool anti_aliasing = true;  // jitter inside the pixel; off = through the pixel centre
   bool depth_of_field = true; // use the camera's lens radius; off = pinhole
   bool russian_roulette = true;
