@@ -33,6 +33,12 @@ for part in "$@"; do
     peer) python3 bench/gpu_bench.py --peer ;;
     traversal) python3 bench/traversal_bench.py ;;
     tradeoff) python3 bench/tradeoff.py --device cuda --out "${OUT:-bench/results}/results" | tail -5 ;;
+    sanitizer)
+      sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-sanitizer)
+      for tool in memcheck racecheck; do
+        "$sanitizer" --tool "$tool" --error-exitcode 3 python3 bench/gpu_sanitize.py 2>&1 | tail -4
+        echo "compute-sanitizer $tool: exit ${PIPESTATUS[0]}"
+      done ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
 done

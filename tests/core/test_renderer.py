@@ -70,6 +70,34 @@ def test_cancel_is_prompt_and_renderer_reusable(cornell_scene):
     assert r.statistics()["finished"]
 
 
+def resident_bytes():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_cancelled_at_random_moments_100_times(cornell_scene):
+    # Cancels land anywhere: before the first pass, inside a pass or a tile, after the end. The
+    # renderer stays usable, gives the same image afterwards, and keeps no memory.
+    settings = make_settings(width=64, height=64, samples=4, device="cpu", seed=1)
+    fresh = native.render(cornell_scene, settings)[0]
+    rng = np.random.default_rng(11)
+    r = _core.Renderer()
+    before = resident_bytes()
+    for k in range(100):
+        r.start(cornell_scene, make_settings(width=64, height=64, samples=200, device="cpu",
+                                             progressive=bool(k % 2), tile_size=16))
+        time.sleep(float(rng.uniform(0, 0.02)))
+        r.cancel()
+        r.wait()
+        s = r.statistics()
+        assert s["cancelled"] or s["finished"]
+        assert np.all(np.isfinite(r.image()))
+    assert resident_bytes() - before < 32 * 2**20
+    r.start(cornell_scene, settings)
+    r.wait()
+    np.testing.assert_array_equal(r.image(), fresh)
+
+
 def test_scene_cannot_change_while_rendering(cornell_scene):
     r = _core.Renderer()
     r.start(cornell_scene, make_settings(width=200, height=200, samples=10000, device="cpu"))

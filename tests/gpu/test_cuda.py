@@ -191,3 +191,28 @@ def test_cancel_frees_and_renderer_stays_usable():
     r.start(scene, native.settings_for(desc, device="cuda", width=16, height=16, samples=4))
     r.wait()
     assert r.statistics()["finished"]
+
+
+def test_cancelled_at_random_moments_100_times():
+    import time
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    scene = native.build(desc)
+    settings = native.settings_for(desc, device="cuda", width=64, height=64, samples=4, seed=1)
+    fresh, _ = native.render(scene, settings)
+    free = lambda: _core.cuda_devices()[0]["free_memory"]
+    before = free()
+    rng = np.random.default_rng(12)
+    r = _core.Renderer()
+    for k in range(100):
+        r.start(scene, native.settings_for(desc, device="cuda", width=256, height=256, samples=2000,
+                                           progressive=bool(k % 2)))
+        time.sleep(float(rng.uniform(0, 0.05)))
+        r.cancel()
+        r.wait()
+        assert r.statistics()["cancelled"] or r.statistics()["finished"]
+    r.start(scene, settings)
+    r.wait()
+    np.testing.assert_array_equal(r.image(), fresh)
+    del r
+    assert before - free() < 16 * 2**20
+
