@@ -69,10 +69,20 @@ CUDAPT_HD inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
   return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
 }
 
+CUDAPT_HD inline uint32_t lowest_set_bit(uint32_t v) {
+#if defined(__CUDA_ARCH__)
+  return uint32_t(__ffs(v) - 1);
+#else
+  return uint32_t(__builtin_ctz(v));
+#endif
+}
+
+// The shuffled index is a random 32-bit word: visit only its set bits (about 16), and use that Sobol's
+// first dimension is van der Corput's radical inverse, the bits reversed.
 CUDAPT_HD inline uint32_t sobol(uint32_t index, uint32_t dimension) {
+  if (dimension == 0) return reverse_bits(index);
   uint32_t x = 0;
-  for (uint32_t bit = 0; index != 0; ++bit, index >>= 1)
-    if (index & 1u) x ^= sobol_direction(dimension, bit);
+  for (; index != 0; index &= index - 1) x ^= sobol_direction(dimension, lowest_set_bit(index));
   return x;
 }
 
