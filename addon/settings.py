@@ -49,6 +49,8 @@ SETTINGS = [
     Setting("sort_window", int, "CUDA: sort within windows of this many paths (Cycles: 65536; 0: whole batch)"),
     Setting("kernel_specialization", bool, "CUDA: kernels compiled for the scene's features only (off: generic)"),
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
+    Setting("render_passes", bool, "also render Depth, Normal and the Denoising Albedo / Normal passes "
+            "(Blender's compositor Denoise node takes them)"),
     Setting("tile_size", int, "tile edge in pixels"),
     Setting("threads", int, "CPU worker threads (0: every core)"),
     Setting("device", str, "backend: auto (CUDA when a device exists, else the CPU), cpu, cuda (every visible "

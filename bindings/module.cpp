@@ -340,6 +340,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("sort_window", &RenderSettings::sort_window)
       .def_readwrite("kernel_specialization", &RenderSettings::kernel_specialization)
       .def_readwrite("progressive", &RenderSettings::progressive)
+      .def_readwrite("render_passes", &RenderSettings::render_passes)
       .def_readwrite("tile_size", &RenderSettings::tile_size)
       .def_readwrite("threads", &RenderSettings::threads)
       .def_property("device", &device_name, &set_device)
@@ -584,6 +585,26 @@ PYBIND11_MODULE(_core, m) {
         if (img.empty()) return rgba_array({}, 0, 0);
         return rgba_array(std::move(img), s.width, s.height);
       })
+      .def("passes", [](const Renderer& r) {
+        // Cycles' pass names -> float32 (height, width, channels), row 0 at the top; empty without passes.
+        std::vector<float> all = r.passes();
+        const RenderSettings& s = r.settings();
+        py::dict out;
+        if (all.empty()) return out;
+        const std::pair<const char*, int> layout[] = {{"Depth", 1}, {"Normal", 3}, {"Denoising Albedo", 3},
+                                                      {"Denoising Normal", 3}};
+        int offset = 0;
+        for (const auto& [name, channels] : layout) {
+          py::array_t<float> a({py::ssize_t(s.height), py::ssize_t(s.width), py::ssize_t(channels)});
+          float* dst = a.mutable_data();
+          for (size_t p = 0; p < size_t(s.width) * s.height; ++p)
+            for (int c = 0; c < channels; ++c) dst[p * channels + c] = all[p * kPassFloats + offset + c];
+          out[name] = a;
+          offset += channels;
+        }
+        return out;
+      }, "The render passes beside Combined (Depth, Normal, Denoising Albedo, Denoising Normal), when "
+         "settings.render_passes.")
       .def("statistics", [](const Renderer& r) {
         RenderStatistics s = r.statistics();
         py::dict d;

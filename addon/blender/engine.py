@@ -34,6 +34,19 @@ def border_rect(scene, width, height):
     return (x0, y0, x1 - x0, y1 - y0), (x0 / width, x1 / width, y0 / height, y1 / height)
 
 
+# Cycles' passes cudapt renders beside Combined: name, channels, channel ids, type, the view-layer flag.
+PASSES = [("Depth", 1, "Z", "VALUE", "use_pass_z"), ("Normal", 3, "XYZ", "VECTOR", "use_pass_normal"),
+          ("Denoising Albedo", 3, "RGB", "COLOR", "denoising"), ("Denoising Normal", 3, "XYZ", "VECTOR", "denoising")]
+
+
+def wanted_passes(view_layer) -> list:
+    """The PASSES the view layer asks for (Denoising Data through Cycles' own view-layer flag)."""
+    cycles = getattr(view_layer, "cycles", None)
+    flags = {"use_pass_z": view_layer.use_pass_z, "use_pass_normal": view_layer.use_pass_normal,
+             "denoising": bool(getattr(cycles, "denoising_store_passes", False))}
+    return [p for p in PASSES if flags[p[4]]]
+
+
 def to_blender_rows(rgba: np.ndarray) -> np.ndarray:
     """Our row 0 is the top; the render result's is the bottom. One flat float32 array for foreach_set."""
     return np.ascontiguousarray(rgba[::-1], dtype=np.float32).ravel()
@@ -75,6 +88,11 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
         if not viewport.done:
             self.tag_redraw()
 
+    def update_render_passes(self, scene=None, renderlayer=None):
+        self.register_pass(scene, renderlayer, "Combined", 4, "RGBA", "COLOR")
+        for name, channels, ids, kind, _ in wanted_passes(renderlayer):
+            self.register_pass(scene, renderlayer, name, channels, ids, kind)
+
     def render(self, depsgraph):
         scene = depsgraph.scene
         width, height = render_size(scene)
@@ -87,12 +105,25 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
             if self.is_preview:
                 values["samples"] = min(values["samples"], PREVIEW_SAMPLES)
                 values["progressive"] = True
+            passes = [] if self.is_preview else wanted_passes(depsgraph.view_layer)
+            values["render_passes"] = bool(passes)
             settings = make_settings(values, width=w, height=h)
             native_scene = native.build(exported.description)
         except Exception as e:  # never take Blender down: report and give an empty result
             self.report({"ERROR"}, f"cudapt: {e}")
             return
+        # update_render_passes tells the compositor; the render result gets its passes from add_pass.
+        for name, channels, ids, _, _ in passes:
+            self.add_pass(name, channels, ids, layer=depsgraph.view_layer.name)
         self._run(native_scene, settings)
+
+    @staticmethod
+    def _write_passes(result, renderer):
+        """The finished render's passes into result (a whole-frame result)."""
+        for name, array in renderer.passes().items():
+            target = result.layers[0].passes.get(name)
+            if target is not None:
+                target.rect.foreach_set(to_blender_rows(array))
 
     def _run(self, native_scene, settings):
         renderer = _core.Renderer()
@@ -130,6 +161,11 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
                 if not renderer.running and not updates:
                     break
             renderer.wait()
+            if settings.render_passes and renderer.statistics()["finished"]:
+                if full is None:  # tiles were ended one by one: the passes go in one more whole-frame result
+                    full = self.begin_result(0, 0, w, h)
+                    full.layers[0].passes["Combined"].rect.foreach_set(to_blender_rows(renderer.image()))
+                self._write_passes(full, renderer)
         except Exception as e:
             renderer.cancel()
             self.report({"ERROR"}, f"cudapt: {e}")

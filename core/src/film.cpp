@@ -4,13 +4,26 @@
 
 namespace cudapt {
 
-Film::Film(uint32_t width, uint32_t height)
-    : width_(width), height_(height), sum_(size_t(width) * height * 3, 0.0), count_(size_t(width) * height, 0) {}
+Film::Film(uint32_t width, uint32_t height, bool passes)
+    : width_(width), height_(height), sum_(size_t(width) * height * 3, 0.0), count_(size_t(width) * height, 0),
+      pass_sum_(passes ? size_t(width) * height * kPassFloats : 0, 0.0) {}
 
-void Film::load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped) {
+void Film::load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped,
+                const std::vector<double>& pass_sums) {
   sum_ = sums;
   count_ = counts;
   dropped_ = dropped;
+  if (!pass_sums.empty()) pass_sum_ = pass_sums;
+}
+
+void Film::read_passes(const TileRect& rect, float* out) const {
+  for (uint32_t j = 0; j < rect.h; ++j)
+    for (uint32_t i = 0; i < rect.w; ++i) {
+      size_t p = size_t(rect.y + j) * width_ + rect.x + i;
+      double inv = count_[p] ? 1.0 / count_[p] : 0.0;
+      float* o = out + kPassFloats * (size_t(j) * rect.w + i);
+      for (uint32_t k = 0; k < kPassFloats; ++k) o[k] = pass_sum_.empty() ? 0.0f : float(pass_sum_[kPassFloats * p + k] * inv);
+    }
 }
 
 void Film::copy(const Film& from, const TileRect& rect) {
@@ -18,16 +31,21 @@ void Film::copy(const Film& from, const TileRect& rect) {
     size_t p = size_t(rect.y + j) * width_ + rect.x;
     std::copy_n(from.sum_.begin() + 3 * p, 3 * size_t(rect.w), sum_.begin() + 3 * p);
     std::copy_n(from.count_.begin() + p, rect.w, count_.begin() + p);
+    if (!pass_sum_.empty() && !from.pass_sum_.empty())
+      std::copy_n(from.pass_sum_.begin() + kPassFloats * p, kPassFloats * size_t(rect.w), pass_sum_.begin() + kPassFloats * p);
   }
 }
 
 void Film::sum_of(const std::vector<const Film*>& parts) {
   std::fill(sum_.begin(), sum_.end(), 0.0);
   std::fill(count_.begin(), count_.end(), 0u);
+  std::fill(pass_sum_.begin(), pass_sum_.end(), 0.0);
   uint64_t dropped = 0;
   for (const Film* part : parts) {
     for (size_t i = 0; i < sum_.size(); ++i) sum_[i] += part->sum_[i];
     for (size_t i = 0; i < count_.size(); ++i) count_[i] += part->count_[i];
+    if (part->pass_sum_.size() == pass_sum_.size())
+      for (size_t i = 0; i < pass_sum_.size(); ++i) pass_sum_[i] += part->pass_sum_[i];
     dropped += part->dropped();
   }
   dropped_ = dropped;

@@ -3,6 +3,7 @@
 // Samples that are NaN or Inf are dropped and counted, never accumulated.
 #pragma once
 #include <cudapt/math.h>
+#include <cudapt/passes.h>
 
 #include <atomic>
 #include <vector>
@@ -15,7 +16,8 @@ struct TileRect {
 
 class Film {
  public:
-  Film(uint32_t width, uint32_t height);
+  // passes: also keep the render passes of passes.h (kPassFloats sums per pixel).
+  Film(uint32_t width, uint32_t height, bool passes = false);
 
   // Not thread-safe per pixel: callers give each pixel to one thread at a time (tiles are disjoint).
   void add(uint32_t x, uint32_t y, vec3 radiance) {
@@ -29,12 +31,29 @@ class Film {
     sum_[3 * i + 2] += radiance.z;
     count_[i] += 1;
   }
+  // The same, with the sample's render passes (counted with its radiance: a dropped sample drops both).
+  void add(uint32_t x, uint32_t y, vec3 radiance, const PathPasses& passes) {
+    if (!is_finite(radiance)) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    float values[kPassFloats];
+    pass_values(passes, values);
+    double* sums = pass_sum_.data() + size_t(kPassFloats) * (size_t(y) * width_ + x);
+    for (uint32_t k = 0; k < kPassFloats; ++k) sums[k] += values[k];
+    add(x, y, radiance);
+  }
 
   // The mean of each pixel of rect as float32 RGBA (alpha 1), row 0 at the top, into out (w*h*4).
   void read(const TileRect& rect, float* out) const;
 
-  // Replaces the whole film (a device backend's copy of its own accumulation).
-  void load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped);
+  // The per-pixel means of the render passes of rect, kPassFloats floats a pixel, row 0 at the top.
+  void read_passes(const TileRect& rect, float* out) const;
+  bool has_passes() const { return !pass_sum_.empty(); }
+
+  // Replaces the whole film (a device backend's copy of its own accumulation; pass_sums empty: none).
+  void load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped,
+            const std::vector<double>& pass_sums = {});
   // Copies rect from another film of the same size (a tile one device rendered alone).
   void copy(const Film& from, const TileRect& rect);
   // Replaces the whole film by the sum of parts (per pixel: sums and sample counts add, so every device's
@@ -49,6 +68,7 @@ class Film {
   uint32_t width_, height_;
   std::vector<double> sum_;
   std::vector<uint32_t> count_;
+  std::vector<double> pass_sum_;
   std::atomic<uint64_t> dropped_{0};
 };
 

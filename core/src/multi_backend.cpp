@@ -38,8 +38,8 @@ void MultiBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_be
                           const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
                           BackendCounters& counters, const std::function<void(size_t)>& tile_done) {
   for (auto& f : films_)
-    if (!f || f->width() != film.width() || f->height() != film.height())
-      f = std::make_unique<Film>(film.width(), film.height());
+    if (!f || f->width() != film.width() || f->height() != film.height() || f->has_passes() != film.has_passes())
+      f = std::make_unique<Film>(film.width(), film.height(), film.has_passes());
   size_t chunk = chunk_size(tiles.size(), devices_.size());
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};

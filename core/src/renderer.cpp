@@ -107,7 +107,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   settings_ = settings;
   message_ = message;
   backend_ = std::move(backend);
-  film_ = std::make_unique<Film>(settings.width, settings.height);
+  film_ = std::make_unique<Film>(settings.width, settings.height, settings.render_passes);
   counters_.samples = 0;
   counters_.segments = 0;
   for (auto& ns : counters_.stage_ns) ns = 0;
@@ -224,6 +224,13 @@ RenderStatistics Renderer::statistics() const {
   if (backend_) s.device_samples = backend_->samples_per_device();
   s.elapsed = done_ ? s.seconds_render : seconds_since(start_time_);
   return s;
+}
+
+std::vector<float> Renderer::passes() const {
+  if (!film_ || !film_->has_passes()) return {};
+  std::vector<float> out(size_t(film_->width()) * film_->height() * kPassFloats);
+  film_->read_passes(TileRect{0, 0, film_->width(), film_->height()}, out.data());
+  return out;
 }
 
 std::vector<float> Renderer::image() const {

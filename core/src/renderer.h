@@ -64,6 +64,8 @@ class Renderer {
   RenderStatistics statistics() const;
   // The whole current film (mean per pixel) as RGBA float32.
   std::vector<float> image() const;
+  // The render passes (passes.h), kPassFloats floats a pixel; empty unless settings.render_passes.
+  std::vector<float> passes() const;
   const RenderSettings& settings() const { return settings_; }
   std::string message() const { return message_; }
 

@@ -188,6 +188,37 @@ def test_cuda_device_list_reaches_the_settings():
     assert settings_values(scene)["device"] == "auto"  # a list applies to CUDA only: auto may fall back
 
 
+def test_render_passes_reach_the_render_result(monkeypatch):
+    # Depth, Normal and Denoising Data as the view layer asks (Cycles' flags); what the engine writes
+    # is read back from Blender's own render result.
+    from cudapt.blender.engine import CudaptRenderEngine
+    scene = blender_scenes.world_lit()
+    scene.render.resolution_x, scene.render.resolution_y = 32, 24
+    layer = scene.view_layers[0]
+    layer.use_pass_z = layer.use_pass_normal = True
+    layer.cycles.denoising_store_passes = True
+    scene.render.engine = "CUDAPT"
+    scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
+    scene.cudapt.anti_aliasing = False  # every sample through the pixel centre: no edge averages
+    seen = {}
+    write = CudaptRenderEngine._write_passes
+
+    def capture(result, renderer):
+        write(result, renderer)
+        for p in result.layers[0].passes:
+            values = np.empty(32 * 24 * p.channels, np.float32)
+            p.rect.foreach_get(values)
+            seen[p.name] = values.reshape(24, 32, p.channels)[::-1]  # Blender's row 0 is the bottom
+    monkeypatch.setattr(CudaptRenderEngine, "_write_passes", staticmethod(capture))
+    bpy.ops.render.render()
+    assert sorted(seen) == ["Combined", "Denoising Albedo", "Denoising Normal", "Depth", "Normal"]
+    depth = seen["Depth"][..., 0]
+    assert depth.min() > 0 and (depth == 1e10).any() and (depth < 100).any()  # the ball, the floor, the sky
+    lengths = np.linalg.norm(seen["Normal"], axis=-1)
+    np.testing.assert_allclose(lengths[depth < 100], 1.0, atol=1e-3)
+    assert 0 <= seen["Denoising Albedo"].min() and seen["Denoising Albedo"].max() <= 1
+
+
 def test_max_bounces_follows_cycles_until_set():
     from cudapt.blender import properties
     scene = bpy.context.scene

@@ -216,3 +216,17 @@ def test_cancelled_at_random_moments_100_times():
     del r
     assert before - free() < 16 * 2**20
 
+
+
+def test_render_passes_agree_with_cpu():
+    desc = scene_json.load(os.path.join(SCENES, "glass.json"))
+    images = {}
+    for device in ("cuda", "cpu"):
+        r = _core.Renderer()
+        r.start(native.build(desc), native.settings_for(desc, device=device, width=32, height=32, samples=16, seed=3,
+                                                        render_passes=True))
+        r.wait()
+        images[device] = r.passes()
+    assert sorted(images["cuda"]) == ["Denoising Albedo", "Denoising Normal", "Depth", "Normal"]
+    for name, cpu in images["cpu"].items():
+        np.testing.assert_allclose(images["cuda"][name], cpu, rtol=1e-3, atol=1e-3, err_msg=name)

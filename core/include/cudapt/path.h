@@ -6,6 +6,7 @@
 #include "bsdf.h"
 #include "camera.h"
 #include "emitters.h"
+#include "passes.h"
 #include "surface.h"
 
 namespace cudapt {
@@ -98,8 +99,11 @@ CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings
   }
 }
 
+// passes: where the render passes of this sample go, or nullptr when none are asked for.
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& settings, PathState& s) {
+CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& settings, PathState& s,
+                                 PathPasses* passes = nullptr) {
+  if (passes) record_miss_passes(*passes);
   add_lamp_hits(scene, settings, s, s.ray.tmax);
   vec3 emitted = environment_radiance<F>(scene, s.ray.direction);
   if (max_component(emitted) <= 0.0f) return;
@@ -137,12 +141,13 @@ CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSe
 // sample, when taken, is left in shadow for the caller to trace.
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& settings,
-                                PathState& s, const Hit& hit, ShadowRay& shadow) {
+                                PathState& s, const Hit& hit, ShadowRay& shadow, PathPasses* passes = nullptr) {
   shadow.contribution = vec3(0.0f);
   add_lamp_hits(scene, settings, s, hit.t);
   SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
   const Material m = textured_material(scene, si);
   apply_normal_map(scene, m, si);
+  if (passes) record_hit_passes(scene.camera, s.depth, s.throughput, si, m, *passes);
   if (has_emission(m) && (si.front_face || !(m.flags & kMaterialOneSidedEmission))) {
     float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, hit, m)) : 1.0f;
     s.radiance += s.throughput * m.emission * w;

@@ -41,6 +41,7 @@ struct RenderSettings {
   bool kernel_specialization = true;  // compile paths only for the scene's features (off: generic kernels)
   // Output: progressive passes of the whole frame, or finished tiles.
   bool progressive = true;
+  bool render_passes = false;  // also Depth, Normal, Denoising Albedo and Denoising Normal (passes.h)
   uint32_t tile_size = 64;
   uint32_t threads = 0;  // CPU worker threads, 0 = every core
   DeviceKind device = DeviceKind::kAuto;

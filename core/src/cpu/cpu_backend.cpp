@@ -24,21 +24,27 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
       for (uint32_t y = tile.y; y < tile.y + tile.h; ++y)
         for (uint32_t x = tile.x; x < tile.x + tile.w; ++x) {
           PathState path = start_path(scene, settings, x, y, sample);
+          PathPasses passes;
+          start_passes(passes);
+          PathPasses* record = settings.render_passes ? &passes : nullptr;
           while (path_wants_segment(path, settings)) {
             path.depth++;
             segments++;
             Hit hit;
             if (!trace<false>(scene, path.ray, hit)) {
-              shade_miss(scene, settings, path);
+              shade_miss(scene, settings, path, record);
               break;
             }
             ShadowRay shadow;
-            bool more = shade_hit(scene, settings, path, hit, shadow);
+            bool more = shade_hit(scene, settings, path, hit, shadow, record);
             Hit blocker;
             if (shadow_wanted(shadow) && !trace<true>(scene, shadow.ray, blocker)) path.radiance += shadow.contribution;
             if (!more) break;
           }
-          film.add(x, y, sample_value(path, settings));
+          if (record)
+            film.add(x, y, sample_value(path, settings), passes);
+          else
+            film.add(x, y, sample_value(path, settings));
         }
       counters.samples.fetch_add(uint64_t(tile.w) * tile.h, std::memory_order_relaxed);
     }

@@ -34,13 +34,14 @@ uint32_t blocks_for(uint64_t n) { return uint32_t((n + kBlock - 1) / kBlock); }
 template <uint32_t F>
 __global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
                                 uint32_t sample_begin, uint32_t sample_count, PathState* paths, uint32_t* indices,
-                                uint32_t* alive) {
+                                uint32_t* alive, PathPasses* passes) {
   uint64_t i = uint64_t(blockIdx.x) * blockDim.x + threadIdx.x;
   if (i >= uint64_t(pixel_count) * sample_count) return;
   uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
   uint2 xy = pixels[p];
   PathState path = start_path<F>(scene, settings, xy.x, xy.y, sample_begin + s);
   paths[i] = path;
+  if (passes) start_passes(passes[i]);
   indices[i] = uint32_t(i);
   alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
 }
@@ -69,7 +70,7 @@ __global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t
 template <uint32_t F>
 __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t count, const uint32_t* indices,
                              PathState* paths, const Hit* hits, const uint32_t* found, uint32_t* alive,
-                             ShadowRay* shadows) {
+                             ShadowRay* shadows, PathPasses* passes) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= count) return;
   uint32_t i = indices[k];
@@ -78,14 +79,15 @@ __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t 
     return;
   }
   PathState& path = paths[i];
+  PathPasses* record = passes ? passes + i : nullptr;
   if (!found[i]) {
-    shade_miss<F>(scene, settings, path);
+    shade_miss<F>(scene, settings, path, record);
     shadows[i].contribution = vec3(0.0f);
     alive[i] = 0;
     return;
   }
   ShadowRay shadow;
-  bool more = shade_hit<F>(scene, settings, path, hits[i], shadow);
+  bool more = shade_hit<F>(scene, settings, path, hits[i], shadow, record);
   shadows[i] = shadow;
   alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
 }
@@ -105,7 +107,7 @@ __global__ void shadow_kernel(SceneView scene, uint32_t count, const uint32_t* i
 // One thread per pixel adds its samples in sample order: the same order as the CPU backend.
 __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
                                   const PathState* paths, uint32_t width, double* sums, uint32_t* counts,
-                                  unsigned long long* dropped) {
+                                  unsigned long long* dropped, const PathPasses* passes, double* pass_sums) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
   if (p >= pixel_count) return;
   uint2 xy = pixels[p];
@@ -117,6 +119,11 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
     if (!is_finite(L)) {
       bad++;
       continue;
+    }
+    if (passes) {  // as the CPU's Film::add: the sample's passes count with its radiance
+      float values[kPassFloats];
+      pass_values(passes[size_t(p) * sample_count + s], values);
+      for (uint32_t k = 0; k < kPassFloats; ++k) pass_sums[kPassFloats * f + k] += values[k];
     }
     r += L.x;
     g += L.y;
@@ -339,7 +346,7 @@ class CudaBackend : public Backend {
               const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
               BackendCounters& counters, const std::function<void(size_t)>& tile_done) override {
     CUDAPT_CUDA(cudaSetDevice(device_));
-    ensure_film(film.width(), film.height());
+    ensure_film(film.width(), film.height(), settings.render_passes);
     uint32_t samples = sample_end - sample_begin;
     uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, kBatchPaths));
     // Group whole tiles into chunks of about kBatchPaths paths, so a tile is finished with its chunk.
@@ -375,8 +382,8 @@ class CudaBackend : public Backend {
   }
 
  private:
-  void ensure_film(uint32_t width, uint32_t height) {
-    if (film_width_ == width && film_height_ == height && sums_.size()) return;
+  void ensure_film(uint32_t width, uint32_t height, bool passes) {
+    if (film_width_ == width && film_height_ == height && sums_.size() && (pass_sums_.size() > 0) == passes) return;
     film_width_ = width;
     film_height_ = height;
     sums_.allocate(size_t(width) * height * 3);
@@ -385,6 +392,12 @@ class CudaBackend : public Backend {
     sums_.zero();
     counts_.zero();
     dropped_.zero();
+    if (passes) {
+      pass_sums_.allocate(size_t(width) * height * kPassFloats);
+      pass_sums_.zero();
+    } else {
+      pass_sums_.release();
+    }
   }
 
   void download_film(Film& film) {
@@ -394,7 +407,9 @@ class CudaBackend : public Backend {
     sums_.download(sums);
     counts_.download(counts);
     dropped_.download(dropped);
-    film.load(sums, counts, dropped[0]);
+    std::vector<double> pass_sums;
+    if (pass_sums_.size()) pass_sums_.download(pass_sums);
+    film.load(sums, counts, dropped[0], pass_sums);
   }
 
   void run_batch(const RenderSettings& settings, const uint2* pixels, uint32_t pixel_count, uint32_t sample_begin,
@@ -410,12 +425,15 @@ class CudaBackend : public Backend {
       found_.allocate(n);
       shadows_.allocate(n);
     }
+    if (settings.render_passes && passes_.size() < n) passes_.allocate(n);
+    PathPasses* passes = settings.render_passes ? passes_.data() : nullptr;
     uint32_t f = settings.kernel_specialization ? features_ : kFeatureAll;
     StageTimer& timer = timer_;
     timer.begin(kStageGenerate);
     dispatch_generate(f, [&](auto F) {
       generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin,
-                                                          sample_count, paths_.data(), indices_.data(), alive_.data());
+                                                          sample_count, paths_.data(), indices_.data(), alive_.data(),
+                                                          passes);
     });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
     timer.end();
@@ -458,7 +476,7 @@ class CudaBackend : public Backend {
       dispatch_shade(f, [&](auto F) {
         shade_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.data(),
                                                              hits_.data(), found_.data(), alive_.data(),
-                                                             shadows_.data());
+                                                             shadows_.data(), passes);
       });
       CUDAPT_CUDA_LAUNCH("shade_kernel");
       timer.end();
@@ -488,7 +506,8 @@ class CudaBackend : public Backend {
     }
     timer.begin(kStageAccumulate);
     accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(settings, pixel_count, sample_count, pixels, paths_.data(),
-                                                           film_width_, sums_.data(), counts_.data(), dropped_.data());
+                                                           film_width_, sums_.data(), counts_.data(), dropped_.data(),
+                                                           passes, pass_sums_.data());
     CUDAPT_CUDA_LAUNCH("accumulate_kernel");
     timer.end();
     CUDAPT_CUDA(cudaDeviceSynchronize());
@@ -526,6 +545,8 @@ class CudaBackend : public Backend {
 
   uint32_t film_width_ = 0, film_height_ = 0;
   DeviceBuffer<double> sums_;
+  DeviceBuffer<double> pass_sums_;  // only when render passes are asked for
+  DeviceBuffer<PathPasses> passes_;
   DeviceBuffer<uint32_t> counts_;
   DeviceBuffer<unsigned long long> dropped_;
 

@@ -1,0 +1,69 @@
+// The render passes beside Combined, as Cycles names them: Depth (distance along the camera's view
+// axis to the first hit), Normal (world shading normal there), and the Denoising Albedo and Normal
+// that Blender's Denoise node (OIDN) takes: recorded at the first vertex that is not a perfect mirror or
+// smooth glass, the albedo through the tints of those before it. Both backends record them per sample
+// with the same calls, only when the setting asks for passes.
+#pragma once
+#include "bsdf.h"
+#include "scene_view.h"
+#include "surface.h"
+
+namespace cudapt {
+
+constexpr float kBackgroundDepth = 1e10f;  // Cycles' depth where a camera ray hits nothing
+
+struct PathPasses {
+  float depth;
+  vec3 normal;
+  vec3 denoising_albedo;
+  vec3 denoising_normal;
+  uint32_t denoising_done;
+};
+constexpr uint32_t kPassFloats = 10;  // depth, normal, denoising albedo, denoising normal
+
+CUDAPT_HD inline void start_passes(PathPasses& p) {
+  p.depth = kBackgroundDepth;
+  p.normal = p.denoising_albedo = p.denoising_normal = vec3(0.0f);
+  p.denoising_done = 0;
+}
+
+// The colour a denoiser should keep apart from lighting: what the material reflects at most.
+CUDAPT_HD inline vec3 material_albedo(const Material& m) {
+  switch (m.kind) {
+    case MaterialKind::kMirror: return m.specular_color;
+    case MaterialKind::kEmission: return vec3(0.0f);
+    case MaterialKind::kPrincipled: {
+      vec3 dielectric = m.base_color * (1.0f - glm::clamp(m.transmission, 0.0f, 1.0f)) +
+                        vec3(glm::clamp(m.transmission, 0.0f, 1.0f));
+      return glm::mix(dielectric, m.base_color, glm::clamp(m.metallic, 0.0f, 1.0f));
+    }
+    default: return m.base_color;
+  }
+}
+
+// At a hit of segment `depth` (1: the camera ray's) with the path's throughput before scattering.
+CUDAPT_HD inline void record_hit_passes(const CameraView& camera, uint32_t depth, vec3 throughput,
+                                        const SurfaceInteraction& si, const Material& m, PathPasses& p) {
+  if (depth == 1) {
+    p.depth = glm::dot(si.position - camera.origin, -camera.back);
+    p.normal = si.shading_normal;
+  }
+  if (p.denoising_done || is_delta(m)) return;
+  p.denoising_albedo = glm::clamp(throughput * material_albedo(m), vec3(0.0f), vec3(1.0f));
+  p.denoising_normal = si.shading_normal;
+  p.denoising_done = 1;
+}
+
+// A path that escapes before any rough vertex leaves the background's zeros (and Cycles' depth).
+CUDAPT_HD inline void record_miss_passes(PathPasses& p) { p.denoising_done = 1; }
+
+CUDAPT_HD inline void pass_values(const PathPasses& p, float* out) {
+  out[0] = p.depth;
+  for (int c = 0; c < 3; ++c) {
+    out[1 + c] = p.normal[c];
+    out[4 + c] = p.denoising_albedo[c];
+    out[7 + c] = p.denoising_normal[c];
+  }
+}
+
+}  // namespace cudapt
