@@ -183,25 +183,45 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   return f;
 }
 
-// f |cos(wi, n)| of the non-delta lobes and the pdf scatter() gives wi. n is the shading normal and ng
-// the geometric normal, both on wo's side.
-CUDAPT_HD inline vec3 eval_bsdf(const Material& m, vec3 wo, vec3 wi, vec3 n, vec3 ng, bool front_face,
+// What the light sample's evaluation and scatter() share at one vertex, made once: the shading frame
+// (n, the shading normal on wo's side), wo in it, and the lobes for wo.
+struct ShadingPoint {
+  Frame frame;
+  vec3 wo_local;  // as given (eval_bsdf needs its sign)
+  Lobes lobes;    // for wo_local.z kept above 1e-7
+};
+
+CUDAPT_HD inline ShadingPoint shading_point(const Material& m, vec3 wo, vec3 n, const RenderSettings& settings) {
+  ShadingPoint p;
+  p.frame = Frame::from_normal(n);
+  p.wo_local = p.frame.to_local(wo);
+  p.lobes = material_lobes(m, glm::max(p.wo_local.z, 1e-7f), settings);
+  return p;
+}
+
+// f |cos(wi, n)| of the non-delta lobes and the pdf scatter() gives wi; ng is the geometric normal on
+// wo's side.
+CUDAPT_HD inline vec3 eval_bsdf(const Material& m, const ShadingPoint& p, vec3 wi, vec3 ng, bool front_face,
                                 const RenderSettings& settings, float& pdf) {
   pdf = 0.0f;
-  Frame frame = Frame::from_normal(n);
-  vec3 wo_l = frame.to_local(wo), wi_l = frame.to_local(wi);
-  if (!(wo_l.z > 0.0f)) return vec3(0.0f);
+  vec3 wi_l = p.frame.to_local(wi);
+  if (!(p.wo_local.z > 0.0f)) return vec3(0.0f);
   // A shading normal must not send light through the true surface (or block it): the sides agree.
   if ((wi_l.z > 0.0f) != (glm::dot(wi, ng) > 0.0f)) return vec3(0.0f);
-  Lobes l = material_lobes(m, wo_l.z, settings);
-  return eval_local(m, l, wo_l, wi_l, front_face, settings, pdf);
+  return eval_local(m, p.lobes, p.wo_local, wi_l, front_face, settings, pdf);
+}
+
+// The same from wo and the shading normal n (the BSDF probes).
+CUDAPT_HD inline vec3 eval_bsdf(const Material& m, vec3 wo, vec3 wi, vec3 n, vec3 ng, bool front_face,
+                                const RenderSettings& settings, float& pdf) {
+  return eval_bsdf(m, shading_point(m, wo, n, settings), wi, ng, front_face, settings, pdf);
 }
 
 // wo points away from the surface (towards the previous vertex); n is the shading normal and ng the
 // geometric normal, both already flipped to wo's side. u holds three uniform numbers. Without
 // kFeatureSpecular in F only the diffuse lobe is compiled.
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face, vec3 u,
+CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, vec3 ng, bool front_face, vec3 u,
                                     const RenderSettings& settings) {
   BsdfSample s;
   s.valid = false;
@@ -210,10 +230,10 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng,
   s.diffuse = false;
   s.pdf = 0.0f;
   s.weight = vec3(0.0f);
-  Frame frame = Frame::from_normal(n);
-  vec3 wo_l = frame.to_local(wo);
+  const Frame& frame = p.frame;
+  vec3 wo_l = p.wo_local;
   wo_l.z = glm::max(wo_l.z, 1e-7f);
-  Lobes l = material_lobes(m, wo_l.z, settings);
+  const Lobes& l = p.lobes;
   if constexpr (!(F & kFeatureSpecular)) {
     if (l.p_diffuse < 1.0f) return s;
   }
@@ -290,6 +310,13 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng,
   s.direction = frame.to_world(wi_l);
   s.valid = s.transmitted ? glm::dot(s.direction, ng) < 0.0f : glm::dot(s.direction, ng) > 0.0f;
   return s;
+}
+
+// The same from wo and the shading normal n (the BSDF probes).
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face, vec3 u,
+                                    const RenderSettings& settings) {
+  return scatter<F>(m, shading_point(m, wo, n, settings), ng, front_face, u, settings);
 }
 
 }  // namespace cudapt

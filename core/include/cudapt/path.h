@@ -117,12 +117,12 @@ CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& s
 // shadow ray that decides whether it arrives.
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSettings& settings, const PathState& s,
-                                          const SurfaceInteraction& si, const Material& m, ShadowRay& shadow) {
+                                          const SurfaceInteraction& si, const Material& m, const ShadingPoint& sp,
+                                          ShadowRay& shadow) {
   LightSample ls;
   if (!sample_light<F>(scene, settings, si.position, s.rng, s.depth, ls)) return;
   float bsdf_pdf;
-  vec3 f = eval_bsdf(m, -s.ray.direction, ls.direction, si.shading_normal, si.geometric_normal, si.front_face,
-                     settings, bsdf_pdf);
+  vec3 f = eval_bsdf(m, sp, ls.direction, si.geometric_normal, si.front_face, settings, bsdf_pdf);
   vec3 contribution = s.throughput * f * ls.radiance * ((ls.light_only ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf)) / ls.pdf);
   if (!(max_component(contribution) > 0.0f)) return;
   Ray& r = shadow.ray;
@@ -155,12 +155,13 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   if (m.kind == MaterialKind::kEmission || s.depth >= settings.max_depth || s.emission_only) return false;
 
   uint32_t bounce = s.depth;
-  vec3 wo = -s.ray.direction;
+  // One frame and one set of lobes for the light sample's evaluation and the BSDF sample.
+  ShadingPoint sp = shading_point(m, -s.ray.direction, si.shading_normal, settings);
   if (settings.next_event_estimation && scene.lights.count > 0 && !is_delta(m))
-    sample_direct_light<F>(scene, settings, s, si, m, shadow);
+    sample_direct_light<F>(scene, settings, s, si, m, sp, shadow);
   vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),
          s.rng.uniform(bounce, kDimBsdfV));
-  BsdfSample bs = scatter<F>(m, wo, si.shading_normal, si.geometric_normal, si.front_face, u, settings);
+  BsdfSample bs = scatter<F>(m, sp, si.geometric_normal, si.front_face, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
   s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
