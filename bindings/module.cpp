@@ -591,14 +591,12 @@ PYBIND11_MODULE(_core, m) {
         const RenderSettings& s = r.settings();
         py::dict out;
         if (all.empty()) return out;
-        const std::pair<const char*, int> layout[] = {{"Depth", 1}, {"Normal", 3}, {"Denoising Albedo", 3},
-                                                      {"Denoising Normal", 3}};
-        int offset = 0;
-        for (const auto& [name, channels] : layout) {
+        uint32_t offset = 0;
+        for (const auto& [name, channels] : kPassLayout) {
           py::array_t<float> a({py::ssize_t(s.height), py::ssize_t(s.width), py::ssize_t(channels)});
           float* dst = a.mutable_data();
           for (size_t p = 0; p < size_t(s.width) * s.height; ++p)
-            for (int c = 0; c < channels; ++c) dst[p * channels + c] = all[p * kPassFloats + offset + c];
+            for (uint32_t c = 0; c < channels; ++c) dst[p * channels + c] = all[p * kPassFloats + offset + c];
           out[name] = a;
           offset += channels;
         }

@@ -20,7 +20,9 @@ class Film {
   Film(uint32_t width, uint32_t height, bool passes = false);
 
   // Not thread-safe per pixel: callers give each pixel to one thread at a time (tiles are disjoint).
-  void add(uint32_t x, uint32_t y, vec3 radiance) {
+  // passes: the sample's render passes, for a film that keeps them; they count with the radiance (a
+  // dropped sample drops both).
+  void add(uint32_t x, uint32_t y, vec3 radiance, const PathPasses* passes = nullptr) {
     if (!is_finite(radiance)) {
       dropped_.fetch_add(1, std::memory_order_relaxed);
       return;
@@ -30,18 +32,11 @@ class Film {
     sum_[3 * i + 1] += radiance.y;
     sum_[3 * i + 2] += radiance.z;
     count_[i] += 1;
-  }
-  // The same, with the sample's render passes (counted with its radiance: a dropped sample drops both).
-  void add(uint32_t x, uint32_t y, vec3 radiance, const PathPasses& passes) {
-    if (!is_finite(radiance)) {
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return;
+    if (passes) {
+      float values[kPassFloats];
+      pass_values(*passes, values);
+      for (uint32_t k = 0; k < kPassFloats; ++k) pass_sum_[kPassFloats * i + k] += values[k];
     }
-    float values[kPassFloats];
-    pass_values(passes, values);
-    double* sums = pass_sum_.data() + size_t(kPassFloats) * (size_t(y) * width_ + x);
-    for (uint32_t k = 0; k < kPassFloats; ++k) sums[k] += values[k];
-    add(x, y, radiance);
   }
 
   // The mean of each pixel of rect as float32 RGBA (alpha 1), row 0 at the top, into out (w*h*4).

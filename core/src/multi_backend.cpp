@@ -5,6 +5,28 @@
 #include <thread>
 
 namespace cudapt {
+namespace {
+
+// Runs work(i) for every device on a thread of its own and rethrows the first error once all are back;
+// failed is set as soon as one throws, so the others can stop taking work.
+void on_each_device(size_t devices, std::atomic<bool>& failed, const std::function<void(size_t)>& work) {
+  std::vector<std::exception_ptr> errors(devices);
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < devices; ++i)
+    threads.emplace_back([&, i] {
+      try {
+        work(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        failed = true;
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
 
 MultiBackend::MultiBackend(std::vector<std::unique_ptr<Backend>> devices)
     : devices_(std::move(devices)), films_(devices_.size()), samples_(new std::atomic<uint64_t>[devices_.size()]) {
@@ -19,19 +41,8 @@ std::string MultiBackend::name() const {
 
 void MultiBackend::upload(const Scene& scene, const SceneView& view) {
   // In parallel: each device copies the scene into its own memory.
-  std::vector<std::exception_ptr> errors(devices_.size());
-  std::vector<std::thread> threads;
-  for (size_t i = 0; i < devices_.size(); ++i)
-    threads.emplace_back([&, i] {
-      try {
-        devices_[i]->upload(scene, view);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    });
-  for (auto& t : threads) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  std::atomic<bool> failed{false};
+  on_each_device(devices_.size(), failed, [&](size_t i) { devices_[i]->upload(scene, view); });
 }
 
 void MultiBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
@@ -44,37 +55,26 @@ void MultiBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_be
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex done_mutex;  // tile_done streams to the Renderer's queue one tile at a time
-  std::vector<std::exception_ptr> errors(devices_.size());
-  std::vector<std::thread> threads;
-  for (size_t i = 0; i < devices_.size(); ++i)
-    threads.emplace_back([&, i] {
-      try {
-        while (!cancel && !failed) {
-          size_t begin = next.fetch_add(chunk);
-          if (begin >= tiles.size()) break;
-          std::vector<TileRect> part(tiles.begin() + begin, tiles.begin() + std::min(tiles.size(), begin + chunk));
-          std::function<void(size_t)> part_done;
-          if (tile_done)
-            part_done = [&, i, begin](size_t k) {
-              // Within one call a tile belongs to one device: its film alone holds the tile.
-              std::lock_guard<std::mutex> lock(done_mutex);
-              film.copy(*films_[i], part[k]);
-              tile_done(begin + k);
-            };
-          devices_[i]->render(part, sample_begin, sample_end, settings, *films_[i], cancel, counters, part_done);
-          if (cancel) break;
-          uint64_t pixels = 0;
-          for (const TileRect& r : part) pixels += uint64_t(r.w) * r.h;
-          samples_[i] += pixels * (sample_end - sample_begin);
-        }
-      } catch (...) {
-        errors[i] = std::current_exception();
-        failed = true;
-      }
-    });
-  for (auto& t : threads) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  on_each_device(devices_.size(), failed, [&](size_t i) {
+    while (!cancel && !failed) {
+      size_t begin = next.fetch_add(chunk);
+      if (begin >= tiles.size()) break;
+      std::vector<TileRect> part(tiles.begin() + begin, tiles.begin() + std::min(tiles.size(), begin + chunk));
+      std::function<void(size_t)> part_done;
+      if (tile_done)
+        part_done = [&, i, begin](size_t k) {
+          // Within one call a tile belongs to one device: its film alone holds the tile.
+          std::lock_guard<std::mutex> lock(done_mutex);
+          film.copy(*films_[i], part[k]);
+          tile_done(begin + k);
+        };
+      devices_[i]->render(part, sample_begin, sample_end, settings, *films_[i], cancel, counters, part_done);
+      if (cancel) break;
+      uint64_t pixels = 0;
+      for (const TileRect& r : part) pixels += uint64_t(r.w) * r.h;
+      samples_[i] += pixels * (sample_end - sample_begin);
+    }
+  });
   if (!tile_done) {
     std::vector<const Film*> parts;
     for (auto& f : films_) parts.push_back(f.get());

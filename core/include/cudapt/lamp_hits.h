@@ -45,33 +45,27 @@ CUDAPT_HD inline bool intersect_lamp(const Light& l, vec3 p, vec3 d, float t_max
     }
     case LightKind::kPoint:
     case LightKind::kSpot: {
-      if (!(l.radius > 0.0f)) return false;
-      vec3 to_point = p - l.position;
-      float d2 = glm::dot(to_point, to_point);
-      if (!(d2 > 0.0f)) return false;
-      float dist = glm::sqrt(d2);
-      vec3 light_n = to_point / dist;
-      float attenuation = l.kind == LightKind::kSpot ? spot_attenuation(l, light_n) : 1.0f;
-      if (attenuation <= 0.0f) return false;
-      float r2 = l.radius * l.radius;
+      PointLightView v;
+      if (!(l.radius > 0.0f) || !view_point_light(l, p, v)) return false;
+      float d2 = v.d2, r2 = l.radius * l.radius;
       if (l.flags & kLightSoftFalloff) {
         // The disk facing this receiver, the one sample_point_light samples from p.
-        float cos_light = -glm::dot(d, light_n);
+        float cos_light = -glm::dot(d, v.light_n);
         if (!(cos_light > 0.0f)) return false;
-        float t = dist / cos_light;
+        float t = glm::sqrt(d2) / cos_light;
         if (!(t < t_max)) return false;
         vec3 q = p + t * d - l.position;
         if (glm::dot(q, q) > r2) return false;
         pdf = t * t / (cos_light * kPi * r2);
       } else {
         if (d2 <= r2) return false;  // inside a sphere light
-        float b = glm::dot(to_point, d), disc = b * b - (d2 - r2);
+        float b = glm::dot(p - l.position, d), disc = b * b - (d2 - r2);
         if (!(disc >= 0.0f)) return false;
         float t = -b - glm::sqrt(disc);
         if (!(t > 0.0f && t < t_max)) return false;
         pdf = 1.0f / (2.0f * kPi * cone_one_minus_cos(r2, d2));
       }
-      radiance = l.radiance * attenuation;
+      radiance = l.radiance * v.attenuation;
       return true;
     }
     case LightKind::kSun: {

@@ -92,22 +92,30 @@ CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, float alpha, floa
   return (1.0f - F) * d * g * wo_m * dm_dwi / wo.z;
 }
 
+// Where position x (in table samples) falls in a table of `size` samples, clamped to it: the lower
+// sample and the weight of the one above.
+struct TableCell {
+  int i;
+  float t;
+};
+CUDAPT_HD inline TableCell table_cell(float x, int size) {
+  float c = glm::clamp(x, 0.0f, float(size - 1));
+  int i = glm::min(int(c), size - 2);
+  return TableCell{i, c - float(i)};
+}
+
 // E(mu, roughness) of the single-scattering conductor with F = 1, bilinear in the generated table.
 CUDAPT_HD inline float ggx_albedo(float mu, float roughness) {
-  float x = glm::clamp(mu * kGgxAlbedoSize - 0.5f, 0.0f, float(kGgxAlbedoSize - 1));
-  float y = glm::clamp(roughness * (kGgxAlbedoSize - 1), 0.0f, float(kGgxAlbedoSize - 1));
-  int x0 = glm::min(int(x), kGgxAlbedoSize - 2), y0 = glm::min(int(y), kGgxAlbedoSize - 2);
-  float tx = x - float(x0), ty = y - float(y0);
-  float top = (1.0f - tx) * ggx_albedo_entry(y0, x0) + tx * ggx_albedo_entry(y0, x0 + 1);
-  float bottom = (1.0f - tx) * ggx_albedo_entry(y0 + 1, x0) + tx * ggx_albedo_entry(y0 + 1, x0 + 1);
-  return (1.0f - ty) * top + ty * bottom;
+  TableCell x = table_cell(mu * kGgxAlbedoSize - 0.5f, kGgxAlbedoSize);
+  TableCell y = table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize);
+  float top = (1.0f - x.t) * ggx_albedo_entry(y.i, x.i) + x.t * ggx_albedo_entry(y.i, x.i + 1);
+  float bottom = (1.0f - x.t) * ggx_albedo_entry(y.i + 1, x.i) + x.t * ggx_albedo_entry(y.i + 1, x.i + 1);
+  return (1.0f - y.t) * top + y.t * bottom;
 }
 
 CUDAPT_HD inline float ggx_average_albedo(float roughness) {
-  float y = glm::clamp(roughness * (kGgxAlbedoSize - 1), 0.0f, float(kGgxAlbedoSize - 1));
-  int y0 = glm::min(int(y), kGgxAlbedoSize - 2);
-  float ty = y - float(y0);
-  return (1.0f - ty) * ggx_average_albedo_entry(y0) + ty * ggx_average_albedo_entry(y0 + 1);
+  TableCell y = table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize);
+  return (1.0f - y.t) * ggx_average_albedo_entry(y.i) + y.t * ggx_average_albedo_entry(y.i + 1);
 }
 
 // E(mu, roughness, eta) of the white single-scattering rough dielectric (reflection + transmission),
@@ -116,19 +124,16 @@ CUDAPT_HD inline float ggx_average_albedo(float roughness) {
 CUDAPT_HD inline float ggx_glass_albedo(float mu, float roughness, float eta) {
   int side = eta >= 1.0f ? 0 : 1;
   float ior = side == 0 ? eta : 1.0f / eta;
-  float last = float(kGgxAlbedoSize - 1), last_ior = float(kGlassAlbedoIorSize - 1);
-  float x = glm::clamp(glm::sqrt(glm::max(mu, 0.0f)) * last, 0.0f, last);
-  float y = glm::clamp(roughness * last, 0.0f, last);
-  float z = glm::clamp(glm::sqrt((ior - 1.0f) / (ior + 1.0f) / kGlassAlbedoZMax) * last_ior, 0.0f, last_ior);
-  int x0 = glm::min(int(x), kGgxAlbedoSize - 2), y0 = glm::min(int(y), kGgxAlbedoSize - 2);
-  int z0 = glm::min(int(z), kGlassAlbedoIorSize - 2);
-  float tx = x - float(x0), ty = y - float(y0), tz = z - float(z0);
+  TableCell x = table_cell(glm::sqrt(glm::max(mu, 0.0f)) * (kGgxAlbedoSize - 1), kGgxAlbedoSize);
+  TableCell y = table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize);
+  TableCell z = table_cell(glm::sqrt((ior - 1.0f) / (ior + 1.0f) / kGlassAlbedoZMax) * (kGlassAlbedoIorSize - 1),
+                           kGlassAlbedoIorSize);
   float result = 0.0f;
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy) {
-      float row = (1.0f - tx) * ggx_glass_albedo_entry(side, z0 + dz, y0 + dy, x0) +
-                  tx * ggx_glass_albedo_entry(side, z0 + dz, y0 + dy, x0 + 1);
-      result += (dz ? tz : 1.0f - tz) * (dy ? ty : 1.0f - ty) * row;
+      float row = (1.0f - x.t) * ggx_glass_albedo_entry(side, z.i + dz, y.i + dy, x.i) +
+                  x.t * ggx_glass_albedo_entry(side, z.i + dz, y.i + dy, x.i + 1);
+      result += (dz ? z.t : 1.0f - z.t) * (dy ? y.t : 1.0f - y.t) * row;
     }
   return result;
 }

@@ -19,7 +19,14 @@ struct PathPasses {
   vec3 denoising_normal;
   uint32_t denoising_done;
 };
-constexpr uint32_t kPassFloats = 10;  // depth, normal, denoising albedo, denoising normal
+// The passes under Cycles' names with their channels, in the order pass_values() writes them.
+struct PassChannels {
+  const char* name;
+  uint32_t channels;
+};
+constexpr PassChannels kPassLayout[] = {{"Depth", 1}, {"Normal", 3}, {"Denoising Albedo", 3}, {"Denoising Normal", 3}};
+constexpr uint32_t kPassFloats =
+    kPassLayout[0].channels + kPassLayout[1].channels + kPassLayout[2].channels + kPassLayout[3].channels;
 
 CUDAPT_HD inline void start_passes(PathPasses& p) {
   p.depth = kBackgroundDepth;

@@ -41,10 +41,7 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
             if (shadow_wanted(shadow) && !trace<true>(scene, shadow.ray, blocker)) path.radiance += shadow.contribution;
             if (!more) break;
           }
-          if (record)
-            film.add(x, y, sample_value(path, settings), passes);
-          else
-            film.add(x, y, sample_value(path, settings));
+          film.add(x, y, sample_value(path, settings), record);
         }
       counters.samples.fetch_add(uint64_t(tile.w) * tile.h, std::memory_order_relaxed);
     }

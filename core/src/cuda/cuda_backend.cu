@@ -114,6 +114,9 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
   size_t f = size_t(xy.y) * width + xy.x;
   double r = sums[3 * f], g = sums[3 * f + 1], b = sums[3 * f + 2];
   uint32_t n = counts[f], bad = 0;
+  double pass_acc[kPassFloats];  // the pixel's pass sums, in registers while its samples add
+  if (passes)
+    for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] = pass_sums[kPassFloats * f + k];
   for (uint32_t s = 0; s < sample_count; ++s) {
     vec3 L = sample_value(paths[size_t(p) * sample_count + s], settings);
     if (!is_finite(L)) {
@@ -123,7 +126,7 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
     if (passes) {  // as the CPU's Film::add: the sample's passes count with its radiance
       float values[kPassFloats];
       pass_values(passes[size_t(p) * sample_count + s], values);
-      for (uint32_t k = 0; k < kPassFloats; ++k) pass_sums[kPassFloats * f + k] += values[k];
+      for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] += values[k];
     }
     r += L.x;
     g += L.y;
@@ -134,6 +137,8 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
   sums[3 * f + 1] = g;
   sums[3 * f + 2] = b;
   counts[f] = n;
+  if (passes)
+    for (uint32_t k = 0; k < kPassFloats; ++k) pass_sums[kPassFloats * f + k] = pass_acc[k];
   if (bad) atomicAdd(dropped, (unsigned long long)bad);
 }
 
