@@ -28,6 +28,7 @@ python3 -m cudapt info
 for part in "$@"; do
   case "$part" in
     tests) python3 -m pytest -q -p no:cacheprovider tests/gpu tests/numerics tests/core 2>&1 | tail -25 || true ;;
+    gpu-tests) python3 -m pytest -q -p no:cacheprovider tests/gpu 2>&1 | tail -25 || true ;;
     bench) python3 bench/gpu_bench.py ;;
     bench-box) python3 bench/gpu_bench.py --only mitsuba_cornell.json ;;
     peer) python3 bench/gpu_bench.py --peer ;;
