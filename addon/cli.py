@@ -101,11 +101,13 @@ def _render_blend(args) -> int:
         desc, messages, values = headless.export_frame(scene, frame)
         for m in messages:
             sys.stderr.write(f"warning: {m}\n")
+        pass_names = headless.wanted_pass_names(scene)
+        values["render_passes"] = bool(pass_names)
         values.update({k: v for k, v in _overrides(args).items() if v is not None})
         settings = make_settings(values)
         output = headless.frame_path(pattern, frame)
         _check_output(output)
-        _render_one(args, native.build(desc), settings, output)
+        _render_one(args, native.build(desc), settings, output, pass_names or None)
     return 0
 
 
@@ -118,7 +120,9 @@ def _check_output(output: str) -> None:
         raise _core.SceneError(f"output {output}: folder does not exist")
 
 
-def _render_one(args, native_scene, settings, output) -> None:
+def _render_one(args, native_scene, settings, output, pass_names=None) -> None:
+    """Renders and writes output; with render passes, an .exr gets them as layers (pass_names: which;
+    None: all)."""
     from . import image_io, native
     start = time.perf_counter()
     image, stats = native.render(native_scene, settings, _progress(start, args.quiet))
@@ -126,7 +130,8 @@ def _render_one(args, native_scene, settings, output) -> None:
         sys.stderr.write("\n")
     if stats["message"]:
         sys.stderr.write(stats["message"] + "\n")
-    image_io.write_image(output, image)
+    passes = {n: a for n, a in stats.get("passes", {}).items() if pass_names is None or n in pass_names}
+    image_io.write_image(output, image, passes)
     written = [output]
     if output.lower().endswith(".exr"):
         preview = os.path.splitext(output)[0] + ".png"

@@ -9,6 +9,7 @@ import tempfile
 import numpy as np
 
 from ._core import SceneError
+from .warnings import warn
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
@@ -71,11 +72,20 @@ def _replace_atomically(path: str, write) -> None:
         raise
 
 
-def write_exr(path: str, rgba: np.ndarray) -> None:
+# Blender's channel names of the render passes beside Combined.
+PASS_CHANNELS = {"Depth": "Z", "Normal": "XYZ", "Denoising Albedo": "RGB", "Denoising Normal": "XYZ"}
+
+
+def write_exr(path: str, rgba: np.ndarray, passes: dict | None = None) -> None:
+    """Combined as the file's R, G, B, A; each render pass (name -> (h, w, c) array) as an OpenEXR
+    layer of Blender's channel names, e.g. Depth.Z and Normal.X/Y/Z."""
     import OpenEXR
-    pixels = np.ascontiguousarray(rgba, dtype=np.float32)
+    channels = {"RGBA": np.ascontiguousarray(rgba, dtype=np.float32)}
+    for name, values in (passes or {}).items():
+        for c, channel in enumerate(PASS_CHANNELS[name]):
+            channels[f"{name}.{channel}"] = np.ascontiguousarray(values[..., c], dtype=np.float32)
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
-    _replace_atomically(path, lambda p: OpenEXR.File(header, {"RGBA": pixels}).write(p))
+    _replace_atomically(path, lambda p: OpenEXR.File(header, channels).write(p))
 
 
 def to_srgb8(rgba: np.ndarray) -> np.ndarray:
@@ -89,10 +99,13 @@ def write_png(path: str, rgba: np.ndarray) -> None:
     _replace_atomically(path, lambda p: image.save(p, format="PNG"))
 
 
-def write_image(path: str, rgba: np.ndarray) -> None:
+def write_image(path: str, rgba: np.ndarray, passes: dict | None = None) -> None:
+    """The image (and, for .exr, the render passes) to path; a .png cannot hold passes: a warning."""
     ext = os.path.splitext(path)[1].lower()
+    if passes and ext != ".exr":
+        warn(f"output {path}: only an .exr output holds the render passes; they are not written")
     if ext == ".exr":
-        write_exr(path, rgba)
+        write_exr(path, rgba, passes)
     elif ext == ".png":
         write_png(path, rgba)
     else:

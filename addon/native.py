@@ -69,7 +69,8 @@ def settings_for(desc: SceneDescription, **overrides) -> _core.RenderSettings:
 def render(scene: _core.Scene, settings: _core.RenderSettings,
            on_update: Callable[[dict], None] | None = None, poll_s: float = 0.1) -> tuple[np.ndarray, dict]:
     """Renders to completion (or until on_update returns False, which cancels) and returns the
-    (height, width, 4) float32 image and the statistics."""
+    (height, width, 4) float32 image and the statistics; with settings.render_passes, the statistics'
+    "passes" holds the render passes by Cycles' name (Renderer.passes())."""
     renderer = _core.Renderer()
     renderer.start(scene, settings)
     cancelled = False
@@ -87,4 +88,6 @@ def render(scene: _core.Scene, settings: _core.RenderSettings,
     stats = renderer.statistics()
     stats["message"] = renderer.message
     stats["cancelled"] = cancelled or stats["cancelled"]
+    if settings.render_passes:
+        stats["passes"] = renderer.passes()
     return renderer.image(), stats

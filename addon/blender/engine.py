@@ -8,6 +8,7 @@ import bpy
 import numpy as np
 
 from .. import _core, native
+from ..image_io import PASS_CHANNELS
 from ..scene import Camera
 from ..settings import make_settings
 from ..viewport import ViewportSession
@@ -35,8 +36,9 @@ def border_rect(scene, width, height):
 
 
 # Cycles' passes cudapt renders beside Combined: name, channels, channel ids, type, the view-layer flag.
-PASSES = [("Depth", 1, "Z", "VALUE", "use_pass_z"), ("Normal", 3, "XYZ", "VECTOR", "use_pass_normal"),
-          ("Denoising Albedo", 3, "RGB", "COLOR", "denoising"), ("Denoising Normal", 3, "XYZ", "VECTOR", "denoising")]
+PASSES = [(name, len(PASS_CHANNELS[name]), PASS_CHANNELS[name], kind, flag) for name, kind, flag in
+          (("Depth", "VALUE", "use_pass_z"), ("Normal", "VECTOR", "use_pass_normal"),
+           ("Denoising Albedo", "COLOR", "denoising"), ("Denoising Normal", "VECTOR", "denoising"))]
 
 
 def wanted_passes(view_layer) -> list:

@@ -7,7 +7,7 @@ import re
 import bpy
 
 from . import export, properties
-from .engine import border_rect, render_size
+from .engine import border_rect, render_size, wanted_passes
 
 
 def frame_path(pattern: str, frame: int) -> str:
@@ -37,3 +37,8 @@ def export_frame(scene, frame: int):
     values = properties.settings_values(scene)
     values["width"], values["height"] = w, h
     return exported.description, exported.warnings, values
+
+
+def wanted_pass_names(scene) -> list:
+    """The render passes the scene's active view layer asks for (Depth, Normal, Denoising ...)."""
+    return [p[0] for p in wanted_passes(bpy.context.view_layer or scene.view_layers[0])]

@@ -36,6 +36,24 @@ def test_cli_renders_frame_ranges_with_padding(tmp_path):
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".cudapt-")]
 
 
+def test_cli_writes_the_passes_the_view_layer_asks_for(tmp_path):
+    import OpenEXR
+    scene = blender_scenes.world_lit()
+    scene.cudapt.samples = 1
+    scene.cudapt.device = "CPU"
+    scene.view_layers[0].use_pass_z = True
+    path = str(tmp_path / "passes.blend")
+    blender_scenes.save(path)
+    out = str(tmp_path / "passes.exr")
+    r = subprocess.run([sys.executable, "-m", "cudapt", "render", path, "-o", out, "--quiet"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    channels = OpenEXR.File(out, separate_channels=True).channels()
+    assert set(channels) == {"R", "G", "B", "A", "Depth.Z"}  # Depth asked for, Normal and denoising not
+    depth = channels["Depth.Z"].pixels
+    assert depth.shape == (48, 64) and depth.min() > 0.0 and depth.max() == np.float32(1e10)  # ball, background
+
+
 def test_cli_blend_errors_exit_non_zero(tmp_path):
     r = subprocess.run([sys.executable, "-m", "cudapt", "render", str(tmp_path / "absent.blend")],
                        capture_output=True, text=True, timeout=300)

@@ -31,6 +31,32 @@ def test_render_writes_exr_and_png(tmp_path):
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".cudapt-")]  # no temporary left
 
 
+def test_render_passes_go_into_the_exr_as_layers(tmp_path):
+    import OpenEXR
+    out = tmp_path / "p.exr"
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(out), "--spp", "2", "--resolution", "24x16",
+            "--device", "cpu", "--render-passes", "on", "--anti-aliasing", "off")
+    assert r.returncode == 0, r.stderr
+    channels = OpenEXR.File(str(out), separate_channels=True).channels()
+    assert set(channels) == {"R", "G", "B", "A", "Depth.Z", "Normal.X", "Normal.Y", "Normal.Z", "Denoising Albedo.R",
+                             "Denoising Albedo.G", "Denoising Albedo.B", "Denoising Normal.X", "Denoising Normal.Y",
+                             "Denoising Normal.Z"}
+    depth = channels["Depth.Z"].pixels
+    assert depth.shape == (16, 24) and np.all(np.isfinite(depth)) and 0.0 < depth.min() < 1e9
+    normal = np.stack([channels[f"Normal.{c}"].pixels for c in "XYZ"], axis=-1)
+    length = np.linalg.norm(normal, axis=-1)  # without jitter a pixel's samples share one point: unit or none
+    assert np.all((np.abs(length - 1.0) < 1e-4) | (length == 0.0)) and np.mean(length > 0.5) > 0.5
+    assert read_image(str(out)).shape == (16, 24, 3)  # Combined still reads as the image
+
+
+def test_render_passes_with_a_png_output_warn(tmp_path):
+    out = tmp_path / "p.png"
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(out), "--spp", "1", "--resolution", "8x8",
+            "--device", "cpu", "--render-passes", "on")
+    assert r.returncode == 0, r.stderr
+    assert "only an .exr output holds the render passes" in r.stderr and out.stat().st_size > 0
+
+
 def test_info_lists_backends():
     r = run("info")
     assert r.returncode == 0 and "backends: cpu" in r.stdout
