@@ -39,12 +39,12 @@ def run(name, res, spp, repeat=2, **kw):
 
 def stages(st):
     return " / ".join(f"{1e3 * st['stage_seconds'][k]:.0f}" for k in
-                      ("generate", "intersect", "sort", "shade", "compact", "accumulate"))
+                      ("generate", "intersect", "sort", "shade", "shadow", "compact", "accumulate"))
 
 
 def table(rows):
     print("| scene | res | spp | switch | seconds | Msamples/s | Msegments/s | first update s | "
-          "ms: generate / intersect / sort / shade / compact / accumulate |")
+          "ms: generate / intersect / sort / shade / shadow / compact / accumulate |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         print("| " + " | ".join(str(x) for x in r) + " |")

@@ -39,7 +39,7 @@ struct Builder {
 
   uint32_t make_leaf(const Aabb& box, uint32_t begin, uint32_t end, uint32_t depth) {
     uint32_t index = uint32_t(nodes.size());
-    nodes.push_back(BvhNode{box.min, begin, box.max, uint16_t(end - begin), 0});
+    nodes.push_back(BvhNode{box.min, begin, box.max, end - begin});
     stats.leaves++;
     stats.max_depth = std::max(stats.max_depth, depth);
     stats.sah_cost += double(box.surface_area()) / root_area * double(end - begin);
@@ -47,11 +47,10 @@ struct Builder {
   }
 
   // Chooses a split of refs[begin, end) and partitions it; returns the middle, or begin for "make a leaf".
-  uint32_t split(const Aabb& box, const Aabb& centroid_box, uint32_t begin, uint32_t end, uint32_t depth,
-                 int& axis) {
+  uint32_t split(const Aabb& box, const Aabb& centroid_box, uint32_t begin, uint32_t end, uint32_t depth) {
     uint32_t count = end - begin;
     vec3 extent = centroid_box.max - centroid_box.min;
-    axis = extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
+    int axis = extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
     bool degenerate = !(extent[axis] > 0.0f);
     // Near the depth limit, or when all centroids coincide, halve by count: depth stays bounded.
     if (degenerate || int(depth) + ceil_log2(count) >= kBvhMaxDepth - 1) {
@@ -124,11 +123,10 @@ struct Builder {
       centroid_box.grow(centroids[refs[i]]);
     }
     if (end - begin <= 1) return make_leaf(box, begin, end, depth);
-    int axis = 0;
-    uint32_t mid = split(box, centroid_box, begin, end, depth, axis);
+    uint32_t mid = split(box, centroid_box, begin, end, depth);
     if (mid == begin || mid == end) return make_leaf(box, begin, end, depth);
     uint32_t index = uint32_t(nodes.size());
-    nodes.push_back(BvhNode{box.min, 0, box.max, 0, uint16_t(axis)});
+    nodes.push_back(BvhNode{box.min, 0, box.max, 0});
     stats.sah_cost += double(box.surface_area()) / root_area;
     build(begin, mid, depth + 1);
     nodes[index].offset = uint32_t(nodes.size());

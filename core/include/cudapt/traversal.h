@@ -22,35 +22,62 @@ CUDAPT_HD inline vec3 safe_inverse(vec3 d) {
   return vec3(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
 }
 
-// Visits the nodes of `nodes` whose box the ray enters, nearest child first, calling leaf(first, count)
-// for leaves; leaf returns true to stop. tmax is read through the reference so leaves can shrink it.
+// A node the ray enters, as traversal keeps it: an interior node's two children (a, b), or a leaf's
+// primitives (first a, count b | kLeafBit); t is where the ray enters its box.
+struct NodeVisit {
+  uint32_t a, b;
+  float t;
+};
+constexpr uint32_t kLeafBit = 0x80000000u;
+
+CUDAPT_HD inline NodeVisit visit_of(const BvhNode& node, uint32_t index, float t) {
+  if (node.count > 0) return NodeVisit{node.offset, node.count | kLeafBit, t};
+  return NodeVisit{index + 1, node.offset, t};
+}
+
+// Visits the nodes of `nodes` whose box the ray enters, calling leaf(first, count) for leaves; leaf
+// returns true to stop. tmax is read through the reference so leaves can shrink it. Both children's
+// boxes are tested at their parent (two independent loads in flight, as Aila & Laine's GPU kernels do),
+// the nearer is entered and the farther pushed only when the ray enters it; a popped node is skipped
+// once a hit closer than its box has been found.
 template <typename Leaf>
 CUDAPT_HD inline void traverse(const BvhNode* nodes, vec3 o, vec3 d, const float& tmax, Leaf&& leaf) {
   vec3 inv_d = safe_inverse(d);
-  bool negative[3] = {inv_d.x < 0.0f, inv_d.y < 0.0f, inv_d.z < 0.0f};
-  uint32_t stack[kBvhStackSize];
+  const float slack = 1.0f + 2.0f * gamma_bound(3);  // intersect_aabb's conservative far bound
+  float t_root;
+  BvhNode root = nodes[0];
+  if (!intersect_aabb(root.bounds_min, root.bounds_max, o, inv_d, tmax, t_root)) return;
+  NodeVisit stack[kBvhStackSize];
   int top = 0;
-  uint32_t current = 0;
+  NodeVisit current = visit_of(root, 0, t_root);
   for (;;) {
-    const BvhNode& node = nodes[current];
-    float t_enter;
-    if (intersect_aabb(node.bounds_min, node.bounds_max, o, inv_d, tmax, t_enter)) {
-      if (node.count > 0) {
-        if (leaf(node.offset, uint32_t(node.count))) return;
-      } else {
-        uint32_t first = current + 1, second = node.offset;
-        if (negative[node.axis]) {
-          uint32_t s = first;
-          first = second;
-          second = s;
+    if (current.b & kLeafBit) {
+      if (leaf(current.a, current.b & ~kLeafBit)) return;
+    } else {
+      BvhNode first = nodes[current.a], second = nodes[current.b];
+      float t_first, t_second;
+      bool hit_first = intersect_aabb(first.bounds_min, first.bounds_max, o, inv_d, tmax, t_first);
+      bool hit_second = intersect_aabb(second.bounds_min, second.bounds_max, o, inv_d, tmax, t_second);
+      if (hit_first && hit_second) {
+        NodeVisit near = visit_of(first, current.a, t_first), far = visit_of(second, current.b, t_second);
+        if (t_second < t_first) {
+          NodeVisit swap = near;
+          near = far;
+          far = swap;
         }
-        stack[top++] = second;
-        current = first;
+        stack[top++] = far;
+        current = near;
+        continue;
+      }
+      if (hit_first || hit_second) {
+        current = hit_first ? visit_of(first, current.a, t_first) : visit_of(second, current.b, t_second);
         continue;
       }
     }
-    if (top == 0) return;
-    current = stack[--top];
+    do {
+      if (top == 0) return;
+      current = stack[--top];
+    } while (current.t > tmax * slack);
   }
 }
 

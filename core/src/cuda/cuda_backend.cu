@@ -20,6 +20,7 @@
 #include "cuda_device.h"
 #include "device_buffer.h"
 #include "device_texture.h"
+#include "soa_buffer.h"
 
 namespace cudapt {
 namespace {
@@ -31,24 +32,30 @@ constexpr uint64_t kBatchPaths = uint64_t(1) << 21;
 
 uint32_t blocks_for(uint64_t n) { return uint32_t((n + kBlock - 1) / kBlock); }
 
+// The byte ranges of PathState and ShadowRay that kernels read or write alone (SoaSpan words).
+constexpr size_t kRayBegin = offsetof(PathState, ray), kRayEnd = kRayBegin + sizeof(Ray);
+constexpr size_t kRadianceBegin = offsetof(PathState, radiance), kRadianceEnd = kRadianceBegin + sizeof(vec3);
+constexpr size_t kContributionBegin = offsetof(ShadowRay, contribution), kContributionEnd = kContributionBegin + sizeof(vec3);
+constexpr size_t kShadowRayBegin = offsetof(ShadowRay, ray), kShadowRayEnd = kShadowRayBegin + sizeof(Ray);
+
 template <uint32_t F>
 __global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
-                                uint32_t sample_begin, uint32_t sample_count, PathState* paths, uint32_t* indices,
+                                uint32_t sample_begin, uint32_t sample_count, SoaSpan<PathState> paths, uint32_t* indices,
                                 uint32_t* alive, PathPasses* passes) {
   uint64_t i = uint64_t(blockIdx.x) * blockDim.x + threadIdx.x;
   if (i >= uint64_t(pixel_count) * sample_count) return;
   uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
   uint2 xy = pixels[p];
   PathState path = start_path<F>(scene, settings, xy.x, xy.y, sample_begin + s);
-  paths[i] = path;
+  paths.store(i, path);
   if (passes) start_passes(passes[i]);
   indices[i] = uint32_t(i);
   alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
 }
 
 template <uint32_t F>
-__global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t* indices, PathState* paths,
-                                 Hit* hits, uint32_t* found, uint32_t* keys, const uint32_t* alive,
+__global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t* indices, SoaSpan<PathState> paths,
+                                 SoaSpan<Hit> hits, uint32_t* found, uint32_t* keys, const uint32_t* alive,
                                  unsigned long long* segments) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= count) return;
@@ -57,11 +64,11 @@ __global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t
     keys[k] = kMissKey;
     return;
   }
-  PathState& path = paths[i];
-  path.depth++;
+  PathState path;
+  paths.load(i, path, kRayBegin, kRayEnd);
   Hit hit;
   bool f = trace<false, F>(scene, path.ray, hit);
-  hits[i] = hit;
+  hits.store(i, hit);
   found[i] = f ? 1u : 0u;
   keys[k] = f ? hit_material(scene, hit) : kMissKey - 1;
   atomicAdd(segments, 1ull);
@@ -69,44 +76,57 @@ __global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t
 
 template <uint32_t F>
 __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t count, const uint32_t* indices,
-                             PathState* paths, const Hit* hits, const uint32_t* found, uint32_t* alive,
-                             ShadowRay* shadows, PathPasses* passes) {
+                             SoaSpan<PathState> paths, SoaSpan<Hit> hits, const uint32_t* found, uint32_t* alive,
+                             SoaSpan<ShadowRay> shadows, PathPasses* passes) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= count) return;
   uint32_t i = indices[k];
+  ShadowRay shadow;
+  shadow.contribution = vec3(0.0f);
   if (!alive[i]) {
-    shadows[i].contribution = vec3(0.0f);
+    shadows.store(i, shadow, kContributionBegin, kContributionEnd);
     return;
   }
-  PathState& path = paths[i];
+  PathState path;
+  paths.load(i, path);
+  path.depth++;  // the segment the intersect kernel traced
   PathPasses* record = passes ? passes + i : nullptr;
   if (!found[i]) {
     shade_miss<F>(scene, settings, path, record);
-    shadows[i].contribution = vec3(0.0f);
+    paths.store(i, path);
+    shadows.store(i, shadow, kContributionBegin, kContributionEnd);
     alive[i] = 0;
     return;
   }
-  ShadowRay shadow;
-  bool more = shade_hit<F>(scene, settings, path, hits[i], shadow, record);
-  shadows[i] = shadow;
+  Hit hit;
+  hits.load(i, hit);
+  bool more = shade_hit<F>(scene, settings, path, hit, shadow, record);
+  paths.store(i, path);
+  shadows.store(i, shadow);
   alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
 }
 
 template <uint32_t F>
-__global__ void shadow_kernel(SceneView scene, uint32_t count, const uint32_t* indices, PathState* paths,
-                              const ShadowRay* shadows) {
+__global__ void shadow_kernel(SceneView scene, uint32_t count, const uint32_t* indices, SoaSpan<PathState> paths,
+                              SoaSpan<ShadowRay> shadows) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= count) return;
   uint32_t i = indices[k];
-  const ShadowRay& shadow = shadows[i];
+  ShadowRay shadow;
+  shadows.load(i, shadow, kContributionBegin, kContributionEnd);
   if (!shadow_wanted(shadow)) return;
+  shadows.load(i, shadow, kShadowRayBegin, kShadowRayEnd);
   Hit blocker;
-  if (!trace<true, F>(scene, shadow.ray, blocker)) paths[i].radiance += shadow.contribution;
+  if (trace<true, F>(scene, shadow.ray, blocker)) return;
+  PathState path;
+  paths.load(i, path, kRadianceBegin, kRadianceEnd);
+  path.radiance += shadow.contribution;
+  paths.store(i, path, kRadianceBegin, kRadianceEnd);
 }
 
 // One thread per pixel adds its samples in sample order: the same order as the CPU backend.
 __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
-                                  const PathState* paths, uint32_t width, double* sums, uint32_t* counts,
+                                  SoaSpan<PathState> paths, uint32_t width, double* sums, uint32_t* counts,
                                   unsigned long long* dropped, const PathPasses* passes, double* pass_sums) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
   if (p >= pixel_count) return;
@@ -118,7 +138,9 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
   if (passes)
     for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] = pass_sums[kPassFloats * f + k];
   for (uint32_t s = 0; s < sample_count; ++s) {
-    vec3 L = sample_value(paths[size_t(p) * sample_count + s], settings);
+    PathState path;
+    paths.load(size_t(p) * sample_count + s, path, kRadianceBegin, kRadianceEnd);
+    vec3 L = sample_value(path, settings);
     if (!is_finite(L)) {
       bad++;
       continue;
@@ -437,7 +459,7 @@ class CudaBackend : public Backend {
     timer.begin(kStageGenerate);
     dispatch_generate(f, [&](auto F) {
       generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin,
-                                                          sample_count, paths_.data(), indices_.data(), alive_.data(),
+                                                          sample_count, paths_.span(), indices_.data(), alive_.data(),
                                                           passes);
     });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
@@ -459,8 +481,8 @@ class CudaBackend : public Backend {
     for (uint32_t bounce = 0; bounce < settings.max_depth && count > 0 && !cancel; ++bounce) {
       timer.begin(kStageIntersect);
       dispatch_intersect(f, [&](auto F) {
-        intersect_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(),
-                                                                 hits_.data(), found_.data(), keys_.data(),
+        intersect_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.span(),
+                                                                 hits_.span(), found_.data(), keys_.data(),
                                                                  alive_.data(), traced_.data() + bounce);
       });
       CUDAPT_CUDA_LAUNCH("intersect_kernel");
@@ -479,17 +501,17 @@ class CudaBackend : public Backend {
       }
       timer.begin(kStageShade);
       dispatch_shade(f, [&](auto F) {
-        shade_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.data(),
-                                                             hits_.data(), found_.data(), alive_.data(),
-                                                             shadows_.data(), passes);
+        shade_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.span(),
+                                                             hits_.span(), found_.data(), alive_.data(),
+                                                             shadows_.span(), passes);
       });
       CUDAPT_CUDA_LAUNCH("shade_kernel");
       timer.end();
       if (view_.lights.count > 0 && settings.next_event_estimation) {
         timer.begin(kStageShadow);
         dispatch_intersect(f, [&](auto F) {
-          shadow_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.data(),
-                                                                shadows_.data());
+          shadow_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.span(),
+                                                                shadows_.span());
         });
         CUDAPT_CUDA_LAUNCH("shadow_kernel");
         timer.end();
@@ -510,7 +532,7 @@ class CudaBackend : public Backend {
       }
     }
     timer.begin(kStageAccumulate);
-    accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(settings, pixel_count, sample_count, pixels, paths_.data(),
+    accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(settings, pixel_count, sample_count, pixels, paths_.span(),
                                                            film_width_, sums_.data(), counts_.data(), dropped_.data(),
                                                            passes, pass_sums_.data());
     CUDAPT_CUDA_LAUNCH("accumulate_kernel");
@@ -556,10 +578,10 @@ class CudaBackend : public Backend {
   DeviceBuffer<unsigned long long> dropped_;
 
   DeviceBuffer<uint2> pixels_;
-  DeviceBuffer<PathState> paths_;
-  DeviceBuffer<Hit> hits_;
+  SoaBuffer<PathState> paths_;
+  SoaBuffer<Hit> hits_;
   DeviceBuffer<uint32_t> indices_, keys_, alive_, found_;
-  DeviceBuffer<ShadowRay> shadows_;
+  SoaBuffer<ShadowRay> shadows_;
   DeviceBuffer<unsigned long long> wide_keys_;
   DeviceBuffer<unsigned long long> traced_;  // segments traced per bounce of the current batch
   PinnedBuffer<unsigned long long> traced_host_;
