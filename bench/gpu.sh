@@ -33,6 +33,7 @@ for part in "$@"; do
     bench-box) python3 bench/gpu_bench.py --only mitsuba_cornell.json ;;
     peer) python3 bench/gpu_bench.py --peer ;;
     traversal) python3 bench/traversal_bench.py ;;
+    viewport) python3 bench/viewport_native.py --device cuda ;;
     tradeoff) python3 bench/tradeoff.py --device cuda --out "${OUT:-bench/results}/results" | tail -5 ;;
     sanitizer)
       sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-sanitizer)

@@ -16,7 +16,7 @@ SCENES = os.path.join(ROOT, "scenes")
 SWITCHES = {
     "default": {},
     "no compaction": {"stream_compaction": False},
-    "compact every bounce": {"compaction_threshold": 1.0},
+    "compact below half": {"compaction_threshold": 0.5},
     "sort by material": {"sort_by_material": True},
     "sort in 64k windows": {"sort_by_material": True, "sort_window": 65536},
     "no roulette": {"russian_roulette": False},

@@ -69,7 +69,7 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
                                           description=SETTINGS_BY_NAME["sample_clamp"].help)
     stream_compaction: bpy.props.BoolProperty(name="Stream Compaction", default=True,
                                               description=SETTINGS_BY_NAME["stream_compaction"].help)
-    compaction_threshold: bpy.props.FloatProperty(name="Compaction Threshold", default=0.5, min=0.0, max=1.0,
+    compaction_threshold: bpy.props.FloatProperty(name="Compaction Threshold", default=1.0, min=0.0, max=1.0,
                                                   description=SETTINGS_BY_NAME["compaction_threshold"].help)
     sort_by_material: bpy.props.BoolProperty(name="Sort by Material", default=False,
                                              description=SETTINGS_BY_NAME["sort_by_material"].help)

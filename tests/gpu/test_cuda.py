@@ -133,7 +133,7 @@ def test_switches_change_the_schedule_not_the_image():
     desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
     kw = dict(width=96, height=64, samples=16, seed=3)
     base, _ = render(desc, "cuda", **kw)
-    for switches in ({"stream_compaction": False}, {"sort_by_material": True},
+    for switches in ({"stream_compaction": False}, {"compaction_threshold": 0.5}, {"sort_by_material": True},
                      {"sort_by_material": True, "sort_window": 4096},
                      {"stream_compaction": False, "sort_by_material": True}, {"progressive": False, "tile_size": 32}):
         other, _ = render(desc, "cuda", **kw, **switches)

@@ -35,7 +35,7 @@ struct RenderSettings {
   bool environment_sampling = true;   // world map sampled by luminance (off: uniform directions)  // largest component a sample may have (bounds fireflies, biased); 0 = off
   // Wavefront (CUDA) scheduling switches; the CPU's per-path loop has no use for them.
   bool stream_compaction = true;
-  float compaction_threshold = 0.5f;  // compact once fewer than this fraction of the slots still trace
+  float compaction_threshold = 1.0f;  // compact once fewer than this fraction of the slots still trace (1: every bounce)
   bool sort_by_material = false;
   uint32_t sort_window = 0;  // sort within windows of this many paths (Cycles: 65536); 0 = the whole batch
   bool kernel_specialization = true;  // compile paths only for the scene's features (off: generic kernels)
