@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The GPU machine's entry point: builds cudapt for sm_90 only (fast), then runs the parts asked for.
-#   bash bench/gpu.sh tests bench peer
+# The GPU machine's entry point: builds cudapt for sm_90 only (fast), then runs the parts asked for,
+# each inside what is left of a time budget (default 540 s, under one 10-minute device call), and
+# prints a table of the parts last.
+#   bash bench/gpu.sh tests bench peer            # or: --part tests,bench,peer [--budget 300]
 # Carry .deps (GLM headers, ../shared/tools/mitsuba_cornell.py) and .whl (cp312 wheels): made here by
 #   bash ../shared/tools/device_prep.sh --peer && cp ../shared/tools/mitsuba_cornell.py .deps/ &&
 #   pip download ... tinyobjloader==2.0.0rc13 (see bench/NOTES.md)
@@ -12,6 +14,16 @@
 # and the results come back under $OUT/results.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+parts=()
+budget=540
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --part) IFS=, read -r -a more <<< "$2"; parts+=("${more[@]}"); shift 2 ;;
+    --budget) budget=$2; shift 2 ;;
+    *) parts+=("$1"); shift ;;
+  esac
+done
+began=$(date +%s)
 export PYTHONUNBUFFERED=1
 for wheels in .whl .whl_trade; do
   if [ -d "$wheels" ]; then
@@ -25,10 +37,17 @@ python3 -m pip install -q --upgrade --no-build-isolation --no-deps --no-compile 
 echo "build: $(( $(date +%s) - start )) s"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 python3 -m cudapt info
-for part in "$@"; do
-  case "$part" in
-    tests) python3 -m pytest -q -p no:cacheprovider tests/gpu tests/numerics tests/core 2>&1 | tail -25 || true ;;
-    gpu-tests) python3 -m pytest -q -p no:cacheprovider tests/gpu 2>&1 | tail -25 || true ;;
+pytest_part() {
+  local rc=0
+  python3 -m pytest -q -p no:cacheprovider "$@" > /tmp/pytest.log 2>&1 || rc=$?
+  tail -25 /tmp/pytest.log
+  return $rc
+}
+run_part() {
+  case "$1" in
+    build) ;;  # done above
+    tests) pytest_part tests/gpu tests/numerics tests/core ;;
+    gpu-tests) pytest_part tests/gpu ;;
     bench) python3 bench/gpu_bench.py ;;
     bench-box) python3 bench/gpu_bench.py --only mitsuba_cornell.json ;;
     peer) python3 bench/gpu_bench.py --peer ;;
@@ -36,11 +55,28 @@ for part in "$@"; do
     viewport) python3 bench/viewport_native.py --device cuda ;;
     tradeoff) python3 bench/tradeoff.py --device cuda --out "${OUT:-bench/results}/results" | tail -5 ;;
     sanitizer)
+      local sanitizer tool
       sanitizer=$(command -v compute-sanitizer || echo /usr/local/cuda/bin/compute-sanitizer)
       for tool in memcheck racecheck; do
         "$sanitizer" --tool "$tool" --error-exitcode 3 python3 bench/gpu_sanitize.py 2>&1 | tail -4
         echo "compute-sanitizer $tool: exit ${PIPESTATUS[0]}"
       done ;;
-    *) echo "unknown part $part"; exit 2 ;;
+    *) echo "unknown part $1"; return 2 ;;
   esac
+}
+summary="| part | status | seconds |\n| --- | --- | --- |"
+for part in "${parts[@]}"; do
+  left=$(( budget - ($(date +%s) - began) ))
+  if [ "$left" -le 5 ]; then
+    summary+="\n| $part | skipped: budget spent | 0 |"
+    continue
+  fi
+  t0=$(date +%s)
+  export -f run_part pytest_part
+  status=ok
+  timeout "$left" bash -c "run_part $part" || status="exit $?"
+  [ "$status" = "exit 124" ] && status="stopped at the budget"
+  summary+="\n| $part | $status | $(( $(date +%s) - t0 )) |"
 done
+echo
+echo -e "$summary"
