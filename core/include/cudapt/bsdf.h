@@ -63,6 +63,9 @@ CUDAPT_HD inline float average_fresnel(float eta, FresnelModel model) {
   return 2.0f * sum;
 }
 
+// Without kFeatureSpecular in F (and in the functions below) a scene has only diffuse and emissive
+// materials: the other kinds' code is not compiled.
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const RenderSettings& settings) {
   Lobes l;
   l.diffuse = vec3(0.0f);
@@ -75,6 +78,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
     case MaterialKind::kMirror: l.metal = 1.0f; break;
     case MaterialKind::kDielectric: l.glass = 1.0f; break;
     case MaterialKind::kPrincipled: {
+      if constexpr (!(F & kFeatureSpecular)) break;
       float metallic = glm::clamp(m.metallic, 0.0f, 1.0f), transmission = glm::clamp(m.transmission, 0.0f, 1.0f);
       float base = (1.0f - metallic) * (1.0f - transmission);
       // The specular layer reflects F of the light; the diffuse below gets what it lets through.
@@ -126,6 +130,7 @@ CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
 }
 
 // The sum of the non-delta lobes' f |cos_i| for local directions, and their mixture pdf.
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec3 wi, bool front_face,
                                  const RenderSettings& settings, float& pdf) {
   pdf = 0.0f;
@@ -138,6 +143,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
     f += l.diffuse * (wi.z * kInvPi * layer);
     pdf += l.p_diffuse * cosine_hemisphere_pdf(wi.z);
   }
+  if constexpr (!(F & kFeatureSpecular)) return f;
   if (is_smooth(m)) return f;
   float alpha = ggx_alpha(m.roughness);
   bool multiscatter = uses_multiscatter(m, settings);
@@ -191,16 +197,18 @@ struct ShadingPoint {
   Lobes lobes;    // for wo_local.z kept above 1e-7
 };
 
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline ShadingPoint shading_point(const Material& m, vec3 wo, vec3 n, const RenderSettings& settings) {
   ShadingPoint p;
   p.frame = Frame::from_normal(n);
   p.wo_local = p.frame.to_local(wo);
-  p.lobes = material_lobes(m, glm::max(p.wo_local.z, 1e-7f), settings);
+  p.lobes = material_lobes<F>(m, glm::max(p.wo_local.z, 1e-7f), settings);
   return p;
 }
 
 // f |cos(wi, n)| of the non-delta lobes and the pdf scatter() gives wi; ng is the geometric normal on
 // wo's side.
+template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline vec3 eval_bsdf(const Material& m, const ShadingPoint& p, vec3 wi, vec3 ng, bool front_face,
                                 const RenderSettings& settings, float& pdf) {
   pdf = 0.0f;
@@ -208,7 +216,7 @@ CUDAPT_HD inline vec3 eval_bsdf(const Material& m, const ShadingPoint& p, vec3 w
   if (!(p.wo_local.z > 0.0f)) return vec3(0.0f);
   // A shading normal must not send light through the true surface (or block it): the sides agree.
   if ((wi_l.z > 0.0f) != (glm::dot(wi, ng) > 0.0f)) return vec3(0.0f);
-  return eval_local(m, p.lobes, p.wo_local, wi_l, front_face, settings, pdf);
+  return eval_local<F>(m, p.lobes, p.wo_local, wi_l, front_face, settings, pdf);
 }
 
 // The same from wo and the shading normal n (the BSDF probes).
@@ -304,7 +312,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     if (reflected ? wi_l.z <= 0.0f : wi_l.z >= 0.0f) return s;
   }
   s.transmitted = wi_l.z < 0.0f;
-  vec3 f = eval_local(m, l, wo_l, wi_l, front_face, settings, s.pdf);
+  vec3 f = eval_local<F>(m, l, wo_l, wi_l, front_face, settings, s.pdf);
   if (!(s.pdf > 0.0f)) return s;
   s.weight = f / s.pdf;
   s.direction = frame.to_world(wi_l);

@@ -122,7 +122,7 @@ CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSe
   LightSample ls;
   if (!sample_light<F>(scene, settings, si.position, s.rng, s.depth, ls)) return;
   float bsdf_pdf;
-  vec3 f = eval_bsdf(m, sp, ls.direction, si.geometric_normal, si.front_face, settings, bsdf_pdf);
+  vec3 f = eval_bsdf<F>(m, sp, ls.direction, si.geometric_normal, si.front_face, settings, bsdf_pdf);
   vec3 contribution = s.throughput * f * ls.radiance * ((ls.light_only ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf)) / ls.pdf);
   if (!(max_component(contribution) > 0.0f)) return;
   Ray& r = shadow.ray;
@@ -156,7 +156,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
 
   uint32_t bounce = s.depth;
   // One frame and one set of lobes for the light sample's evaluation and the BSDF sample.
-  ShadingPoint sp = shading_point(m, -s.ray.direction, si.shading_normal, settings);
+  ShadingPoint sp = shading_point<F>(m, -s.ray.direction, si.shading_normal, settings);
   if (settings.next_event_estimation && scene.lights.count > 0 && !is_delta(m))
     sample_direct_light<F>(scene, settings, s, si, m, sp, shadow);
   vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),

@@ -4,8 +4,10 @@
 // them (any hit) and adds the unoccluded contributions, so shading carries no traversal code.
 // Every path owns a slot; a pixel's samples sit next to each other and one thread adds them to the
 // film in sample order, so images do not depend on the schedule (compaction, sorting, batch size).
+// The number of live slots stays on the device (CUB's partition writes it there): kernels are launched
+// over a host-side upper bound and read the exact count, so the bounce loop never waits for the GPU.
+#include <cub/device/device_partition.cuh>
 #include <thrust/execution_policy.h>
-#include <thrust/partition.h>
 #include <thrust/sort.h>
 
 #include <cudapt/path.h>
@@ -41,8 +43,9 @@ constexpr size_t kShadowRayBegin = offsetof(ShadowRay, ray), kShadowRayEnd = kSh
 template <uint32_t F>
 __global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
                                 uint32_t sample_begin, uint32_t sample_count, SoaSpan<PathState> paths, uint32_t* indices,
-                                uint32_t* alive, PathPasses* passes) {
+                                uint32_t* alive, uint32_t* live, PathPasses* passes) {
   uint64_t i = uint64_t(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i == 0) *live = pixel_count * sample_count;
   if (i >= uint64_t(pixel_count) * sample_count) return;
   uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
   uint2 xy = pixels[p];
@@ -54,13 +57,13 @@ __global__ void generate_kernel(SceneView scene, RenderSettings settings, const 
 }
 
 template <uint32_t F>
-__global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t* indices, SoaSpan<PathState> paths,
-                                 SoaSpan<Hit> hits, uint32_t* found, uint32_t* keys, const uint32_t* alive,
-                                 unsigned long long* segments) {
+__global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t* live, const uint32_t* indices,
+                                 SoaSpan<PathState> paths, SoaSpan<Hit> hits, uint32_t* found, uint32_t* keys,
+                                 const uint32_t* alive, unsigned long long* segments) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= count) return;
+  if (k >= bound) return;
   uint32_t i = indices[k];
-  if (!alive[i]) {
+  if (k >= *live || !alive[i]) {  // a sort over the whole bound moves these slots to the end
     keys[k] = kMissKey;
     return;
   }
@@ -75,11 +78,11 @@ __global__ void intersect_kernel(SceneView scene, uint32_t count, const uint32_t
 }
 
 template <uint32_t F>
-__global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t count, const uint32_t* indices,
+__global__ void shade_kernel(SceneView scene, RenderSettings settings, const uint32_t* live, const uint32_t* indices,
                              SoaSpan<PathState> paths, SoaSpan<Hit> hits, const uint32_t* found, uint32_t* alive,
                              SoaSpan<ShadowRay> shadows, PathPasses* passes) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= count) return;
+  if (k >= *live) return;
   uint32_t i = indices[k];
   ShadowRay shadow;
   shadow.contribution = vec3(0.0f);
@@ -107,10 +110,10 @@ __global__ void shade_kernel(SceneView scene, RenderSettings settings, uint32_t 
 }
 
 template <uint32_t F>
-__global__ void shadow_kernel(SceneView scene, uint32_t count, const uint32_t* indices, SoaSpan<PathState> paths,
+__global__ void shadow_kernel(SceneView scene, const uint32_t* live, const uint32_t* indices, SoaSpan<PathState> paths,
                               SoaSpan<ShadowRay> shadows) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= count) return;
+  if (k >= *live) return;
   uint32_t i = indices[k];
   ShadowRay shadow;
   shadows.load(i, shadow, kContributionBegin, kContributionEnd);
@@ -214,6 +217,12 @@ struct IsAlive {
   const uint32_t* alive;
   __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
 };
+
+// Paths whose shadow ray or next segment is still to come, first, in their order (the rest after them).
+void partition_alive(void* temp, size_t temp_bytes, const uint32_t* in, uint32_t* out, uint32_t* live,
+                     uint32_t count, const uint32_t* alive) {
+  CUDAPT_CUDA(cub::DevicePartition::If(temp, temp_bytes, in, out, live, count, IsAlive{alive}));
+}
 
 // Times device stages with pairs of events from a pool, summed once per batch after its final
 // synchronisation, so timing adds no stall to the bounce loop.
@@ -446,6 +455,12 @@ class CudaBackend : public Backend {
       paths_.allocate(n);
       hits_.allocate(n);
       indices_.allocate(n);
+      spare_indices_.allocate(n);
+      live_.allocate(1);
+      size_t bytes = 0;
+      CUDAPT_CUDA(cub::DevicePartition::If(nullptr, bytes, indices_.data(), spare_indices_.data(), live_.data(),
+                                           uint32_t(n), IsAlive{alive_.data()}));
+      partition_temp_.allocate(bytes);
       keys_.allocate(n);
       wide_keys_.allocate(n);
       alive_.allocate(n);
@@ -460,11 +475,11 @@ class CudaBackend : public Backend {
     dispatch_generate(f, [&](auto F) {
       generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin,
                                                           sample_count, paths_.span(), indices_.data(), alive_.data(),
-                                                          passes);
+                                                          live_.data(), passes);
     });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
     timer.end();
-    uint32_t count = uint32_t(n);
+    uint32_t bound = uint32_t(n);  // at least the live count on the device
     if (traced_.size() < settings.max_depth) {
       traced_.allocate(settings.max_depth);
       traced_host_.allocate(settings.max_depth);
@@ -476,41 +491,42 @@ class CudaBackend : public Backend {
     }
     traced_.zero();
     // The host reads bounce b's traced count while bounce b + 1 already runs, so the GPU never waits
-    // for the host; compaction and the early exit act on that one-bounce-old count.
+    // for the host; the launch bound, compaction and the early exit act on that one-bounce-old count.
     uint32_t bounces = 0;
-    for (uint32_t bounce = 0; bounce < settings.max_depth && count > 0 && !cancel; ++bounce) {
+    for (uint32_t bounce = 0; bounce < settings.max_depth && !cancel; ++bounce) {
       timer.begin(kStageIntersect);
       dispatch_intersect(f, [&](auto F) {
-        intersect_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.span(),
-                                                                 hits_.span(), found_.data(), keys_.data(),
-                                                                 alive_.data(), traced_.data() + bounce);
+        intersect_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, bound, live_.data(), indices_.data(),
+                                                                 paths_.span(), hits_.span(), found_.data(),
+                                                                 keys_.data(), alive_.data(), traced_.data() + bounce);
       });
       CUDAPT_CUDA_LAUNCH("intersect_kernel");
       timer.end();
       if (settings.sort_by_material) {
         timer.begin(kStageSort);
-        if (settings.sort_window > 0 && settings.sort_window < count) {
-          window_keys_kernel<<<blocks_for(count), kBlock>>>(count, settings.sort_window, keys_.data(), wide_keys_.data());
+        auto policy = thrust::cuda::par_nosync;
+        if (settings.sort_window > 0 && settings.sort_window < bound) {
+          window_keys_kernel<<<blocks_for(bound), kBlock>>>(bound, settings.sort_window, keys_.data(), wide_keys_.data());
           CUDAPT_CUDA_LAUNCH("window_keys_kernel");
-          thrust::stable_sort_by_key(thrust::device, wide_keys_.data(), wide_keys_.data() + count, indices_.data());
+          thrust::stable_sort_by_key(policy, wide_keys_.data(), wide_keys_.data() + bound, indices_.data());
         } else {
-          thrust::stable_sort_by_key(thrust::device, keys_.data(), keys_.data() + count, indices_.data());
+          thrust::stable_sort_by_key(policy, keys_.data(), keys_.data() + bound, indices_.data());
         }
         CUDAPT_CUDA_LAUNCH("thrust::stable_sort_by_key");
         timer.end();
       }
       timer.begin(kStageShade);
       dispatch_shade(f, [&](auto F) {
-        shade_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, settings, count, indices_.data(), paths_.span(),
-                                                             hits_.span(), found_.data(), alive_.data(),
-                                                             shadows_.span(), passes);
+        shade_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, settings, live_.data(), indices_.data(),
+                                                             paths_.span(), hits_.span(), found_.data(),
+                                                             alive_.data(), shadows_.span(), passes);
       });
       CUDAPT_CUDA_LAUNCH("shade_kernel");
       timer.end();
       if (view_.lights.count > 0 && settings.next_event_estimation) {
         timer.begin(kStageShadow);
         dispatch_intersect(f, [&](auto F) {
-          shadow_kernel<F.value><<<blocks_for(count), kBlock>>>(view_, count, indices_.data(), paths_.span(),
+          shadow_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, live_.data(), indices_.data(), paths_.span(),
                                                                 shadows_.span());
         });
         CUDAPT_CUDA_LAUNCH("shadow_kernel");
@@ -522,12 +538,17 @@ class CudaBackend : public Backend {
       bounces = bounce + 1;
       if (bounce == 0) continue;
       CUDAPT_CUDA(cudaEventSynchronize(bounce_done_[bounce - 1]));
-      unsigned long long traced = traced_host_.data()[bounce - 1];
+      uint32_t traced = uint32_t(traced_host_.data()[bounce - 1]);
       if (traced == 0) break;  // bounce `bounce` had nothing to do either
-      // Compaction costs a partition and a host sync: worth it only once many slots are idle.
-      if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(count)) {
+      // Compaction costs a partition: worth it only once enough slots are idle. After it, the live
+      // paths are at most those that traced bounce - 1.
+      if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(bound)) {
         timer.begin(kStageCompact);
-        count = compact(count);
+        partition_alive(partition_temp_.data(), partition_temp_.size(), indices_.data(), spare_indices_.data(),
+                        live_.data(), bound, alive_.data());
+        CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If");
+        std::swap(indices_, spare_indices_);
+        bound = traced;
         timer.end();
       }
     }
@@ -541,13 +562,6 @@ class CudaBackend : public Backend {
     timer.collect(counters);
     for (uint32_t b = 0; b < bounces; ++b) counters.segments += traced_host_.data()[b];
     counters.samples += n;
-  }
-
-  uint32_t compact(uint32_t count) {
-    uint32_t* begin = indices_.data();
-    uint32_t* end = thrust::stable_partition(thrust::device, begin, begin + count, IsAlive{alive_.data()});
-    CUDAPT_CUDA_LAUNCH("thrust::stable_partition");
-    return uint32_t(end - begin);
   }
 
   int device_;
@@ -580,7 +594,9 @@ class CudaBackend : public Backend {
   DeviceBuffer<uint2> pixels_;
   SoaBuffer<PathState> paths_;
   SoaBuffer<Hit> hits_;
-  DeviceBuffer<uint32_t> indices_, keys_, alive_, found_;
+  DeviceBuffer<uint32_t> indices_, spare_indices_, keys_, alive_, found_;
+  DeviceBuffer<uint32_t> live_;        // live slots at the front of indices_ (the rest are finished)
+  DeviceBuffer<char> partition_temp_;  // CUB's scratch for the partition, sized once per batch size
   SoaBuffer<ShadowRay> shadows_;
   DeviceBuffer<unsigned long long> wide_keys_;
   DeviceBuffer<unsigned long long> traced_;  // segments traced per bounce of the current batch
