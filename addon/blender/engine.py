@@ -119,6 +119,10 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
             self.add_pass(name, channels, ids, layer=depsgraph.view_layer.name)
         self._run(native_scene, settings)
 
+    def _break_requested(self) -> bool:
+        """Esc in Blender (test_break), asked once per poll: the render loop cancels within one poll."""
+        return self.test_break()
+
     @staticmethod
     def _write_passes(result, renderer):
         """The finished render's passes into result (a whole-frame result)."""
@@ -158,7 +162,7 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
                 spp_done = stats["samples_done"] // max(1, w * h)
                 self.update_stats("", f"Sample {spp_done}/{settings.samples} | {elapsed:.1f} s | "
                                       f"Remaining {remaining:.1f} s | {stats['device']}")
-                if self.test_break():
+                if self._break_requested():
                     renderer.cancel()
                 if not renderer.running and not updates:
                     break

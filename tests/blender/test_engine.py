@@ -1,5 +1,7 @@
 """The render engine headless (bpy module): registration, F12-style renders, export, settings."""
 
+import time
+
 import bpy
 import numpy as np
 import pytest
@@ -217,6 +219,32 @@ def test_render_passes_reach_the_render_result(monkeypatch):
     lengths = np.linalg.norm(seen["Normal"], axis=-1)
     np.testing.assert_allclose(lengths[depth < 100], 1.0, atol=1e-3)
     assert 0 <= seen["Denoising Albedo"].min() and seen["Denoising Albedo"].max() <= 1
+
+
+def test_cancel_is_honoured_within_100_ms_and_the_engine_renders_again(monkeypatch, tmp_path):
+    # Esc in F12 makes Blender's test_break() true; the engine asks it through _break_requested (bpy
+    # resolves RNA methods such as test_break before Python attributes, so that is where a test steps in).
+    # It turns true on the third poll of a render that would take a minute, which must end soon after.
+    from cudapt.blender.engine import CudaptRenderEngine
+    scene = blender_scenes.world_lit()
+    scene.cudapt.samples, scene.cudapt.device = 20000, "CPU"
+    calls, broke_at = [0], []
+
+    def break_requested(self):
+        calls[0] += 1
+        if calls[0] >= 3 and not broke_at:
+            broke_at.append(time.perf_counter())
+        return bool(broke_at)
+    monkeypatch.setattr(CudaptRenderEngine, "_break_requested", break_requested)
+    scene.render.engine = "CUDAPT"
+    bpy.ops.render.render()
+    ended = time.perf_counter()
+    assert broke_at, "the render loop never asked for a break"
+    assert ended - broke_at[0] < 0.1, f"the render ended {1e3 * (ended - broke_at[0]):.0f} ms after the break"
+    monkeypatch.undo()
+    scene.cudapt.samples = 4
+    image = render_to_array(tmp_path, scene)  # the next render works and is complete
+    assert np.all(np.isfinite(image)) and image.mean() > 0.1
 
 
 def test_max_bounces_follows_cycles_until_set():
