@@ -75,6 +75,28 @@ def resident_bytes():
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
 
+def test_100_renders_with_the_scene_rebuilt_keep_no_memory():
+    # A 60k-triangle grid: a scene's triangles and BVH take ~3 MB, so 100 leaked scenes would show.
+    from cudapt.scene import Camera, Instance, Material, Mesh, SceneDescription
+    n = 174
+    x, y = np.meshgrid(np.linspace(-1, 1, n), np.linspace(-1, 1, n))
+    positions = np.stack([x, y, 0.1 * np.sin(7 * x) * np.cos(5 * y)], -1).reshape(-1, 3).astype(np.float32)
+    i = np.arange(n * n).reshape(n, n)[:-1, :-1].ravel()
+    indices = np.concatenate([np.stack([i, i + 1, i + n], 1), np.stack([i + 1, i + n + 1, i + n], 1)]).astype(np.int32)
+    camera = np.eye(4)
+    camera[2, 3] = 3.0
+    desc = SceneDescription(meshes=[Mesh("grid", positions, indices)], instances=[Instance("grid", 0, np.eye(4), [0])],
+                            materials=[Material("m", kind="emission", emission=(1.0, 1.0, 1.0))],
+                            camera=Camera(to_world=camera, window=(-0.5, 0.5, -0.5, 0.5)))
+    render = lambda: native.render(native.build(desc), make_settings(width=16, height=16, samples=1, device="cpu"))
+    render()  # allocator pools and lazily loaded code settle first
+    before = resident_bytes()
+    for _ in range(100):
+        image, _ = render()
+        assert image[8, 8, 0] == pytest.approx(1.0)  # the emissive grid fills the view
+    assert resident_bytes() - before < 32 * 2**20
+
+
 def test_cancelled_at_random_moments_100_times(cornell_scene):
     # Cancels land anywhere: before the first pass, inside a pass or a tile, after the end. The
     # renderer stays usable, gives the same image afterwards, and keeps no memory.
