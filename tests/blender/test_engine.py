@@ -247,6 +247,31 @@ def test_cancel_is_honoured_within_100_ms_and_the_engine_renders_again(monkeypat
     assert np.all(np.isfinite(image)) and image.mean() > 0.1
 
 
+def test_compositor_denoise_node_works_on_cudapt_renders(tmp_path):
+    # Blender 5.0's compositor: Render Layers (Combined + Denoising Albedo / Normal) -> Denoise (OIDN) ->
+    # the group output. A 2-spp render comes out smooth with its mean brightness kept.
+    scene = blender_scenes.world_lit()
+    scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
+    scene.render.engine = "CUDAPT"  # the Render Layers node shows the passes the engine declares
+    scene.view_layers[0].cycles.denoising_store_passes = True
+    tree = bpy.data.node_groups.new("denoise", "CompositorNodeTree")
+    scene.compositing_node_group = tree
+    layers, denoise = tree.nodes.new("CompositorNodeRLayers"), tree.nodes.new("CompositorNodeDenoise")
+    output = tree.nodes.new("NodeGroupOutput")
+    tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+    tree.links.new(layers.outputs["Image"], denoise.inputs["Image"])
+    tree.links.new(layers.outputs["Denoising Albedo"], denoise.inputs["Albedo"])
+    tree.links.new(layers.outputs["Denoising Normal"], denoise.inputs["Normal"])
+    tree.links.new(denoise.outputs["Image"], output.inputs[0])
+    scene.render.use_compositing = True
+    denoised = render_to_array(tmp_path, scene, name="denoised")
+    scene.render.use_compositing = False
+    noisy = render_to_array(tmp_path, scene, name="noisy")
+    roughness = lambda image: float(np.abs(np.diff(image, axis=1)).mean())  # pixel-to-pixel change
+    assert roughness(denoised) < 0.3 * roughness(noisy)
+    assert denoised.mean() == pytest.approx(noisy.mean(), rel=0.02)
+
+
 def test_max_bounces_follows_cycles_until_set():
     from cudapt.blender import properties
     scene = bpy.context.scene
