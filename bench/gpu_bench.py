@@ -21,6 +21,7 @@ SWITCHES = {
     "sort in 64k windows": {"sort_by_material": True, "sort_window": 65536},
     "no roulette": {"russian_roulette": False},
     "generic kernels": {"kernel_specialization": False},
+    "one pass, no streaming": {"progressive": False, "tile_size": 4096},  # the film is read back once
 }
 
 
