@@ -1,5 +1,5 @@
 """Writes the small test scenes of this folder: variations of cornell.json (glass, mirror, depth of
-field, an OBJ mesh) and an environment-lit scene, with the OBJ and EXR they use. Run from anywhere:
+field, an OBJ mesh, sixteen materials) and an environment-lit scene, with the OBJ and EXR they use. Run from anywhere:
 python scenes/make_scenes.py. The files it writes are committed; rerunning reproduces them."""
 import json
 import os
@@ -88,6 +88,29 @@ def main():
     variant("mesh", {"blue": {"TYPE": "Diffuse", "RGB": [0.3, 0.4, 0.9]}},
             [{"TYPE": "mesh", "FILE": "meshes/icosphere.obj", "MATERIAL": "blue", "TRANS": [0, 3, 0],
               "ROTAT": [20, 30, 0], "SCALE": [5, 5, 5]}])
+    # Sixteen materials of every kind on a 4 x 4 wall of spheres: the scene where sorting paths by
+    # material (or queues per material) could pay, which the few-material scenes cannot show.
+    kinds = {
+        "m_red": {"TYPE": "Diffuse", "RGB": [0.8, 0.2, 0.2]},
+        "m_blue": {"TYPE": "Diffuse", "RGB": [0.2, 0.3, 0.8]},
+        "m_mirror": {"TYPE": "Specular", "RGB": [0.9, 0.9, 0.9]},
+        "m_glass": {"TYPE": "Refractive", "RGB": [1, 1, 1], "SPECRGB": [1, 1, 1], "IOR": 1.5},
+        "m_diamond": {"TYPE": "Refractive", "RGB": [1, 1, 1], "SPECRGB": [1, 1, 1], "IOR": 2.42},
+        "m_plastic_shiny": {"TYPE": "Principled", "RGB": [0.2, 0.7, 0.3], "ROUGHNESS": 0.1},
+        "m_plastic_rough": {"TYPE": "Principled", "RGB": [0.8, 0.6, 0.2], "ROUGHNESS": 0.6},
+        "m_gold": {"TYPE": "Principled", "RGB": [1.0, 0.77, 0.34], "METALLIC": 1.0, "ROUGHNESS": 0.2},
+        "m_steel": {"TYPE": "Principled", "RGB": [0.6, 0.6, 0.62], "METALLIC": 1.0, "ROUGHNESS": 0.5},
+        "m_copper": {"TYPE": "Principled", "RGB": [0.95, 0.64, 0.54], "METALLIC": 1.0, "ROUGHNESS": 0.05},
+        "m_frosted": {"TYPE": "Principled", "RGB": [0.9, 0.95, 1.0], "TRANSMISSION": 1.0, "ROUGHNESS": 0.3},
+        "m_tinted_glass": {"TYPE": "Principled", "RGB": [0.5, 0.8, 0.9], "TRANSMISSION": 1.0, "ROUGHNESS": 0.0},
+        "m_half_metal": {"TYPE": "Principled", "RGB": [0.7, 0.3, 0.7], "METALLIC": 0.5, "ROUGHNESS": 0.3},
+        "m_white": {"TYPE": "Diffuse", "RGB": [0.9, 0.9, 0.9]},
+        "m_glow": {"TYPE": "Emitting", "RGB": [1.0, 0.6, 0.3], "EMITTANCE": 2.0},
+        "m_satin": {"TYPE": "Principled", "RGB": [0.3, 0.3, 0.9], "ROUGHNESS": 0.35, "IOR": 1.8},
+    }
+    variant("materials", kinds,
+            [dict(sphere, MATERIAL=m, TRANS=[-3.3 + 2.2 * (k % 4), 1.3 + 2.2 * (k // 4), -1],
+                  SCALE=[2, 2, 2]) for k, m in enumerate(kinds)])
     # The Cornell walls lit by lamps only (no emissive box): a soft-falloff bulb near the red wall, a
     # spot from the ceiling and a rectangular panel; rough Principled and metal spheres.
     lamps = {
