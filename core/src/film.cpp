@@ -8,14 +8,6 @@ Film::Film(uint32_t width, uint32_t height, bool passes)
     : width_(width), height_(height), sum_(size_t(width) * height * 3, 0.0), count_(size_t(width) * height, 0),
       pass_sum_(passes ? size_t(width) * height * kPassFloats : 0, 0.0) {}
 
-void Film::load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped,
-                const std::vector<double>& pass_sums) {
-  sum_ = sums;
-  count_ = counts;
-  dropped_ = dropped;
-  if (!pass_sums.empty()) pass_sum_ = pass_sums;
-}
-
 void Film::read_passes(const TileRect& rect, float* out) const {
   for (uint32_t j = 0; j < rect.h; ++j)
     for (uint32_t i = 0; i < rect.w; ++i) {

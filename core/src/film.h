@@ -46,9 +46,15 @@ class Film {
   void read_passes(const TileRect& rect, float* out) const;
   bool has_passes() const { return !pass_sum_.empty(); }
 
-  // Replaces the whole film (a device backend's copy of its own accumulation; pass_sums empty: none).
-  void load(const std::vector<double>& sums, const std::vector<uint32_t>& counts, uint64_t dropped,
-            const std::vector<double>& pass_sums = {});
+  // The whole film's storage, for a device backend to copy its own accumulation straight in (no
+  // temporary copy per pass): sums (3 a pixel), counts, pass sums (kPassFloats a pixel; null without).
+  struct Storage {
+    double* sums;
+    uint32_t* counts;
+    double* pass_sums;
+  };
+  Storage storage() { return Storage{sum_.data(), count_.data(), pass_sum_.empty() ? nullptr : pass_sum_.data()}; }
+  void set_dropped(uint64_t dropped) { dropped_ = dropped; }
   // Copies rect from another film of the same size (a tile one device rendered alone).
   void copy(const Film& from, const TileRect& rect);
   // Replaces the whole film by the sum of parts (per pixel: sums and sample counts add, so every device's

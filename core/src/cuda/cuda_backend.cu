@@ -436,16 +436,15 @@ class CudaBackend : public Backend {
     }
   }
 
+  // The device film into the host film's own storage (same size: ensure_film made it so).
   void download_film(Film& film) {
-    std::vector<double> sums;
-    std::vector<uint32_t> counts;
-    std::vector<unsigned long long> dropped;
-    sums_.download(sums);
-    counts_.download(counts);
-    dropped_.download(dropped);
-    std::vector<double> pass_sums;
-    if (pass_sums_.size()) pass_sums_.download(pass_sums);
-    film.load(sums, counts, dropped[0], pass_sums);
+    Film::Storage storage = film.storage();
+    sums_.download(storage.sums);
+    counts_.download(storage.counts);
+    if (storage.pass_sums && pass_sums_.size()) pass_sums_.download(storage.pass_sums);
+    unsigned long long dropped = 0;
+    dropped_.download(&dropped);
+    film.set_dropped(dropped);
   }
 
   void run_batch(const RenderSettings& settings, const uint2* pixels, uint32_t pixel_count, uint32_t sample_begin,

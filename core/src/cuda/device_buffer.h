@@ -43,7 +43,11 @@ class DeviceBuffer {
   void upload(const std::vector<T>& host) { upload(host.data(), host.size()); }
   void download(std::vector<T>& host) const {
     host.resize(count_);
-    if (count_) CUDAPT_CUDA(cudaMemcpy(host.data(), data_, count_ * sizeof(T), cudaMemcpyDeviceToHost));
+    download(host.data());
+  }
+  // Into host memory of size() elements that the caller owns.
+  void download(T* host) const {
+    if (count_) CUDAPT_CUDA(cudaMemcpy(host, data_, count_ * sizeof(T), cudaMemcpyDeviceToHost));
   }
   void zero() {
     if (count_) CUDAPT_CUDA(cudaMemset(data_, 0, count_ * sizeof(T)));
