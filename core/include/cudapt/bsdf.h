@@ -324,7 +324,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face, vec3 u,
                                     const RenderSettings& settings) {
-  return scatter<F>(m, shading_point(m, wo, n, settings), ng, front_face, u, settings);
+  return scatter<F>(m, shading_point<F>(m, wo, n, settings), ng, front_face, u, settings);
 }
 
 }  // namespace cudapt

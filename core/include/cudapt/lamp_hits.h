@@ -52,7 +52,7 @@ CUDAPT_HD inline bool intersect_lamp(const Light& l, vec3 p, vec3 d, float t_max
         // The disk facing this receiver, the one sample_point_light samples from p.
         float cos_light = -glm::dot(d, v.light_n);
         if (!(cos_light > 0.0f)) return false;
-        float t = glm::sqrt(d2) / cos_light;
+        float t = v.distance / cos_light;
         if (!(t < t_max)) return false;
         vec3 q = p + t * d - l.position;
         if (glm::dot(q, q) > r2) return false;

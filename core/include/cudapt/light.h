@@ -90,18 +90,19 @@ CUDAPT_HD inline float spot_attenuation(const Light& l, vec3 light_to_point) {
 
 // Point and spot lights: delta point, sphere (uniform cone of the visible cap) or soft-falloff disk.
 // A point or spot light as receiver p sees it: the unit direction from the light's centre to p, the
-// squared distance, and the cone's attenuation. False where the light gives p nothing (p at the centre,
+// squared distance and the distance, and the cone's attenuation. False where the light gives p nothing (p at the centre,
 // or outside the cone).
 struct PointLightView {
   vec3 light_n;
-  float d2;
+  float d2, distance;
   float attenuation;
 };
 CUDAPT_HD inline bool view_point_light(const Light& l, vec3 p, PointLightView& v) {
   vec3 to_point = p - l.position;
   v.d2 = glm::dot(to_point, to_point);
   if (!(v.d2 > 0.0f)) return false;
-  v.light_n = to_point / glm::sqrt(v.d2);
+  v.distance = glm::sqrt(v.d2);
+  v.light_n = to_point / v.distance;
   v.attenuation = l.kind == LightKind::kSpot ? spot_attenuation(l, v.light_n) : 1.0f;
   return v.attenuation > 0.0f;
 }
@@ -109,7 +110,7 @@ CUDAPT_HD inline bool view_point_light(const Light& l, vec3 p, PointLightView& v
 CUDAPT_HD inline bool sample_point_light(const Light& l, vec3 p, vec2 u, LightSample& ls) {
   PointLightView v;
   if (!view_point_light(l, p, v)) return false;
-  float d2 = v.d2, d = glm::sqrt(d2), attenuation = v.attenuation;
+  float d2 = v.d2, d = v.distance, attenuation = v.attenuation;
   vec3 light_n = v.light_n;
   float r2 = l.radius * l.radius;
   if (r2 == 0.0f) {

@@ -25,8 +25,11 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
         for (uint32_t x = tile.x; x < tile.x + tile.w; ++x) {
           PathState path = start_path(scene, settings, x, y, sample);
           PathPasses passes;
-          start_passes(passes);
-          PathPasses* record = settings.render_passes ? &passes : nullptr;
+          PathPasses* record = nullptr;
+          if (settings.render_passes) {
+            start_passes(passes);
+            record = &passes;
+          }
           while (path_wants_segment(path, settings)) {
             path.depth++;
             segments++;

@@ -218,8 +218,9 @@ struct IsAlive {
   __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
 };
 
-// Paths whose shadow ray or next segment is still to come, first, in their order (the rest after them).
-void partition_alive(void* temp, size_t temp_bytes, const uint32_t* in, uint32_t* out, uint32_t* live,
+// The slots of in whose paths go on, first and in their order, into out (the finished ones after them),
+// their number into *live. With temp null, only sets temp_bytes to the scratch CUB needs.
+void partition_alive(void* temp, size_t& temp_bytes, const uint32_t* in, uint32_t* out, uint32_t* live,
                      uint32_t count, const uint32_t* alive) {
   CUDAPT_CUDA(cub::DevicePartition::If(temp, temp_bytes, in, out, live, count, IsAlive{alive}));
 }
@@ -457,8 +458,7 @@ class CudaBackend : public Backend {
       spare_indices_.allocate(n);
       live_.allocate(1);
       size_t bytes = 0;
-      CUDAPT_CUDA(cub::DevicePartition::If(nullptr, bytes, indices_.data(), spare_indices_.data(), live_.data(),
-                                           uint32_t(n), IsAlive{alive_.data()}));
+      partition_alive(nullptr, bytes, indices_.data(), spare_indices_.data(), live_.data(), uint32_t(n), nullptr);
       partition_temp_.allocate(bytes);
       keys_.allocate(n);
       wide_keys_.allocate(n);
@@ -543,8 +543,9 @@ class CudaBackend : public Backend {
       // paths are at most those that traced bounce - 1.
       if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(bound)) {
         timer.begin(kStageCompact);
-        partition_alive(partition_temp_.data(), partition_temp_.size(), indices_.data(), spare_indices_.data(),
-                        live_.data(), bound, alive_.data());
+        size_t bytes = partition_temp_.size();
+        partition_alive(partition_temp_.data(), bytes, indices_.data(), spare_indices_.data(), live_.data(), bound,
+                        alive_.data());
         CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If");
         std::swap(indices_, spare_indices_);
         bound = traced;
