@@ -37,6 +37,14 @@ class Backend {
   virtual void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
                       const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
                       BackendCounters& counters, const std::function<void(size_t)>& tile_done) = 0;
+  // Brings film up to date with every sample render() added. A device backend accumulates in its own
+  // memory and copies the film back only here and before tile_done, not after every progressive pass;
+  // the Renderer calls it once a render ends, finished or cancelled.
+  virtual void download(Film& film) { (void)film; }
+  // The whole image so far (pixel_mean.h) into rgba (width x height x 4, row 0 at the top), for a
+  // progressive pass, and film's dropped-sample count brought up to date. A device backend resolves
+  // it in its own memory and copies back only the image (16 bytes a pixel instead of the film's 28).
+  virtual void read_image(Film& film, float* rgba) { film.read(TileRect{0, 0, film.width(), film.height()}, rgba); }
   // Pixel samples each device has finished, for a backend over several devices (empty: one device).
   virtual std::vector<uint64_t> samples_per_device() const { return {}; }
 };

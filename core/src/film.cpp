@@ -47,12 +47,7 @@ void Film::read(const TileRect& rect, float* out) const {
   for (uint32_t j = 0; j < rect.h; ++j)
     for (uint32_t i = 0; i < rect.w; ++i) {
       size_t p = size_t(rect.y + j) * width_ + rect.x + i;
-      double inv = count_[p] ? 1.0 / count_[p] : 0.0;
-      float* o = out + 4 * (size_t(j) * rect.w + i);
-      o[0] = float(sum_[3 * p + 0] * inv);
-      o[1] = float(sum_[3 * p + 1] * inv);
-      o[2] = float(sum_[3 * p + 2] * inv);
-      o[3] = 1.0f;
+      pixel_mean(&sum_[3 * p], count_[p], out + 4 * (size_t(j) * rect.w + i));
     }
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <cudapt/math.h>
 #include <cudapt/passes.h>
+#include <cudapt/pixel_mean.h>
 
 #include <atomic>
 #include <vector>

@@ -74,6 +74,7 @@ void MultiBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_be
       for (const TileRect& r : part) pixels += uint64_t(r.w) * r.h;
       samples_[i] += pixels * (sample_end - sample_begin);
     }
+    if (!tile_done) devices_[i]->download(*films_[i]);  // the device's share, summed below
   });
   if (!tile_done) {
     std::vector<const Film*> parts;

@@ -152,7 +152,10 @@ void Renderer::run() {
         backend_->render(tiles, done, end, settings_, *film_, cancel_, counters_, nullptr);
         if (cancel_) break;
         done = end;
-        push(read(TileRect{0, 0, settings_.width, settings_.height}, done));
+        TileUpdate update{TileRect{0, 0, settings_.width, settings_.height},
+                          std::vector<float>(size_t(settings_.width) * settings_.height * 4), done};
+        backend_->read_image(*film_, update.rgba.data());
+        push(std::move(update));
         {
           std::lock_guard<std::mutex> lock(mutex_);
           stats_.passes_done++;
@@ -165,6 +168,7 @@ void Renderer::run() {
       std::lock_guard<std::mutex> lock(mutex_);
       stats_.passes_done = cancel_ ? 0 : 1;
     }
+    backend_->download(*film_);
   } catch (...) {
     std::lock_guard<std::mutex> lock(mutex_);
     error_ = std::current_exception();

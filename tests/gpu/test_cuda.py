@@ -142,6 +142,26 @@ def test_switches_change_the_schedule_not_the_image():
     assert np.array_equal(base, again)  # identical across runs on one GPU
 
 
+def test_streamed_passes_are_the_film_image():
+    # Each progressive pass's image is resolved on the device; it must be what the film shows at that
+    # sample count: the last one equals the final image, an earlier one a render that stopped there.
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    kw = dict(width=96, height=64, seed=4)
+    scene = native.build(desc)
+    r = _core.Renderer()
+    r.start(scene, native.settings_for(desc, device="cuda", samples=8, **kw))
+    updates = []
+    while r.running or updates == []:
+        updates += r.poll(0.5)
+    r.wait()
+    updates += r.poll(0.0)
+    assert [u[5] for u in updates] == [1, 2, 4, 8]
+    assert all(u[:4] == (0, 0, 96, 64) for u in updates)
+    assert np.array_equal(updates[-1][4], r.image())
+    four, _ = render(desc, "cuda", samples=4, **kw)
+    assert np.array_equal(updates[2][4], four)
+
+
 def test_generic_kernels_agree_with_specialised():
     desc = scene_json.load(os.path.join(SCENES, "glass.json"))
     kw = dict(width=64, height=64, samples=64, seed=5)

@@ -11,6 +11,7 @@
 #include <thrust/sort.h>
 
 #include <cudapt/path.h>
+#include <cudapt/pixel_mean.h>
 
 #include <algorithm>
 #include <memory>
@@ -165,6 +166,12 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
   if (passes)
     for (uint32_t k = 0; k < kPassFloats; ++k) pass_sums[kPassFloats * f + k] = pass_acc[k];
   if (bad) atomicAdd(dropped, (unsigned long long)bad);
+}
+
+// The image a progressive pass streams: each pixel's mean, resolved where the film lives.
+__global__ void mean_kernel(uint32_t pixel_count, const double* sums, const uint32_t* counts, float4* rgba) {
+  uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+  if (p < pixel_count) pixel_mean(sums + 3 * size_t(p), counts[p], &rgba[p].x);
 }
 
 // Each kernel is instantiated only over the features it depends on: generation on depth of field,
@@ -384,38 +391,60 @@ class CudaBackend : public Backend {
               BackendCounters& counters, const std::function<void(size_t)>& tile_done) override {
     CUDAPT_CUDA(cudaSetDevice(device_));
     ensure_film(film.width(), film.height(), settings.render_passes);
+    upload_pixels(tiles);
     uint32_t samples = sample_end - sample_begin;
     uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, kBatchPaths));
     // Group whole tiles into chunks of about kBatchPaths paths, so a tile is finished with its chunk.
     size_t t = 0;
     while (t < tiles.size() && !cancel) {
-      std::vector<uint2> pixels;
-      size_t t_end = t;
-      while (t_end < tiles.size() &&
-             (pixels.empty() || (pixels.size() + size_t(tiles[t_end].w) * tiles[t_end].h) * sample_chunk <= kBatchPaths)) {
-        const TileRect& r = tiles[t_end];
-        for (uint32_t y = r.y; y < r.y + r.h; ++y)
-          for (uint32_t x = r.x; x < r.x + r.w; ++x) pixels.push_back(make_uint2(x, y));
+      size_t t_end = t + 1;
+      while (t_end < tiles.size() && (tile_pixel_begin_[t_end + 1] - tile_pixel_begin_[t]) * sample_chunk <= kBatchPaths)
         t_end++;
-      }
-      pixels_.upload(pixels);
+      const uint2* pixels = pixels_.data() + tile_pixel_begin_[t];
+      size_t pixel_count = tile_pixel_begin_[t_end] - tile_pixel_begin_[t];
       // A chunk larger than a batch (one huge tile) is split by pixels; samples are split by chunks.
       uint32_t pixels_per_batch = uint32_t(std::max<uint64_t>(1, kBatchPaths / sample_chunk));
       for (uint32_t s0 = 0; s0 < samples && !cancel; s0 += sample_chunk) {
         uint32_t s_count = std::min(sample_chunk, samples - s0);
-        for (size_t p0 = 0; p0 < pixels.size() && !cancel; p0 += pixels_per_batch) {
-          uint32_t p_count = uint32_t(std::min<size_t>(pixels_per_batch, pixels.size() - p0));
-          run_batch(settings, pixels_.data() + p0, p_count, sample_begin + s0, s_count, cancel, counters);
+        for (size_t p0 = 0; p0 < pixel_count && !cancel; p0 += pixels_per_batch) {
+          uint32_t p_count = uint32_t(std::min<size_t>(pixels_per_batch, pixel_count - p0));
+          run_batch(settings, pixels + p0, p_count, sample_begin + s0, s_count, cancel, counters);
         }
       }
       if (cancel) break;
       if (tile_done) {
-        download_film(film);
+        download(film);
         for (size_t i = t; i < t_end; ++i) tile_done(i);
       }
       t = t_end;
     }
-    if (!tile_done) download_film(film);
+  }
+
+  // The device film into the host film's own storage (same size: ensure_film made it so).
+  void download(Film& film) override {
+    if (!sums_.size()) return;  // nothing rendered yet
+    CUDAPT_CUDA(cudaSetDevice(device_));
+    Film::Storage storage = film.storage();
+    sums_.download(storage.sums);
+    counts_.download(storage.counts);
+    if (storage.pass_sums && pass_sums_.size()) pass_sums_.download(storage.pass_sums);
+    download_dropped(film);
+  }
+
+  void read_image(Film& film, float* rgba) override {
+    if (!sums_.size()) return Backend::read_image(film, rgba);  // nothing on the device yet
+    CUDAPT_CUDA(cudaSetDevice(device_));
+    size_t pixel_count = size_t(film_width_) * film_height_;
+    if (image_.size() != pixel_count) {
+      image_.allocate(pixel_count);
+      image_host_.allocate(pixel_count);
+    }
+    mean_kernel<<<blocks_for(pixel_count), kBlock>>>(uint32_t(pixel_count), sums_.data(), counts_.data(), image_.data());
+    CUDAPT_CUDA_LAUNCH("mean_kernel");
+    // Into page-locked memory: a full-speed copy, then one host copy into the caller's image.
+    CUDAPT_CUDA(cudaMemcpy(image_host_.data(), image_.data(), pixel_count * sizeof(float4), cudaMemcpyDeviceToHost));
+    std::copy_n(&image_host_.data()->x, 4 * pixel_count, rgba);
+    download_dropped(film);
   }
 
  private:
@@ -437,15 +466,27 @@ class CudaBackend : public Backend {
     }
   }
 
-  // The device film into the host film's own storage (same size: ensure_film made it so).
-  void download_film(Film& film) {
-    Film::Storage storage = film.storage();
-    sums_.download(storage.sums);
-    counts_.download(storage.counts);
-    if (storage.pass_sums && pass_sums_.size()) pass_sums_.download(storage.pass_sums);
+  void download_dropped(Film& film) {
     unsigned long long dropped = 0;
     dropped_.download(&dropped);
     film.set_dropped(dropped);
+  }
+
+  // Every pixel of tiles in order, on the device once per tile layout (passes reuse it), and where
+  // each tile's pixels begin (one entry more than tiles).
+  void upload_pixels(const std::vector<TileRect>& tiles) {
+    auto same = [](const TileRect& a, const TileRect& b) { return a.x == b.x && a.y == b.y && a.w == b.w && a.h == b.h; };
+    if (tiles.size() == pixel_tiles_.size() && std::equal(tiles.begin(), tiles.end(), pixel_tiles_.begin(), same)) return;
+    std::vector<uint2> pixels;
+    tile_pixel_begin_.assign(1, 0);
+    for (const TileRect& r : tiles) {
+      for (uint32_t y = r.y; y < r.y + r.h; ++y)
+        for (uint32_t x = r.x; x < r.x + r.w; ++x) pixels.push_back(make_uint2(x, y));
+      tile_pixel_begin_.push_back(pixels.size());
+    }
+    pixel_tiles_.clear();  // a failed upload must not leave the layout looking current
+    pixels_.upload(pixels);
+    pixel_tiles_ = tiles;
   }
 
   void run_batch(const RenderSettings& settings, const uint2* pixels, uint32_t pixel_count, uint32_t sample_begin,
@@ -591,6 +632,10 @@ class CudaBackend : public Backend {
   DeviceBuffer<uint32_t> counts_;
   DeviceBuffer<unsigned long long> dropped_;
 
+  DeviceBuffer<float4> image_;        // the streamed image (mean_kernel)
+  PinnedBuffer<float4> image_host_;
+  std::vector<TileRect> pixel_tiles_;  // the tile layout pixels_ holds
+  std::vector<size_t> tile_pixel_begin_;
   DeviceBuffer<uint2> pixels_;
   SoaBuffer<PathState> paths_;
   SoaBuffer<Hit> hits_;
