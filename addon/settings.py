@@ -47,6 +47,8 @@ SETTINGS = [
     Setting("compaction_threshold", float, "CUDA: compact when fewer than this fraction of paths trace (1: every bounce)"),
     Setting("sort_by_material", bool, "CUDA: sort paths by material before shading"),
     Setting("sort_window", int, "CUDA: sort within windows of this many paths (Cycles: 65536; 0: whole batch)"),
+    Setting("material_queues", bool, "CUDA: shade paths on diffuse surfaces apart from the others, each queue with "
+            "its own kernel (pbrt-v4's per-material queues)"),
     Setting("kernel_specialization", bool, "CUDA: kernels compiled for the scene's features only (off: generic)"),
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
     Setting("render_passes", bool, "also render Depth, Normal and the Denoising Albedo / Normal passes "

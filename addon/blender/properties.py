@@ -75,6 +75,8 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
                                              description=SETTINGS_BY_NAME["sort_by_material"].help)
     sort_window: bpy.props.IntProperty(name="Sort Window", default=0, min=0,
                                        description=SETTINGS_BY_NAME["sort_window"].help)
+    material_queues: bpy.props.BoolProperty(name="Material Queues", default=False,
+                                            description=SETTINGS_BY_NAME["material_queues"].help)
     kernel_specialization: bpy.props.BoolProperty(name="Kernel Specialisation", default=True,
                                                   description=SETTINGS_BY_NAME["kernel_specialization"].help)
     threads: bpy.props.IntProperty(name="Threads", default=0, min=0, description=SETTINGS_BY_NAME["threads"].help)
@@ -86,7 +88,7 @@ def settings_values(scene, preview: bool = False) -> dict:
     names = ("seed", "progressive", "tile_size", "anti_aliasing", "depth_of_field", "russian_roulette",
              "rr_start_depth", "rr_survival", "sampler", "fresnel", "sample_clamp", "next_event_estimation",
              "environment_sampling", "stream_compaction", "compaction_threshold",
-             "sort_by_material", "sort_window",
+             "sort_by_material", "sort_window", "material_queues",
              "kernel_specialization", "threads")
     values = {n: getattr(props, n) for n in names}
     values["samples"] = props.viewport_samples if preview else props.samples

@@ -404,7 +404,7 @@ uint32_t feature_mask(const SceneFeatures& f) {
   uint32_t m = 0;
   if (f.triangles) m |= kFeatureTriangles;
   if (f.spheres || f.boxes || f.quads) m |= kFeatureAnalytic;
-  if (f.mirror || f.dielectric || f.principled) m |= kFeatureSpecular;
+  if (f.mirror || f.dielectric || f.principled) m |= kFeatureSpecular;  // needs_specular_code()
   if (f.environment_map) m |= kFeatureEnvironmentMap;
   if (f.depth_of_field) m |= kFeatureDepthOfField;
   return m;

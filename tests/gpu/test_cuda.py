@@ -142,6 +142,26 @@ def test_switches_change_the_schedule_not_the_image():
     assert np.array_equal(base, again)  # identical across runs on one GPU
 
 
+def test_material_queues_change_the_schedule_not_the_image():
+    # Paths on diffuse surfaces are shaded by the kernel a diffuse-only scene gets, the others by the
+    # scene's own: the same arithmetic up to the compiler's contraction into FMAs, which differs between
+    # the two instantiations as it does for kernel_specialization. So the image is the unqueued one up
+    # to rounding (a path in the wrong queue would be black or garbage: far off), and the same across
+    # runs and schedules bit for bit.
+    desc = scene_json.load(os.path.join(SCENES, "materials.json"))
+    kw = dict(width=96, height=64, samples=16, seed=6)
+    base, _ = render(desc, "cuda", **kw)
+    queued, stats = render(desc, "cuda", material_queues=True, **kw)
+    assert stats["stage_seconds"]["queue"] > 0
+    q, b = queued[..., :3].astype(np.float64), base[..., :3].astype(np.float64)
+    assert abs(q.mean() / b.mean() - 1) < 1e-3
+    lit = b > 1e-3
+    assert np.median(np.abs(q - b)[lit] / b[lit]) < 1e-4
+    for switches in ({"stream_compaction": False}, {"sort_by_material": True}, {}):
+        again, _ = render(desc, "cuda", material_queues=True, **kw, **switches)
+        assert np.array_equal(again, queued), switches
+
+
 def test_streamed_passes_are_the_film_image():
     # Each progressive pass's image is resolved on the device; it must be what the film shows at that
     # sample count: the last one equals the final image, an earlier one a render that stopped there.

@@ -41,4 +41,10 @@ CUDAPT_HD inline bool has_emission(const Material& m) {
   return m.emission.x > 0.0f || m.emission.y > 0.0f || m.emission.z > 0.0f;
 }
 
+// Whether shading m needs the code kFeatureSpecular compiles (features.h): every kind but diffuse and
+// emission. A scene with none of these gets kernels without it; a path queue of them alone, too.
+CUDAPT_HD inline bool needs_specular_code(MaterialKind kind) {
+  return kind == MaterialKind::kMirror || kind == MaterialKind::kDielectric || kind == MaterialKind::kPrincipled;
+}
+
 }  // namespace cudapt

@@ -8,6 +8,7 @@
 // over a host-side upper bound and read the exact count, so the bounce loop never waits for the GPU.
 #include <cub/device/device_partition.cuh>
 #include <thrust/execution_policy.h>
+#include <thrust/iterator/discard_iterator.h>
 #include <thrust/sort.h>
 
 #include <cudapt/path.h>
@@ -57,10 +58,14 @@ __global__ void generate_kernel(SceneView scene, RenderSettings settings, const 
   alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
 }
 
+// found[i]: what path i's segment hit, for shading and the material queues.
+enum Found : uint32_t { kFoundNothing = 0, kFoundSurface = 1, kFoundSpecularSurface = 2 };
+
+// classify: tell surfaces that need the specular code apart (kFoundSpecularSurface), for the queues.
 template <uint32_t F>
 __global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t* live, const uint32_t* indices,
                                  SoaSpan<PathState> paths, SoaSpan<Hit> hits, uint32_t* found, uint32_t* keys,
-                                 const uint32_t* alive, unsigned long long* segments) {
+                                 const uint32_t* alive, unsigned long long* segments, bool classify) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= bound) return;
   uint32_t i = indices[k];
@@ -73,17 +78,19 @@ __global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t
   Hit hit;
   bool f = trace<false, F>(scene, path.ray, hit);
   hits.store(i, hit);
-  found[i] = f ? 1u : 0u;
-  keys[k] = f ? hit_material(scene, hit) : kMissKey - 1;
+  uint32_t material = f ? hit_material(scene, hit) : kMissKey - 1;
+  found[i] = !f ? kFoundNothing
+                : classify && needs_specular_code(scene.materials[material].kind) ? kFoundSpecularSurface : kFoundSurface;
+  keys[k] = material;
   atomicAdd(segments, 1ull);
 }
 
 template <uint32_t F>
-__global__ void shade_kernel(SceneView scene, RenderSettings settings, const uint32_t* live, const uint32_t* indices,
+__global__ void shade_kernel(SceneView scene, RenderSettings settings, const uint32_t* count, const uint32_t* indices,
                              SoaSpan<PathState> paths, SoaSpan<Hit> hits, const uint32_t* found, uint32_t* alive,
                              SoaSpan<ShadowRay> shadows, PathPasses* passes) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= *live) return;
+  if (k >= *count) return;
   uint32_t i = indices[k];
   ShadowRay shadow;
   shadow.contribution = vec3(0.0f);
@@ -95,7 +102,7 @@ __global__ void shade_kernel(SceneView scene, RenderSettings settings, const uin
   paths.load(i, path);
   path.depth++;  // the segment the intersect kernel traced
   PathPasses* record = passes ? passes + i : nullptr;
-  if (!found[i]) {
+  if (found[i] == kFoundNothing) {
     shade_miss<F>(scene, settings, path, record);
     paths.store(i, path);
     shadows.store(i, shadow, kContributionBegin, kContributionEnd);
@@ -111,10 +118,10 @@ __global__ void shade_kernel(SceneView scene, RenderSettings settings, const uin
 }
 
 template <uint32_t F>
-__global__ void shadow_kernel(SceneView scene, const uint32_t* live, const uint32_t* indices, SoaSpan<PathState> paths,
+__global__ void shadow_kernel(SceneView scene, const uint32_t* count, const uint32_t* indices, SoaSpan<PathState> paths,
                               SoaSpan<ShadowRay> shadows) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= *live) return;
+  if (k >= *count) return;
   uint32_t i = indices[k];
   ShadowRay shadow;
   shadows.load(i, shadow, kContributionBegin, kContributionEnd);
@@ -224,6 +231,24 @@ struct IsAlive {
   const uint32_t* alive;
   __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
 };
+
+// A live path whose segment found (or did not find) a surface needing the specular code.
+struct InQueue {
+  const uint32_t* alive;
+  const uint32_t* found;
+  bool specular;
+  __device__ bool operator()(uint32_t i) const { return alive[i] && (found[i] == kFoundSpecularSurface) == specular; }
+};
+
+// The live paths among indices[0, count) into two queues by found[] (queue_counts[0] and [1] of them);
+// the finished ones are dropped. Called with temp null it sets temp_bytes, as CUB does.
+void partition_queues(void* temp, size_t& temp_bytes, const uint32_t* indices, uint32_t* diffuse_queue,
+                      uint32_t* specular_queue, uint32_t* queue_counts, uint32_t count, const uint32_t* alive,
+                      const uint32_t* found) {
+  CUDAPT_CUDA(cub::DevicePartition::If(temp, temp_bytes, indices, diffuse_queue, specular_queue,
+                                       thrust::make_discard_iterator(), queue_counts, count,
+                                       InQueue{alive, found, false}, InQueue{alive, found, true}));
+}
 
 // The slots of in whose paths go on, first and in their order, into out (the finished ones after them),
 // their number into *live. With temp null, only sets temp_bytes to the scratch CUB needs.
@@ -498,9 +523,13 @@ class CudaBackend : public Backend {
       indices_.allocate(n);
       spare_indices_.allocate(n);
       live_.allocate(1);
-      size_t bytes = 0;
+      queues_.allocate(2 * n);
+      queue_counts_.allocate(2);
+      size_t bytes = 0, queue_bytes = 0;
       partition_alive(nullptr, bytes, indices_.data(), spare_indices_.data(), live_.data(), uint32_t(n), nullptr);
-      partition_temp_.allocate(bytes);
+      partition_queues(nullptr, queue_bytes, indices_.data(), queues_.data(), queues_.data() + n, queue_counts_.data(),
+                       uint32_t(n), nullptr, nullptr);
+      partition_temp_.allocate(std::max(bytes, queue_bytes));
       keys_.allocate(n);
       wide_keys_.allocate(n);
       alive_.allocate(n);
@@ -510,6 +539,8 @@ class CudaBackend : public Backend {
     if (settings.render_passes && passes_.size() < n) passes_.allocate(n);
     PathPasses* passes = settings.render_passes ? passes_.data() : nullptr;
     uint32_t f = settings.kernel_specialization ? features_ : kFeatureAll;
+    // Queues pay only where both kinds of surface may be hit.
+    bool queues = settings.material_queues && (f & kFeatureSpecular);
     StageTimer& timer = timer_;
     timer.begin(kStageGenerate);
     dispatch_generate(f, [&](auto F) {
@@ -538,7 +569,8 @@ class CudaBackend : public Backend {
       dispatch_intersect(f, [&](auto F) {
         intersect_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, bound, live_.data(), indices_.data(),
                                                                  paths_.span(), hits_.span(), found_.data(),
-                                                                 keys_.data(), alive_.data(), traced_.data() + bounce);
+                                                                 keys_.data(), alive_.data(), traced_.data() + bounce,
+                                                                 queues);
       });
       CUDAPT_CUDA_LAUNCH("intersect_kernel");
       timer.end();
@@ -555,21 +587,47 @@ class CudaBackend : public Backend {
         CUDAPT_CUDA_LAUNCH("thrust::stable_sort_by_key");
         timer.end();
       }
+      // Each step below runs over (count on the device, index list) pairs: every slot up to the live
+      // count, or with queues the live paths of each queue, shaded by a kernel compiled for it.
+      struct Work {
+        uint32_t features;
+        const uint32_t* count;
+        const uint32_t* indices;
+      };
+      Work work[2] = {{f, live_.data(), indices_.data()}, {0, nullptr, nullptr}};
+      if (queues) {
+        timer.begin(kStageQueue);
+        size_t bytes = partition_temp_.size();
+        uint32_t* diffuse_queue = queues_.data();
+        uint32_t* specular_queue = queues_.data() + paths_.size();
+        partition_queues(partition_temp_.data(), bytes, indices_.data(), diffuse_queue, specular_queue,
+                         queue_counts_.data(), bound, alive_.data(), found_.data());
+        CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If (queues)");
+        timer.end();
+        work[0] = {f & ~kFeatureSpecular, queue_counts_.data(), diffuse_queue};
+        work[1] = {f, queue_counts_.data() + 1, specular_queue};
+      }
       timer.begin(kStageShade);
-      dispatch_shade(f, [&](auto F) {
-        shade_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, settings, live_.data(), indices_.data(),
-                                                             paths_.span(), hits_.span(), found_.data(),
-                                                             alive_.data(), shadows_.span(), passes);
-      });
-      CUDAPT_CUDA_LAUNCH("shade_kernel");
+      for (const Work& w : work) {
+        if (!w.count) continue;
+        dispatch_shade(w.features, [&](auto F) {
+          shade_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, settings, w.count, w.indices, paths_.span(),
+                                                               hits_.span(), found_.data(), alive_.data(),
+                                                               shadows_.span(), passes);
+        });
+        CUDAPT_CUDA_LAUNCH("shade_kernel");
+      }
       timer.end();
       if (view_.lights.count > 0 && settings.next_event_estimation) {
         timer.begin(kStageShadow);
-        dispatch_intersect(f, [&](auto F) {
-          shadow_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, live_.data(), indices_.data(), paths_.span(),
-                                                                shadows_.span());
-        });
-        CUDAPT_CUDA_LAUNCH("shadow_kernel");
+        for (const Work& w : work) {
+          if (!w.count) continue;
+          dispatch_intersect(f, [&](auto F) {
+            shadow_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, w.count, w.indices, paths_.span(),
+                                                                  shadows_.span());
+          });
+          CUDAPT_CUDA_LAUNCH("shadow_kernel");
+        }
         timer.end();
       }
       CUDAPT_CUDA(cudaMemcpyAsync(traced_host_.data() + bounce, traced_.data() + bounce, sizeof(unsigned long long),
@@ -641,6 +699,8 @@ class CudaBackend : public Backend {
   SoaBuffer<Hit> hits_;
   DeviceBuffer<uint32_t> indices_, spare_indices_, keys_, alive_, found_;
   DeviceBuffer<uint32_t> live_;        // live slots at the front of indices_ (the rest are finished)
+  DeviceBuffer<uint32_t> queues_;        // with material queues: the diffuse queue, then the specular one
+  DeviceBuffer<uint32_t> queue_counts_;  // their lengths
   DeviceBuffer<char> partition_temp_;  // CUB's scratch for the partition, sized once per batch size
   SoaBuffer<ShadowRay> shadows_;
   DeviceBuffer<unsigned long long> wide_keys_;
