@@ -56,6 +56,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--peer", action="store_true")
     ap.add_argument("--only", help="one scene file of the table (e.g. mitsuba_cornell.json)")
+    ap.add_argument("--switch", action="append", choices=list(SWITCHES),
+                    help="only these rows of each scene (repeat the option); default: every switch")
     args = ap.parse_args()
     print("device:", _core.cuda_devices()[0]["name"])
     rows = []
@@ -90,6 +92,8 @@ def main():
         if args.only and name != args.only:
             continue
         for label, switches in SWITCHES.items():
+            if args.switch and label not in args.switch:
+                continue
             _, st = run(name, res, spp, max_depth=8, **switches)
             rows.append((name, res, spp, label, f"{st['elapsed']:.3f}", f"{st['samples_per_second'] / 1e6:.1f}",
                          f"{st['segments_per_second'] / 1e6:.1f}", f"{st['seconds_first_update']:.3f}",

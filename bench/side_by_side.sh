@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# One change measured against an older tree on the same GPU in the same call: both are built in
+# parallel (sm_90 only), then each scene's rows are timed alternately, this tree first.
+#   here:   bash bench/side_by_side.sh --prepare REV      # the older tree into bench/.baseline (ignored)
+#   device: bash bench/side_by_side.sh [--tests] [--rounds N] SCENE.json ...   (carry .deps, .whl, bench/.baseline)
+# Rows: $SWITCHES (comma-separated gpu_bench switch names; default "default,material queues").
+set -uo pipefail
+cd "$(dirname "$0")/.."
+if [ "${1:-}" = --prepare ]; then
+  rm -rf bench/.baseline && mkdir -p bench/.baseline
+  git archive "$2" CMakeLists.txt pyproject.toml core bindings addon LICENSE README.md | tar -x -C bench/.baseline
+  echo "bench/.baseline: $(git rev-parse --short "$2")"
+  exit 0
+fi
+tests=0 rounds=1 scenes=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --tests) tests=1; shift ;;
+    --rounds) rounds=$2; shift 2 ;;
+    *) scenes+=("$1"); shift ;;
+  esac
+done
+export PYTHONUNBUFFERED=1 CPATH=$PWD/.deps/include CMAKE_PREFIX_PATH=$PWD/.deps
+python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/wheels .whl/*.whl 2>&1 | grep -v WARNING
+build() {  # source folder, target folder
+  python3 -m pip install -q --no-build-isolation --no-deps --no-compile --target "$2" \
+    -Ccmake.define.CMAKE_CUDA_ARCHITECTURES=90-real -Cbuild-dir="$2-build" "$1" > "$2.log" 2>&1 || { tail -30 "$2.log"; exit 1; }
+}
+t0=$(date +%s)
+build bench/.baseline /tmp/site_base & build . /tmp/site_new
+wait
+echo "builds: $(( $(date +%s) - t0 )) s"
+nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
+if [ "$tests" = 1 ]; then
+  PYTHONPATH=/tmp/site_new:/tmp/wheels python3 -m pytest -q -p no:cacheprovider tests/gpu 2>&1 | tail -15
+fi
+IFS=, read -r -a rows <<< "${SWITCHES:-default,material queues}"
+switch_args=()
+for row in "${rows[@]}"; do switch_args+=(--switch "$row"); done
+for scene in "${scenes[@]}"; do
+  for round in $(seq "$rounds"); do
+    for which in new base; do
+      echo "== $which $scene (round $round)"
+      PYTHONPATH=/tmp/site_$which:/tmp/wheels python3 bench/gpu_bench.py --only "$scene" "${switch_args[@]}" | grep "^| [a-z]"
+    done
+  done
+done
