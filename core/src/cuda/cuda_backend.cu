@@ -1,22 +1,17 @@
 // The CUDA backend: a wavefront path tracer over the shared path steps (core/include/cudapt/path.h).
-// Per batch of paths: generate -> (intersect -> [sort by material] -> shade -> shadow -> [compact])* ->
-// accumulate. Shading leaves each light sample's shadow ray in a queue slot; the shadow kernel traces
-// them (any hit) and adds the unoccluded contributions, so shading carries no traversal code.
+// Per batch of paths: generate -> (intersect -> [sort by material] -> [material queues] -> shade ->
+// shadow -> [compact])* -> accumulate, the kernels in wavefront_kernels.cuh. Shading leaves each light
+// sample's shadow ray in a queue slot; the shadow kernel traces them (any hit) and adds the unoccluded
+// contributions, so shading carries no traversal code.
 // Every path owns a slot; a pixel's samples sit next to each other and one thread adds them to the
 // film in sample order, so images do not depend on the schedule (compaction, sorting, batch size).
 // The number of live slots stays on the device (CUB's partition writes it there): kernels are launched
 // over a host-side upper bound and read the exact count, so the bounce loop never waits for the GPU.
-#include <cub/device/device_partition.cuh>
 #include <thrust/execution_policy.h>
-#include <thrust/iterator/discard_iterator.h>
 #include <thrust/sort.h>
-
-#include <cudapt/path.h>
-#include <cudapt/pixel_mean.h>
 
 #include <algorithm>
 #include <memory>
-#include <type_traits>
 
 #include "../scene.h"
 #include "cuda_backend.h"
@@ -24,282 +19,19 @@
 #include "cuda_device.h"
 #include "device_buffer.h"
 #include "device_texture.h"
+#include "path_partition.cuh"
 #include "soa_buffer.h"
+#include "stage_timer.h"
+#include "wavefront_kernels.cuh"
 
 namespace cudapt {
 namespace {
 
 constexpr uint32_t kBlock = 256;
-constexpr uint32_t kMissKey = 0xffffffffu;
 // Paths in flight per batch: enough to fill an H100 (132 SMs x 2048 threads) several times over.
 constexpr uint64_t kBatchPaths = uint64_t(1) << 21;
 
 uint32_t blocks_for(uint64_t n) { return uint32_t((n + kBlock - 1) / kBlock); }
-
-// The byte ranges of PathState and ShadowRay that kernels read or write alone (SoaSpan words).
-constexpr size_t kRayBegin = offsetof(PathState, ray), kRayEnd = kRayBegin + sizeof(Ray);
-constexpr size_t kRadianceBegin = offsetof(PathState, radiance), kRadianceEnd = kRadianceBegin + sizeof(vec3);
-constexpr size_t kContributionBegin = offsetof(ShadowRay, contribution), kContributionEnd = kContributionBegin + sizeof(vec3);
-constexpr size_t kShadowRayBegin = offsetof(ShadowRay, ray), kShadowRayEnd = kShadowRayBegin + sizeof(Ray);
-
-template <uint32_t F>
-__global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
-                                uint32_t sample_begin, uint32_t sample_count, SoaSpan<PathState> paths, uint32_t* indices,
-                                uint32_t* alive, uint32_t* live, PathPasses* passes) {
-  uint64_t i = uint64_t(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i == 0) *live = pixel_count * sample_count;
-  if (i >= uint64_t(pixel_count) * sample_count) return;
-  uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
-  uint2 xy = pixels[p];
-  PathState path = start_path<F>(scene, settings, xy.x, xy.y, sample_begin + s);
-  paths.store(i, path);
-  if (passes) start_passes(passes[i]);
-  indices[i] = uint32_t(i);
-  alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
-}
-
-// found[i]: what path i's segment hit, for shading and the material queues.
-enum Found : uint32_t { kFoundNothing = 0, kFoundSurface = 1, kFoundSpecularSurface = 2 };
-
-// classify: tell surfaces that need the specular code apart (kFoundSpecularSurface), for the queues.
-template <uint32_t F>
-__global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t* live, const uint32_t* indices,
-                                 SoaSpan<PathState> paths, SoaSpan<Hit> hits, uint32_t* found, uint32_t* keys,
-                                 const uint32_t* alive, unsigned long long* segments, bool classify) {
-  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= bound) return;
-  uint32_t i = indices[k];
-  if (k >= *live || !alive[i]) {  // a sort over the whole bound moves these slots to the end
-    keys[k] = kMissKey;
-    return;
-  }
-  PathState path;
-  paths.load(i, path, kRayBegin, kRayEnd);
-  Hit hit;
-  bool f = trace<false, F>(scene, path.ray, hit);
-  hits.store(i, hit);
-  uint32_t material = f ? hit_material(scene, hit) : kMissKey - 1;
-  found[i] = !f ? kFoundNothing
-                : classify && needs_specular_code(scene.materials[material].kind) ? kFoundSpecularSurface : kFoundSurface;
-  keys[k] = material;
-  atomicAdd(segments, 1ull);
-}
-
-template <uint32_t F>
-__global__ void shade_kernel(SceneView scene, RenderSettings settings, const uint32_t* count, const uint32_t* indices,
-                             SoaSpan<PathState> paths, SoaSpan<Hit> hits, const uint32_t* found, uint32_t* alive,
-                             SoaSpan<ShadowRay> shadows, PathPasses* passes) {
-  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= *count) return;
-  uint32_t i = indices[k];
-  ShadowRay shadow;
-  shadow.contribution = vec3(0.0f);
-  if (!alive[i]) {
-    shadows.store(i, shadow, kContributionBegin, kContributionEnd);
-    return;
-  }
-  PathState path;
-  paths.load(i, path);
-  path.depth++;  // the segment the intersect kernel traced
-  PathPasses* record = passes ? passes + i : nullptr;
-  if (found[i] == kFoundNothing) {
-    shade_miss<F>(scene, settings, path, record);
-    paths.store(i, path);
-    shadows.store(i, shadow, kContributionBegin, kContributionEnd);
-    alive[i] = 0;
-    return;
-  }
-  Hit hit;
-  hits.load(i, hit);
-  bool more = shade_hit<F>(scene, settings, path, hit, shadow, record);
-  paths.store(i, path);
-  shadows.store(i, shadow);
-  alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
-}
-
-template <uint32_t F>
-__global__ void shadow_kernel(SceneView scene, const uint32_t* count, const uint32_t* indices, SoaSpan<PathState> paths,
-                              SoaSpan<ShadowRay> shadows) {
-  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= *count) return;
-  uint32_t i = indices[k];
-  ShadowRay shadow;
-  shadows.load(i, shadow, kContributionBegin, kContributionEnd);
-  if (!shadow_wanted(shadow)) return;
-  shadows.load(i, shadow, kShadowRayBegin, kShadowRayEnd);
-  Hit blocker;
-  if (trace<true, F>(scene, shadow.ray, blocker)) return;
-  PathState path;
-  paths.load(i, path, kRadianceBegin, kRadianceEnd);
-  path.radiance += shadow.contribution;
-  paths.store(i, path, kRadianceBegin, kRadianceEnd);
-}
-
-// One thread per pixel adds its samples in sample order: the same order as the CPU backend.
-__global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
-                                  SoaSpan<PathState> paths, uint32_t width, double* sums, uint32_t* counts,
-                                  unsigned long long* dropped, const PathPasses* passes, double* pass_sums) {
-  uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
-  if (p >= pixel_count) return;
-  uint2 xy = pixels[p];
-  size_t f = size_t(xy.y) * width + xy.x;
-  double r = sums[3 * f], g = sums[3 * f + 1], b = sums[3 * f + 2];
-  uint32_t n = counts[f], bad = 0;
-  double pass_acc[kPassFloats];  // the pixel's pass sums, in registers while its samples add
-  if (passes)
-    for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] = pass_sums[kPassFloats * f + k];
-  for (uint32_t s = 0; s < sample_count; ++s) {
-    PathState path;
-    paths.load(size_t(p) * sample_count + s, path, kRadianceBegin, kRadianceEnd);
-    vec3 L = sample_value(path, settings);
-    if (!is_finite(L)) {
-      bad++;
-      continue;
-    }
-    if (passes) {  // as the CPU's Film::add: the sample's passes count with its radiance
-      float values[kPassFloats];
-      pass_values(passes[size_t(p) * sample_count + s], values);
-      for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] += values[k];
-    }
-    r += L.x;
-    g += L.y;
-    b += L.z;
-    n++;
-  }
-  sums[3 * f] = r;
-  sums[3 * f + 1] = g;
-  sums[3 * f + 2] = b;
-  counts[f] = n;
-  if (passes)
-    for (uint32_t k = 0; k < kPassFloats; ++k) pass_sums[kPassFloats * f + k] = pass_acc[k];
-  if (bad) atomicAdd(dropped, (unsigned long long)bad);
-}
-
-// The image a progressive pass streams: each pixel's mean, resolved where the film lives.
-__global__ void mean_kernel(uint32_t pixel_count, const double* sums, const uint32_t* counts, float4* rgba) {
-  uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
-  if (p < pixel_count) pixel_mean(sums + 3 * size_t(p), counts[p], &rgba[p].x);
-}
-
-// Each kernel is instantiated only over the features it depends on: generation on depth of field,
-// traversal on the shape kinds, shading on specular materials and the environment map. The generic
-// variant (kFeatureAll) is one of them, so the switch costs no extra instantiations.
-template <typename Launch>
-void dispatch_generate(uint32_t f, Launch&& launch) {
-  if (f & kFeatureDepthOfField) launch(std::integral_constant<uint32_t, kFeatureDepthOfField>());
-  else launch(std::integral_constant<uint32_t, 0>());
-}
-
-template <typename Launch>
-void dispatch_intersect(uint32_t f, Launch&& launch) {
-  constexpr uint32_t T = kFeatureTriangles, A = kFeatureAnalytic;
-  switch (f & (T | A)) {
-    case T: launch(std::integral_constant<uint32_t, T>()); break;
-    case A: launch(std::integral_constant<uint32_t, A>()); break;
-    default: launch(std::integral_constant<uint32_t, T | A>()); break;
-  }
-}
-
-template <typename Launch>
-void dispatch_shade(uint32_t f, Launch&& launch) {
-  constexpr uint32_t S = kFeatureSpecular, E = kFeatureEnvironmentMap;
-  switch (f & (S | E)) {
-    case 0: launch(std::integral_constant<uint32_t, 0>()); break;
-    case S: launch(std::integral_constant<uint32_t, S>()); break;
-    case E: launch(std::integral_constant<uint32_t, E>()); break;
-    default: launch(std::integral_constant<uint32_t, S | E>()); break;
-  }
-}
-
-// Window-major keys: a stable sort by them orders paths by material inside each window only.
-__global__ void window_keys_kernel(uint32_t count, uint32_t window, const uint32_t* keys, unsigned long long* out) {
-  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k >= count) return;
-  out[k] = (static_cast<unsigned long long>(k / window) << 32) | keys[k];
-}
-
-template <bool AnyHit>
-__global__ void trace_kernel(SceneView scene, uint32_t n, const Ray* rays, float* t_out) {
-  uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i >= n) return;
-  Hit hit;
-  bool found = trace<AnyHit>(scene, rays[i], hit);
-  t_out[i] = found ? (AnyHit ? 0.0f : hit.t) : kInfinity;
-}
-
-struct IsAlive {
-  const uint32_t* alive;
-  __device__ bool operator()(uint32_t i) const { return alive[i] != 0; }
-};
-
-// A live path whose segment found (or did not find) a surface needing the specular code.
-struct InQueue {
-  const uint32_t* alive;
-  const uint32_t* found;
-  bool specular;
-  __device__ bool operator()(uint32_t i) const { return alive[i] && (found[i] == kFoundSpecularSurface) == specular; }
-};
-
-// The live paths among indices[0, count) into two queues by found[] (queue_counts[0] and [1] of them);
-// the finished ones are dropped. Called with temp null it sets temp_bytes, as CUB does.
-void partition_queues(void* temp, size_t& temp_bytes, const uint32_t* indices, uint32_t* diffuse_queue,
-                      uint32_t* specular_queue, uint32_t* queue_counts, uint32_t count, const uint32_t* alive,
-                      const uint32_t* found) {
-  CUDAPT_CUDA(cub::DevicePartition::If(temp, temp_bytes, indices, diffuse_queue, specular_queue,
-                                       thrust::make_discard_iterator(), queue_counts, count,
-                                       InQueue{alive, found, false}, InQueue{alive, found, true}));
-}
-
-// The slots of in whose paths go on, first and in their order, into out (the finished ones after them),
-// their number into *live. With temp null, only sets temp_bytes to the scratch CUB needs.
-void partition_alive(void* temp, size_t& temp_bytes, const uint32_t* in, uint32_t* out, uint32_t* live,
-                     uint32_t count, const uint32_t* alive) {
-  CUDAPT_CUDA(cub::DevicePartition::If(temp, temp_bytes, in, out, live, count, IsAlive{alive}));
-}
-
-// Times device stages with pairs of events from a pool, summed once per batch after its final
-// synchronisation, so timing adds no stall to the bounce loop.
-class StageTimer {
- public:
-  ~StageTimer() {
-    for (cudaEvent_t e : pool_) cudaEventDestroy(e);
-  }
-  void begin(Stage s) {
-    used_.push_back({s, next(), nullptr});
-    CUDAPT_CUDA(cudaEventRecord(used_.back().start));
-  }
-  void end() {
-    used_.back().end = next();
-    CUDAPT_CUDA(cudaEventRecord(used_.back().end));
-  }
-  // The stream must have passed every recorded event (call after a synchronisation).
-  void collect(BackendCounters& counters) {
-    for (const Record& r : used_) {
-      float ms = 0.0f;
-      CUDAPT_CUDA(cudaEventElapsedTime(&ms, r.start, r.end));
-      counters.stage_ns[r.stage] += uint64_t(double(ms) * 1e6);
-    }
-    used_.clear();
-    cursor_ = 0;
-  }
-
- private:
-  struct Record {
-    Stage stage;
-    cudaEvent_t start, end;
-  };
-  cudaEvent_t next() {
-    if (cursor_ == pool_.size()) {
-      cudaEvent_t e;
-      CUDAPT_CUDA(cudaEventCreate(&e));
-      pool_.push_back(e);
-    }
-    return pool_[cursor_++];
-  }
-  std::vector<cudaEvent_t> pool_;
-  size_t cursor_ = 0;
-  std::vector<Record> used_;
-};
 
 class CudaBackend : public Backend {
  public:

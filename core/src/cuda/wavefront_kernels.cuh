@@ -1,0 +1,210 @@
+// The wavefront's kernels and their launch-time specialisation, for the CUDA backend
+// (cuda_backend.cu). Each calls the shared path steps (core/include/cudapt/path.h) for the slots named
+// by an index list whose length lives on the device.
+#pragma once
+#include <cudapt/path.h>
+#include <cudapt/pixel_mean.h>
+
+#include <cstddef>
+#include <type_traits>
+
+#include "soa_buffer.h"
+
+namespace cudapt {
+
+constexpr uint32_t kMissKey = 0xffffffffu;  // the sort key of a slot with nothing to shade
+
+// The byte ranges of PathState and ShadowRay that kernels read or write alone (SoaSpan words).
+constexpr size_t kPathRayBegin = offsetof(PathState, ray), kPathRayEnd = kPathRayBegin + sizeof(Ray);
+constexpr size_t kPathRadianceBegin = offsetof(PathState, radiance);
+constexpr size_t kPathRadianceEnd = kPathRadianceBegin + sizeof(vec3);
+constexpr size_t kShadowContributionBegin = offsetof(ShadowRay, contribution);
+constexpr size_t kShadowContributionEnd = kShadowContributionBegin + sizeof(vec3);
+constexpr size_t kShadowSegmentBegin = offsetof(ShadowRay, ray), kShadowSegmentEnd = kShadowSegmentBegin + sizeof(Ray);
+
+template <uint32_t F>
+__global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
+                                uint32_t sample_begin, uint32_t sample_count, SoaSpan<PathState> paths, uint32_t* indices,
+                                uint32_t* alive, uint32_t* live, PathPasses* passes) {
+  uint64_t i = uint64_t(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i == 0) *live = pixel_count * sample_count;
+  if (i >= uint64_t(pixel_count) * sample_count) return;
+  uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
+  uint2 xy = pixels[p];
+  PathState path = start_path<F>(scene, settings, xy.x, xy.y, sample_begin + s);
+  paths.store(i, path);
+  if (passes) start_passes(passes[i]);
+  indices[i] = uint32_t(i);
+  alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
+}
+
+// found[i]: what path i's segment hit, for shading and the material queues.
+enum Found : uint32_t { kFoundNothing = 0, kFoundSurface = 1, kFoundSpecularSurface = 2 };
+
+// classify: tell surfaces that need the specular code apart (kFoundSpecularSurface), for the queues.
+template <uint32_t F>
+__global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t* live, const uint32_t* indices,
+                                 SoaSpan<PathState> paths, SoaSpan<Hit> hits, uint32_t* found, uint32_t* keys,
+                                 const uint32_t* alive, unsigned long long* segments, bool classify) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= bound) return;
+  uint32_t i = indices[k];
+  if (k >= *live || !alive[i]) {  // a sort over the whole bound moves these slots to the end
+    keys[k] = kMissKey;
+    return;
+  }
+  PathState path;
+  paths.load(i, path, kPathRayBegin, kPathRayEnd);
+  Hit hit;
+  bool f = trace<false, F>(scene, path.ray, hit);
+  hits.store(i, hit);
+  uint32_t material = f ? hit_material(scene, hit) : kMissKey - 1;
+  found[i] = !f ? kFoundNothing
+                : classify && needs_specular_code(scene.materials[material].kind) ? kFoundSpecularSurface : kFoundSurface;
+  keys[k] = material;
+  atomicAdd(segments, 1ull);
+}
+
+template <uint32_t F>
+__global__ void shade_kernel(SceneView scene, RenderSettings settings, const uint32_t* count, const uint32_t* indices,
+                             SoaSpan<PathState> paths, SoaSpan<Hit> hits, const uint32_t* found, uint32_t* alive,
+                             SoaSpan<ShadowRay> shadows, PathPasses* passes) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= *count) return;
+  uint32_t i = indices[k];
+  ShadowRay shadow;
+  shadow.contribution = vec3(0.0f);
+  if (!alive[i]) {
+    shadows.store(i, shadow, kShadowContributionBegin, kShadowContributionEnd);
+    return;
+  }
+  PathState path;
+  paths.load(i, path);
+  path.depth++;  // the segment the intersect kernel traced
+  PathPasses* record = passes ? passes + i : nullptr;
+  if (found[i] == kFoundNothing) {
+    shade_miss<F>(scene, settings, path, record);
+    paths.store(i, path);
+    shadows.store(i, shadow, kShadowContributionBegin, kShadowContributionEnd);
+    alive[i] = 0;
+    return;
+  }
+  Hit hit;
+  hits.load(i, hit);
+  bool more = shade_hit<F>(scene, settings, path, hit, shadow, record);
+  paths.store(i, path);
+  shadows.store(i, shadow);
+  alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
+}
+
+template <uint32_t F>
+__global__ void shadow_kernel(SceneView scene, const uint32_t* count, const uint32_t* indices, SoaSpan<PathState> paths,
+                              SoaSpan<ShadowRay> shadows) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= *count) return;
+  uint32_t i = indices[k];
+  ShadowRay shadow;
+  shadows.load(i, shadow, kShadowContributionBegin, kShadowContributionEnd);
+  if (!shadow_wanted(shadow)) return;
+  shadows.load(i, shadow, kShadowSegmentBegin, kShadowSegmentEnd);
+  Hit blocker;
+  if (trace<true, F>(scene, shadow.ray, blocker)) return;
+  PathState path;
+  paths.load(i, path, kPathRadianceBegin, kPathRadianceEnd);
+  path.radiance += shadow.contribution;
+  paths.store(i, path, kPathRadianceBegin, kPathRadianceEnd);
+}
+
+// One thread per pixel adds its samples in sample order: the same order as the CPU backend.
+__global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
+                                  SoaSpan<PathState> paths, uint32_t width, double* sums, uint32_t* counts,
+                                  unsigned long long* dropped, const PathPasses* passes, double* pass_sums) {
+  uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+  if (p >= pixel_count) return;
+  uint2 xy = pixels[p];
+  size_t f = size_t(xy.y) * width + xy.x;
+  double r = sums[3 * f], g = sums[3 * f + 1], b = sums[3 * f + 2];
+  uint32_t n = counts[f], bad = 0;
+  double pass_acc[kPassFloats];  // the pixel's pass sums, in registers while its samples add
+  if (passes)
+    for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] = pass_sums[kPassFloats * f + k];
+  for (uint32_t s = 0; s < sample_count; ++s) {
+    PathState path;
+    paths.load(size_t(p) * sample_count + s, path, kPathRadianceBegin, kPathRadianceEnd);
+    vec3 L = sample_value(path, settings);
+    if (!is_finite(L)) {
+      bad++;
+      continue;
+    }
+    if (passes) {  // as the CPU's Film::add: the sample's passes count with its radiance
+      float values[kPassFloats];
+      pass_values(passes[size_t(p) * sample_count + s], values);
+      for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] += values[k];
+    }
+    r += L.x;
+    g += L.y;
+    b += L.z;
+    n++;
+  }
+  sums[3 * f] = r;
+  sums[3 * f + 1] = g;
+  sums[3 * f + 2] = b;
+  counts[f] = n;
+  if (passes)
+    for (uint32_t k = 0; k < kPassFloats; ++k) pass_sums[kPassFloats * f + k] = pass_acc[k];
+  if (bad) atomicAdd(dropped, (unsigned long long)bad);
+}
+
+// The image a progressive pass streams: each pixel's mean, resolved where the film lives.
+__global__ void mean_kernel(uint32_t pixel_count, const double* sums, const uint32_t* counts, float4* rgba) {
+  uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+  if (p < pixel_count) pixel_mean(sums + 3 * size_t(p), counts[p], &rgba[p].x);
+}
+
+// Each kernel is instantiated only over the features it depends on: generation on depth of field,
+// traversal on the shape kinds, shading on specular materials and the environment map. The generic
+// variant (kFeatureAll) is one of them, so the switch costs no extra instantiations.
+template <typename Launch>
+void dispatch_generate(uint32_t f, Launch&& launch) {
+  if (f & kFeatureDepthOfField) launch(std::integral_constant<uint32_t, kFeatureDepthOfField>());
+  else launch(std::integral_constant<uint32_t, 0>());
+}
+
+template <typename Launch>
+void dispatch_intersect(uint32_t f, Launch&& launch) {
+  constexpr uint32_t T = kFeatureTriangles, A = kFeatureAnalytic;
+  switch (f & (T | A)) {
+    case T: launch(std::integral_constant<uint32_t, T>()); break;
+    case A: launch(std::integral_constant<uint32_t, A>()); break;
+    default: launch(std::integral_constant<uint32_t, T | A>()); break;
+  }
+}
+
+template <typename Launch>
+void dispatch_shade(uint32_t f, Launch&& launch) {
+  constexpr uint32_t S = kFeatureSpecular, E = kFeatureEnvironmentMap;
+  switch (f & (S | E)) {
+    case 0: launch(std::integral_constant<uint32_t, 0>()); break;
+    case S: launch(std::integral_constant<uint32_t, S>()); break;
+    case E: launch(std::integral_constant<uint32_t, E>()); break;
+    default: launch(std::integral_constant<uint32_t, S | E>()); break;
+  }
+}
+
+// Window-major keys: a stable sort by them orders paths by material inside each window only.
+__global__ void window_keys_kernel(uint32_t count, uint32_t window, const uint32_t* keys, unsigned long long* out) {
+  uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= count) return;
+  out[k] = (static_cast<unsigned long long>(k / window) << 32) | keys[k];
+}
+
+template <bool AnyHit>
+__global__ void trace_kernel(SceneView scene, uint32_t n, const Ray* rays, float* t_out) {
+  uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  Hit hit;
+  bool found = trace<AnyHit>(scene, rays[i], hit);
+  t_out[i] = found ? (AnyHit ? 0.0f : hit.t) : kInfinity;
+}
+
+}  // namespace cudapt
