@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import time
 import warnings
@@ -181,8 +182,19 @@ def _info() -> int:
     return 0
 
 
+class _Terminated(Exception):
+    """SIGTERM (how farm managers stop a job), raised in the main thread so the render is cancelled and
+    an image being written is abandoned the same way as on Ctrl-C."""
+
+
+def _raise_terminated(signum, frame):
+    raise _Terminated()
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if argv is None:  # the process is ours (python -m cudapt), not a caller's
+        signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         if args.command == "info":
             return _info()
@@ -200,6 +212,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("\ninterrupted\n")
         return 130
+    except _Terminated:
+        sys.stderr.write("\nterminated\n")
+        return 143
 
 
 if __name__ == "__main__":

@@ -1,10 +1,12 @@
 """python -m cudapt render / info, end to end in a subprocess."""
 import json
 import os
+import signal
 import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from cudapt.image_io import read_image
 from tests.conftest import SCENES
@@ -75,6 +77,43 @@ def test_bad_input_exits_non_zero_with_one_line_and_writes_nothing(tmp_path):
     assert r.returncode != 0 and "samples must be at least 1" in r.stderr and not out.exists()
     r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(tmp_path / "x.jpg"))
     assert r.returncode != 0 and "unsupported extension" in r.stderr
+
+
+@pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_stopped_render_exits_non_zero_and_writes_nothing(tmp_path, sig, status):
+    # Ctrl-C, or a farm manager stopping the job: the render is cancelled, no image and no temporary
+    # file is left, and the exit status says so.
+    out = tmp_path / "stopped.exr"
+    p = subprocess.Popen([sys.executable, "-m", "cudapt", "render", os.path.join(SCENES, "cornell.json"), "-o",
+                          str(out), "--spp", "100000", "--resolution", "64x64", "--device", "cpu"],
+                         stderr=subprocess.PIPE, text=True)
+    assert "%" in p.stderr.read(40)  # the progress bar: rendering has begun
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == status, err
+    assert os.listdir(tmp_path) == []
+
+
+def test_an_interrupted_write_keeps_the_previous_image(tmp_path, monkeypatch):
+    import OpenEXR
+    from cudapt import image_io
+    path = tmp_path / "frame.exr"
+    image_io.write_exr(str(path), np.ones((4, 4, 4), np.float32))
+    before = path.read_bytes()
+
+    class HalfWritten:
+        def __init__(self, header, channels):
+            pass
+
+        def write(self, p):
+            with open(p, "wb") as f:
+                f.write(b"v/1\x01 half an image")
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(OpenEXR, "File", HalfWritten)
+    with pytest.raises(KeyboardInterrupt):
+        image_io.write_exr(str(path), np.zeros((4, 4, 4), np.float32))
+    assert path.read_bytes() == before and os.listdir(tmp_path) == ["frame.exr"]
 
 
 def test_command_line_overrides_the_scene_file(tmp_path):
