@@ -62,7 +62,8 @@ class Renderer {
   void wait();
   bool running() const;
   RenderStatistics statistics() const;
-  // The whole current film (mean per pixel) as RGBA float32.
+  // The whole film (mean per pixel) as RGBA float32, once the render has ended (a device backend
+  // copies its film back then; while it runs, the passes and tiles come through poll()).
   std::vector<float> image() const;
   // The render passes (passes.h), kPassFloats floats a pixel; empty unless settings.render_passes.
   std::vector<float> passes() const;
