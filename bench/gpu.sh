@@ -25,15 +25,11 @@ while [ $# -gt 0 ]; do
 done
 began=$(date +%s)
 export PYTHONUNBUFFERED=1
-for wheels in .whl .whl_trade; do
-  if [ -d "$wheels" ]; then
-    python3 -m pip install -q --upgrade --no-index --no-deps --no-compile --no-cache-dir --target /tmp/site $wheels/*.whl 2>&1 | grep -v WARNING || true
-  fi
-done
-export PYTHONPATH=/tmp/site CPATH=$PWD/.deps/include CMAKE_PREFIX_PATH=$PWD/.deps
+source bench/gpu_build.sh
+install_wheels /tmp/site .whl .whl_trade
+export PYTHONPATH=/tmp/site
 start=$(date +%s)
-python3 -m pip install -q --upgrade --no-build-isolation --no-deps --no-compile --target /tmp/site \
-  -Ccmake.define.CMAKE_CUDA_ARCHITECTURES=90-real -Cbuild-dir=/tmp/cudapt-build . 2>&1 | grep -v WARNING || true
+build_cudapt . /tmp/site || exit 1
 echo "build: $(( $(date +%s) - start )) s"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 python3 -m cudapt info

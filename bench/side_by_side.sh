@@ -20,15 +20,13 @@ while [ $# -gt 0 ]; do
     *) scenes+=("$1"); shift ;;
   esac
 done
-export PYTHONUNBUFFERED=1 CPATH=$PWD/.deps/include CMAKE_PREFIX_PATH=$PWD/.deps
-python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/wheels .whl/*.whl 2>&1 | grep -v WARNING
-build() {  # source folder, target folder
-  python3 -m pip install -q --no-build-isolation --no-deps --no-compile --target "$2" \
-    -Ccmake.define.CMAKE_CUDA_ARCHITECTURES=90-real -Cbuild-dir="$2-build" "$1" > "$2.log" 2>&1 || { tail -30 "$2.log"; exit 1; }
-}
+export PYTHONUNBUFFERED=1
+source bench/gpu_build.sh
+install_wheels /tmp/wheels .whl
 t0=$(date +%s)
-build bench/.baseline /tmp/site_base & build . /tmp/site_new
-wait
+build_cudapt bench/.baseline /tmp/site_base & base=$!
+build_cudapt . /tmp/site_new || exit 1
+wait "$base" || exit 1
 echo "builds: $(( $(date +%s) - t0 )) s"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 if [ "$tests" = 1 ]; then
