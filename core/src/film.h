@@ -13,6 +13,7 @@ namespace cudapt {
 
 struct TileRect {
   uint32_t x, y, w, h;
+  bool operator==(const TileRect& o) const { return x == o.x && y == o.y && w == o.w && h == o.h; }
 };
 
 class Film {

@@ -90,8 +90,8 @@ CUDAPT_HD inline float spot_attenuation(const Light& l, vec3 light_to_point) {
 
 // Point and spot lights: delta point, sphere (uniform cone of the visible cap) or soft-falloff disk.
 // A point or spot light as receiver p sees it: the unit direction from the light's centre to p, the
-// squared distance and the distance, and the cone's attenuation. False where the light gives p nothing (p at the centre,
-// or outside the cone).
+// squared distance and the distance, and the cone's attenuation. False where the light gives p nothing
+// (p at the centre, or outside the cone).
 struct PointLightView {
   vec3 light_n;
   float d2, distance;

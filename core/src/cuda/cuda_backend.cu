@@ -232,8 +232,7 @@ class CudaBackend : public Backend {
   // Every pixel of tiles in order, on the device once per tile layout (passes reuse it), and where
   // each tile's pixels begin (one entry more than tiles).
   void upload_pixels(const std::vector<TileRect>& tiles) {
-    auto same = [](const TileRect& a, const TileRect& b) { return a.x == b.x && a.y == b.y && a.w == b.w && a.h == b.h; };
-    if (tiles.size() == pixel_tiles_.size() && std::equal(tiles.begin(), tiles.end(), pixel_tiles_.begin(), same)) return;
+    if (tiles == pixel_tiles_) return;
     std::vector<uint2> pixels;
     tile_pixel_begin_.assign(1, 0);
     for (const TileRect& r : tiles) {
