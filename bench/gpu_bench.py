@@ -21,6 +21,7 @@ SWITCHES = {
     "sort in 64k windows": {"sort_by_material": True, "sort_window": 65536},
     "no roulette": {"russian_roulette": False},
     "material queues": {"material_queues": True},
+    "path refill": {"path_refill": True},
     "generic kernels": {"kernel_specialization": False},
     "one pass, no streaming": {"progressive": False, "tile_size": 4096},  # the film is read back once
 }
@@ -41,12 +42,12 @@ def run(name, res, spp, repeat=2, **kw):
 
 def stages(st):
     return " / ".join(f"{1e3 * st['stage_seconds'][k]:.0f}" for k in
-                      ("generate", "intersect", "sort", "queue", "shade", "shadow", "compact", "accumulate"))
+                      ("generate", "intersect", "sort", "queue", "shade", "shadow", "compact", "refill", "accumulate"))
 
 
 def table(rows):
     print("| scene | res | spp | switch | seconds | Msamples/s | Msegments/s | first update s | "
-          "ms: generate / intersect / sort / queue / shade / shadow / compact / accumulate |")
+          "ms: generate / intersect / sort / queue / shade / shadow / compact / refill / accumulate |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         print("| " + " | ".join(str(x) for x in r) + " |")

@@ -339,6 +339,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("sort_by_material", &RenderSettings::sort_by_material)
       .def_readwrite("sort_window", &RenderSettings::sort_window)
       .def_readwrite("material_queues", &RenderSettings::material_queues)
+      .def_readwrite("path_refill", &RenderSettings::path_refill)
       .def_readwrite("kernel_specialization", &RenderSettings::kernel_specialization)
       .def_readwrite("progressive", &RenderSettings::progressive)
       .def_readwrite("render_passes", &RenderSettings::render_passes)

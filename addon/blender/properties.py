@@ -77,6 +77,8 @@ class CudaptSceneSettings(bpy.types.PropertyGroup):
                                        description=SETTINGS_BY_NAME["sort_window"].help)
     material_queues: bpy.props.BoolProperty(name="Material Queues", default=False,
                                             description=SETTINGS_BY_NAME["material_queues"].help)
+    path_refill: bpy.props.BoolProperty(name="Path Refill", default=False,
+                                        description=SETTINGS_BY_NAME["path_refill"].help)
     kernel_specialization: bpy.props.BoolProperty(name="Kernel Specialisation", default=True,
                                                   description=SETTINGS_BY_NAME["kernel_specialization"].help)
     threads: bpy.props.IntProperty(name="Threads", default=0, min=0, description=SETTINGS_BY_NAME["threads"].help)
@@ -88,7 +90,7 @@ def settings_values(scene, preview: bool = False) -> dict:
     names = ("seed", "progressive", "tile_size", "anti_aliasing", "depth_of_field", "russian_roulette",
              "rr_start_depth", "rr_survival", "sampler", "fresnel", "sample_clamp", "next_event_estimation",
              "environment_sampling", "stream_compaction", "compaction_threshold",
-             "sort_by_material", "sort_window", "material_queues",
+             "sort_by_material", "sort_window", "material_queues", "path_refill",
              "kernel_specialization", "threads")
     values = {n: getattr(props, n) for n in names}
     values["samples"] = props.viewport_samples if preview else props.samples

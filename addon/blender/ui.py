@@ -56,7 +56,7 @@ class CUDAPT_PT_tradeoffs(bpy.types.Panel):
         props = context.scene.cudapt
         for name in ("sampler", "next_event_estimation", "environment_sampling", "anti_aliasing", "depth_of_field",
                      "russian_roulette", "rr_start_depth", "rr_survival", "fresnel", "sample_clamp", "stream_compaction",
-                     "compaction_threshold", "sort_by_material", "sort_window", "material_queues", "kernel_specialization", "threads"):
+                     "compaction_threshold", "sort_by_material", "sort_window", "material_queues", "path_refill", "kernel_specialization", "threads"):
             layout.prop(props, name)
 
 

@@ -17,8 +17,8 @@ namespace cudapt {
 class Scene;
 
 // Wavefront stages a device backend times (the CPU's per-path loop has no separate stages).
-enum Stage { kStageGenerate, kStageIntersect, kStageSort, kStageQueue, kStageShade, kStageShadow, kStageCompact, kStageAccumulate, kStageCount };
-constexpr const char* kStageNames[kStageCount] = {"generate", "intersect", "sort", "queue", "shade", "shadow", "compact", "accumulate"};
+enum Stage { kStageGenerate, kStageIntersect, kStageSort, kStageQueue, kStageShade, kStageShadow, kStageCompact, kStageRefill, kStageAccumulate, kStageCount };
+constexpr const char* kStageNames[kStageCount] = {"generate", "intersect", "sort", "queue", "shade", "shadow", "compact", "refill", "accumulate"};
 
 struct BackendCounters {
   std::atomic<uint64_t> samples{0};   // pixel samples finished

@@ -162,6 +162,22 @@ def test_material_queues_change_the_schedule_not_the_image():
         assert np.array_equal(again, queued), switches
 
 
+@pytest.mark.parametrize("passes", [False, True])
+def test_path_refill_changes_the_schedule_not_the_image(passes):
+    # 4.2M pixel samples in one batch: more than the 2M slots, so finished slots take new camera paths.
+    desc = scene_json.load(os.path.join(SCENES, "materials.json"))
+    kw = dict(width=512, height=256, samples=32, seed=8, progressive=False, tile_size=4096, render_passes=passes)
+    scene = native.build(desc)
+    base, base_stats = native.render(scene, native.settings_for(desc, device="cuda", **kw))
+    refilled, stats = native.render(scene, native.settings_for(desc, device="cuda", path_refill=True, **kw))
+    assert stats["stage_seconds"]["refill"] > 0 and stats["samples_done"] == 512 * 256 * 32
+    assert stats["segments"] == base_stats["segments"]
+    assert np.array_equal(refilled, base)
+    if passes:
+        for name, image in base_stats["passes"].items():
+            assert np.array_equal(stats["passes"][name], image), name
+
+
 def test_streamed_passes_are_the_film_image():
     # Each progressive pass's image is resolved on the device; it must be what the film shows at that
     # sample count: the last one equals the final image, an earlier one a render that stopped there.

@@ -3,8 +3,9 @@
 // shadow -> [compact])* -> accumulate, the kernels in wavefront_kernels.cuh. Shading leaves each light
 // sample's shadow ray in a queue slot; the shadow kernel traces them (any hit) and adds the unoccluded
 // contributions, so shading carries no traversal code.
-// Every path owns a slot; a pixel's samples sit next to each other and one thread adds them to the
-// film in sample order, so images do not depend on the schedule (compaction, sorting, batch size).
+// Every path owns a slot (with path refill a finished path's slot starts another, and its sample waits
+// by its job); a pixel's samples sit next to each other and one thread adds them to the film in sample
+// order, so images do not depend on the schedule (compaction, sorting, queues, refill, batch size).
 // The number of live slots stays on the device (CUB's partition writes it there): kernels are launched
 // over a host-side upper bound and read the exact count, so the bounce loop never waits for the GPU.
 #include <thrust/execution_policy.h>
@@ -30,6 +31,9 @@ namespace {
 constexpr uint32_t kBlock = 256;
 // Paths in flight per batch: enough to fill an H100 (132 SMs x 2048 threads) several times over.
 constexpr uint64_t kBatchPaths = uint64_t(1) << 21;
+// Jobs (pixel samples) per batch with path refill: several per slot, so the card stays full until the
+// batch's last paths.
+constexpr uint64_t kRefillJobs = 4 * kBatchPaths;
 
 uint32_t blocks_for(uint64_t n) { return uint32_t((n + kBlock - 1) / kBlock); }
 
@@ -150,17 +154,18 @@ class CudaBackend : public Backend {
     ensure_film(film.width(), film.height(), settings.render_passes);
     upload_pixels(tiles);
     uint32_t samples = sample_end - sample_begin;
-    uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, kBatchPaths));
-    // Group whole tiles into chunks of about kBatchPaths paths, so a tile is finished with its chunk.
+    uint64_t batch_jobs = refills(settings) ? kRefillJobs : kBatchPaths;
+    uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, batch_jobs));
+    // Group whole tiles into chunks of about batch_jobs paths, so a tile is finished with its chunk.
     size_t t = 0;
     while (t < tiles.size() && !cancel) {
       size_t t_end = t + 1;
-      while (t_end < tiles.size() && (tile_pixel_begin_[t_end + 1] - tile_pixel_begin_[t]) * sample_chunk <= kBatchPaths)
+      while (t_end < tiles.size() && (tile_pixel_begin_[t_end + 1] - tile_pixel_begin_[t]) * sample_chunk <= batch_jobs)
         t_end++;
       const uint2* pixels = pixels_.data() + tile_pixel_begin_[t];
       size_t pixel_count = tile_pixel_begin_[t_end] - tile_pixel_begin_[t];
       // A chunk larger than a batch (one huge tile) is split by pixels; samples are split by chunks.
-      uint32_t pixels_per_batch = uint32_t(std::max<uint64_t>(1, kBatchPaths / sample_chunk));
+      uint32_t pixels_per_batch = uint32_t(std::max<uint64_t>(1, batch_jobs / sample_chunk));
       for (uint32_t s0 = 0; s0 < samples && !cancel; s0 += sample_chunk) {
         uint32_t s_count = std::min(sample_chunk, samples - s0);
         for (size_t p0 = 0; p0 < pixel_count && !cancel; p0 += pixels_per_batch) {
@@ -245,9 +250,15 @@ class CudaBackend : public Backend {
     pixel_tiles_ = tiles;
   }
 
+  // Path refill needs the live paths at the front after every bounce, so it runs with compaction only.
+  static bool refills(const RenderSettings& settings) { return settings.path_refill && settings.stream_compaction; }
+
   void run_batch(const RenderSettings& settings, const uint2* pixels, uint32_t pixel_count, uint32_t sample_begin,
                  uint32_t sample_count, const std::atomic<bool>& cancel, BackendCounters& counters) {
-    uint64_t n = uint64_t(pixel_count) * sample_count;
+    BatchJobs jobs{pixels, sample_begin, sample_count, pixel_count * sample_count};
+    // A slot per job, or with path refill at most kBatchPaths slots that take the jobs in turn.
+    bool refill = refills(settings) && jobs.count > kBatchPaths;
+    uint32_t n = refill ? uint32_t(kBatchPaths) : jobs.count;
     if (paths_.size() < n) {
       paths_.allocate(n);
       hits_.allocate(n);
@@ -269,23 +280,35 @@ class CudaBackend : public Backend {
     }
     if (settings.render_passes && passes_.size() < n) passes_.allocate(n);
     PathPasses* passes = settings.render_passes ? passes_.data() : nullptr;
+    RefillState refill_state{nullptr, nullptr, nullptr, nullptr};
+    if (refill) {
+      if (slot_job_.size() < n) slot_job_.allocate(n);
+      if (results_.size() < jobs.count) results_.allocate(jobs.count);
+      if (passes && job_passes_.size() < jobs.count) job_passes_.allocate(jobs.count);
+      if (!next_job_.size()) next_job_.allocate(1);
+      refill_state = {slot_job_.data(), next_job_.data(), results_.data(), passes ? job_passes_.data() : nullptr};
+    }
     uint32_t f = settings.kernel_specialization ? features_ : kFeatureAll;
     // Queues pay only where both kinds of surface may be hit.
     bool queues = settings.material_queues && (f & kFeatureSpecular);
     StageTimer& timer = timer_;
     timer.begin(kStageGenerate);
     dispatch_generate(f, [&](auto F) {
-      generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, pixels, pixel_count, sample_begin,
-                                                          sample_count, paths_.span(), indices_.data(), alive_.data(),
-                                                          live_.data(), passes);
+      generate_kernel<F.value><<<blocks_for(n), kBlock>>>(view_, settings, jobs, n, paths_.span(), indices_.data(),
+                                                          alive_.data(), live_.data(), passes, refill_state.slot_job,
+                                                          refill_state.next_job);
     });
     CUDAPT_CUDA_LAUNCH("generate_kernel");
     timer.end();
-    uint32_t bound = uint32_t(n);  // at least the live count on the device
-    if (traced_.size() < settings.max_depth) {
-      traced_.allocate(settings.max_depth);
-      traced_host_.allocate(settings.max_depth);
-      while (bounce_done_.size() < settings.max_depth) {
+    uint32_t bound = n;  // at least the live count on the device
+    // Every max_depth bounces each slot has finished a path at least once, so refill has started every
+    // job after max_depth x (jobs / slots) bounces, and those finish within max_depth more.
+    uint32_t max_bounces = refill ? settings.max_depth * ((jobs.count + n - 1) / n + 1) : settings.max_depth;
+    if (traced_.size() < max_bounces) {
+      traced_.allocate(max_bounces);
+      traced_host_.allocate(max_bounces);
+      next_job_host_.allocate(max_bounces);
+      while (bounce_done_.size() < max_bounces) {
         cudaEvent_t e;
         CUDAPT_CUDA(cudaEventCreateWithFlags(&e, cudaEventDisableTiming));
         bounce_done_.push_back(e);
@@ -295,7 +318,9 @@ class CudaBackend : public Backend {
     // The host reads bounce b's traced count while bounce b + 1 already runs, so the GPU never waits
     // for the host; the launch bound, compaction and the early exit act on that one-bounce-old count.
     uint32_t bounces = 0;
-    for (uint32_t bounce = 0; bounce < settings.max_depth && !cancel; ++bounce) {
+    bool refilling = refill;  // jobs remain, as far as the host knows (a bounce late)
+    int64_t last_refill = -1;
+    for (uint32_t bounce = 0; bounce < max_bounces && !cancel; ++bounce) {
       timer.begin(kStageIntersect);
       dispatch_intersect(f, [&](auto F) {
         intersect_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, bound, live_.data(), indices_.data(),
@@ -361,37 +386,72 @@ class CudaBackend : public Backend {
         }
         timer.end();
       }
+      if (refilling) {
+        compact(bound);
+        timer.begin(kStageRefill);
+        dispatch_generate(f, [&](auto F) {
+          refill_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, settings, jobs, bound, live_.data(), indices_.data(),
+                                                                paths_.span(), alive_.data(), passes, refill_state);
+        });
+        CUDAPT_CUDA_LAUNCH("refill_kernel");
+        refill_advance_kernel<<<1, 1>>>(jobs.count, bound, live_.data(), next_job_.data());
+        CUDAPT_CUDA_LAUNCH("refill_advance_kernel");
+        timer.end();
+        last_refill = bounce;
+        CUDAPT_CUDA(cudaMemcpyAsync(next_job_host_.data() + bounce, next_job_.data(), sizeof(uint32_t),
+                                    cudaMemcpyDeviceToHost));
+      }
       CUDAPT_CUDA(cudaMemcpyAsync(traced_host_.data() + bounce, traced_.data() + bounce, sizeof(unsigned long long),
                                   cudaMemcpyDeviceToHost));
       CUDAPT_CUDA(cudaEventRecord(bounce_done_[bounce]));
       bounces = bounce + 1;
       if (bounce == 0) continue;
       CUDAPT_CUDA(cudaEventSynchronize(bounce_done_[bounce - 1]));
+      if (refilling) {
+        // The refill of bounce - 1 started the last jobs: the one launched above retires slots only.
+        if (next_job_host_.data()[bounce - 1] >= jobs.count) refilling = false;
+        continue;
+      }
       uint32_t traced = uint32_t(traced_host_.data()[bounce - 1]);
       if (traced == 0) break;  // bounce `bounce` had nothing to do either
       // Compaction costs a partition: worth it only once enough slots are idle. After it, the live
-      // paths are at most those that traced bounce - 1.
+      // paths are at most those that traced bounce - 1, unless a refill started more after that.
       if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(bound)) {
-        timer.begin(kStageCompact);
-        size_t bytes = partition_temp_.size();
-        partition_alive(partition_temp_.data(), bytes, indices_.data(), spare_indices_.data(), live_.data(), bound,
-                        alive_.data());
-        CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If");
-        std::swap(indices_, spare_indices_);
-        bound = traced;
-        timer.end();
+        compact(bound);
+        if (last_refill < int64_t(bounce) - 1) bound = traced;
       }
     }
-    timer.begin(kStageAccumulate);
-    accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(settings, pixel_count, sample_count, pixels, paths_.span(),
-                                                           film_width_, sums_.data(), counts_.data(), dropped_.data(),
-                                                           passes, pass_sums_.data());
-    CUDAPT_CUDA_LAUNCH("accumulate_kernel");
-    timer.end();
+    // A cancelled refill batch has jobs that never started (no sample to add): it leaves the film alone.
+    bool complete = !(refill && cancel);
+    if (refill && complete) {
+      retire_kernel<<<blocks_for(n), kBlock>>>(settings, n, paths_.span(), passes, refill_state);
+      CUDAPT_CUDA_LAUNCH("retire_kernel");
+    }
+    if (complete) {
+      timer.begin(kStageAccumulate);
+      accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(settings, pixel_count, sample_count, pixels, paths_.span(),
+                                                             refill ? results_.data() : nullptr, film_width_,
+                                                             sums_.data(), counts_.data(), dropped_.data(),
+                                                             refill ? refill_state.job_passes : passes,
+                                                             pass_sums_.data());
+      CUDAPT_CUDA_LAUNCH("accumulate_kernel");
+      timer.end();
+    }
     CUDAPT_CUDA(cudaDeviceSynchronize());
     timer.collect(counters);
     for (uint32_t b = 0; b < bounces; ++b) counters.segments += traced_host_.data()[b];
-    counters.samples += n;
+    if (complete) counters.samples += jobs.count;
+  }
+
+  // The live paths to the front of indices_ (their count into live_), over positions [0, bound).
+  void compact(uint32_t bound) {
+    timer_.begin(kStageCompact);
+    size_t bytes = partition_temp_.size();
+    partition_alive(partition_temp_.data(), bytes, indices_.data(), spare_indices_.data(), live_.data(), bound,
+                    alive_.data());
+    CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If");
+    std::swap(indices_, spare_indices_);
+    timer_.end();
   }
 
   int device_;
@@ -437,6 +497,11 @@ class CudaBackend : public Backend {
   DeviceBuffer<unsigned long long> wide_keys_;
   DeviceBuffer<unsigned long long> traced_;  // segments traced per bounce of the current batch
   PinnedBuffer<unsigned long long> traced_host_;
+  // Path refill: each slot's job, the next job to start, and the finished jobs' samples.
+  DeviceBuffer<uint32_t> slot_job_, next_job_;
+  PinnedBuffer<uint32_t> next_job_host_;
+  DeviceBuffer<vec3> results_;
+  DeviceBuffer<PathPasses> job_passes_;
   std::vector<cudaEvent_t> bounce_done_;
   StageTimer timer_;
 };

@@ -22,20 +22,89 @@ constexpr size_t kShadowContributionBegin = offsetof(ShadowRay, contribution);
 constexpr size_t kShadowContributionEnd = kShadowContributionBegin + sizeof(vec3);
 constexpr size_t kShadowSegmentBegin = offsetof(ShadowRay, ray), kShadowSegmentEnd = kShadowSegmentBegin + sizeof(Ray);
 
+constexpr uint32_t kNoJob = 0xffffffffu;
+
+// A batch's jobs are its pixels' samples: job j is sample j % sample_count of pixel j / sample_count.
+struct BatchJobs {
+  const uint2* pixels;
+  uint32_t sample_begin, sample_count;
+  uint32_t count;  // pixels x samples
+};
+
+// Starts job j's camera path in slot i.
 template <uint32_t F>
-__global__ void generate_kernel(SceneView scene, RenderSettings settings, const uint2* pixels, uint32_t pixel_count,
-                                uint32_t sample_begin, uint32_t sample_count, SoaSpan<PathState> paths, uint32_t* indices,
-                                uint32_t* alive, uint32_t* live, PathPasses* passes) {
-  uint64_t i = uint64_t(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i == 0) *live = pixel_count * sample_count;
-  if (i >= uint64_t(pixel_count) * sample_count) return;
-  uint32_t p = uint32_t(i / sample_count), s = uint32_t(i % sample_count);
-  uint2 xy = pixels[p];
-  PathState path = start_path<F>(scene, settings, xy.x, xy.y, sample_begin + s);
+__device__ void start_job(const SceneView& scene, const RenderSettings& settings, const BatchJobs& jobs, uint32_t j,
+                          uint32_t i, SoaSpan<PathState> paths, uint32_t* alive, PathPasses* passes) {
+  uint2 xy = jobs.pixels[j / jobs.sample_count];
+  PathState path = start_path<F>(scene, settings, xy.x, xy.y, jobs.sample_begin + j % jobs.sample_count);
   paths.store(i, path);
   if (passes) start_passes(passes[i]);
-  indices[i] = uint32_t(i);
   alive[i] = path_wants_segment(path, settings) ? 1u : 0u;
+}
+
+// Jobs [0, slots) into slots [0, slots). With path refill, slot_job records each slot's job and
+// next_job the first job not started.
+template <uint32_t F>
+__global__ void generate_kernel(SceneView scene, RenderSettings settings, BatchJobs jobs, uint32_t slots,
+                                SoaSpan<PathState> paths, uint32_t* indices, uint32_t* alive, uint32_t* live,
+                                PathPasses* passes, uint32_t* slot_job, uint32_t* next_job) {
+  uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i == 0) {
+    *live = slots;
+    if (next_job) *next_job = slots;
+  }
+  if (i >= slots) return;
+  start_job<F>(scene, settings, jobs, i, i, paths, alive, passes);
+  indices[i] = i;
+  if (slot_job) slot_job[i] = i;
+}
+
+// Path refill keeps a finished path's sample by its job (results, job_passes) before the slot is reused.
+struct RefillState {
+  uint32_t* slot_job;
+  uint32_t* next_job;
+  vec3* results;
+  PathPasses* job_passes;
+};
+
+__device__ void retire_slot(const RenderSettings& settings, uint32_t i, SoaSpan<PathState> paths, const PathPasses* passes,
+                            const RefillState& refill) {
+  uint32_t j = refill.slot_job[i];
+  if (j == kNoJob) return;
+  PathState path;
+  paths.load(i, path, kPathRadianceBegin, kPathRadianceEnd);
+  refill.results[j] = sample_value(path, settings);
+  if (passes) refill.job_passes[j] = passes[i];
+  refill.slot_job[i] = kNoJob;
+}
+
+// After a compaction: the slots at positions [*live, bound) of indices are finished; each keeps its
+// path's sample and takes the next job, in position order (refill_advance_kernel then counts them live,
+// so they follow the live ones). Which slot runs which job does not change any job's result.
+template <uint32_t F>
+__global__ void refill_kernel(SceneView scene, RenderSettings settings, BatchJobs jobs, uint32_t bound,
+                              const uint32_t* live, const uint32_t* indices, SoaSpan<PathState> paths, uint32_t* alive,
+                              PathPasses* passes, RefillState refill) {
+  uint32_t k = *live + blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= bound) return;
+  uint32_t i = indices[k];
+  retire_slot(settings, i, paths, passes, refill);
+  uint32_t j = *refill.next_job + (k - *live);
+  if (j >= jobs.count) return;
+  start_job<F>(scene, settings, jobs, j, i, paths, alive, passes);
+  refill.slot_job[i] = j;
+}
+
+__global__ void refill_advance_kernel(uint32_t jobs, uint32_t bound, uint32_t* live, uint32_t* next_job) {
+  uint32_t started = min(bound - *live, jobs - min(*next_job, jobs));
+  *live += started;
+  *next_job += started;
+}
+
+__global__ void retire_kernel(RenderSettings settings, uint32_t slots, SoaSpan<PathState> paths, const PathPasses* passes,
+                              RefillState refill) {
+  uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < slots) retire_slot(settings, i, paths, passes, refill);
 }
 
 // found[i]: what path i's segment hit, for shading and the material queues.
@@ -115,10 +184,12 @@ __global__ void shadow_kernel(SceneView scene, const uint32_t* count, const uint
   paths.store(i, path, kPathRadianceBegin, kPathRadianceEnd);
 }
 
-// One thread per pixel adds its samples in sample order: the same order as the CPU backend.
+// One thread per pixel adds its samples in sample order: the same order as the CPU backend. A job's
+// sample is in its slot (slot j holds job j), or with path refill in results (passes: by job too).
 __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
-                                  SoaSpan<PathState> paths, uint32_t width, double* sums, uint32_t* counts,
-                                  unsigned long long* dropped, const PathPasses* passes, double* pass_sums) {
+                                  SoaSpan<PathState> paths, const vec3* results, uint32_t width, double* sums,
+                                  uint32_t* counts, unsigned long long* dropped, const PathPasses* passes,
+                                  double* pass_sums) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
   if (p >= pixel_count) return;
   uint2 xy = pixels[p];
@@ -129,16 +200,22 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
   if (passes)
     for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] = pass_sums[kPassFloats * f + k];
   for (uint32_t s = 0; s < sample_count; ++s) {
-    PathState path;
-    paths.load(size_t(p) * sample_count + s, path, kPathRadianceBegin, kPathRadianceEnd);
-    vec3 L = sample_value(path, settings);
+    size_t job = size_t(p) * sample_count + s;
+    vec3 L;
+    if (results) {
+      L = results[job];
+    } else {
+      PathState path;
+      paths.load(job, path, kPathRadianceBegin, kPathRadianceEnd);
+      L = sample_value(path, settings);
+    }
     if (!is_finite(L)) {
       bad++;
       continue;
     }
     if (passes) {  // as the CPU's Film::add: the sample's passes count with its radiance
       float values[kPassFloats];
-      pass_values(passes[size_t(p) * sample_count + s], values);
+      pass_values(passes[job], values);
       for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] += values[k];
     }
     r += L.x;
