@@ -267,11 +267,12 @@ class CudaBackend : public Backend {
       live_.allocate(1);
       queues_.allocate(2 * n);
       queue_counts_.allocate(2);
-      size_t bytes = 0, queue_bytes = 0;
+      size_t bytes = 0, slot_bytes = 0, queue_bytes = 0;
       partition_alive(nullptr, bytes, indices_.data(), spare_indices_.data(), live_.data(), uint32_t(n), nullptr);
+      partition_alive(nullptr, slot_bytes, all_slots(), spare_indices_.data(), live_.data(), uint32_t(n), nullptr);
       partition_queues(nullptr, queue_bytes, indices_.data(), queues_.data(), queues_.data() + n, queue_counts_.data(),
                        uint32_t(n), nullptr, nullptr);
-      partition_temp_.allocate(std::max(bytes, queue_bytes));
+      partition_temp_.allocate(std::max({bytes, slot_bytes, queue_bytes}));
       keys_.allocate(n);
       wide_keys_.allocate(n);
       alive_.allocate(n);
@@ -387,7 +388,7 @@ class CudaBackend : public Backend {
         timer.end();
       }
       if (refilling) {
-        compact(bound);
+        compact(bound, true);
         timer.begin(kStageRefill);
         dispatch_generate(f, [&](auto F) {
           refill_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, settings, jobs, bound, live_.data(), indices_.data(),
@@ -417,7 +418,7 @@ class CudaBackend : public Backend {
       // Compaction costs a partition: worth it only once enough slots are idle. After it, the live
       // paths are at most those that traced bounce - 1, unless a refill started more after that.
       if (settings.stream_compaction && double(traced) < settings.compaction_threshold * double(bound)) {
-        compact(bound);
+        compact(bound, false);
         if (last_refill < int64_t(bounce) - 1) bound = traced;
       }
     }
@@ -443,12 +444,17 @@ class CudaBackend : public Backend {
     if (complete) counters.samples += jobs.count;
   }
 
-  // The live paths to the front of indices_ (their count into live_), over positions [0, bound).
-  void compact(uint32_t bound) {
+  // The live paths to the front of indices_ (their count into live_), over positions [0, bound), in
+  // their previous order or, with every slot in use (path refill), in slot order.
+  void compact(uint32_t bound, bool slot_order) {
     timer_.begin(kStageCompact);
     size_t bytes = partition_temp_.size();
-    partition_alive(partition_temp_.data(), bytes, indices_.data(), spare_indices_.data(), live_.data(), bound,
-                    alive_.data());
+    if (slot_order)
+      partition_alive(partition_temp_.data(), bytes, all_slots(), spare_indices_.data(), live_.data(), bound,
+                      alive_.data());
+    else
+      partition_alive(partition_temp_.data(), bytes, indices_.data(), spare_indices_.data(), live_.data(), bound,
+                      alive_.data());
     CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If");
     std::swap(indices_, spare_indices_);
     timer_.end();

@@ -2,6 +2,7 @@
 // into the two material queues.
 #pragma once
 #include <cub/device/device_partition.cuh>
+#include <thrust/iterator/counting_iterator.h>
 #include <thrust/iterator/discard_iterator.h>
 
 #include "cuda_check.h"
@@ -34,9 +35,15 @@ void partition_queues(void* temp, size_t& temp_bytes, const uint32_t* indices, u
 
 // The slots of in whose paths go on, first and in their order, into out (the finished ones after them),
 // their number into *live. With temp null, only sets temp_bytes to the scratch CUB needs.
-void partition_alive(void* temp, size_t& temp_bytes, const uint32_t* in, uint32_t* out, uint32_t* live,
-                     uint32_t count, const uint32_t* alive) {
+template <class Slots>
+void partition_alive(void* temp, size_t& temp_bytes, Slots in, uint32_t* out, uint32_t* live, uint32_t count,
+                     const uint32_t* alive) {
   CUDAPT_CUDA(cub::DevicePartition::If(temp, temp_bytes, in, out, live, count, IsAlive{alive}));
 }
+
+// Slots 0, 1, ..., count - 1: with path refill the live paths are partitioned in slot order, since a
+// partition of the previous order would, refill after refill, scatter a warp's 32 paths over the
+// whole state array (uncoalesced loads).
+inline thrust::counting_iterator<uint32_t> all_slots() { return thrust::counting_iterator<uint32_t>(0); }
 
 }  // namespace cudapt
