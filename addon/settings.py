@@ -48,9 +48,9 @@ SETTINGS = [
     Setting("sort_by_material", bool, "CUDA: sort paths by material before shading"),
     Setting("sort_window", int, "CUDA: sort within windows of this many paths (Cycles: 65536; 0: whole batch)"),
     Setting("material_queues", bool, "CUDA: shade paths on diffuse surfaces apart from the others, each queue with "
-            "its own kernel (pbrt-v4's per-material queues)"),
+            "its own kernel (pbrt-v4's per-material queues; pays on scenes mixing many kinds of material)"),
     Setting("path_refill", bool, "CUDA: a finished path's slot starts the next camera path at once, so the card "
-            "stays full (with stream compaction only)"),
+            "stays full (with stream compaction only; pays on open scenes where paths escape early)"),
     Setting("kernel_specialization", bool, "CUDA: kernels compiled for the scene's features only (off: generic)"),
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
     Setting("render_passes", bool, "also render Depth, Normal and the Denoising Albedo / Normal passes "
