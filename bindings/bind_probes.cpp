@@ -1,0 +1,143 @@
+// cudapt._core.probes: the shared functions the backends call, one value (or one array) at a time, for
+// unit tests.
+#include "bind.h"
+
+#include <cudapt/bsdf.h>
+#include <cudapt/camera.h>
+
+#include "convert.h"
+#include "fake_device.h"
+#include "multi_backend.h"
+#include "renderer.h"
+
+namespace cudapt::bindings {
+
+namespace {
+
+// The settings the BSDF probes evaluate under.
+RenderSettings probe_settings(const std::string& fresnel, bool multiscatter) {
+  RenderSettings settings;
+  settings.fresnel = fresnel_from(fresnel);
+  settings.multiscatter_ggx = multiscatter;
+  return settings;
+}
+
+}  // namespace
+
+void bind_probes(py::module_& m) {
+  // Shared-code probes for unit tests: the same functions the backends call, one value at a time.
+  py::module_ probes = m.def_submodule("probes", "Direct calls into core/include for tests");
+  probes.def("intersect_triangle", [](std::vector<float> o, std::vector<float> d, std::vector<float> p0,
+                                      std::vector<float> p1, std::vector<float> p2) -> py::object {
+    TriangleHit h;
+    if (!intersect_triangle(vec3(o[0], o[1], o[2]), vec3(d[0], d[1], d[2]), kInfinity, vec3(p0[0], p0[1], p0[2]),
+                            vec3(p1[0], p1[1], p1[2]), vec3(p2[0], p2[1], p2[2]), h))
+      return py::none();
+    return py::make_tuple(h.t, h.b0, h.b1, h.b2);
+  });
+  probes.def("fresnel", [](float cos_i, float eta, const std::string& model) {
+    return fresnel_dielectric(cos_i, eta, fresnel_from(model));
+  });
+  probes.def("scatter", [](const std::string& kind, std::vector<float> base, std::vector<float> spec, float ior,
+                           std::vector<float> wo, std::vector<float> n, bool front_face, std::vector<float> u,
+                           const std::string& fresnel) -> py::object {
+    Material mat{};
+    mat.kind = material_kind_from(kind);
+    mat.base_color = vec3(base[0], base[1], base[2]);
+    mat.specular_color = vec3(spec[0], spec[1], spec[2]);
+    mat.ior = ior;
+    RenderSettings settings;
+    settings.fresnel = fresnel_from(fresnel);
+    vec3 nn(n[0], n[1], n[2]);
+    BsdfSample s = scatter(mat, vec3(wo[0], wo[1], wo[2]), nn, nn, front_face, vec3(u[0], u[1], u[2]), settings);
+    if (!s.valid) return py::none();
+    return py::make_tuple(py::make_tuple(s.direction.x, s.direction.y, s.direction.z),
+                          py::make_tuple(s.weight.x, s.weight.y, s.weight.z), s.transmitted);
+  });
+  // The BSDF in a frame with normal +z (shading = geometric), over arrays: for the chi-square,
+  // reciprocity and furnace tests. material: the keyword arguments of Scene.add_material.
+  probes.def("bsdf_sample", [](py::dict material, std::vector<float> wo, py::handle u, bool front_face,
+                               const std::string& fresnel, bool multiscatter) {
+    Material mat = make_material_from(material);
+    RenderSettings settings = probe_settings(fresnel, multiscatter);
+    auto uu = checked_array<float>(u, "u", {-1, 3}).unchecked<2>();
+    py::ssize_t n = uu.shape(0);
+    py::array_t<float> dirs({n, py::ssize_t(3)}), weights({n, py::ssize_t(3)}), pdfs({n});
+    py::array_t<int32_t> flags({n});  // 0 invalid, 1 sampled, 2 delta
+    auto d = dirs.mutable_unchecked<2>();
+    auto w = weights.mutable_unchecked<2>();
+    auto p = pdfs.mutable_unchecked<1>();
+    auto f = flags.mutable_unchecked<1>();
+    vec3 normal(0.0f, 0.0f, 1.0f), o(wo[0], wo[1], wo[2]);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      BsdfSample s = scatter(mat, o, normal, normal, front_face, vec3(uu(k, 0), uu(k, 1), uu(k, 2)), settings);
+      for (int c = 0; c < 3; ++c) {
+        d(k, c) = s.direction[c];
+        w(k, c) = s.weight[c];
+      }
+      p(k) = s.pdf;
+      f(k) = s.valid ? (s.delta ? 2 : 1) : 0;
+    }
+    return py::make_tuple(dirs, weights, pdfs, flags);
+  }, py::arg("material"), py::arg("wo"), py::arg("u"), py::arg("front_face") = true, py::arg("fresnel") = "exact",
+     py::arg("multiscatter") = true);
+  probes.def("bsdf_eval", [](py::dict material, std::vector<float> wo, py::handle wi, bool front_face,
+                             const std::string& fresnel, bool multiscatter) {
+    Material mat = make_material_from(material);
+    RenderSettings settings = probe_settings(fresnel, multiscatter);
+    auto ww = checked_array<float>(wi, "wi", {-1, 3}).unchecked<2>();
+    py::ssize_t n = ww.shape(0);
+    py::array_t<float> values({n, py::ssize_t(3)}), pdfs({n});
+    auto v = values.mutable_unchecked<2>();
+    auto p = pdfs.mutable_unchecked<1>();
+    vec3 normal(0.0f, 0.0f, 1.0f), o(wo[0], wo[1], wo[2]);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      float pdf;
+      vec3 f = eval_bsdf(mat, o, vec3(ww(k, 0), ww(k, 1), ww(k, 2)), normal, normal, front_face, settings, pdf);
+      for (int c = 0; c < 3; ++c) v(k, c) = f[c];
+      p(k) = pdf;
+    }
+    return py::make_tuple(values, pdfs);
+  }, py::arg("material"), py::arg("wo"), py::arg("wi"), py::arg("front_face") = true, py::arg("fresnel") = "exact",
+     py::arg("multiscatter") = true, "f |cos(wi)| of the non-delta lobes and the pdf of sampling wi.");
+  // The multi-device split on stand-in devices (one CPU thread each, slowed down by the given factors).
+  probes.def("render_on_fake_devices", [](std::shared_ptr<Scene> scene, const RenderSettings& settings,
+                                          std::vector<double> slowdowns) {
+    std::vector<std::unique_ptr<Backend>> devices;
+    for (size_t i = 0; i < slowdowns.size(); ++i) devices.push_back(std::make_unique<FakeDevice>(int(i), slowdowns[i]));
+    Renderer r;
+    {
+      py::gil_scoped_release release;
+      r.start(scene, settings, std::make_unique<MultiBackend>(std::move(devices)));
+      r.wait();
+    }
+    std::vector<float> rgba = r.image();
+    py::array_t<float> image({py::ssize_t(settings.height), py::ssize_t(settings.width), py::ssize_t(4)});
+    std::copy(rgba.begin(), rgba.end(), image.mutable_data());
+    RenderStatistics s = r.statistics();
+    return py::make_tuple(image, s.device, s.device_samples);
+  }, py::arg("scene"), py::arg("settings"), py::arg("slowdowns"));
+  probes.def("camera_rays", [](std::shared_ptr<Scene> scene, const RenderSettings& settings, uint32_t x,
+                               uint32_t y, uint32_t samples) {
+    const SceneView& view = scene->prepare();
+    py::array_t<double> out({py::ssize_t(samples), py::ssize_t(2), py::ssize_t(3)});
+    auto o = out.mutable_unchecked<3>();
+    glm::dvec3 origin = scene->render_origin();
+    for (uint32_t s = 0; s < samples; ++s) {
+      PathRng rng = PathRng::make(x, y, s, settings.seed);
+      Ray r = generate_camera_ray(view.camera, settings, x, y, rng);
+      for (int k = 0; k < 3; ++k) {
+        o(s, 0, k) = double(r.origin[k]) + origin[k];
+        o(s, 1, k) = r.direction[k];
+      }
+    }
+    return out;
+  }, "World-space (origin, direction) of camera rays through pixel (x, y) for samples 0..n-1.");
+  probes.def("rng_uniform", [](uint32_t x, uint32_t y, uint32_t sample, uint32_t seed, uint32_t bounce,
+                               uint32_t dim, const std::string& sampler, uint32_t width) {
+    return PathRng::make(x, y, sample, seed, sampler_from(sampler), width).uniform(bounce, dim);
+  }, py::arg("x"), py::arg("y"), py::arg("sample"), py::arg("seed"), py::arg("bounce"), py::arg("dim"),
+     py::arg("sampler") = "independent", py::arg("width") = 0);
+}
+
+}  // namespace cudapt::bindings

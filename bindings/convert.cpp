@@ -1,0 +1,171 @@
+// The conversions of convert.h.
+#include "convert.h"
+
+#include <algorithm>
+
+namespace cudapt::bindings {
+
+Matrix4d to_matrix(const py::handle& obj, const std::string& what) {
+  auto a = checked_array<double>(obj, what, {4, 4});
+  auto r = a.unchecked<2>();
+  Matrix4d m;
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) m[col][row] = r(row, col);
+  return m;
+}
+
+vec3 to_vec3(const py::handle& obj, const std::string& what) {
+  auto seq = py::cast<std::vector<double>>(obj);
+  if (seq.size() != 3) throw SceneError(what + ": expected 3 numbers, got " + std::to_string(seq.size()));
+  return vec3(float(seq[0]), float(seq[1]), float(seq[2]));
+}
+
+ShapeKind shape_from(const std::string& s) {
+  if (s == "mesh") return ShapeKind::kMesh;
+  if (s == "sphere") return ShapeKind::kSphere;
+  if (s == "box") return ShapeKind::kBox;
+  if (s == "quad") return ShapeKind::kQuad;
+  throw SceneError("unknown shape '" + s + "' (expected mesh, sphere, box or quad)");
+}
+
+LightKind light_kind_from(const std::string& name, const std::string& s) {
+  if (s == "point") return LightKind::kPoint;
+  if (s == "spot") return LightKind::kSpot;
+  if (s == "sun") return LightKind::kSun;
+  if (s == "rectangle") return LightKind::kRectangle;
+  if (s == "ellipse") return LightKind::kEllipse;
+  throw SceneError("light '" + name + "': unknown kind '" + s + "' (expected point, spot, sun, rectangle or ellipse)");
+}
+
+MaterialKind material_kind_from(const std::string& s) {
+  if (s == "diffuse") return MaterialKind::kDiffuse;
+  if (s == "mirror") return MaterialKind::kMirror;
+  if (s == "dielectric") return MaterialKind::kDielectric;
+  if (s == "emission") return MaterialKind::kEmission;
+  if (s == "principled") return MaterialKind::kPrincipled;
+  throw SceneError("unknown material kind '" + s + "' (expected diffuse, mirror, dielectric, principled or emission)");
+}
+
+const char* fresnel_name(FresnelModel f) { return f == FresnelModel::kSchlick ? "schlick" : "exact"; }
+FresnelModel fresnel_from(const std::string& s) {
+  if (s == "exact") return FresnelModel::kExact;
+  if (s == "schlick") return FresnelModel::kSchlick;
+  throw SceneError("settings: fresnel must be 'exact' or 'schlick', got '" + s + "'");
+}
+const char* sampler_name(Sampler s) {
+  switch (s) {
+    case Sampler::kSobol: return "sobol";
+    case Sampler::kCis565: return "cis565";
+    case Sampler::kCis565FastHash: return "cis565_fasthash";
+    default: return "independent";
+  }
+}
+Sampler sampler_from(const std::string& s) {
+  if (s == "independent") return Sampler::kIndependent;
+  if (s == "sobol") return Sampler::kSobol;
+  if (s == "cis565") return Sampler::kCis565;
+  if (s == "cis565_fasthash") return Sampler::kCis565FastHash;
+  throw SceneError("settings: sampler must be 'independent', 'sobol', 'cis565' or 'cis565_fasthash', got '" + s + "'");
+}
+std::string device_name(const RenderSettings& s) {
+  if (s.device == DeviceKind::kCpu) return "cpu";
+  if (s.device == DeviceKind::kAuto) return "auto";
+  std::string name = "cuda";
+  for (uint32_t i = 0; i < s.cuda_device_count; ++i) name += (i ? "," : ":") + std::to_string(s.cuda_devices[i]);
+  return name;
+}
+void set_device(RenderSettings& s, const std::string& v) {
+  auto bad = [&] {
+    return SceneError("settings: device must be 'auto', 'cpu', 'cuda' or 'cuda:' with device numbers such as "
+                      "'cuda:0,2', got '" + v + "'");
+  };
+  s.cuda_device_count = 0;
+  if (v == "auto" || v == "cpu" || v == "cuda") {
+    s.device = v == "auto" ? DeviceKind::kAuto : v == "cpu" ? DeviceKind::kCpu : DeviceKind::kCuda;
+    return;
+  }
+  if (v.rfind("cuda:", 0) != 0) throw bad();
+  std::vector<int32_t> list;
+  size_t at = 5;
+  while (at <= v.size()) {
+    size_t comma = std::min(v.find(',', at), v.size());
+    std::string number = v.substr(at, comma - at);
+    if (number.empty() || number.size() > 3 || number.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    list.push_back(std::stoi(number));
+    at = comma + 1;
+  }
+  if (list.size() > RenderSettings::kMaxDevices)
+    throw SceneError("settings: device lists at most " + std::to_string(RenderSettings::kMaxDevices) +
+                     " CUDA devices, got '" + v + "'");
+  s.device = DeviceKind::kCuda;
+  s.cuda_device_count = uint32_t(list.size());
+  std::copy(list.begin(), list.end(), s.cuda_devices);
+}
+
+Material make_material(const std::string& name, const std::string& kind, py::handle base_color,
+                       py::handle specular_color, py::handle emission, float ior, float roughness, float metallic,
+                       float transmission, bool one_sided_emission, bool multiscatter, const py::dict& textures,
+                       float normal_strength) {
+  Material mat{};
+  mat.kind = material_kind_from(kind);
+  mat.base_color = to_vec3(base_color, "material '" + name + "': base_color");
+  mat.specular_color = to_vec3(specular_color, "material '" + name + "': specular_color");
+  mat.emission = to_vec3(emission, "material '" + name + "': emission");
+  mat.ior = ior;
+  mat.roughness = roughness;
+  mat.metallic = metallic;
+  mat.transmission = transmission;
+  mat.flags = (one_sided_emission ? kMaterialOneSidedEmission : 0u) | (multiscatter ? 0u : kMaterialSingleScatter);
+  mat.base_color_texture = mat.roughness_texture = mat.metallic_texture = mat.normal_texture = kNoTexture;
+  mat.normal_strength = normal_strength;
+  for (auto item : textures) {
+    std::string slot = py::str(item.first);
+    int32_t index = item.second.cast<int32_t>();
+    if (slot == "base_color") mat.base_color_texture = index;
+    else if (slot == "roughness") mat.roughness_texture = index;
+    else if (slot == "metallic") mat.metallic_texture = index;
+    else if (slot == "normal") mat.normal_texture = index;
+    else throw SceneError("material '" + name + "': unknown texture slot '" + slot +
+                          "' (expected base_color, roughness, metallic or normal)");
+  }
+  return mat;
+}
+
+Material make_material_from(const py::dict& d) {
+  auto get = [&](const char* key, py::object fallback) { return d.contains(key) ? py::object(d[key]) : fallback; };
+  py::tuple grey = py::make_tuple(0.8, 0.8, 0.8), white = py::make_tuple(1.0, 1.0, 1.0), black = py::make_tuple(0, 0, 0);
+  return make_material(get("name", py::str("probe")).cast<std::string>(), get("kind", py::str("diffuse")).cast<std::string>(),
+                       get("base_color", grey), get("specular_color", white), get("emission", black),
+                       get("ior", py::float_(1.5)).cast<float>(), get("roughness", py::float_(0.0)).cast<float>(),
+                       get("metallic", py::float_(0.0)).cast<float>(), get("transmission", py::float_(0.0)).cast<float>(),
+                       false, get("multiscatter", py::bool_(true)).cast<bool>(), py::dict(), 1.0f);
+}
+
+std::vector<Ray> render_space_rays(Scene& scene, py::handle origins, py::handle directions, py::handle tmax,
+                                   const std::string& what) {
+  auto o = checked_array<double>(origins, what + ": origins", {-1, 3});
+  py::ssize_t n = o.shape(0);
+  auto d = checked_array<float>(directions, what + ": directions", {n, 3});
+  py::array_t<float, py::array::c_style> tm;
+  if (!tmax.is_none()) tm = checked_array<float>(tmax, what + ": tmax", {n});
+  scene.prepare();
+  glm::dvec3 origin = scene.render_origin();
+  std::vector<Ray> rays(static_cast<size_t>(n));
+  const double* op = o.data();
+  const float* dp = d.data();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    rays[k].origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y), float(op[3 * k + 2] - origin.z));
+    rays[k].direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
+    rays[k].tmax = tmax.is_none() ? kInfinity : tm.data()[k];
+    rays[k].pad = 0.0f;
+  }
+  return rays;
+}
+
+py::array_t<float> rgba_array(std::vector<float>&& data, uint32_t w, uint32_t h) {
+  auto* heap = new std::vector<float>(std::move(data));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<float>*>(p); });
+  return py::array_t<float>({py::ssize_t(h), py::ssize_t(w), py::ssize_t(4)}, heap->data(), owner);
+}
+
+}  // namespace cudapt::bindings
