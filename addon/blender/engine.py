@@ -209,7 +209,10 @@ class ViewportSync:
         desc = self.exported.description
         desc.camera = self.viewport.desc.camera  # the view's camera, not the scene camera
         old = previous.description
-        same_layout = (len(desc.materials) == len(old.materials) and
+        # Meshes the export reused are the same objects; a new one (a material's texture coordinates
+        # changed its UVs) needs the scene rebuilt like a geometry edit.
+        same_layout = (len(desc.meshes) == len(old.meshes) and all(a is b for a, b in zip(desc.meshes, old.meshes)) and
+                       len(desc.materials) == len(old.materials) and
                        [t.name for t in desc.textures] == [t.name for t in old.textures] and
                        [(i.shape, i.materials) for i in desc.instances] == [(i.shape, i.materials) for i in old.instances])
         if "geometry" in kinds or not same_layout:

@@ -53,7 +53,8 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     converted = []
     import cudapt.blender.export.meshes as meshes
     original = meshes.convert
-    monkeypatch.setattr(meshes, "convert", lambda obj, warn: converted.append(obj.name) or original(obj, warn))
+    monkeypatch.setattr(meshes, "convert",
+                        lambda obj, warn, *slots: converted.append(obj.name) or original(obj, warn, *slots))
     ball = bpy.data.objects["Ball"]
     ball.location.x += 1.0
     bpy.context.view_layer.update()
@@ -82,6 +83,33 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(lamp, transform=True)])))
     assert converted == [] and view.restarts == restarts + 1
     assert sync.viewport.desc.lights[0].to_world[2, 3] == pytest.approx(lamp.location.z)
+    sync.close()
+
+
+def test_texture_mapping_edit_rebuilds_the_scene_with_new_uvs():
+    """A Mapping node changes the mesh's UVs: a material edit that must not be sent as materials alone."""
+    scene = blender_scenes.world_lit()
+    scene.cudapt.viewport_samples = 2
+    scene.cudapt.device = "CPU"
+    mat = bpy.data.materials["clay"]
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    tex, mapping, coords = (nodes.new(t) for t in ("ShaderNodeTexImage", "ShaderNodeMapping", "ShaderNodeTexCoord"))
+    tex.image = bpy.data.images.new("checker", 2, 2, float_buffer=True)
+    links.new(coords.outputs["UV"], mapping.inputs["Vector"])
+    links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+    links.new(tex.outputs["Color"], nodes["Diffuse BSDF"].inputs["Color"])
+    sync = ViewportSync(lambda kind, message: None)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    sync.update(depsgraph, 32, 24)
+    ball = lambda: next(m for m in sync.viewport.desc.meshes if m.name == "Ball")
+    before = ball().uvs.copy()
+    restarts = sync.viewport.restarts
+    mapping.inputs["Scale"].default_value = (3.0, 3.0, 1.0)
+    bpy.context.view_layer.update()
+    sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(mat)])))
+    np.testing.assert_allclose(ball().uvs, before * 3.0, atol=1e-5)
+    assert sync.viewport.restarts == restarts + 1
+    assert sync.viewport.scene.bvh_statistics()["meshes"][0]["primitives"] > 0
     sync.close()
 
 

@@ -5,14 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...scene import World
-
-
-def _euler_to_matrix(rx, ry, rz) -> np.ndarray:
-    cx, sx, cy, sy, cz, sz = np.cos(rx), np.sin(rx), np.cos(ry), np.sin(ry), np.cos(rz), np.sin(rz)
-    x = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
-    y = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-    z = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-    return z @ y @ x  # Blender's XYZ Euler
+from .coordinates import euler_to_matrix
 
 
 def _image_pixels(image, warn, where) -> np.ndarray | None:
@@ -71,5 +64,5 @@ def convert(world, warn) -> World:
         mapping = vec.links[0].from_node
         rot = mapping.inputs["Rotation"].default_value
         # The Mapping node rotates the lookup direction; our rotation maps the map's frame to the world.
-        result.rotation = _euler_to_matrix(*rot).T
+        result.rotation = euler_to_matrix(*rot).T
     return result
