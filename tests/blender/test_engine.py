@@ -121,6 +121,28 @@ def test_unsupported_node_warns_and_lamps_export(tmp_path):
     assert any("light 'Dark'" in w and "no power" in w for w in exported.warnings)
 
 
+def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
+    scene = blender_scenes.world_lit()
+    ball = bpy.data.objects["Ball"]
+    ball.visible_shadow, ball.visible_glossy = False, False
+    bpy.data.objects["Floor"].is_shadow_catcher = True
+    hair = bpy.data.objects.new("Fur", bpy.data.hair_curves.new("Fur"))
+    scene.collection.objects.link(hair)
+    clay = bpy.data.materials["clay"]
+    volume = clay.node_tree.nodes.new("ShaderNodeVolumePrincipled")
+    output = next(n for n in clay.node_tree.nodes if n.type == "OUTPUT_MATERIAL")
+    clay.node_tree.links.new(volume.outputs[0], output.inputs["Volume"])
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 32, 24)
+    text = "\n".join(exported.warnings)
+    assert "object 'Ball': ray visibility is not modelled (glossy, shadow off)" in text
+    assert "object 'Floor': shadow catcher is not modelled" in text
+    assert "object 'Fur': hair curves are not rendered by cudapt; skipped" in text
+    assert "material 'clay': the volume shader on the Material Output is not modelled" in text
+    assert sorted(i.name for i in exported.description.instances) == ["Ball", "Floor"]
+    scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
+    assert np.all(np.isfinite(render_to_array(tmp_path, scene)))
+
+
 def test_microfacet_distribution_exports_per_material():
     # Multiscatter GGX (Blender's default) compensates multiple scattering; GGX asks for single
     # scattering; Beckmann is drawn as GGX, with a warning.

@@ -12,6 +12,23 @@ from ...scene import Instance, SceneDescription
 from . import camera, lights, materials, meshes, textures, world
 
 
+# Object types Cycles renders that cudapt does not (others, such as empties and armatures, render nothing).
+UNSUPPORTED_TYPES = {"CURVES": "hair curves", "POINTCLOUD": "point clouds", "VOLUME": "volumes"}
+RAY_VISIBILITY = {"visible_camera": "camera", "visible_diffuse": "diffuse", "visible_glossy": "glossy",
+                  "visible_transmission": "transmission", "visible_shadow": "shadow"}
+
+
+def _warn_visibility(obj, warn) -> None:
+    """Cycles' per-object ray visibility, holdout and shadow catcher are not modelled: say so."""
+    hidden = [ray for attribute, ray in RAY_VISIBILITY.items() if not getattr(obj, attribute, True)]
+    if hidden:
+        warn(f"object '{obj.name}': ray visibility is not modelled ({', '.join(hidden)} off); "
+             "every ray sees it")
+    for attribute, what in (("is_holdout", "holdout"), ("is_shadow_catcher", "shadow catcher")):
+        if getattr(obj, attribute, False):
+            warn(f"object '{obj.name}': {what} is not modelled; rendered as an ordinary object")
+
+
 @dataclass
 class Export:
     description: SceneDescription
@@ -56,8 +73,12 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
             if light is not None:
                 desc.lights.append(light)
             continue
+        if obj.type in UNSUPPORTED_TYPES:
+            warn(f"object '{obj.name}': {UNSUPPORTED_TYPES[obj.type]} are not rendered by cudapt; skipped")
+            continue
         if obj.type not in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
             continue
+        _warn_visibility(obj, warn)
         matrix = np.array(inst.matrix_world, dtype=np.float64)
         if not np.all(np.isfinite(matrix)):
             warn(f"object '{obj.name}': transform is not finite; skipped")

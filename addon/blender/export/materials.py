@@ -137,6 +137,9 @@ def convert(mat, warn, textures=None) -> Material:
         return m
     output = next((n for n in mat.node_tree.nodes if n.type == "OUTPUT_MATERIAL" and n.is_active_output), None)
     output = output or next((n for n in mat.node_tree.nodes if n.type == "OUTPUT_MATERIAL"), None)
+    for socket in ("Volume", "Displacement"):
+        if output is not None and output.inputs[socket].is_linked:
+            warn(f"{where}: the {socket.lower()} shader on the Material Output is not modelled; left out")
     if output is None or not output.inputs["Surface"].is_linked:
         warn(f"{where}: no surface shader connected; rendered black")
         m.base_color = (0.0, 0.0, 0.0)
