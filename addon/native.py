@@ -21,7 +21,7 @@ def material_args(m: Material) -> dict:
 
 def set_camera(scene: _core.Scene, cam: Camera) -> None:
     scene.set_camera(np.asarray(cam.to_world, dtype=np.float64), list(cam.window), cam.lens_radius,
-                     cam.focus_distance, cam.clip[0], cam.clip[1])
+                     cam.focus_distance, cam.clip[0], cam.clip[1], cam.orthographic)
 
 
 def set_world(scene: _core.Scene, w: World) -> None:

@@ -75,12 +75,14 @@ class Light:
 
 @dataclass
 class Camera:
-    """Looks down -Z of its own frame; window = (l, r, b, t) of the image at distance 1."""
+    """Looks down -Z of its own frame; window = (l, r, b, t) of the image at distance 1, or on the
+    camera's plane in scene units when orthographic (rays parallel to -Z)."""
     to_world: np.ndarray = field(default_factory=lambda: np.eye(4))
     window: tuple = (-1.0, 1.0, -1.0, 1.0)
     lens_radius: float = 0.0
     focus_distance: float = 1.0
     clip: tuple = (0.0, 0.0)              # near, far (far 0: unlimited)
+    orthographic: bool = False
 
 
 @dataclass

@@ -47,7 +47,8 @@ TEXTURE_KEYS = {"TEXTURE": ("base_color", True), "ROUGHNESS_TEXTURE": ("roughnes
                 "METALLIC_TEXTURE": ("metallic", False), "NORMAL_TEXTURE": ("normal", False)}
 WRAPS = ("repeat", "extend", "clip", "mirror")
 CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
-               "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE"}
+               "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE",
+               "ORTHO_HEIGHT"}
 OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM"}
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
 LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
@@ -219,7 +220,7 @@ def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> t
     if exact:  # cudapt's own files keep the exact camera
         cam = Camera(to_world=np.asarray(exact["to_world"], dtype=np.float64), window=tuple(exact["window"]),
                      lens_radius=float(exact["lens_radius"]), focus_distance=float(exact["focus_distance"]),
-                     clip=tuple(exact["clip"]))
+                     clip=tuple(exact["clip"]), orthographic=bool(exact.get("orthographic", False)))
         return cam, settings
     try:
         eye = _vec("Camera: EYE", data.get("EYE", (0, 0, 0)))
@@ -229,13 +230,20 @@ def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> t
         to_world = transforms.look_at(r @ eye, r @ lookat, r @ up)
     except ValueError as e:
         raise SceneError(f"{reader.path}: Camera: {e}") from None
-    fovy = _number("Camera: FOVY", data.get("FOVY", 45.0))
-    if not 0 < fovy < 90:
-        raise SceneError(f"{reader.path}: Camera: FOVY (half the vertical field of view) must be in (0, 90), got {fovy}")
-    # The seed uses FOVY as the half-angle: the top edge of the image is FOVY degrees off the axis.
-    t = math.tan(math.radians(fovy))
     aspect = settings.get("width", 1) / settings.get("height", 1)
-    cam = Camera(to_world=to_world, window=(-t * aspect, t * aspect, -t, t))
+    if "ORTHO_HEIGHT" in data:  # cudapt's extension: an orthographic view this many units high
+        height = _number("Camera: ORTHO_HEIGHT", data["ORTHO_HEIGHT"])
+        if not 0 < height < math.inf:
+            raise SceneError(f"{reader.path}: Camera: ORTHO_HEIGHT must be a positive number, got {height}")
+        t = height / 2
+        cam = Camera(to_world=to_world, window=(-t * aspect, t * aspect, -t, t), orthographic=True)
+    else:
+        fovy = _number("Camera: FOVY", data.get("FOVY", 45.0))
+        if not 0 < fovy < 90:
+            raise SceneError(f"{reader.path}: Camera: FOVY (half the vertical field of view) must be in (0, 90), got {fovy}")
+        # The seed uses FOVY as the half-angle: the top edge of the image is FOVY degrees off the axis.
+        t = math.tan(math.radians(fovy))
+        cam = Camera(to_world=to_world, window=(-t * aspect, t * aspect, -t, t))
     radius = data.get("LENSRADIUS", data.get("APERTURE"))
     focus = next((data[k] for k in ("FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH")
                   if k in data), None)
@@ -405,8 +413,11 @@ def write(desc: SceneDescription, path: str) -> None:
     s = desc.settings
     cam = desc.camera
     eye = cam.to_world[:3, 3]
-    camera = {"FOVY": math.degrees(math.atan(cam.window[3])), "EYE": eye.tolist(),
-              "LOOKAT": (eye - cam.to_world[:3, 2]).tolist(), "UP": cam.to_world[:3, 1].tolist()}
+    camera = {"EYE": eye.tolist(), "LOOKAT": (eye - cam.to_world[:3, 2]).tolist(), "UP": cam.to_world[:3, 1].tolist()}
+    if cam.orthographic:
+        camera["ORTHO_HEIGHT"] = cam.window[3] - cam.window[2]
+    else:
+        camera["FOVY"] = math.degrees(math.atan(cam.window[3]))
     # Only the settings the description has: a reader then gets exactly these back.
     if "width" in s and "height" in s:
         camera["RES"] = [int(s["width"]), int(s["height"])]
@@ -434,7 +445,8 @@ def write(desc: SceneDescription, path: str) -> None:
     marker = {
         "version": 1, "up": "Z",
         "camera": {"to_world": np.asarray(cam.to_world).tolist(), "window": list(cam.window),
-                   "lens_radius": cam.lens_radius, "focus_distance": cam.focus_distance, "clip": list(cam.clip)},
+                   "lens_radius": cam.lens_radius, "focus_distance": cam.focus_distance, "clip": list(cam.clip),
+                   "orthographic": cam.orthographic},
         "world": {"color": list(desc.world.color), "strength": desc.world.strength,
                   "rotation": np.asarray(desc.world.rotation).tolist()},
         "settings": {k: v for k, v in s.items() if k not in ("width", "height", "samples", "max_depth", "output")},

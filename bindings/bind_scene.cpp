@@ -83,7 +83,7 @@ void bind_scene(py::module_& m) {
              s.set_instance_transform(i, to_matrix(to_world, "instance " + std::to_string(i) + ": to_world"));
            })
       .def("set_camera", [](Scene& s, py::handle to_world, const std::vector<float>& window, float lens_radius,
-                            float focus_distance, float clip_near, float clip_far) {
+                            float focus_distance, float clip_near, float clip_far, bool orthographic) {
              CameraData c;
              c.to_world = to_matrix(to_world, "camera: to_world");
              if (window.size() != 4) throw SceneError("camera: window must be (l, r, b, t)");
@@ -92,10 +92,14 @@ void bind_scene(py::module_& m) {
              c.focus_distance = focus_distance;
              c.clip_near = clip_near;
              c.clip_far = clip_far;
+             c.orthographic = orthographic;
              s.set_camera(c);
            },
            py::arg("to_world"), py::arg("window"), py::arg("lens_radius") = 0.0f,
-           py::arg("focus_distance") = 1.0f, py::arg("clip_near") = 0.0f, py::arg("clip_far") = 0.0f)
+           py::arg("focus_distance") = 1.0f, py::arg("clip_near") = 0.0f, py::arg("clip_far") = 0.0f,
+           py::arg("orthographic") = false,
+           "window: (l, r, b, t) of the image at distance 1, or in scene units on the camera's plane when "
+           "orthographic (parallel rays down the camera's -Z).")
       .def("set_world", [](Scene& s, py::handle color, float strength, py::handle image, py::handle rotation) {
              WorldData w;
              w.color = to_vec3(color, "world: color");

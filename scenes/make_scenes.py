@@ -1,5 +1,5 @@
 """Writes the small test scenes of this folder: variations of cornell.json (glass, mirror, depth of
-field, an OBJ mesh, sixteen materials) and an environment-lit scene, with the OBJ and EXR they use. Run from anywhere:
+field, an orthographic camera, an OBJ mesh, sixteen materials) and an environment-lit scene, with the OBJ and EXR they use. Run from anywhere:
 python scenes/make_scenes.py. The files it writes are committed; rerunning reproduces them."""
 import json
 import os
@@ -70,6 +70,8 @@ def main():
         scene["Materials"].update(materials)
         scene["Objects"] = base["Objects"][:6] + objects
         scene["Camera"].update({"RES": [400, 400], "ITERATIONS": 256, "FILE": name}, **(camera or {}))
+        if "ORTHO_HEIGHT" in scene["Camera"]:
+            del scene["Camera"]["FOVY"]
         scene.update(extra or {})
         with open(os.path.join(HERE, name + ".json"), "w") as out:
             json.dump(scene, out, indent=2)
@@ -85,6 +87,11 @@ def main():
             [dict(sphere, MATERIAL=m, TRANS=[-3 + 2 * k, 1, 3 - 3 * k], SCALE=[1.6, 1.6, 1.6])
              for k, m in enumerate(["diffuse_red", "diffuse_white", "diffuse_green", "diffuse_white"])],
             camera={"LENSRADIUS": 0.35, "FOCALDISTANCE": 10.5})
+    # The same spheres through an orthographic camera 10.5 units high: they keep their size with depth.
+    variant("ortho", {},
+            [dict(sphere, MATERIAL=m, TRANS=[-3 + 2 * k, 1, 3 - 3 * k], SCALE=[1.6, 1.6, 1.6])
+             for k, m in enumerate(["diffuse_red", "diffuse_white", "diffuse_green", "diffuse_white"])],
+            camera={"ORTHO_HEIGHT": 10.5})
     variant("mesh", {"blue": {"TYPE": "Diffuse", "RGB": [0.3, 0.4, 0.9]}},
             [{"TYPE": "mesh", "FILE": "meshes/icosphere.obj", "MATERIAL": "blue", "TRANS": [0, 3, 0],
               "ROTAT": [20, 30, 0], "SCALE": [5, 5, 5]}])

@@ -275,14 +275,18 @@ def view_camera(view) -> Camera:
     if view.is_perspective:
         # At distance 1 the frustum spans ((p02 - 1) / p00, (p02 + 1) / p00) in x, likewise in y.
         window = ((p[0, 2] - 1) / p[0, 0], (p[0, 2] + 1) / p[0, 0], (p[1, 2] - 1) / p[1, 1], (p[1, 2] + 1) / p[1, 1])
-    else:  # orthographic views are drawn as a narrow perspective from far away
-        window = (-1 / p[0, 0] / 100, 1 / p[0, 0] / 100, -1 / p[1, 1] / 100, 1 / p[1, 1] / 100)
-        to_world[:3, 3] += to_world[:3, 2] * 100
-    return Camera(to_world=to_world, window=window)
+        return Camera(to_world=to_world, window=window)
+    # Orthographic: x_ndc = p00 x + p03 on the view plane, likewise y; the clip range (near is behind the
+    # view's origin in Blender's orthographic views) from z_ndc = p22 z + p23 = -1 at z = -near, 1 at -far.
+    window = ((-1 - p[0, 3]) / p[0, 0], (1 - p[0, 3]) / p[0, 0], (-1 - p[1, 3]) / p[1, 1], (1 - p[1, 3]) / p[1, 1])
+    near, far = (p[2, 3] + 1) / p[2, 2], (p[2, 3] - 1) / p[2, 2]
+    to_world[:3, 3] -= to_world[:3, 2] * min(near, 0.0)  # start the rays at the near plane when it is behind
+    return Camera(to_world=to_world, window=window, clip=(max(near, 0.0), far - min(near, 0.0)), orthographic=True)
 
 
 def same_camera(a: Camera, b: Camera) -> bool:
-    return np.array_equal(a.to_world, b.to_world) and tuple(a.window) == tuple(b.window)
+    return (np.array_equal(a.to_world, b.to_world) and tuple(a.window) == tuple(b.window) and
+            tuple(a.clip) == tuple(b.clip) and a.orthographic == b.orthographic)
 
 
 def compatible_panels():

@@ -397,6 +397,7 @@ const SceneView& Scene::prepare() {
   for (int i = 0; i < 4; ++i) cam.window[i] = camera_.window[i];
   cam.clip_near = camera_.clip_near;
   cam.clip_far = camera_.clip_far;
+  cam.orthographic = camera_.orthographic ? 1u : 0u;
   return view_;
 }
 

@@ -46,6 +46,7 @@ struct CameraData {
   float focus_distance = 1.0f;
   float clip_near = 0.0f;
   float clip_far = 0.0f;  // 0: unlimited
+  bool orthographic = false;  // the window is then in scene units on the camera's plane
 };
 
 struct WorldData {

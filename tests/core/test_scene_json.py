@@ -52,6 +52,7 @@ def assert_same(a, b):
     np.testing.assert_array_equal(a.camera.to_world, b.camera.to_world)
     assert tuple(a.camera.window) == tuple(b.camera.window)
     assert (a.camera.lens_radius, a.camera.focus_distance) == (b.camera.lens_radius, b.camera.focus_distance)
+    assert (tuple(a.camera.clip), a.camera.orthographic) == (tuple(b.camera.clip), b.camera.orthographic)
     assert a.settings == b.settings
     if a.world.image is None:
         assert b.world.image is None
@@ -70,6 +71,18 @@ def test_round_trip_is_the_identity(tmp_path):
         b = scene_json.load(out)
         assert_same(a, b)
         assert json.load(open(out))["cudapt"] == {**json.load(open(out))["cudapt"], "version": 1, "up": "Z"}
+
+
+def test_orthographic_camera_from_ortho_height(tmp_path):
+    desc = scene_json.load(os.path.join(SCENES, "ortho.json"))
+    assert desc.camera.orthographic
+    assert tuple(desc.camera.window) == pytest.approx((-5.25, 5.25, -5.25, 5.25))
+    data = json.load(open(os.path.join(SCENES, "ortho.json")))
+    data["Camera"]["ORTHO_HEIGHT"] = 0
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(data))
+    with pytest.raises(cudapt.SceneError, match="ORTHO_HEIGHT must be a positive number"):
+        scene_json.load(str(bad))
 
 
 def test_input_files_are_not_modified(tmp_path):

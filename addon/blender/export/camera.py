@@ -1,4 +1,5 @@
-"""The scene camera as Cycles sees it: sensor fit, focal length, shift, clipping, depth of field."""
+"""The scene camera as Cycles sees it: perspective or orthographic, sensor fit, focal length or
+orthographic scale, shift, clipping, depth of field."""
 from __future__ import annotations
 
 import math
@@ -23,7 +24,8 @@ def convert(scene, width: int, height: int, border, warn) -> Camera:
         n = np.linalg.norm(to_world[:3, c])
         if n > 0:
             to_world[:3, c] /= n
-    if cam.type != "PERSP":
+    orthographic = cam.type == "ORTHO"
+    if cam.type not in ("PERSP", "ORTHO"):
         warn(f"camera '{cam_obj.name}': {cam.type} cameras are not supported; rendered as perspective")
     sensor = cam.sensor_height if cam.sensor_fit == "VERTICAL" else cam.sensor_width
     fit = cam.sensor_fit
@@ -34,7 +36,12 @@ def convert(scene, width: int, height: int, border, warn) -> Camera:
         sensor, lens = 36.0, 50.0
     else:
         lens = cam.lens
-    half_fit = sensor / (2.0 * lens)  # tan(fov / 2) along the fitted axis
+    if orthographic:  # the fitted axis spans ortho_scale scene units
+        if not cam.ortho_scale > 0:
+            warn(f"camera '{cam_obj.name}': orthographic scale must be positive; using 1")
+        half_fit = (cam.ortho_scale if cam.ortho_scale > 0 else 1.0) / 2.0
+    else:
+        half_fit = sensor / (2.0 * lens)  # tan(fov / 2) along the fitted axis
     if fit == "HORIZONTAL":
         half_w, half_h = half_fit, half_fit / aspect
     else:
@@ -47,7 +54,8 @@ def convert(scene, width: int, height: int, border, warn) -> Camera:
         bx0, bx1, by0, by1 = border
         left, right = left + (right - left) * bx0, left + (right - left) * bx1
         bottom, top = bottom + (top - bottom) * by0, bottom + (top - bottom) * by1
-    result = Camera(to_world=to_world, window=(left, right, bottom, top), clip=(cam.clip_start, cam.clip_end))
+    result = Camera(to_world=to_world, window=(left, right, bottom, top), clip=(cam.clip_start, cam.clip_end),
+                    orthographic=orthographic)
     if cam.dof.use_dof:
         fstop = cam.dof.aperture_fstop
         if fstop > 0:

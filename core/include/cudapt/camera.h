@@ -1,4 +1,5 @@
-// Camera rays: pinhole or thin lens, through a jittered (anti-aliased) or central point of the pixel.
+// Camera rays: pinhole or thin lens, perspective or orthographic, through a jittered (anti-aliased) or
+// central point of the pixel.
 #pragma once
 #include "features.h"
 #include "ray.h"
@@ -20,9 +21,11 @@ CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSett
   }
   float u = (float(x) + jx) / float(settings.width);
   float v = (float(y) + jy) / float(settings.height);
-  // Direction in camera space through the window at distance 1 (camera looks down -z).
-  vec3 dir(cam.window[0] + u * (cam.window[1] - cam.window[0]),
-           cam.window[3] - v * (cam.window[3] - cam.window[2]), -1.0f);
+  // The pixel's point of the window in camera space (the camera looks down -z): perspective rays leave
+  // the eye through it at distance 1, orthographic ones leave it along the axis.
+  vec2 window(cam.window[0] + u * (cam.window[1] - cam.window[0]), cam.window[3] - v * (cam.window[3] - cam.window[2]));
+  vec2 start = cam.orthographic ? window : vec2(0.0f);
+  vec3 dir = cam.orthographic ? vec3(0.0f, 0.0f, -1.0f) : vec3(window.x, window.y, -1.0f);
   vec3 lens(0.0f);
   if ((F & kFeatureDepthOfField) && settings.depth_of_field && cam.lens_radius > 0.0f) {
     vec2 d = cam.lens_radius * sample_uniform_disk(vec2(rng.uniform(0, kDimLensU), rng.uniform(0, kDimLensV)));
@@ -31,9 +34,9 @@ CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSett
     dir = dir * cam.focus_distance - lens;
   }
   vec3 world_dir = glm::normalize(dir.x * cam.right + dir.y * cam.up + dir.z * cam.back);
-  vec3 world_lens = lens.x * cam.right + lens.y * cam.up;
+  vec3 world_start = (start.x + lens.x) * cam.right + (start.y + lens.y) * cam.up;
   Ray ray;
-  ray.origin = cam.origin + world_lens + cam.clip_near * world_dir;
+  ray.origin = cam.origin + world_start + cam.clip_near * world_dir;
   ray.direction = world_dir;
   ray.tmax = cam.clip_far > cam.clip_near ? cam.clip_far - cam.clip_near : kInfinity;
   ray.pad = 0.0f;

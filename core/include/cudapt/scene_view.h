@@ -49,8 +49,9 @@ struct CameraView {
   float lens_radius;
   vec3 right, up, back;  // camera axes in render space; the camera looks down -back
   float focus_distance;
-  float window[4];  // l, r, b, t of the image window at distance 1
+  float window[4];  // l, r, b, t of the image window: at distance 1, or in scene units when orthographic
   float clip_near, clip_far;
+  uint32_t orthographic;  // 1: parallel rays along -back, starting across the window
 };
 
 struct SceneView {
