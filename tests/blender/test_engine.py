@@ -126,6 +126,8 @@ def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
     ball = bpy.data.objects["Ball"]
     ball.visible_shadow, ball.visible_glossy = False, False
     bpy.data.objects["Floor"].is_shadow_catcher = True
+    leaf = blender_scenes._material("leaf", "BSDF_PRINCIPLED", {"Alpha": 0.5})
+    bpy.data.objects["Floor"].data.materials[0] = leaf
     hair = bpy.data.objects.new("Fur", bpy.data.hair_curves.new("Fur"))
     scene.collection.objects.link(hair)
     clay = bpy.data.materials["clay"]
@@ -138,7 +140,12 @@ def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
     assert "object 'Floor': shadow catcher is not modelled" in text
     assert "object 'Fur': hair curves are not rendered by cudapt; skipped" in text
     assert "material 'clay': the volume shader on the Material Output is not modelled" in text
+    assert "material 'leaf', node 'Principled BSDF': 'Alpha' (transparency) is not modelled" in text
     assert sorted(i.name for i in exported.description.instances) == ["Ball", "Floor"]
+    assert not any("Film" in w or "Motion Blur" in w for w in exported.warnings)
+    scene.render.film_transparent = scene.render.use_motion_blur = True
+    text = "\n".join(export.export_scene(bpy.context.evaluated_depsgraph_get(), 32, 24).warnings)
+    assert "Film > Transparent is not modelled" in text and "Motion Blur is not modelled" in text
     scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
     assert np.all(np.isfinite(render_to_array(tmp_path, scene)))
 

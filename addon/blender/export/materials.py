@@ -81,6 +81,9 @@ def _principled(node, m: Material, warn, where, textures) -> Material:
     for layer in ("Coat Weight", "Sheen Weight", "Subsurface Weight"):
         if float(_value(node, warn, where, layer, default=0.0)) > 0.0:
             warn(f"{where}: '{layer}' is not modelled; that layer is left out")
+    alpha = node.inputs.get("Alpha")
+    if alpha is not None and (alpha.is_linked or float(alpha.default_value) < 1.0):
+        warn(f"{where}: 'Alpha' (transparency) is not modelled; the surface is opaque")
     return m
 
 
