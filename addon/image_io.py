@@ -93,9 +93,16 @@ def to_srgb8(rgba: np.ndarray) -> np.ndarray:
 
 
 def write_png(path: str, rgba: np.ndarray) -> None:
-    """An sRGB 8-bit preview of linear radiance (clipped to [0, 1])."""
+    """An sRGB 8-bit preview of linear radiance (clipped to [0, 1]); with alpha where a transparent film
+    left some (PNG's alpha is straight: the premultiplied colour is divided by it)."""
     from PIL import Image
-    image = Image.fromarray(to_srgb8(rgba), "RGB")
+    alpha = rgba[..., 3]
+    if np.all(alpha >= 1.0):
+        image = Image.fromarray(to_srgb8(rgba), "RGB")
+    else:
+        straight = rgba[..., :3] / np.where(alpha > 0.0, alpha, 1.0)[..., None]
+        a8 = (np.clip(alpha, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+        image = Image.fromarray(np.concatenate([to_srgb8(straight), a8[..., None]], axis=-1), "RGBA")
     _replace_atomically(path, lambda p: image.save(p, format="PNG"))
 
 

@@ -55,6 +55,8 @@ SETTINGS = [
     Setting("progressive", bool, "deliver whole-frame passes (off: finished tiles)"),
     Setting("render_passes", bool, "also render Depth, Normal and the Denoising Albedo / Normal passes "
             "(Blender's compositor Denoise node takes them)"),
+    Setting("film_transparent", bool, "Blender's Film > Transparent: the world is left out behind the objects "
+            "and alpha is the share of camera rays that hit something (the world still lights the scene)"),
     Setting("tile_size", int, "tile edge in pixels"),
     Setting("threads", int, "CPU worker threads (0: every core)"),
     Setting("device", str, "backend: auto (CUDA when a device exists, else the CPU), cpu, cuda (every visible "

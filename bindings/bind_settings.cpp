@@ -39,6 +39,7 @@ void bind_settings(py::module_& m) {
       .def_readwrite("kernel_specialization", &RenderSettings::kernel_specialization)
       .def_readwrite("progressive", &RenderSettings::progressive)
       .def_readwrite("render_passes", &RenderSettings::render_passes)
+      .def_readwrite("film_transparent", &RenderSettings::film_transparent)
       .def_readwrite("tile_size", &RenderSettings::tile_size)
       .def_readwrite("threads", &RenderSettings::threads)
       .def_property("device", &device_name, &set_device)

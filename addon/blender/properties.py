@@ -97,6 +97,8 @@ def settings_values(scene, preview: bool = False) -> dict:
     values["max_depth"] = bounce_limit(scene, "max_bounces") + 2
     for kind in ("diffuse", "glossy", "transmission"):
         values[f"max_{kind}_bounces"] = bounce_limit(scene, f"{kind}_bounces")
+    # Render > Film > Transparent, as Cycles takes it; the viewport draws the world behind the objects.
+    values["film_transparent"] = bool(scene.render.film_transparent) and not preview
     values["device"] = props.device.lower()
     if props.device == "CUDA" and props.cuda_devices.strip():
         values["device"] = "cuda:" + props.cuda_devices.replace(" ", "")

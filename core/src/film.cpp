@@ -4,9 +4,9 @@
 
 namespace cudapt {
 
-Film::Film(uint32_t width, uint32_t height, bool passes)
+Film::Film(uint32_t width, uint32_t height, bool passes, bool transparent)
     : width_(width), height_(height), sum_(size_t(width) * height * 3, 0.0), count_(size_t(width) * height, 0),
-      pass_sum_(passes ? size_t(width) * height * kPassFloats : 0, 0.0) {}
+      pass_sum_(passes ? size_t(width) * height * kPassFloats : 0, 0.0), transparent_(transparent && passes) {}
 
 void Film::read_passes(const TileRect& rect, float* out) const {
   for (uint32_t j = 0; j < rect.h; ++j)
@@ -47,7 +47,8 @@ void Film::read(const TileRect& rect, float* out) const {
   for (uint32_t j = 0; j < rect.h; ++j)
     for (uint32_t i = 0; i < rect.w; ++i) {
       size_t p = size_t(rect.y + j) * width_ + rect.x + i;
-      pixel_mean(&sum_[3 * p], count_[p], out + 4 * (size_t(j) * rect.w + i));
+      const double* alpha = transparent_ ? &pass_sum_[kPassFloats * p + kPassAlpha] : nullptr;
+      pixel_mean(&sum_[3 * p], count_[p], alpha, out + 4 * (size_t(j) * rect.w + i));
     }
 }
 

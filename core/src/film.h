@@ -18,8 +18,9 @@ struct TileRect {
 
 class Film {
  public:
-  // passes: also keep the render passes of passes.h (kPassFloats sums per pixel).
-  Film(uint32_t width, uint32_t height, bool passes = false);
+  // passes: also keep the render passes of passes.h (kPassFloats sums per pixel); transparent: the
+  // image's alpha is the Alpha pass (needs passes).
+  Film(uint32_t width, uint32_t height, bool passes = false, bool transparent = false);
 
   // Not thread-safe per pixel: callers give each pixel to one thread at a time (tiles are disjoint).
   // passes: the sample's render passes, for a film that keeps them; they count with the radiance (a
@@ -41,12 +42,14 @@ class Film {
     }
   }
 
-  // The mean of each pixel of rect as float32 RGBA (alpha 1), row 0 at the top, into out (w*h*4).
+  // The mean of each pixel of rect as float32 RGBA (alpha 1 unless transparent), row 0 at the top, into
+  // out (w*h*4).
   void read(const TileRect& rect, float* out) const;
 
   // The per-pixel means of the render passes of rect, kPassFloats floats a pixel, row 0 at the top.
   void read_passes(const TileRect& rect, float* out) const;
   bool has_passes() const { return !pass_sum_.empty(); }
+  bool transparent() const { return transparent_; }
 
   // The whole film's storage, for a device backend to copy its own accumulation straight in (no
   // temporary copy per pass): sums (3 a pixel), counts, pass sums (kPassFloats a pixel; null without).
@@ -72,6 +75,7 @@ class Film {
   std::vector<double> sum_;
   std::vector<uint32_t> count_;
   std::vector<double> pass_sum_;
+  bool transparent_;
   std::atomic<uint64_t> dropped_{0};
 };
 

@@ -50,7 +50,7 @@ void MultiBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_be
                           BackendCounters& counters, const std::function<void(size_t)>& tile_done) {
   for (auto& f : films_)
     if (!f || f->width() != film.width() || f->height() != film.height() || f->has_passes() != film.has_passes())
-      f = std::make_unique<Film>(film.width(), film.height(), film.has_passes());
+      f = std::make_unique<Film>(film.width(), film.height(), film.has_passes(), film.transparent());
   size_t chunk = chunk_size(tiles.size(), devices_.size());
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};

@@ -107,7 +107,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   settings_ = settings;
   message_ = message;
   backend_ = std::move(backend);
-  film_ = std::make_unique<Film>(settings.width, settings.height, settings.render_passes);
+  film_ = std::make_unique<Film>(settings.width, settings.height, records_passes(settings), settings.film_transparent);
   counters_.samples = 0;
   counters_.segments = 0;
   for (auto& ns : counters_.stage_ns) ns = 0;

@@ -142,12 +142,29 @@ def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
     assert "material 'clay': the volume shader on the Material Output is not modelled" in text
     assert "material 'leaf', node 'Principled BSDF': 'Alpha' (transparency) is not modelled" in text
     assert sorted(i.name for i in exported.description.instances) == ["Ball", "Floor"]
-    assert not any("Film" in w or "Motion Blur" in w for w in exported.warnings)
-    scene.render.film_transparent = scene.render.use_motion_blur = True
+    assert not any("Motion Blur" in w for w in exported.warnings)
+    scene.render.use_motion_blur = True
     text = "\n".join(export.export_scene(bpy.context.evaluated_depsgraph_get(), 32, 24).warnings)
-    assert "Film > Transparent is not modelled" in text and "Motion Blur is not modelled" in text
+    assert "Motion Blur is not modelled" in text
     scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
     assert np.all(np.isfinite(render_to_array(tmp_path, scene)))
+
+
+def test_transparent_film_renders_alpha(tmp_path):
+    import OpenEXR
+
+    from cudapt.blender import properties
+    scene = blender_scenes.world_lit()
+    scene.render.film_transparent = True
+    scene.cudapt.samples, scene.cudapt.device = 4, "CPU"
+    assert properties.settings_values(scene)["film_transparent"]
+    assert not properties.settings_values(scene, preview=True)["film_transparent"]  # the viewport draws the world
+    scene.render.image_settings.color_mode = "RGBA"
+    render_to_array(tmp_path, scene)
+    rgba = OpenEXR.File(str(tmp_path / "out.exr")).channels()["RGBA"].pixels
+    # The sky at the top is left out (alpha 0, no colour); the ball and the floor are opaque.
+    assert np.all(rgba[0, :, 3] == 0.0) and np.all(rgba[0, :, :3] == 0.0)
+    assert np.all(rgba[-1, :, 3] == 1.0) and rgba[24, 32, 3] == 1.0
 
 
 def test_microfacet_distribution_exports_per_material():

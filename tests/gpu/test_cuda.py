@@ -37,6 +37,20 @@ def test_cuda_agrees_with_cpu(path):
     np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
 
 
+def test_transparent_film_agrees_with_cpu():
+    """Alpha is the share of camera rays that hit: the same rays on both backends (up to rounding at
+    silhouettes), and the world behind the objects left out on both, streamed passes included."""
+    from tests.numerics.test_film_transparent import ball_in_the_sky
+    desc = ball_in_the_sky()
+    kw = dict(width=64, height=64, samples=256, seed=3, film_transparent=True)
+    gpu, _ = render(desc, "cuda", **kw)
+    cpu, _ = render(desc, "cpu", **kw)
+    assert np.mean(np.abs(gpu[..., 3] - cpu[..., 3])) < 1e-3
+    assert np.all(gpu[gpu[..., 3] == 0.0][:, :3] == 0.0)
+    ratio = gpu[..., :3].mean() / cpu[..., :3].mean()
+    assert abs(ratio - 1) < 0.005, f"mean brightness GPU/CPU {ratio:.4f}"
+
+
 def random_scene(seed):
     """Spheres, boxes, quads and a triangle soup with random transforms and materials (smooth and rough,
     Principled mixes), lit by emitters, two lamps with a size and a constant world."""

@@ -112,8 +112,6 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
         if mesh.material_ids is not None and mesh.material_ids.max() >= len(slots):
             mesh.material_ids = np.minimum(mesh.material_ids, len(slots) - 1)
         desc.instances.append(Instance(name=obj.name, shape=m, to_world=matrix, materials=slots))
-    if scene.render.film_transparent:
-        warn("Film > Transparent is not modelled: the world is rendered behind the objects (alpha 1)")
     if scene.render.use_motion_blur:
         warn("Motion Blur is not modelled: the frame is rendered at its own instant")
     desc.camera = camera.convert(scene, width, height, border, warn)

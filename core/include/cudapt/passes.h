@@ -1,8 +1,9 @@
 // The render passes beside Combined, as Cycles names them: Depth (distance along the camera's view
 // axis to the first hit), Normal (world shading normal there), and the Denoising Albedo and Normal
 // that Blender's Denoise node (OIDN) takes: recorded at the first vertex that is not a perfect mirror or
-// smooth glass, the albedo through the tints of those before it. Both backends record them per sample
-// with the same calls, only when the setting asks for passes.
+// smooth glass, the albedo through the tints of those before it. Alpha is 1 where the camera ray hit
+// something: a transparent film's alpha. Both backends record them per sample with the same calls, only
+// when the settings ask for passes or a transparent film.
 #pragma once
 #include "bsdf.h"
 #include "scene_view.h"
@@ -18,6 +19,7 @@ struct PathPasses {
   vec3 denoising_albedo;
   vec3 denoising_normal;
   uint32_t denoising_done;
+  float alpha;
 };
 // The passes under Cycles' names with their channels, in the order pass_values() writes them.
 struct PassChannels {
@@ -25,13 +27,20 @@ struct PassChannels {
   uint32_t channels;
 };
 constexpr PassChannels kPassLayout[] = {{"Depth", 1}, {"Normal", 3}, {"Denoising Albedo", 3}, {"Denoising Normal", 3}};
-constexpr uint32_t kPassFloats =
+// After them, a transparent film's alpha (Combined's, not a pass of its own).
+constexpr uint32_t kPassAlpha =
     kPassLayout[0].channels + kPassLayout[1].channels + kPassLayout[2].channels + kPassLayout[3].channels;
+constexpr uint32_t kPassFloats = kPassAlpha + 1;
+
+CUDAPT_HD inline bool records_passes(const RenderSettings& settings) {
+  return settings.render_passes || settings.film_transparent;
+}
 
 CUDAPT_HD inline void start_passes(PathPasses& p) {
   p.depth = kBackgroundDepth;
   p.normal = p.denoising_albedo = p.denoising_normal = vec3(0.0f);
   p.denoising_done = 0;
+  p.alpha = 0.0f;
 }
 
 // The colour a denoiser should keep apart from lighting: what the material reflects at most.
@@ -54,6 +63,7 @@ CUDAPT_HD inline void record_hit_passes(const CameraView& camera, uint32_t depth
   if (depth == 1) {
     p.depth = glm::dot(si.position - camera.origin, -camera.back);
     p.normal = si.shading_normal;
+    p.alpha = 1.0f;
   }
   if (p.denoising_done || is_delta(m)) return;
   p.denoising_albedo = glm::clamp(throughput * material_albedo(m), vec3(0.0f), vec3(1.0f));
@@ -71,6 +81,7 @@ CUDAPT_HD inline void pass_values(const PathPasses& p, float* out) {
     out[4 + c] = p.denoising_albedo[c];
     out[7 + c] = p.denoising_normal[c];
   }
+  out[kPassAlpha] = p.alpha;
 }
 
 }  // namespace cudapt

@@ -105,6 +105,7 @@ CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& s
                                  PathPasses* passes = nullptr) {
   if (passes) record_miss_passes(*passes);
   add_lamp_hits(scene, settings, s, s.ray.tmax);
+  if (settings.film_transparent && s.depth == 1) return;  // the world behind the objects is left out
   vec3 emitted = environment_radiance<F>(scene, s.ray.direction);
   if (max_component(emitted) <= 0.0f) return;
   float w = mis_weighted(s, settings)

@@ -38,12 +38,15 @@ struct RenderSettings {
   float compaction_threshold = 1.0f;  // compact once fewer than this fraction of the slots still trace (1: every bounce)
   bool sort_by_material = false;
   uint32_t sort_window = 0;  // sort within windows of this many paths (Cycles: 65536); 0 = the whole batch
-  bool material_queues = false;
-  bool path_refill = false;  // a finished path's slot takes the batch's next camera path (with compaction only)  // shade paths that hit diffuse surfaces apart from the others, each with its own kernel
+  bool material_queues = false;  // shade paths that hit diffuse surfaces apart from the others, each with its own kernel
+  bool path_refill = false;  // a finished path's slot takes the batch's next camera path (with compaction only)
   bool kernel_specialization = true;  // compile paths only for the scene's features (off: generic kernels)
   // Output: progressive passes of the whole frame, or finished tiles.
   bool progressive = true;
   bool render_passes = false;  // also Depth, Normal, Denoising Albedo and Denoising Normal (passes.h)
+  // Blender's Film > Transparent: camera rays that miss add nothing, and each pixel's alpha is the share
+  // of its camera rays that hit something (kept with the passes).
+  bool film_transparent = false;
   uint32_t tile_size = 64;
   uint32_t threads = 0;  // CPU worker threads, 0 = every core
   DeviceKind device = DeviceKind::kAuto;

@@ -26,7 +26,7 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
           PathState path = start_path(scene, settings, x, y, sample);
           PathPasses passes;
           PathPasses* record = nullptr;
-          if (settings.render_passes) {
+          if (records_passes(settings)) {
             start_passes(passes);
             record = &passes;
           }

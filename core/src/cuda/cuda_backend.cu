@@ -151,7 +151,7 @@ class CudaBackend : public Backend {
               const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
               BackendCounters& counters, const std::function<void(size_t)>& tile_done) override {
     CUDAPT_CUDA(cudaSetDevice(device_));
-    ensure_film(film.width(), film.height(), settings.render_passes);
+    ensure_film(film.width(), film.height(), records_passes(settings));
     upload_pixels(tiles);
     uint32_t samples = sample_end - sample_begin;
     uint64_t batch_jobs = refills(settings) ? kRefillJobs : kBatchPaths;
@@ -201,7 +201,9 @@ class CudaBackend : public Backend {
       image_.allocate(pixel_count);
       image_host_.allocate(pixel_count);
     }
-    mean_kernel<<<blocks_for(pixel_count), kBlock>>>(uint32_t(pixel_count), sums_.data(), counts_.data(), image_.data());
+    const double* pass_sums = film.transparent() && pass_sums_.size() ? pass_sums_.data() : nullptr;
+    mean_kernel<<<blocks_for(pixel_count), kBlock>>>(uint32_t(pixel_count), sums_.data(), counts_.data(), pass_sums,
+                                                     image_.data());
     CUDAPT_CUDA_LAUNCH("mean_kernel");
     // Into page-locked memory: a full-speed copy, then one host copy into the caller's image.
     CUDAPT_CUDA(cudaMemcpy(image_host_.data(), image_.data(), pixel_count * sizeof(float4), cudaMemcpyDeviceToHost));
@@ -279,8 +281,8 @@ class CudaBackend : public Backend {
       found_.allocate(n);
       shadows_.allocate(n);
     }
-    if (settings.render_passes && passes_.size() < n) passes_.allocate(n);
-    PathPasses* passes = settings.render_passes ? passes_.data() : nullptr;
+    if (records_passes(settings) && passes_.size() < n) passes_.allocate(n);
+    PathPasses* passes = records_passes(settings) ? passes_.data() : nullptr;
     RefillState refill_state{nullptr, nullptr, nullptr, nullptr};
     if (refill) {
       if (slot_job_.size() < n) slot_job_.allocate(n);

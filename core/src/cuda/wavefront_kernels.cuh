@@ -232,10 +232,14 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
   if (bad) atomicAdd(dropped, (unsigned long long)bad);
 }
 
-// The image a progressive pass streams: each pixel's mean, resolved where the film lives.
-__global__ void mean_kernel(uint32_t pixel_count, const double* sums, const uint32_t* counts, float4* rgba) {
+// The image a progressive pass streams: each pixel's mean, resolved where the film lives. pass_sums: a
+// transparent film's passes, whose Alpha is the image's alpha (null: alpha 1).
+__global__ void mean_kernel(uint32_t pixel_count, const double* sums, const uint32_t* counts, const double* pass_sums,
+                            float4* rgba) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
-  if (p < pixel_count) pixel_mean(sums + 3 * size_t(p), counts[p], &rgba[p].x);
+  if (p >= pixel_count) return;
+  const double* alpha = pass_sums ? pass_sums + kPassFloats * size_t(p) + kPassAlpha : nullptr;
+  pixel_mean(sums + 3 * size_t(p), counts[p], alpha, &rgba[p].x);
 }
 
 // Each kernel is instantiated only over the features it depends on: generation on depth of field,
