@@ -50,3 +50,59 @@ def test_hdri_lit_scene_matches_cycles(tmp_path, assets):
     import os
     scene = blender_scenes.hdri_lit(os.path.join(assets, "hdri", "venice_sunset_1k.hdr"))
     assert_brightness_matches_cycles(tmp_path, scene, 0.02)
+
+
+def test_orthographic_transparent_film_matches_cycles(tmp_path):
+    """An orthographic camera and Film > Transparent: the same coverage (alpha) and colour as Cycles."""
+    import OpenEXR
+    import numpy as np
+    scene = blender_scenes.world_lit()
+    scene.camera.data.type, scene.camera.data.ortho_scale = "ORTHO", 6.0
+    scene.render.film_transparent = True
+    scene.render.image_settings.color_mode = "RGBA"
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 128)
+    render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
+    render_to_array(tmp_path, scene, name="cudapt")
+    cycles, ours = (OpenEXR.File(str(tmp_path / f"{n}.exr")).channels()["RGBA"].pixels for n in ("cycles", "cudapt"))
+    assert 0.2 < cycles[..., 3].mean() < 0.9  # the sky's share is really transparent
+    assert ours[..., 3].mean() == pytest.approx(cycles[..., 3].mean(), abs=0.01)
+    ratio = ours[..., :3].mean() / cycles[..., :3].mean()
+    assert abs(ratio - 1) < 0.02, f"cudapt / Cycles mean brightness {ratio:.4f}"
+
+
+def test_mapped_generated_texture_coordinates_match_cycles(tmp_path):
+    """A texture at Generated coordinates through a Mapping node lands where Cycles puts it."""
+    import math
+
+    import bpy
+    import numpy as np
+    scene = blender_scenes.world_lit()
+    scene.world.node_tree.nodes["Background"].inputs["Color"].default_value = (1, 1, 1, 1)
+    for name in ("Ball", "Floor"):
+        bpy.data.objects.remove(bpy.data.objects[name])
+    bpy.ops.mesh.primitive_plane_add(size=2.0, location=(0.4, 0.0, 0.0))  # generated spans [-0.6, 1.4] in x
+    plane = bpy.context.active_object
+    mat = blender_scenes._material("paint", "BSDF_DIFFUSE")
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    tex, mapping, coords = (nodes.new(t) for t in ("ShaderNodeTexImage", "ShaderNodeMapping", "ShaderNodeTexCoord"))
+    tex.image = bpy.data.images.new("pattern", 4, 4, float_buffer=True)
+    tex.image.pixels.foreach_set(np.random.default_rng(5).uniform(0.1, 0.9, 64).astype(np.float32))
+    mapping.inputs["Scale"].default_value = (2.0, 1.5, 1.0)
+    mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(20))
+    links.new(coords.outputs["Generated"], mapping.inputs["Vector"])
+    links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+    links.new(tex.outputs["Color"], nodes["Diffuse BSDF"].inputs["Color"])
+    plane.data.materials.append(mat)
+    cam = scene.camera
+    cam.location, cam.rotation_euler = (0.4, 0.0, 5.0), (0.0, 0.0, 0.0)  # straight down at the plane
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 2.0
+    scene.render.resolution_x = scene.render.resolution_y = 32
+    cycles_settings(scene, 64)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples, scene.cudapt.device = 64, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")
+    blocks = lambda a: a.reshape(8, 4, 8, 4, 3).mean(axis=(1, 3))
+    assert np.ptp(blocks(reference)) > 0.2  # the pattern shows
+    np.testing.assert_allclose(blocks(ours), blocks(reference), atol=0.04)
