@@ -55,7 +55,6 @@ def test_hdri_lit_scene_matches_cycles(tmp_path, assets):
 def test_orthographic_transparent_film_matches_cycles(tmp_path):
     """An orthographic camera and Film > Transparent: the same coverage (alpha) and colour as Cycles."""
     import OpenEXR
-    import numpy as np
     scene = blender_scenes.world_lit()
     scene.camera.data.type, scene.camera.data.ortho_scale = "ORTHO", 6.0
     scene.render.film_transparent = True
