@@ -48,10 +48,13 @@ def build(desc: SceneDescription) -> _core.Scene:
     for mesh in desc.meshes:
         scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids, mesh.uvs)
     for inst in desc.instances:
+        visibility = dict(visible_camera=inst.visible_camera, visible_shadow=inst.visible_shadow,
+                          visible_indirect=inst.visible_indirect)
         if isinstance(inst.shape, str):
-            scene.add_instance(inst.name, inst.shape, np.asarray(inst.to_world), list(inst.materials))
+            scene.add_instance(inst.name, inst.shape, np.asarray(inst.to_world), list(inst.materials), **visibility)
         else:
-            scene.add_instance(inst.name, "mesh", np.asarray(inst.to_world), list(inst.materials), mesh=inst.shape)
+            scene.add_instance(inst.name, "mesh", np.asarray(inst.to_world), list(inst.materials), mesh=inst.shape,
+                               **visibility)
     for light in desc.lights:
         add_light(scene, light)
     set_camera(scene, desc.camera)

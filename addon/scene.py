@@ -53,6 +53,11 @@ class Instance:
     shape: int | str
     to_world: np.ndarray                  # float64 (4, 4)
     materials: list = field(default_factory=list)  # material indices, one per slot
+    # Which rays see it (Blender's ray visibility); the others pass through. Indirect: the rays surfaces
+    # scatter (diffuse, glossy, transmission); an emitter they do not see lights nothing.
+    visible_camera: bool = True
+    visible_shadow: bool = True
+    visible_indirect: bool = True
 
 
 @dataclass

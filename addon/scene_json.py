@@ -4,7 +4,8 @@ extra keys below; any other file is a seed file, Y up, converted once on load: (
 
 Keys beyond the seed's, accepted in any file: materials EMISSION (radiance RGB), ONESIDED (emit from the
 front only), ROUGHNESS, METALLIC, TRANSMISSION; objects TYPE "quad" (unit square [-0.5, 0.5]^2 facing
-+z), NAME, TRANSFORM (row-major 4x4, replaces TRANS/ROTAT/SCALE), MATERIALS (one per mesh slot); a
++z), NAME, TRANSFORM (row-major 4x4, replaces TRANS/ROTAT/SCALE), MATERIALS (one per mesh slot),
+VISIBLE_CAMERA / VISIBLE_SHADOW / VISIBLE_INDIRECT (ray visibility, default true); camera ORTHO_HEIGHT; a
 top-level "Lights" list of lamps in Cycles' units: TYPE point | spot | sun | rectangle | ellipse, NAME,
 COLOR, POWER (watts; a sun's irradiance in W/m^2), TRANSFORM (the lamp shines down its -Z) or POSITION
 and DIRECTION, RADIUS, SOFT_FALLOFF, SPOT_ANGLE and ANGLE (degrees, full), SPOT_BLEND, SIZE [x, y],
@@ -49,7 +50,11 @@ WRAPS = ("repeat", "extend", "clip", "mirror")
 CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
                "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE",
                "ORTHO_HEIGHT"}
-OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM"}
+OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM",
+               "VISIBLE_CAMERA", "VISIBLE_SHADOW", "VISIBLE_INDIRECT"}
+# An object's ray visibility keys and the Instance fields they set (default true).
+VISIBILITY_KEYS = {"VISIBLE_CAMERA": "visible_camera", "VISIBLE_SHADOW": "visible_shadow",
+                   "VISIBLE_INDIRECT": "visible_indirect"}
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
 LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
               "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE", "VISIBLE_CAMERA"}
@@ -103,6 +108,12 @@ def _number(where: str, value) -> float:
     if not math.isfinite(x):
         raise SceneError(f"{where}: must be finite, got {value!r}")
     return x
+
+
+def _flag(where: str, value) -> bool:
+    if not isinstance(value, bool):
+        raise SceneError(f"{where}: expected true or false, got {value!r}")
+    return value
 
 
 def _material(reader: _Reader, name: str, data: dict) -> Material:
@@ -345,8 +356,10 @@ def load(path: str) -> SceneDescription:
             shape_ref = mesh_cache[file]
         else:
             shape_ref = shape
+        visibility = {field: _flag(f"{path}: {where}: {key}", obj[key]) for key, field in VISIBILITY_KEYS.items()
+                      if key in obj}
         desc.instances.append(Instance(name=name, shape=shape_ref, to_world=to_world,
-                                       materials=[index[n] for n in names]))
+                                       materials=[index[n] for n in names], **visibility))
 
     lights = data.get("Lights", [])
     if not isinstance(lights, list):
@@ -441,6 +454,7 @@ def write(desc: SceneDescription, path: str) -> None:
         else:
             o["TYPE"] = "mesh"
             o["FILE"] = mesh_files[inst.shape]
+        o.update({key: False for key, field in VISIBILITY_KEYS.items() if not getattr(inst, field)})
         objects.append(o)
     marker = {
         "version": 1, "up": "Z",

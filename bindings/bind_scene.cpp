@@ -74,11 +74,17 @@ void bind_scene(py::module_& m) {
            },
            py::arg("index"), MATERIAL_ARGS, "Replaces material `index` (geometry and BVHs are untouched).")
       .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,
-                              const std::vector<uint32_t>& materials, uint32_t mesh) {
+                              const std::vector<uint32_t>& materials, uint32_t mesh, bool visible_camera,
+                              bool visible_shadow, bool visible_indirect) {
              Matrix4d m = to_matrix(to_world, "instance '" + name + "': to_world");
-             return s.add_instance(name, shape_from(shape), mesh, m, materials);
+             uint32_t visibility = (visible_camera ? kRayCamera : 0u) | (visible_shadow ? kRayShadow : 0u) |
+                                   (visible_indirect ? kRayIndirect : 0u);
+             return s.add_instance(name, shape_from(shape), mesh, m, materials, visibility);
            },
-           py::arg("name"), py::arg("shape"), py::arg("to_world"), py::arg("materials"), py::arg("mesh") = 0)
+           py::arg("name"), py::arg("shape"), py::arg("to_world"), py::arg("materials"), py::arg("mesh") = 0,
+           py::arg("visible_camera") = true, py::arg("visible_shadow") = true, py::arg("visible_indirect") = true,
+           "Places a shape. visible_*: whether camera rays, shadow rays and the rays a surface scatters "
+           "(Blender's diffuse, glossy and transmission rays) see it; hidden ones pass through it.")
       .def("set_instance_transform", [](Scene& s, uint32_t i, py::handle to_world) {
              s.set_instance_transform(i, to_matrix(to_world, "instance " + std::to_string(i) + ": to_world"));
            })

@@ -157,7 +157,7 @@ std::vector<Ray> render_space_rays(Scene& scene, py::handle origins, py::handle 
     rays[k].origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y), float(op[3 * k + 2] - origin.z));
     rays[k].direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
     rays[k].tmax = tmax.is_none() ? kInfinity : tm.data()[k];
-    rays[k].pad = 0.0f;
+    rays[k].kind = kRayQuery;
   }
   return rays;
 }

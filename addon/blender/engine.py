@@ -214,7 +214,7 @@ class ViewportSync:
         same_layout = (len(desc.meshes) == len(old.meshes) and all(a is b for a, b in zip(desc.meshes, old.meshes)) and
                        len(desc.materials) == len(old.materials) and
                        [t.name for t in desc.textures] == [t.name for t in old.textures] and
-                       [(i.shape, i.materials) for i in desc.instances] == [(i.shape, i.materials) for i in old.instances])
+                       [layout(i) for i in desc.instances] == [layout(i) for i in old.instances])
         if "geometry" in kinds or not same_layout:
             self.viewport.replace_scene(desc)
             return
@@ -235,6 +235,11 @@ class ViewportSync:
     def close(self):
         if self.viewport is not None:
             self.viewport.close()
+
+
+def layout(inst) -> tuple:
+    """What of an instance only a scene rebuild changes (its transform and materials are set in place)."""
+    return inst.shape, inst.materials, inst.visible_camera, inst.visible_shadow, inst.visible_indirect
 
 
 def lights_key(lights: list) -> list:

@@ -197,7 +197,7 @@ void Scene::validate_material(const std::string& name, const Material& m) const 
 }
 
 uint32_t Scene::add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
-                             const std::vector<uint32_t>& materials) {
+                             const std::vector<uint32_t>& materials, uint32_t visibility) {
   check_not_rendering("add an instance");
   if (uint32_t(shape) >= kShapeKindCount) throw SceneError("instance '" + name + "': unknown shape");
   if (shape == ShapeKind::kMesh && mesh >= meshes_.size())
@@ -213,7 +213,8 @@ uint32_t Scene::add_instance(const std::string& name, ShapeKind shape, uint32_t 
                      std::to_string(meshes_[mesh].slot_count) + " material slots but " +
                      std::to_string(materials.size()) + " materials were given");
   check_transform(name, to_world);
-  instances_.push_back(InstanceData{name, shape, shape == ShapeKind::kMesh ? mesh : 0, to_world, materials});
+  if (visibility & ~kVisibleToAll) throw SceneError("instance '" + name + "': unknown ray kinds in its visibility");
+  instances_.push_back(InstanceData{name, shape, shape == ShapeKind::kMesh ? mesh : 0, to_world, materials, visibility});
   top_level_dirty_ = true;
   return uint32_t(instances_.size() - 1);
 }
@@ -312,6 +313,7 @@ const SceneView& Scene::prepare() {
       v.shape = inst.shape;
       v.mesh = inst.mesh;
       v.material_count = uint32_t(inst.materials.size());
+      v.visibility = inst.visibility;
       Aabb local = inst.shape == ShapeKind::kMesh ? meshes_[inst.mesh].bounds : unit_shape_bounds(inst.shape);
       for (int c = 0; c < 8; ++c) {
         glm::dvec4 corner((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,

@@ -3,6 +3,7 @@
 // backends a SceneView of pointers into its own arrays.
 #pragma once
 #include <cudapt/features.h>
+#include <cudapt/ray.h>
 #include <cudapt/scene_view.h>
 
 #include <atomic>
@@ -37,6 +38,7 @@ struct InstanceData {
   uint32_t mesh;
   Matrix4d to_world;
   std::vector<uint32_t> materials;
+  uint32_t visibility = kVisibleToAll;  // the RayKinds that see it
 };
 
 struct CameraData {
@@ -113,8 +115,9 @@ class Scene {
   uint32_t add_material(const std::string& name, const Material& m);
   // Replaces material i: a material edit never touches geometry or BVHs.
   void set_material(uint32_t index, const Material& m);
+  // visibility: the RayKinds (ray.h) that see the instance.
   uint32_t add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
-                        const std::vector<uint32_t>& materials);
+                        const std::vector<uint32_t>& materials, uint32_t visibility = kVisibleToAll);
   void set_instance_transform(uint32_t instance, const Matrix4d& to_world);
   void set_camera(const CameraData& camera);
   void set_world(const WorldData& world);

@@ -120,7 +120,9 @@ void Scene::build_lights() {
     bool emissive = false;
     for (uint32_t k = 0; k < inst.material_count; ++k)
       emissive |= has_emission(materials_[slot_table_[inst.material_base + k]]);
-    if (!emissive) continue;
+    // An emitter that scattered rays do not see lights nothing (only the camera sees it): light sampling
+    // leaves it out too, so that both sides of MIS agree.
+    if (!emissive || !(inst.visibility & kRayIndirect)) continue;
     if (inst.shape != ShapeKind::kMesh) {
       const Material& m = materials_[slot_table_[inst.material_base]];
       if (!has_emission(m)) continue;

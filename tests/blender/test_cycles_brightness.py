@@ -105,3 +105,19 @@ def test_mapped_generated_texture_coordinates_match_cycles(tmp_path):
     blocks = lambda a: a.reshape(8, 4, 8, 4, 3).mean(axis=(1, 3))
     assert np.ptp(blocks(reference)) > 0.2  # the pattern shows
     np.testing.assert_allclose(blocks(ours), blocks(reference), atol=0.04)
+
+
+@pytest.mark.parametrize("flags", [{"visible_camera": False}, {"visible_shadow": False},
+                                   {"visible_diffuse": False, "visible_glossy": False, "visible_transmission": False}],
+                         ids=["camera", "shadow", "scattered"])
+def test_ray_visibility_matches_cycles(tmp_path, flags):
+    """The ball hidden from one kind of ray: the floor under it, its shadow and its reflection in the
+    floor's light as Cycles renders them."""
+    import bpy
+    scene = blender_scenes.world_lit()
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.data.energy, lamp.location = 300.0, (1.5, -1.0, 4.0)
+    scene.collection.objects.link(lamp)
+    for name, value in flags.items():
+        setattr(bpy.data.objects["Ball"], name, value)
+    assert_brightness_matches_cycles(tmp_path, scene, 0.02)

@@ -136,7 +136,10 @@ def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
     clay.node_tree.links.new(volume.outputs[0], output.inputs["Volume"])
     exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 32, 24)
     text = "\n".join(exported.warnings)
-    assert "object 'Ball': ray visibility is not modelled (glossy, shadow off)" in text
+    assert "object 'Ball': only diffuse, glossy and transmission visibility off together are modelled " \
+           "(glossy off)" in text
+    ball = next(i for i in exported.description.instances if i.name == "Ball")
+    assert (ball.visible_camera, ball.visible_shadow, ball.visible_indirect) == (True, False, True)
     assert "object 'Floor': shadow catcher is not modelled" in text
     assert "object 'Fur': hair curves are not rendered by cudapt; skipped" in text
     assert "material 'clay': the volume shader on the Material Output is not modelled" in text

@@ -51,6 +51,20 @@ def test_transparent_film_agrees_with_cpu():
     assert abs(ratio - 1) < 0.005, f"mean brightness GPU/CPU {ratio:.4f}"
 
 
+@pytest.mark.parametrize("flags", [{"visible_camera": False}, {"visible_shadow": False}, {"visible_indirect": False}],
+                         ids=["camera", "shadow", "indirect"])
+def test_ray_visibility_agrees_with_cpu(flags):
+    from tests.numerics.test_ray_visibility import room
+    desc = room(**flags)
+    kw = dict(width=64, height=64, samples=256, seed=5)
+    gpu, _ = render(desc, "cuda", **kw)
+    cpu, _ = render(desc, "cpu", **kw)
+    ratio = gpu[..., :3].mean() / cpu[..., :3].mean()
+    assert abs(ratio - 1) < 0.005, f"mean brightness GPU/CPU {ratio:.4f}"
+    blocks = lambda a: a[..., :3].reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(blocks(gpu), blocks(cpu), rtol=0.03, atol=2e-3)
+
+
 def random_scene(seed):
     """Spheres, boxes, quads and a triangle soup with random transforms and materials (smooth and rough,
     Principled mixes), lit by emitters, two lamps with a size and a constant world."""

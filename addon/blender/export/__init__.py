@@ -14,19 +14,23 @@ from . import camera, lights, materials, meshes, textures, world
 
 # Object types Cycles renders that cudapt does not (others, such as empties and armatures, render nothing).
 UNSUPPORTED_TYPES = {"CURVES": "hair curves", "POINTCLOUD": "point clouds", "VOLUME": "volumes"}
-RAY_VISIBILITY = {"visible_camera": "camera", "visible_diffuse": "diffuse", "visible_glossy": "glossy",
-                  "visible_transmission": "transmission", "visible_shadow": "shadow"}
+INDIRECT_RAYS = {"visible_diffuse": "diffuse", "visible_glossy": "glossy", "visible_transmission": "transmission"}
 
 
-def _warn_visibility(obj, warn) -> None:
-    """Cycles' per-object ray visibility, holdout and shadow catcher are not modelled: say so."""
-    hidden = [ray for attribute, ray in RAY_VISIBILITY.items() if not getattr(obj, attribute, True)]
-    if hidden:
-        warn(f"object '{obj.name}': ray visibility is not modelled ({', '.join(hidden)} off); "
-             "every ray sees it")
+def _visibility(obj, warn) -> dict:
+    """The Instance's ray visibility from Cycles' per-object flags. Scattered rays are one kind here: an
+    object hidden from some of them but not all stays visible to all, with a warning. Holdout and shadow
+    catcher are not modelled: said too."""
+    hidden = [ray for attribute, ray in INDIRECT_RAYS.items() if not getattr(obj, attribute, True)]
+    if 0 < len(hidden) < len(INDIRECT_RAYS):
+        warn(f"object '{obj.name}': only diffuse, glossy and transmission visibility off together are modelled "
+             f"({', '.join(hidden)} off); those rays still see it")
     for attribute, what in (("is_holdout", "holdout"), ("is_shadow_catcher", "shadow catcher")):
         if getattr(obj, attribute, False):
             warn(f"object '{obj.name}': {what} is not modelled; rendered as an ordinary object")
+    return dict(visible_camera=bool(getattr(obj, "visible_camera", True)),
+                visible_shadow=bool(getattr(obj, "visible_shadow", True)),
+                visible_indirect=len(hidden) < len(INDIRECT_RAYS))
 
 
 @dataclass
@@ -78,7 +82,7 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
             continue
         if obj.type not in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
             continue
-        _warn_visibility(obj, warn)
+        visibility = _visibility(obj, warn)
         matrix = np.array(inst.matrix_world, dtype=np.float64)
         if not np.all(np.isfinite(matrix)):
             warn(f"object '{obj.name}': transform is not finite; skipped")
@@ -111,7 +115,7 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
         mesh = desc.meshes[m]
         if mesh.material_ids is not None and mesh.material_ids.max() >= len(slots):
             mesh.material_ids = np.minimum(mesh.material_ids, len(slots) - 1)
-        desc.instances.append(Instance(name=obj.name, shape=m, to_world=matrix, materials=slots))
+        desc.instances.append(Instance(name=obj.name, shape=m, to_world=matrix, materials=slots, **visibility))
     if scene.render.use_motion_blur:
         warn("Motion Blur is not modelled: the frame is rendered at its own instant")
     desc.camera = camera.convert(scene, width, height, border, warn)

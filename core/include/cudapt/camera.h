@@ -39,7 +39,7 @@ CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSett
   ray.origin = cam.origin + world_start + cam.clip_near * world_dir;
   ray.direction = world_dir;
   ray.tmax = cam.clip_far > cam.clip_near ? cam.clip_far - cam.clip_near : kInfinity;
-  ray.pad = 0.0f;
+  ray.kind = kRayCamera;
   return ray;
 }
 

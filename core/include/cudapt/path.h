@@ -135,6 +135,7 @@ CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSe
     r.direction = ls.direction;
     r.tmax = kInfinity;
   }
+  r.kind = kRayShadow;
   shadow.contribution = contribution;
 }
 
@@ -178,6 +179,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   s.ray.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, bs.direction);
   s.ray.direction = bs.direction;
   s.ray.tmax = kInfinity;
+  s.ray.kind = kRayIndirect;
   return true;
 }
 

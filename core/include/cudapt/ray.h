@@ -4,11 +4,16 @@
 
 namespace cudapt {
 
+// What a ray is for, so that an instance hidden from that kind of ray (Blender's Object > Visibility >
+// Ray Visibility, InstanceView::visibility) is passed through. A query ray (0) sees every instance.
+enum RayKind : uint32_t { kRayQuery = 0, kRayCamera = 1u << 0, kRayShadow = 1u << 1, kRayIndirect = 1u << 2 };
+constexpr uint32_t kVisibleToAll = kRayCamera | kRayShadow | kRayIndirect;
+
 struct Ray {
   vec3 origin;
   float tmax;
   vec3 direction;
-  float pad;
+  uint32_t kind;  // a RayKind
 };
 
 // Moves p off the surface along the normal by just more than its floating-point error bound, to the

@@ -4,6 +4,7 @@
 #include "bvh_node.h"
 #include "material.h"
 #include "light.h"
+#include "ray.h"
 #include "math.h"
 #include "texture.h"
 
@@ -31,6 +32,7 @@ struct InstanceView {
   uint32_t material_base;  // first entry of this instance's slots in SceneView::material_slots
   uint32_t material_count;
   uint32_t light;          // an emissive sphere, box or quad: its entry in LightsView (else kNoLight)
+  uint32_t visibility;     // the RayKinds that see it (ray.h)
 };
 
 struct EnvironmentView {

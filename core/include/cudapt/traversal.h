@@ -93,6 +93,7 @@ CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
                    [&](uint32_t first, uint32_t count) {
     for (uint32_t i = first; i < first + count; ++i) {
       const InstanceView& inst = scene.instances[i];
+      if (ray.kind & ~inst.visibility) continue;  // hidden from this kind of ray
       vec3 o = inst.to_object.point(ray.origin);
       vec3 d = inst.to_object.vector(ray.direction);
       float t;
