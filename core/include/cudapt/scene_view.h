@@ -29,10 +29,10 @@ struct InstanceView {
   Affine3 to_object;  // render -> object space
   ShapeKind shape;
   uint32_t mesh;           // for kMesh
+  uint32_t visibility;     // the RayKinds that see it (ray.h); beside shape and mesh, which traversal reads too
   uint32_t material_base;  // first entry of this instance's slots in SceneView::material_slots
   uint32_t material_count;
   uint32_t light;          // an emissive sphere, box or quad: its entry in LightsView (else kNoLight)
-  uint32_t visibility;     // the RayKinds that see it (ray.h)
 };
 
 struct EnvironmentView {
