@@ -33,7 +33,7 @@ def add_light(scene: _core.Scene, light: Light) -> None:
                     tuple(c * light.power for c in light.color), radius=light.radius,
                     soft_falloff=light.soft_falloff, spot_angle=light.spot_angle, spot_blend=light.spot_blend,
                     sun_angle=light.sun_angle, size_x=light.size[0], size_y=light.size[1],
-                    visible_camera=light.visible_camera)
+                    visible_camera=light.visible_camera, cast_shadow=light.cast_shadow)
 
 
 def build(desc: SceneDescription) -> _core.Scene:

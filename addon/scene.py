@@ -76,6 +76,7 @@ class Light:
     sun_angle: float = 0.0                # angular diameter, radians
     size: tuple = (1.0, 1.0)              # area: edge lengths (rectangle) or diameters (ellipse)
     visible_camera: bool = False          # camera rays see it (Blender 5.0's default: not)
+    cast_shadow: bool = True              # false: nothing blocks its light (Blender's Cast Shadow)
 
 
 @dataclass

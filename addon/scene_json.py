@@ -9,7 +9,7 @@ VISIBLE_CAMERA / VISIBLE_SHADOW / VISIBLE_INDIRECT (ray visibility, default true
 top-level "Lights" list of lamps in Cycles' units: TYPE point | spot | sun | rectangle | ellipse, NAME,
 COLOR, POWER (watts; a sun's irradiance in W/m^2), TRANSFORM (the lamp shines down its -Z) or POSITION
 and DIRECTION, RADIUS, SOFT_FALLOFF, SPOT_ANGLE and ANGLE (degrees, full), SPOT_BLEND, SIZE [x, y],
-VISIBLE_CAMERA.
+VISIBLE_CAMERA, CAST_SHADOW.
 """
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ VISIBILITY_KEYS = {"VISIBLE_CAMERA": "visible_camera", "VISIBLE_SHADOW": "visibl
                    "VISIBLE_INDIRECT": "visible_indirect"}
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
 LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
-              "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE", "VISIBLE_CAMERA"}
+              "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE", "VISIBLE_CAMERA", "CAST_SHADOW"}
 LIGHT_TYPES = ("point", "spot", "sun", "rectangle", "ellipse")
 TOP_KEYS = {"Materials", "Camera", "Objects", "Lights", "EnvMap", "EnvironmentMap", "cudapt"}
 
@@ -204,6 +204,7 @@ def _light(reader: _Reader, i: int, data, to_z_up: np.ndarray) -> Light:
     light.sun_angle = math.radians(_number(f"{where}: ANGLE", data.get("ANGLE", 0.0)))
     light.size = _vec(f"{where}: SIZE", data.get("SIZE", light.size), 2)
     light.visible_camera = bool(data.get("VISIBLE_CAMERA", False))
+    light.cast_shadow = _flag(f"{where}: CAST_SHADOW", data.get("CAST_SHADOW", True))
     if light.power < 0 or min(light.color) < 0:
         raise SceneError(f"{where}: COLOR and POWER must be >= 0")
     if light.power == 0 or max(light.color) == 0:
@@ -471,7 +472,8 @@ def write(desc: SceneDescription, path: str) -> None:
                            "COLOR": list(light.color), "POWER": light.power, "RADIUS": light.radius,
                            "SOFT_FALLOFF": light.soft_falloff, "SPOT_ANGLE": math.degrees(light.spot_angle),
                            "SPOT_BLEND": light.spot_blend, "ANGLE": math.degrees(light.sun_angle),
-                           "SIZE": list(light.size), "VISIBLE_CAMERA": light.visible_camera}
+                           "SIZE": list(light.size), "VISIBLE_CAMERA": light.visible_camera,
+                           "CAST_SHADOW": light.cast_shadow}
                           for light in desc.lights]
     if desc.world.image is not None:
         file = f"{assets}/environment.exr"

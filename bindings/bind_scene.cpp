@@ -131,7 +131,7 @@ void bind_scene(py::module_& m) {
            py::arg("rotation") = py::none())
       .def("add_light", [](Scene& s, const std::string& name, const std::string& kind, py::handle to_world,
                            py::handle power, float radius, bool soft_falloff, float spot_angle, float spot_blend,
-                           float sun_angle, float size_x, float size_y, bool visible_camera) {
+                           float sun_angle, float size_x, float size_y, bool visible_camera, bool cast_shadow) {
              LightData l;
              l.name = name;
              l.kind = light_kind_from(name, kind);
@@ -145,15 +145,17 @@ void bind_scene(py::module_& m) {
              l.size_x = size_x;
              l.size_y = size_y;
              l.visible_camera = visible_camera;
+             l.cast_shadow = cast_shadow;
              return s.add_light(l);
            },
            py::arg("name"), py::arg("kind"), py::arg("to_world"), py::arg("power"), py::arg("radius") = 0.0f,
            py::arg("soft_falloff") = false, py::arg("spot_angle") = 0.0f, py::arg("spot_blend") = 0.0f,
            py::arg("sun_angle") = 0.0f, py::arg("size_x") = 0.0f, py::arg("size_y") = 0.0f,
-           py::arg("visible_camera") = false,
+           py::arg("visible_camera") = false, py::arg("cast_shadow") = true,
            "Adds a lamp. power: colour x watts (sun: colour x irradiance W/m^2); angles in radians, sizes "
            "full lengths; the lamp shines down the -Z axis of to_world. A lamp with a size is found by BSDF "
-           "rays too (it blocks nothing); camera rays see it only when visible_camera.")
+           "rays too (it blocks nothing); camera rays see it only when visible_camera; cast_shadow false: "
+           "nothing blocks its light.")
       .def("add_texture", [](Scene& s, const std::string& name, py::handle image, const std::string& wrap) {
              TextureData t;
              t.name = name;

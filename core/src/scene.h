@@ -81,6 +81,7 @@ struct LightData {
   float sun_angle = 0.0f;   // angular diameter, radians
   float size_x = 0.0f, size_y = 0.0f;  // area lights: full edge lengths or diameters
   bool visible_camera = false;         // Blender 5.0's default: lamps are not seen by the camera
+  bool cast_shadow = true;             // false: nothing blocks its light
 };
 
 // What the scene contains: only these are uploaded and compiled for.

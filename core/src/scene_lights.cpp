@@ -69,6 +69,7 @@ Light lamp_light(const LightData& d, const glm::dvec3& origin, float scene_radiu
     default: power = 0.0; break;
   }
   if (d.visible_camera) l.flags |= kLightVisibleCamera;
+  if (!d.cast_shadow) l.flags |= kLightNoShadow;
   if (!is_finite(l.radiance)) power = 0.0;  // a radius or size so small the radiance overflows
   return l;
 }

@@ -121,3 +121,13 @@ def test_ray_visibility_matches_cycles(tmp_path, flags):
     for name, value in flags.items():
         setattr(bpy.data.objects["Ball"], name, value)
     assert_brightness_matches_cycles(tmp_path, scene, 0.02)
+
+
+def test_lamp_without_shadows_matches_cycles(tmp_path):
+    """Cast Shadow off: the ball casts no shadow from the lamp, in Cycles as in cudapt."""
+    import bpy
+    scene = blender_scenes.world_lit()
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.data.energy, lamp.data.use_shadow, lamp.location = 300.0, False, (1.5, -1.0, 4.0)
+    scene.collection.objects.link(lamp)
+    assert_brightness_matches_cycles(tmp_path, scene, 0.02)

@@ -97,6 +97,7 @@ def test_unsupported_node_warns_and_lamps_export(tmp_path):
     assert any("material 'toon', node" in w and "not supported" in w for w in exported.warnings)
     point = bpy.data.lights.new("Lamp", "POINT")
     point.energy, point.shadow_soft_size, point.color = 100.0, 0.25, (1.0, 0.5, 0.25)
+    point.use_shadow = False  # Cast Shadow
     lamp = bpy.data.objects.new("Lamp", point)
     lamp.location = (1, 2, 3)
     scene.collection.objects.link(lamp)
@@ -118,6 +119,7 @@ def test_unsupported_node_warns_and_lamps_export(tmp_path):
     assert (lights["Panel"].kind, lights["Panel"].size) == ("rectangle", (2.0, 0.5))
     # Ray visibility: the camera sees the panel because it asks, the point lamp as Blender's default says.
     assert lights["Panel"].visible_camera and lights["Lamp"].visible_camera == bool(lamp.visible_camera)
+    assert not lights["Lamp"].cast_shadow and lights["Panel"].cast_shadow
     assert any("light 'Dark'" in w and "no power" in w for w in exported.warnings)
 
 

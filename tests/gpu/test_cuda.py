@@ -51,11 +51,14 @@ def test_transparent_film_agrees_with_cpu():
     assert abs(ratio - 1) < 0.005, f"mean brightness GPU/CPU {ratio:.4f}"
 
 
-@pytest.mark.parametrize("flags", [{"visible_camera": False}, {"visible_shadow": False}, {"visible_indirect": False}],
-                         ids=["camera", "shadow", "indirect"])
+@pytest.mark.parametrize("flags", [{"visible_camera": False}, {"visible_shadow": False}, {"visible_indirect": False},
+                                   {"lamp_casts_shadow": False}],
+                         ids=["camera", "shadow", "indirect", "lamp_without_shadows"])
 def test_ray_visibility_agrees_with_cpu(flags):
     from tests.numerics.test_ray_visibility import room
+    lamp_casts_shadow = flags.pop("lamp_casts_shadow", True)
     desc = room(**flags)
+    desc.lights[0].cast_shadow = lamp_casts_shadow
     kw = dict(width=64, height=64, samples=256, seed=5)
     gpu, _ = render(desc, "cuda", **kw)
     cpu, _ = render(desc, "cpu", **kw)

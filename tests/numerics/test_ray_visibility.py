@@ -89,3 +89,17 @@ def test_bad_visibility_in_a_scene_file_is_an_error(tmp_path):
     assert not desc.instances[0].visible_camera and desc.instances[1].visible_camera
     scene_json.write(desc, str(tmp_path / "again.json"))
     assert not scene_json.load(str(tmp_path / "again.json")).instances[0].visible_camera
+
+
+def test_lamp_without_shadows_shines_through_everything():
+    """Blender's Cast Shadow off: the floor under the board gets the lamp's full irradiance."""
+    import math
+
+    from tests.numerics.test_lights import ALBEDO, centre_radiance, lamp, plane_scene
+    power, d = 100.0, 2.0
+    for cast_shadow, expected in ((True, 0.0), (False, ALBEDO / math.pi * power / (4 * math.pi * d * d))):
+        desc = plane_scene(lamp("point", d, power=power, cast_shadow=cast_shadow))
+        desc.materials.append(Material("board", base_color=(0.5, 0.5, 0.5)))
+        board = transforms.translate((0, 0, 1)) @ transforms.scale((0.5, 0.5, 1))
+        desc.instances.append(Instance("board", "quad", board, [1], visible_camera=False))
+        assert centre_radiance(desc) == pytest.approx(expected, rel=1e-3, abs=1e-9)

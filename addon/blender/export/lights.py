@@ -23,7 +23,8 @@ def convert(obj, matrix: np.ndarray, warn) -> Light | None:
         warn(f"{where}: has no power; it gives no light")
         return None
     light = Light(name=obj.name, kind="point", to_world=matrix, color=color, power=power,
-                  visible_camera=bool(getattr(obj, "visible_camera", False)))
+                  visible_camera=bool(getattr(obj, "visible_camera", False)),
+                  cast_shadow=bool(getattr(lamp, "use_shadow", True)))
     if lamp.type in ("POINT", "SPOT"):
         light.radius = float(lamp.shadow_soft_size)
         light.soft_falloff = bool(getattr(lamp, "use_soft_falloff", False)) and light.radius > 0

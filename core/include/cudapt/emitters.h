@@ -115,6 +115,7 @@ CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings&
   if (!ok || !(ls.pdf > 0.0f)) return false;
   ls.pdf *= l.select_pdf;
   ls.light_only = is_lamp(l.kind) && !lamp_is_hittable(l);
+  ls.unshadowed = (l.flags & kLightNoShadow) != 0;
   return true;
 }
 

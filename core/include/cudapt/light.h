@@ -22,6 +22,7 @@ enum LightFlags : uint32_t {
   kLightTwoSided = 1u << 0,     // triangles and shapes: emit on both sides
   kLightSoftFalloff = 1u << 1,  // point and spot: Blender's "soft falloff" (a disk facing the receiver)
   kLightVisibleCamera = 1u << 2,  // lamps: camera rays see it (Blender's Ray Visibility > Camera)
+  kLightNoShadow = 1u << 3,       // lamps: nothing blocks its light (Blender's Cast Shadow off)
 };
 
 constexpr uint32_t kNoLight = 0xffffffffu;
@@ -66,6 +67,7 @@ struct LightSample {
   vec3 radiance;
   float pdf;
   bool light_only;  // a point or a sun without size: no BSDF sample can find it, so no MIS weight
+  bool unshadowed;  // a lamp that casts no shadow: its shadow ray passes everything
 };
 
 CUDAPT_HD inline bool is_lamp(LightKind kind) { return uint32_t(kind) <= uint32_t(LightKind::kEllipse); }

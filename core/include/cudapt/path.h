@@ -135,7 +135,7 @@ CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSe
     r.direction = ls.direction;
     r.tmax = kInfinity;
   }
-  r.kind = kRayShadow;
+  r.kind = ls.unshadowed ? kRayUnblocked : kRayShadow;
   shadow.contribution = contribution;
 }
 

@@ -6,7 +6,14 @@ namespace cudapt {
 
 // What a ray is for, so that an instance hidden from that kind of ray (Blender's Object > Visibility >
 // Ray Visibility, InstanceView::visibility) is passed through. A query ray (0) sees every instance.
-enum RayKind : uint32_t { kRayQuery = 0, kRayCamera = 1u << 0, kRayShadow = 1u << 1, kRayIndirect = 1u << 2 };
+// kRayUnblocked: the shadow ray of a lamp that casts no shadow, which no instance is visible to.
+enum RayKind : uint32_t {
+  kRayQuery = 0,
+  kRayCamera = 1u << 0,
+  kRayShadow = 1u << 1,
+  kRayIndirect = 1u << 2,
+  kRayUnblocked = 1u << 3,
+};
 constexpr uint32_t kVisibleToAll = kRayCamera | kRayShadow | kRayIndirect;
 
 struct Ray {
