@@ -105,6 +105,17 @@ def test_mapping_of_the_uv_map(vector_type):
     assert not any("Plane paint" in w for w in exported.warnings), exported.warnings
 
 
+def test_reroutes_are_followed():
+    obj, mat, tex = _textured_plane()
+    coords = mat.node_tree.nodes.new("ShaderNodeTexCoord")
+    reroute = mat.node_tree.nodes.new("NodeReroute")
+    mat.node_tree.links.new(coords.outputs["UV"], reroute.inputs[0])
+    _mapping(mat, tex, reroute.outputs[0], scale=(2.0, 2.0, 1.0))
+    exported, mesh = _export()
+    np.testing.assert_allclose(mesh.uvs, _layer_uvs(obj) * 2.0, atol=1e-6)
+    assert not any("Plane paint" in w for w in exported.warnings), exported.warnings
+
+
 def test_named_uv_map_node():
     obj, mat, tex = _textured_plane()
     second = obj.data.uv_layers.new(name="second")

@@ -1,6 +1,6 @@
 """Texture coordinates of Image Texture nodes, resolved on export into the mesh's per-corner UVs: the
 default or a named UV map, or Generated or Object coordinates, through any chain of Mapping nodes (an
-affine map), read with flat projection as Cycles does (the mapped vector's x and y). The core samples
+affine map) and Reroutes, read with flat projection as Cycles does (the mapped vector's x and y). The core samples
 every texture of a triangle at one UV, so a material whose textures use different coordinates gets
 those of its first texture, with a warning."""
 from __future__ import annotations
@@ -66,7 +66,7 @@ def of_image_texture(node, warn, where) -> Coordinates:
         warn(f"{where}: Image Texture '{node.name}': {node.projection.lower()} projection is drawn as flat")
     matrix = np.eye(4)
     sock = node.inputs["Vector"]
-    for depth in range(16):  # a chain of Mapping nodes ends at the coordinates' source
+    for depth in range(16):  # a chain of Mapping (and Reroute) nodes ends at the coordinates' source
         if not sock.is_linked:
             if depth == 0:
                 return Coordinates()
@@ -74,6 +74,9 @@ def of_image_texture(node, warn, where) -> Coordinates:
             return Coordinates(matrix=tuple((matrix @ np.diag([0.0, 0.0, 0.0, 1.0])).ravel()))
         link = sock.links[0]
         source = link.from_node
+        if source.type == "REROUTE":
+            sock = source.inputs[0]
+            continue
         if source.type == "MAPPING":
             m = _mapping_matrix(source, warn, where)
             if m is not None:
