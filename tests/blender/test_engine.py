@@ -99,7 +99,7 @@ def test_unsupported_node_warns_and_lamps_export(tmp_path):
     point.energy, point.shadow_soft_size, point.color = 100.0, 0.25, (1.0, 0.5, 0.25)
     point.use_shadow = False  # Cast Shadow
     lamp = bpy.data.objects.new("Lamp", point)
-    lamp.location = (1, 2, 3)
+    lamp.location, lamp.visible_glossy = (1, 2, 3), False
     scene.collection.objects.link(lamp)
     area = bpy.data.lights.new("Panel", "AREA")
     area.shape, area.size, area.size_y, area.energy = "RECTANGLE", 2.0, 0.5, 40.0
@@ -120,6 +120,8 @@ def test_unsupported_node_warns_and_lamps_export(tmp_path):
     # Ray visibility: the camera sees the panel because it asks, the point lamp as Blender's default says.
     assert lights["Panel"].visible_camera and lights["Lamp"].visible_camera == bool(lamp.visible_camera)
     assert not lights["Lamp"].cast_shadow and lights["Panel"].cast_shadow
+    assert any("light 'Lamp': ray visibility other than the camera's is not modelled (glossy off)" in w
+               for w in exported.warnings)
     assert any("light 'Dark'" in w and "no power" in w for w in exported.warnings)
 
 

@@ -22,6 +22,10 @@ def convert(obj, matrix: np.ndarray, warn) -> Light | None:
     if not power > 0 or max(color) <= 0:
         warn(f"{where}: has no power; it gives no light")
         return None
+    hidden = [ray for ray in ("diffuse", "glossy", "transmission") if not getattr(obj, f"visible_{ray}", True)]
+    if hidden:
+        warn(f"{where}: ray visibility other than the camera's is not modelled ({', '.join(hidden)} off); "
+             "those rays still get its light")
     light = Light(name=obj.name, kind="point", to_world=matrix, color=color, power=power,
                   visible_camera=bool(getattr(obj, "visible_camera", False)),
                   cast_shadow=bool(getattr(lamp, "use_shadow", True)))
