@@ -114,6 +114,13 @@ def test_reroutes_are_followed():
     exported, mesh = _export()
     np.testing.assert_allclose(mesh.uvs, _layer_uvs(obj) * 2.0, atol=1e-6)
     assert not any("Plane paint" in w for w in exported.warnings), exported.warnings
+    # A Reroute left unconnected is no link: the texture's own default, or the Mapping's (0, 0, 0).
+    mat.node_tree.links.remove(reroute.inputs[0].links[0])
+    _, mesh = _export()
+    assert np.all(mesh.uvs == 0.0)
+    mat.node_tree.links.new(reroute.outputs[0], tex.inputs["Vector"])
+    _, mesh = _export()
+    np.testing.assert_allclose(mesh.uvs, _layer_uvs(obj), atol=1e-7)
 
 
 def test_named_uv_map_node():

@@ -66,9 +66,10 @@ def of_image_texture(node, warn, where) -> Coordinates:
         warn(f"{where}: Image Texture '{node.name}': {node.projection.lower()} projection is drawn as flat")
     matrix = np.eye(4)
     sock = node.inputs["Vector"]
-    for depth in range(16):  # a chain of Mapping (and Reroute) nodes ends at the coordinates' source
-        if not sock.is_linked:
-            if depth == 0:
+    into_mapping = False  # whether sock (through Reroutes) feeds a Mapping node rather than the texture
+    for _ in range(16):  # a chain of Mapping (and Reroute) nodes ends at the coordinates' source
+        if not sock.is_linked:  # (a Reroute left unconnected counts as no link, as in Blender)
+            if not into_mapping:
                 return Coordinates()
             # An unconnected Mapping input is the constant (0, 0, 0): every point samples one texel.
             return Coordinates(matrix=tuple((matrix @ np.diag([0.0, 0.0, 0.0, 1.0])).ravel()))
@@ -81,7 +82,7 @@ def of_image_texture(node, warn, where) -> Coordinates:
             m = _mapping_matrix(source, warn, where)
             if m is not None:
                 matrix = matrix @ m
-            sock = source.inputs["Vector"]
+            sock, into_mapping = source.inputs["Vector"], True
             continue
         if source.type == "UVMAP":
             return Coordinates("uv", source.uv_map, tuple(matrix.ravel()))
