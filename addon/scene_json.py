@@ -50,11 +50,11 @@ WRAPS = ("repeat", "extend", "clip", "mirror")
 CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
                "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE",
                "ORTHO_HEIGHT"}
-OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name", "TRANSFORM",
-               "VISIBLE_CAMERA", "VISIBLE_SHADOW", "VISIBLE_INDIRECT"}
 # An object's ray visibility keys and the Instance fields they set (default true).
 VISIBILITY_KEYS = {"VISIBLE_CAMERA": "visible_camera", "VISIBLE_SHADOW": "visible_shadow",
                    "VISIBLE_INDIRECT": "visible_indirect"}
+OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name",
+               "TRANSFORM"} | set(VISIBILITY_KEYS)
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
 LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
               "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE", "VISIBLE_CAMERA", "CAST_SHADOW"}

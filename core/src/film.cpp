@@ -47,8 +47,8 @@ void Film::read(const TileRect& rect, float* out) const {
   for (uint32_t j = 0; j < rect.h; ++j)
     for (uint32_t i = 0; i < rect.w; ++i) {
       size_t p = size_t(rect.y + j) * width_ + rect.x + i;
-      const double* alpha = transparent_ ? &pass_sum_[kPassFloats * p + kPassAlpha] : nullptr;
-      pixel_mean(&sum_[3 * p], count_[p], alpha, out + 4 * (size_t(j) * rect.w + i));
+      const double* passes = transparent_ ? &pass_sum_[kPassFloats * p] : nullptr;
+      pixel_mean(&sum_[3 * p], count_[p], passes, out + 4 * (size_t(j) * rect.w + i));
     }
 }
 

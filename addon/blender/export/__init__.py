@@ -10,27 +10,11 @@ import numpy as np
 
 from ...scene import Instance, SceneDescription
 from . import camera, lights, materials, meshes, textures, world
+from .visibility import instance_visibility
 
 
 # Object types Cycles renders that cudapt does not (others, such as empties and armatures, render nothing).
 UNSUPPORTED_TYPES = {"CURVES": "hair curves", "POINTCLOUD": "point clouds", "VOLUME": "volumes"}
-INDIRECT_RAYS = {"visible_diffuse": "diffuse", "visible_glossy": "glossy", "visible_transmission": "transmission"}
-
-
-def _visibility(obj, warn) -> dict:
-    """The Instance's ray visibility from Cycles' per-object flags. Scattered rays are one kind here: an
-    object hidden from some of them but not all stays visible to all, with a warning. Holdout and shadow
-    catcher are not modelled: said too."""
-    hidden = [ray for attribute, ray in INDIRECT_RAYS.items() if not getattr(obj, attribute, True)]
-    if 0 < len(hidden) < len(INDIRECT_RAYS):
-        warn(f"object '{obj.name}': only diffuse, glossy and transmission visibility off together are modelled "
-             f"({', '.join(hidden)} off); those rays still see it")
-    for attribute, what in (("is_holdout", "holdout"), ("is_shadow_catcher", "shadow catcher")):
-        if getattr(obj, attribute, False):
-            warn(f"object '{obj.name}': {what} is not modelled; rendered as an ordinary object")
-    return dict(visible_camera=bool(getattr(obj, "visible_camera", True)),
-                visible_shadow=bool(getattr(obj, "visible_shadow", True)),
-                visible_indirect=len(hidden) < len(INDIRECT_RAYS))
 
 
 @dataclass
@@ -82,7 +66,7 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
             continue
         if obj.type not in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
             continue
-        visibility = _visibility(obj, warn)
+        visibility = instance_visibility(obj, warn)
         matrix = np.array(inst.matrix_world, dtype=np.float64)
         if not np.all(np.isfinite(matrix)):
             warn(f"object '{obj.name}': transform is not finite; skipped")

@@ -281,8 +281,9 @@ class CudaBackend : public Backend {
       found_.allocate(n);
       shadows_.allocate(n);
     }
-    if (records_passes(settings) && passes_.size() < n) passes_.allocate(n);
-    PathPasses* passes = records_passes(settings) ? passes_.data() : nullptr;
+    bool keep_passes = records_passes(settings);
+    if (keep_passes && passes_.size() < n) passes_.allocate(n);
+    PathPasses* passes = keep_passes ? passes_.data() : nullptr;
     RefillState refill_state{nullptr, nullptr, nullptr, nullptr};
     if (refill) {
       if (slot_job_.size() < n) slot_job_.allocate(n);

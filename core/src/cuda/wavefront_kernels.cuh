@@ -238,8 +238,7 @@ __global__ void mean_kernel(uint32_t pixel_count, const double* sums, const uint
                             float4* rgba) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
   if (p >= pixel_count) return;
-  const double* alpha = pass_sums ? pass_sums + kPassFloats * size_t(p) + kPassAlpha : nullptr;
-  pixel_mean(sums + 3 * size_t(p), counts[p], alpha, &rgba[p].x);
+  pixel_mean(sums + 3 * size_t(p), counts[p], pass_sums ? pass_sums + kPassFloats * size_t(p) : nullptr, &rgba[p].x);
 }
 
 // Each kernel is instantiated only over the features it depends on: generation on depth of field,
