@@ -9,6 +9,7 @@ import numpy as np
 from . import _core
 from .scene import Camera, Light, Material, SceneDescription, World
 from .settings import make_settings
+from .shader_program import encode
 
 
 def material_args(m: Material) -> dict:
@@ -16,7 +17,8 @@ def material_args(m: Material) -> dict:
     return dict(name=m.name, kind=m.kind, base_color=m.base_color, specular_color=m.specular_color,
                 emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
                 transmission=m.transmission, one_sided_emission=m.one_sided, multiscatter=m.multiscatter,
-                textures=dict(m.textures), normal_strength=m.normal_strength)
+                textures=dict(m.textures), normal_strength=m.normal_strength,
+                program=None if m.program is None else encode(m.program))
 
 
 def set_camera(scene: _core.Scene, cam: Camera) -> None:
@@ -46,7 +48,8 @@ def build(desc: SceneDescription) -> _core.Scene:
     for m in desc.materials:
         scene.add_material(**material_args(m))
     for mesh in desc.meshes:
-        scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids, mesh.uvs)
+        scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids, mesh.uvs,
+                       None if mesh.texspace is None else np.asarray(mesh.texspace, np.float32))
     for inst in desc.instances:
         visibility = dict(visible_camera=inst.visible_camera, visible_shadow=inst.visible_shadow,
                           visible_indirect=inst.visible_indirect)

@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .shader_program import ShaderProgram
+
 
 @dataclass
 class Mesh:
@@ -17,6 +19,9 @@ class Mesh:
     normals: np.ndarray | None = None     # float32 (T, 3, 3)
     uvs: np.ndarray | None = None         # float32 (T, 3, 2)
     material_ids: np.ndarray | None = None  # int32 (T,)
+    # Blender's texture space (Generated coordinates) as float32 (2, 3): lowest corner, extent; None: the
+    # bounding box (Blender's automatic texture space).
+    texspace: np.ndarray | None = None
 
 
 @dataclass
@@ -34,6 +39,9 @@ class Material:
     multiscatter: bool = True             # rough lobes compensate multiple scattering (Blender's Multiscatter GGX)
     textures: dict = field(default_factory=dict)  # slot (base_color | roughness | metallic | normal) -> texture
     normal_strength: float = 1.0          # of the normal map (Blender's Normal Map node)
+    # A node tree as a shader program (shader_program.py): when set, its closures shade the surface and
+    # the fields above only give the constant emission light sampling knows (the program may add more).
+    program: ShaderProgram | None = None
 
 
 @dataclass

@@ -9,7 +9,10 @@ VISIBLE_CAMERA / VISIBLE_SHADOW / VISIBLE_INDIRECT (ray visibility, default true
 top-level "Lights" list of lamps in Cycles' units: TYPE point | spot | sun | rectangle | ellipse, NAME,
 COLOR, POWER (watts; a sun's irradiance in W/m^2), TRANSFORM (the lamp shines down its -Z) or POSITION
 and DIRECTION, RADIUS, SOFT_FALLOFF, SPOT_ANGLE and ANGLE (degrees, full), SPOT_BLEND, SIZE [x, y],
-VISIBLE_CAMERA, CAST_SHADOW.
+VISIBLE_CAMERA, CAST_SHADOW. A material's node tree as a shader program: PROGRAM (shader_program.to_json's
+list of instructions) with PROGRAM_TEXTURES, the image files its image instructions index, and
+PROGRAM_WRAPS, their extension modes; an object's TEXSPACE ([lowest corner, extent], Blender's texture
+space of its mesh, for Generated coordinates).
 """
 from __future__ import annotations
 
@@ -24,6 +27,7 @@ from ._core import SceneError
 from .image_io import read_image, write_exr
 from .mesh_io import load_obj, write_obj
 from .scene import Camera, Instance, Light, Material, SceneDescription, Texture, World
+from .shader_program import from_json as program_from_json, to_json as program_to_json
 from .warnings import warn
 
 MATERIAL_TYPES = {
@@ -42,7 +46,8 @@ OBJECT_TYPES = {"sphere": "sphere", "cube": "box", "box": "box", "quad": "quad",
                 "mesh": "mesh", "obj_file": "mesh", "obj": "mesh"}
 MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION", "ONESIDED", "MULTISCATTER",
                  "ROUGHNESS", "METALLIC", "TRANSMISSION", "SPECEX", "REFL", "REFR", "REFRIOR", "TEXTURE", "ROUGHNESS_TEXTURE",
-                 "METALLIC_TEXTURE", "NORMAL_TEXTURE", "NORMAL_STRENGTH", "TEXTURE_WRAP"}
+                 "METALLIC_TEXTURE", "NORMAL_TEXTURE", "NORMAL_STRENGTH", "TEXTURE_WRAP", "PROGRAM",
+                 "PROGRAM_TEXTURES", "PROGRAM_WRAPS"}
 # Texture keys of a material: the slot each fills, and whether the image holds colour (sRGB-decoded).
 TEXTURE_KEYS = {"TEXTURE": ("base_color", True), "ROUGHNESS_TEXTURE": ("roughness", False),
                 "METALLIC_TEXTURE": ("metallic", False), "NORMAL_TEXTURE": ("normal", False)}
@@ -54,7 +59,7 @@ CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "U
 VISIBILITY_KEYS = {"VISIBLE_CAMERA": "visible_camera", "VISIBLE_SHADOW": "visible_shadow",
                    "VISIBLE_INDIRECT": "visible_indirect"}
 OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name",
-               "TRANSFORM"} | set(VISIBILITY_KEYS)
+               "TRANSFORM", "TEXSPACE"} | set(VISIBILITY_KEYS)
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
 LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
               "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE", "VISIBLE_CAMERA", "CAST_SHADOW"}
@@ -116,6 +121,42 @@ def _flag(where: str, value) -> bool:
     return value
 
 
+def _texture(reader: _Reader, where: str, name: str, wrap: str, colour: bool) -> int:
+    """The index of an image file's texture (read once per file, extension and colour decoding)."""
+    file = reader.resolve(where, name)
+    cache_key = (file, wrap, colour)
+    if cache_key not in reader.texture_index:
+        image = read_image(file, colour=colour)
+        bad = ~np.isfinite(image)
+        if bad.any():
+            warn(f"{reader.path}: {where}: {int(bad.any(axis=-1).sum())} non-finite pixels rendered black")
+            image = np.where(bad, 0.0, image).astype(np.float32)
+        reader.texture_index[cache_key] = len(reader.textures)
+        reader.textures.append(Texture(name=os.path.basename(file), image=image, wrap=wrap))
+    return reader.texture_index[cache_key]
+
+
+def _program(reader: _Reader, where: str, data: dict):
+    try:
+        program = program_from_json(data["PROGRAM"], where)
+    except ValueError as e:
+        raise SceneError(f"{reader.path}: {e}") from None
+    files, wraps = data.get("PROGRAM_TEXTURES", []), data.get("PROGRAM_WRAPS", [])
+    if not isinstance(files, list) or not isinstance(wraps, list) or len(wraps) != len(files) or \
+            not all(isinstance(f, str) for f in files) or not all(w in WRAPS for w in wraps):
+        raise SceneError(f"{reader.path}: {where}: PROGRAM_TEXTURES must list files and PROGRAM_WRAPS as many "
+                         f"of {', '.join(WRAPS)}")
+    # The program's images are linear (colour images are decoded when the scene is written).
+    indices = [_texture(reader, f"{where}: PROGRAM_TEXTURES", f, w, False) for f, w in zip(files, wraps)]
+    for k, ins in enumerate(program.instructions):
+        if ins.op == "image":
+            if not 0 <= ins.texture < len(indices):
+                raise SceneError(f"{reader.path}: {where}: PROGRAM instruction {k}: texture {ins.texture} is not "
+                                 f"in PROGRAM_TEXTURES ({len(indices)} files)")
+            ins.texture = indices[ins.texture]
+    return program
+
+
 def _material(reader: _Reader, name: str, data: dict) -> Material:
     where = f"material '{name}'"
     if not isinstance(data, dict):
@@ -155,20 +196,12 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
         if key not in data:
             continue
         try:
-            file = reader.resolve(f"{where}: {key}", str(data[key]))
-            cache_key = (file, wrap, colour)
-            if cache_key not in reader.texture_index:
-                image = read_image(file, colour=colour)
-                bad = ~np.isfinite(image)
-                if bad.any():
-                    warn(f"{reader.path}: {where}: {key}: {int(bad.any(axis=-1).sum())} non-finite pixels rendered black")
-                    image = np.where(bad, 0.0, image).astype(np.float32)
-                reader.texture_index[cache_key] = len(reader.textures)
-                reader.textures.append(Texture(name=os.path.basename(file), image=image, wrap=wrap))
-            m.textures[slot] = reader.texture_index[cache_key]
+            m.textures[slot] = _texture(reader, f"{where}: {key}", str(data[key]), wrap, colour)
         except SceneError as e:
             warn(f"{e}; {where} is rendered without it")
     m.normal_strength = _number(f"{where}: NORMAL_STRENGTH", data.get("NORMAL_STRENGTH", 1.0))
+    if "PROGRAM" in data:
+        m.program = _program(reader, where, data)
     if not all(0.0 <= v <= 1.0 for v in (m.roughness, m.metallic, m.transmission)):
         raise SceneError(f"{reader.path}: {where}: ROUGHNESS, METALLIC and TRANSMISSION must be in [0, 1]")
     return m
@@ -355,6 +388,13 @@ def load(path: str) -> SceneDescription:
                 mesh_cache[file] = len(desc.meshes)
                 desc.meshes.append(mesh)
             shape_ref = mesh_cache[file]
+            if "TEXSPACE" in obj:
+                space = obj["TEXSPACE"]
+                if not isinstance(space, list) or len(space) != 2:
+                    raise SceneError(f"{path}: {where}: TEXSPACE must be [lowest corner, extent]")
+                desc.meshes[shape_ref].texspace = np.array(
+                    [_vec(f"{path}: {where}: TEXSPACE", space[0]), _vec(f"{path}: {where}: TEXSPACE", space[1])],
+                    np.float32)
         else:
             shape_ref = shape
         visibility = {field: _flag(f"{path}: {where}: {key}", obj[key]) for key, field in VISIBILITY_KEYS.items()
@@ -413,15 +453,28 @@ def write(desc: SceneDescription, path: str) -> None:
             "IOR": m.ior, "EMITTANCE": 1.0, "EMISSION": list(m.emission), "ONESIDED": m.one_sided,
             "MULTISCATTER": m.multiscatter, "ROUGHNESS": m.roughness, "METALLIC": m.metallic, "TRANSMISSION": m.transmission,
         }
+        def texture_file(index):
+            texture = desc.textures[index]
+            file = f"{assets}/texture_{index}_{_safe(os.path.splitext(texture.name)[0])}.exr"
+            img = np.asarray(texture.image, np.float32)
+            rgba = img if img.shape[2] == 4 else np.concatenate([img, np.ones(img.shape[:2] + (1,), np.float32)], -1)
+            write_exr(os.path.join(folder, file), rgba)
+            return file
+
         for key, (slot, _) in TEXTURE_KEYS.items():
             if slot in m.textures:
-                texture = desc.textures[m.textures[slot]]
-                file = f"{assets}/texture_{m.textures[slot]}_{_safe(os.path.splitext(texture.name)[0])}.exr"
-                img = np.asarray(texture.image, np.float32)
-                rgba = img if img.shape[2] == 4 else np.concatenate([img, np.ones(img.shape[:2] + (1,), np.float32)], -1)
-                write_exr(os.path.join(folder, file), rgba)
-                materials[unique[i]][key] = file
-                materials[unique[i]]["TEXTURE_WRAP"] = texture.wrap
+                materials[unique[i]][key] = texture_file(m.textures[slot])
+                materials[unique[i]]["TEXTURE_WRAP"] = desc.textures[m.textures[slot]].wrap
+        if m.program is not None:
+            used = sorted({ins.texture for ins in m.program.instructions if ins.op == "image"})
+            local = {t: k for k, t in enumerate(used)}
+            program = program_to_json(m.program)
+            for d in program:
+                if d["op"] == "image":
+                    d["texture"] = local[d["texture"]]
+            materials[unique[i]]["PROGRAM"] = program
+            materials[unique[i]]["PROGRAM_TEXTURES"] = [texture_file(t) for t in used]
+            materials[unique[i]]["PROGRAM_WRAPS"] = [desc.textures[t].wrap for t in used]
         if "normal" in m.textures:
             materials[unique[i]]["NORMAL_STRENGTH"] = m.normal_strength
     s = desc.settings
@@ -455,6 +508,8 @@ def write(desc: SceneDescription, path: str) -> None:
         else:
             o["TYPE"] = "mesh"
             o["FILE"] = mesh_files[inst.shape]
+            if desc.meshes[inst.shape].texspace is not None:
+                o["TEXSPACE"] = np.asarray(desc.meshes[inst.shape].texspace, np.float64).tolist()
         o.update({key: False for key, field in VISIBILITY_KEYS.items() if not getattr(inst, field)})
         objects.append(o)
     marker = {

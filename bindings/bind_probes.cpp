@@ -4,6 +4,7 @@
 
 #include <cudapt/bsdf.h>
 #include <cudapt/camera.h>
+#include <cudapt/shader/eval.h>
 
 #include "convert.h"
 #include "fake_device.h"
@@ -22,11 +23,77 @@ RenderSettings probe_settings(const std::string& fresnel, bool multiscatter) {
   return settings;
 }
 
+// Runs a program at one shading point of a surface facing +z at the origin (object, world and render
+// spaces alike; a camera at (0, 0, 1) looking down): its registers and closures.
+py::dict eval_shader(py::handle program, const std::vector<float>& position, const std::vector<float>& normal,
+                     const std::vector<float>& incoming, const std::vector<float>& uv, bool backfacing) {
+  ShaderProgram p = to_program(program, "program");
+  validate_program("program", p, 0);
+  SceneView scene{};
+  scene.programs = ShaderProgramsView{p.code.data(), p.constants.data(), uint32_t(p.code.size()),
+                                      uint32_t(p.constants.size())};
+  CameraView camera{};
+  camera.origin = vec3(0.0f, 0.0f, 1.0f);
+  camera.right = vec3(1.0f, 0.0f, 0.0f);
+  camera.up = vec3(0.0f, 1.0f, 0.0f);
+  camera.back = vec3(0.0f, 0.0f, 1.0f);
+  camera.window[0] = camera.window[2] = -1.0f;
+  camera.window[1] = camera.window[3] = 1.0f;
+  ShaderGlobals g{};
+  g.position = g.object_position = vec3(position[0], position[1], position[2]);
+  g.generated = g.position;
+  g.normal = g.true_normal = glm::normalize(vec3(normal[0], normal[1], normal[2]));
+  g.incoming = glm::normalize(vec3(incoming[0], incoming[1], incoming[2]));
+  g.uv = vec2(uv[0], uv[1]);
+  g.dpdu = vec3(1.0f, 0.0f, 0.0f);
+  g.dpdv = vec3(0.0f, 1.0f, 0.0f);
+  g.camera = &camera;
+  g.backfacing = backfacing;
+  ClosureSet set;
+  std::vector<vec4> regs(kShaderRegisters, vec4(0.0f));
+  eval_program(scene, 0, uint32_t(p.code.size()), g, set, regs.data());
+  py::array_t<float> registers({py::ssize_t(kShaderRegisters), py::ssize_t(4)});
+  for (uint32_t r = 0; r < kShaderRegisters; ++r)
+    for (int c = 0; c < 4; ++c) registers.mutable_at(r, c) = regs[r][c];
+  py::list closures;
+  const char* kinds[] = {"bsdf", "transparent", "translucent"};
+  for (uint32_t i = 0; i < set.count; ++i) {
+    const Closure& c = set.closures[i];
+    py::dict d;
+    d["kind"] = kinds[uint32_t(c.kind)];
+    d["weight"] = py::make_tuple(c.weight.x, c.weight.y, c.weight.z);
+    d["normal"] = py::make_tuple(c.normal.x, c.normal.y, c.normal.z);
+    if (c.kind == ClosureKind::kBsdf) {
+      const Material& mat = c.material;
+      const char* names[] = {"diffuse", "mirror", "dielectric", "emission", "principled"};
+      d["model"] = names[uint32_t(mat.kind)];
+      d["base_color"] = py::make_tuple(mat.base_color.x, mat.base_color.y, mat.base_color.z);
+      d["specular_color"] = py::make_tuple(mat.specular_color.x, mat.specular_color.y, mat.specular_color.z);
+      d["roughness"] = mat.roughness;
+      d["metallic"] = mat.metallic;
+      d["transmission"] = mat.transmission;
+      d["ior"] = mat.ior;
+      d["multiscatter"] = !(mat.flags & kMaterialSingleScatter);
+    }
+    closures.append(d);
+  }
+  py::dict out;
+  out["registers"] = registers;
+  out["closures"] = closures;
+  out["emission"] = py::make_tuple(set.emission.x, set.emission.y, set.emission.z);
+  return out;
+}
+
 }  // namespace
 
 void bind_probes(py::module_& m) {
   // Shared-code probes for unit tests: the same functions the backends call, one value at a time.
   py::module_ probes = m.def_submodule("probes", "Direct calls into core/include for tests");
+  probes.def("eval_shader", &eval_shader, py::arg("program"), py::arg("position") = std::vector<float>{0, 0, 0},
+             py::arg("normal") = std::vector<float>{0, 0, 1}, py::arg("incoming") = std::vector<float>{0, 0, 1},
+             py::arg("uv") = std::vector<float>{0, 0}, py::arg("backfacing") = false,
+             "Runs a shader program (code, constants) at one point; its registers, closures and emission. The "
+             "add-on's compiler folds constant nodes through it, so they are evaluated by the one interpreter.");
   probes.def("intersect_triangle", [](std::vector<float> o, std::vector<float> d, std::vector<float> p0,
                                       std::vector<float> p1, std::vector<float> p2) -> py::object {
     TriangleHit h;

@@ -27,15 +27,18 @@ py::dict bvh_dict(const BvhStatistics& s) {
       py::arg("specular_color") = std::vector<double>{1, 1, 1},                                            \
       py::arg("emission") = std::vector<double>{0, 0, 0}, py::arg("ior") = 1.5f, py::arg("roughness") = 0.0f, \
       py::arg("metallic") = 0.0f, py::arg("transmission") = 0.0f, py::arg("one_sided_emission") = false,     \
-      py::arg("multiscatter") = true, py::arg("textures") = py::dict(), py::arg("normal_strength") = 1.0f
+      py::arg("multiscatter") = true, py::arg("textures") = py::dict(), py::arg("normal_strength") = 1.0f,  \
+      py::arg("program") = py::none()
 
 }  // namespace
 
 void bind_scene(py::module_& m) {
+  m.def("shader_tables", &shader_tables,
+        "The shader instructions (name -> (op, inputs, outputs)), mode names, flags and limits of shader programs.");
   py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")
       .def(py::init<>())
       .def("add_mesh", [](Scene& s, const std::string& name, py::handle positions, py::handle indices,
-                          py::handle normals, py::handle material_ids, py::handle uvs) {
+                          py::handle normals, py::handle material_ids, py::handle uvs, py::handle texspace) {
              auto p = checked_array<float>(positions, "mesh '" + name + "': positions", {-1, 3});
              auto i = checked_array<int32_t>(indices, "mesh '" + name + "': indices", {-1, 3});
              py::ssize_t t = i.shape(0);
@@ -49,28 +52,36 @@ void bind_scene(py::module_& m) {
              const float* np = normals.is_none() ? nullptr : n.data();
              const int32_t* mp = material_ids.is_none() ? nullptr : mid.data();
              const float* up = uvs.is_none() ? nullptr : uv.data();
+             py::array_t<float, py::array::c_style> space;
+             if (!texspace.is_none()) space = checked_array<float>(texspace, "mesh '" + name + "': texspace", {2, 3});
+             const float* sp = texspace.is_none() ? nullptr : space.data();
              py::gil_scoped_release release;
-             return s.add_mesh(name, p.data(), size_t(p.shape(0)), i.data(), size_t(t), np, mp, up);
+             return s.add_mesh(name, p.data(), size_t(p.shape(0)), i.data(), size_t(t), np, mp, up, sp);
            },
            py::arg("name"), py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none(),
-           py::arg("material_ids") = py::none(), py::arg("uvs") = py::none(),
+           py::arg("material_ids") = py::none(), py::arg("uvs") = py::none(), py::arg("texspace") = py::none(),
            "Adds a triangle mesh (object space) and builds its BVH; returns its index.")
       .def("add_material", [](Scene& s, const std::string& name, const std::string& kind, py::handle base_color,
                               py::handle specular_color, py::handle emission, float ior, float roughness,
                               float metallic, float transmission, bool one_sided_emission, bool multiscatter,
-                              py::dict textures, float normal_strength) {
-             return s.add_material(name, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
-                                                       metallic, transmission, one_sided_emission, multiscatter,
-                                                       textures, normal_strength));
+                              py::dict textures, float normal_strength, py::handle program) {
+             return s.add_material(name,
+                                   make_material(name, kind, base_color, specular_color, emission, ior, roughness,
+                                                 metallic, transmission, one_sided_emission, multiscatter, textures,
+                                                 normal_strength),
+                                   to_program(program, "material '" + name + "': program"));
            },
-           MATERIAL_ARGS)
+           MATERIAL_ARGS,
+           "program: a shader program as (code uint32, constants float32 (K, 4)) (cudapt.shader_program "
+           "encodes them); its closures then shade the surface, and emission is what light sampling knows.")
       .def("set_material", [](Scene& s, uint32_t index, const std::string& name, const std::string& kind,
                               py::handle base_color, py::handle specular_color, py::handle emission, float ior,
                               float roughness, float metallic, float transmission, bool one_sided_emission,
-                              bool multiscatter, py::dict textures, float normal_strength) {
-             s.set_material(index, make_material(name, kind, base_color, specular_color, emission, ior, roughness,
-                                                 metallic, transmission, one_sided_emission, multiscatter, textures,
-                                                 normal_strength));
+                              bool multiscatter, py::dict textures, float normal_strength, py::handle program) {
+             s.set_material(index,
+                            make_material(name, kind, base_color, specular_color, emission, ior, roughness, metallic,
+                                          transmission, one_sided_emission, multiscatter, textures, normal_strength),
+                            to_program(program, "material '" + name + "': program"));
            },
            py::arg("index"), MATERIAL_ARGS, "Replaces material `index` (geometry and BVHs are untouched).")
       .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,

@@ -1,6 +1,8 @@
 // The conversions of convert.h.
 #include "convert.h"
 
+#include <cudapt/closures.h>
+
 #include <algorithm>
 
 namespace cudapt::bindings {
@@ -166,6 +168,60 @@ py::array_t<float> rgba_array(std::vector<float>&& data, uint32_t w, uint32_t h)
   auto* heap = new std::vector<float>(std::move(data));
   py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<float>*>(p); });
   return py::array_t<float>({py::ssize_t(h), py::ssize_t(w), py::ssize_t(4)}, heap->data(), owner);
+}
+
+ShaderProgram to_program(const py::handle& program, const std::string& what) {
+  ShaderProgram p;
+  if (program.is_none()) return p;
+  py::tuple t = py::reinterpret_borrow<py::object>(program).cast<py::tuple>();
+  if (t.size() != 2) throw SceneError(what + ": expected (code, constants)");
+  auto code = checked_array<uint32_t>(t[0], what + " code", {-1});
+  auto constants = checked_array<float>(t[1], what + " constants", {-1, 4});
+  p.code.assign(code.data(), code.data() + code.size());
+  p.constants.resize(size_t(constants.shape(0)));
+  for (size_t i = 0; i < p.constants.size(); ++i)
+    p.constants[i] = vec4(constants.at(i, 0), constants.at(i, 1), constants.at(i, 2), constants.at(i, 3));
+  return p;
+}
+
+py::dict shader_tables() {
+  py::dict ops;
+#define CUDAPT_OP_ENTRY(e, name, in, out) ops[name] = py::make_tuple(uint32_t(ShaderOp::e), in, out);
+  CUDAPT_SHADER_OPS(CUDAPT_OP_ENTRY)
+#undef CUDAPT_OP_ENTRY
+  py::dict tables;
+  tables["ops"] = ops;
+  auto modes = [](std::initializer_list<const char*> names) {
+    py::dict d;
+    uint32_t i = 0;
+    for (const char* n : names) d[n] = i++;
+    return d;
+  };
+#define CUDAPT_MODE_NAME(e, name) name,
+  tables["math"] = modes({CUDAPT_MATH_MODES(CUDAPT_MODE_NAME)});
+  tables["vector_math"] = modes({CUDAPT_VECTOR_MATH_MODES(CUDAPT_MODE_NAME)});
+  tables["blend"] = modes({CUDAPT_BLEND_MODES(CUDAPT_MODE_NAME)});
+  tables["map_range"] = modes({CUDAPT_MAP_RANGE_MODES(CUDAPT_MODE_NAME)});
+  tables["clamp"] = modes({CUDAPT_CLAMP_MODES(CUDAPT_MODE_NAME)});
+  tables["color"] = modes({CUDAPT_COLOR_MODES(CUDAPT_MODE_NAME)});
+  tables["gradient"] = modes({CUDAPT_GRADIENT_MODES(CUDAPT_MODE_NAME)});
+  tables["mapping"] = modes({CUDAPT_MAPPING_MODES(CUDAPT_MODE_NAME)});
+  tables["normal_map"] = modes({CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_NAME)});
+#undef CUDAPT_MODE_NAME
+  py::dict flags;
+  flags["clamp_factor"] = uint32_t(kFlagClampFactor);
+  flags["clamp_result"] = uint32_t(kFlagClampResult);
+  flags["non_uniform"] = uint32_t(kFlagNonUniform);
+  flags["closest"] = uint32_t(kFlagClosest);
+  flags["interpolate"] = uint32_t(kFlagInterpolate);
+  flags["multiscatter"] = uint32_t(kFlagMultiscatter);
+  flags["extrapolate"] = uint32_t(kFlagExtrapolate);
+  tables["flags"] = flags;
+  tables["registers"] = kShaderRegisters;
+  tables["constant"] = kOperandConstant;
+  tables["none"] = kOperandNone;
+  tables["max_closures"] = kMaxClosures;
+  return tables;
 }
 
 }  // namespace cudapt::bindings

@@ -59,6 +59,10 @@ Material make_material(const std::string& name, const std::string& kind, py::han
                        float normal_strength);
 // The same from a dict of those keyword arguments (for the probes), with add_material's defaults.
 Material make_material_from(const py::dict& d);
+// A shader program from (code uint32 (N,), constants float32 (K, 4)), or none from None.
+ShaderProgram to_program(const py::handle& program, const std::string& what);
+// The instruction and mode tables by name (shader/program.h), for the add-on's compiler.
+py::dict shader_tables();
 
 // World-space rays (origins float64 (N, 3), directions float32 (N, 3), tmax float32 (N,) or None for
 // unbounded) as rays relative to the scene's render origin, the space the backends trace in.

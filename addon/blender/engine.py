@@ -209,8 +209,8 @@ class ViewportSync:
         desc = self.exported.description
         desc.camera = self.viewport.desc.camera  # the view's camera, not the scene camera
         old = previous.description
-        # Meshes the export reused are the same objects; a new one (a material's texture coordinates
-        # changed its UVs) needs the scene rebuilt like a geometry edit.
+        # Meshes the export reused are the same objects; a new mesh or texture (a material that now samples
+        # another image) needs the scene rebuilt like a geometry edit.
         same_layout = (len(desc.meshes) == len(old.meshes) and all(a is b for a, b in zip(desc.meshes, old.meshes)) and
                        len(desc.materials) == len(old.materials) and
                        [t.name for t in desc.textures] == [t.name for t in old.textures] and

@@ -64,7 +64,7 @@ void Scene::check_transform(const std::string& name, const Matrix4d& m) const {
 
 uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t vertex_count,
                          const int32_t* indices, size_t triangle_count, const float* corner_normals,
-                         const int32_t* material_ids, const float* corner_uvs) {
+                         const int32_t* material_ids, const float* corner_uvs, const float* texspace) {
   check_not_rendering("add a mesh");
   if (triangle_count == 0) throw SceneError("mesh '" + name + "': has no triangles");
   if (triangle_count >= (1u << 31) || vertex_count >= (1u << 31))
@@ -101,6 +101,19 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
     }
     mesh.bounds.grow(boxes[t]);
   }
+  if (texspace) {
+    if (!finite3(texspace) || !finite3(texspace + 3))
+      throw SceneError("mesh '" + name + "': texture space is not finite " + format_vec(texspace, 6));
+    mesh.texspace_low = vec3(texspace[0], texspace[1], texspace[2]);
+    mesh.texspace_extent = vec3(texspace[3], texspace[4], texspace[5]);
+  } else {  // Blender's automatic texture space: the bounds, a flat axis given the extent 2
+    vec3 centre = 0.5f * (mesh.bounds.min + mesh.bounds.max), half = 0.5f * (mesh.bounds.max - mesh.bounds.min);
+    for (int a = 0; a < 3; ++a) half[a] = half[a] == 0.0f ? 1.0f : glm::max(half[a], 1e-5f);
+    mesh.texspace_low = centre - half;
+    mesh.texspace_extent = 2.0f * half;
+  }
+  for (int a = 0; a < 3; ++a)
+    if (mesh.texspace_extent[a] == 0.0f) mesh.texspace_extent[a] = 1.0f;  // a flat given space stays finite
   BvhBuild bvh = build_bvh(boxes);
   mesh.nodes = std::move(bvh.nodes);
   mesh.bvh = bvh.statistics;
@@ -127,19 +140,25 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
   return uint32_t(meshes_.size() - 1);
 }
 
-uint32_t Scene::add_material(const std::string& name, const Material& m) {
+uint32_t Scene::add_material(const std::string& name, const Material& m, ShaderProgram program) {
   check_not_rendering("add a material");
   validate_material(name, m);
+  validate_program("material '" + name + "': program", program, textures_.size());
   materials_.push_back(m);
+  programs_.push_back(std::move(program));
+  programs_dirty_ = true;
   material_names_.push_back(name);
   return uint32_t(materials_.size() - 1);
 }
 
-void Scene::set_material(uint32_t index, const Material& m) {
+void Scene::set_material(uint32_t index, const Material& m, ShaderProgram program) {
   check_not_rendering("change a material");
   if (index >= materials_.size()) throw SceneError("material index " + std::to_string(index) + " out of range");
   validate_material(material_names_[index], m);
+  validate_program("material '" + material_names_[index] + "': program", program, textures_.size());
   materials_[index] = m;
+  programs_[index] = std::move(program);
+  programs_dirty_ = true;
 }
 
 uint32_t Scene::add_texture(TextureData texture) {
@@ -160,10 +179,12 @@ uint32_t Scene::add_texture(TextureData texture) {
 std::vector<bool> Scene::used_textures() const {
   std::vector<bool> used(textures_.size(), false);
   for (const InstanceData& inst : instances_)
-    for (uint32_t i : inst.materials)
+    for (uint32_t i : inst.materials) {
       for (int32_t t : {materials_[i].base_color_texture, materials_[i].roughness_texture, materials_[i].metallic_texture,
                         materials_[i].normal_texture})
         if (t >= 0) used[size_t(t)] = true;
+      for (uint32_t t : program_textures(programs_[i])) used[t] = true;
+    }
   return used;
 }
 
@@ -349,8 +370,20 @@ const SceneView& Scene::prepare() {
   mesh_views_.clear();
   for (const MeshData& m : meshes_)
     mesh_views_.push_back(MeshView{m.nodes.data(), m.vertices.data(), m.smooth ? m.normals.data() : nullptr,
-                                   m.uvs.empty() ? nullptr : m.uvs.data(), m.slots.data(), uint32_t(m.slots.size()), 0});
+                                   m.uvs.empty() ? nullptr : m.uvs.data(), m.slots.data(), uint32_t(m.slots.size()), 0,
+                                   m.texspace_low, vec3(1.0f) / m.texspace_extent});
   SceneView& v = view_;
+  if (programs_dirty_) {
+    linked_programs_ = link_programs(programs_);
+    for (size_t i = 0; i < materials_.size(); ++i) {
+      materials_[i].program_begin = linked_programs_.ranges[i].first;
+      materials_[i].program_end = linked_programs_.ranges[i].second;
+    }
+    programs_dirty_ = false;
+  }
+  v.programs = ShaderProgramsView{linked_programs_.code.data(), linked_programs_.constants.data(),
+                                  uint32_t(linked_programs_.code.size()), uint32_t(linked_programs_.constants.size())};
+  v.render_origin = vec3(origin_);
   texture_views_.clear();
   for (const TextureData& t : textures_)
     texture_views_.push_back(TextureView{t.pixels.data(), 0, t.width, t.height, t.wrap, t.wrap});
@@ -410,6 +443,7 @@ uint32_t feature_mask(const SceneFeatures& f) {
   if (f.mirror || f.dielectric || f.principled) m |= kFeatureSpecular;  // needs_specular_code()
   if (f.environment_map) m |= kFeatureEnvironmentMap;
   if (f.depth_of_field) m |= kFeatureDepthOfField;
+  if (f.programs) m |= kFeaturePrograms | kFeatureSpecular;  // a program may yield any lobe
   return m;
 }
 
@@ -435,6 +469,7 @@ SceneFeatures Scene::features() const {
     f.dielectric |= m.kind == MaterialKind::kDielectric;
     f.principled |= m.kind == MaterialKind::kPrincipled;
     f.emission |= has_emission(m);
+    f.programs |= !programs_[i].empty();
   }
   f.environment_map = !world_.pixels.empty();
   f.lamps = uint32_t(lamps_.size());

@@ -12,6 +12,7 @@
 
 #include "bvh_build.h"
 #include "environment_distribution.h"
+#include "shader_programs.h"
 
 namespace cudapt {
 
@@ -30,6 +31,7 @@ struct MeshData {
   std::vector<vec2> uvs;                 // 3 per triangle, or empty
   std::vector<uint32_t> triangle_index;  // original index of each reordered triangle
   BvhStatistics bvh;
+  vec3 texspace_low = vec3(0.0f), texspace_extent = vec3(1.0f);  // Blender's texture space (Generated)
 };
 
 struct InstanceData {
@@ -91,6 +93,7 @@ struct SceneFeatures {
   bool mirror = false, dielectric = false, principled = false, emission = false;
   bool environment_map = false;
   bool depth_of_field = false;
+  bool programs = false;  // some used material has a shader program
   uint32_t lamps = 0;
 };
 
@@ -105,17 +108,19 @@ struct BuildCounters {
 class Scene {
  public:
   // Each add_* validates its input and throws SceneError naming the object, field and value.
-  // corner_normals, corner_uvs and material_ids may be null.
+  // corner_normals, corner_uvs and material_ids may be null. texspace: Blender's texture space as
+  // (lowest corner, extent), 6 floats; null: the bounding box, as Blender's automatic one.
   uint32_t add_mesh(const std::string& name, const float* positions, size_t vertex_count,
                     const int32_t* indices, size_t triangle_count, const float* corner_normals,
-                    const int32_t* material_ids, const float* corner_uvs = nullptr);
+                    const int32_t* material_ids, const float* corner_uvs = nullptr, const float* texspace = nullptr);
   uint32_t add_texture(TextureData texture);
   const std::vector<TextureData>& textures() const { return textures_; }
   // Which textures a material of some instance refers to: only those are uploaded to a device.
   std::vector<bool> used_textures() const;
-  uint32_t add_material(const std::string& name, const Material& m);
+  // program: the material's shader program (empty: the fixed models of m alone).
+  uint32_t add_material(const std::string& name, const Material& m, ShaderProgram program = {});
   // Replaces material i: a material edit never touches geometry or BVHs.
-  void set_material(uint32_t index, const Material& m);
+  void set_material(uint32_t index, const Material& m, ShaderProgram program = {});
   // visibility: the RayKinds (ray.h) that see the instance.
   uint32_t add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
                         const std::vector<uint32_t>& materials, uint32_t visibility = kVisibleToAll);
@@ -160,7 +165,10 @@ class Scene {
 
   std::vector<MeshData> meshes_;
   std::vector<InstanceData> instances_;
-  std::vector<Material> materials_;
+  std::vector<Material> materials_;   // program ranges set by prepare()
+  std::vector<ShaderProgram> programs_;  // one per material
+  LinkedPrograms linked_programs_;
+  bool programs_dirty_ = true;
   std::vector<TextureData> textures_;
   std::vector<TextureView> texture_views_;
   std::vector<std::string> material_names_;

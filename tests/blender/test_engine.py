@@ -349,7 +349,9 @@ def test_image_texture_exports_and_renders(tmp_path):
     assert len(desc.textures) == 1 and desc.textures[0].wrap == "mirror"
     assert not any("Color" in w and "node link" in w for w in exported.warnings)
     clay = next(m for m in desc.materials if m.name == "clay")
-    assert clay.textures == {"base_color": 0}
+    ops = [ins.op for ins in clay.program.instructions]  # the texture drives the diffuse colour in a program
+    assert ops == ["tex_coord", "image", "diffuse"] and clay.program.instructions[1].texture == 0
+    assert clay.program.instructions[2].inputs[1] == clay.program.instructions[1].outputs[0]
     np.testing.assert_allclose(desc.textures[0].image[0, 0, :3], (0, 0, 1), atol=1e-6)  # row 0 at the top: blue
     np.testing.assert_allclose(desc.textures[0].image[1, 1, :3], (0, 1, 0), atol=1e-6)
     ball = next(m for m in desc.meshes if m.name == "Ball")

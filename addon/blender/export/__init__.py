@@ -42,7 +42,6 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
     scene = depsgraph.scene
     desc = SceneDescription()
     material_index: dict = {}
-    material_coordinates: list = []  # per material: the texture coordinates its textures sample at
     mesh_index: dict = {}
     texture_cache = textures.TextureCache(desc.textures)
 
@@ -51,7 +50,6 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
         if key not in material_index:
             material_index[key] = len(desc.materials)
             desc.materials.append(materials.convert(mat, warn, texture_cache))
-            material_coordinates.append(texture_cache.take_coordinates(warn, f"material '{key}'"))
         return material_index[key]
 
     for inst in depsgraph.object_instances:
@@ -74,22 +72,18 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
         if abs(np.linalg.det(matrix[:3, :3])) < 1e-300:
             continue  # scaled to nothing: not rendered
         slots = [material_slot(s.material) for s in obj.material_slots] or [material_slot(None)]
-        coordinates = [material_coordinates[s] for s in slots]
         # One mesh per evaluated source: instances of an object share it, and so do objects without
         # modifiers that link the same mesh datablock (linked duplicates); modifiers make it the object's own.
-        # Materials that sample textures at other coordinates than the default UV map give other UVs.
         original = obj.original
         if not inst.is_instance and not original.modifiers and original.data is not None:
             key = ("data", original.data.name)
         else:
             key = ("object", obj.name)
-        if not all(c.is_default for c in coordinates):
-            key += (tuple(coordinates),)
         if key not in mesh_index and reuse is not None and key in reuse.mesh_keys:
             mesh_index[key] = len(desc.meshes)
             desc.meshes.append(reuse.description.meshes[reuse.mesh_keys[key]])
         if key not in mesh_index:
-            mesh = meshes.convert(obj, warn, coordinates)
+            mesh = meshes.convert(obj, warn)
             mesh_index[key] = len(desc.meshes) if mesh is not None else None
             if mesh is not None:
                 desc.meshes.append(mesh)

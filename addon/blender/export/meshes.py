@@ -1,12 +1,11 @@
-"""Evaluated meshes (modifiers applied) to Mesh: loop triangles, corner normals, UVs and material
-indices, read with foreach_get into numpy arrays (no per-vertex Python). The UVs are the texture
-coordinates each triangle's material samples at (coordinates.py)."""
+"""Evaluated meshes (modifiers applied) to Mesh: loop triangles, corner normals, the render UV map and
+material indices, read with foreach_get into numpy arrays (no per-vertex Python), and the texture space
+that Generated coordinates span."""
 from __future__ import annotations
 
 import numpy as np
 
 from ...scene import Mesh
-from .coordinates import Coordinates, corner_uvs
 
 
 def _read(collection, attribute, dtype, shape):
@@ -15,38 +14,22 @@ def _read(collection, attribute, dtype, shape):
     return out.reshape(shape)
 
 
-def _uvs(obj, mesh, positions, indices, loops, material_ids, slots: list[Coordinates], warn):
-    """Per-corner UVs: each triangle's at the coordinates of its material slot; None when every slot
-    uses the default UV map and the mesh has none."""
-    layers = {layer.name: layer for layer in mesh.uv_layers}
-    default = next((layer for layer in mesh.uv_layers if layer.active_render), mesh.uv_layers.active)
-
-    def read_uv_map(name):
-        layer = layers.get(name) if name else default
-        if layer is None:
-            return None
-        return _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2))[loops]
-
-    if all(c.is_default for c in slots):
-        return read_uv_map("")
-    slot_of = np.clip(material_ids, 0, len(slots) - 1)
-    uvs = np.zeros(indices.shape + (2,), np.float32)
-    for coords in set(slots):
-        triangles = np.isin(slot_of, [k for k, c in enumerate(slots) if c == coords])
-        if not triangles.any():
-            continue
-        corners = corner_uvs(coords, positions, indices, read_uv_map, mesh)
-        if corners is None:
-            warn(f"object '{obj.name}': has no UV map '{coords.uv_map or '(default)'}' that a material's "
-                 "texture asks for; those triangles sample the texture at (0, 0)")
-            continue
-        uvs[triangles] = corners[triangles]
-    return uvs
+def texture_space(positions: np.ndarray, mesh) -> np.ndarray:
+    """The mesh's texture space as float32 (lowest corner, extent): the bounding box of its finite
+    vertices when automatic, as Blender makes it (a flat axis is given the extent 2), else the mesh's own."""
+    if mesh.use_auto_texspace:
+        finite = positions[np.all(np.isfinite(positions), axis=1)]
+        low, high = (finite.min(axis=0), finite.max(axis=0)) if len(finite) else (np.zeros(3), np.zeros(3))
+        centre, half = (low + high) / 2.0, (high - low) / 2.0
+    else:
+        centre = np.array(mesh.texspace_location, np.float64)
+        half = np.array(mesh.texspace_size, np.float64)
+    half = np.where(half == 0.0, 1.0, np.where(np.abs(half) < 1e-5, np.copysign(1e-5, half), half))
+    return np.array([centre - half, 2.0 * half], np.float32)
 
 
-def convert(obj, warn, slots: list[Coordinates] | None = None) -> Mesh | None:
-    """The evaluated object's geometry in object space, or None (with a warning) when it has none.
-    slots: the texture coordinates of each material slot (default: the default UV map)."""
+def convert(obj, warn) -> Mesh | None:
+    """The evaluated object's geometry in object space, or None (with a warning) when it has none."""
     try:
         mesh = obj.to_mesh()
     except RuntimeError as e:
@@ -66,7 +49,9 @@ def convert(obj, warn, slots: list[Coordinates] | None = None) -> Mesh | None:
         material_ids = _read(mesh.loop_triangles, "material_index", np.int32, (t,))
         corner_normals = _read(mesh.corner_normals, "vector", np.float32, (len(mesh.loops), 3))
         normals = corner_normals[loops]
-        uvs = _uvs(obj, mesh, positions, indices, loops, material_ids, slots or [Coordinates()], warn)
+        layer = next((layer for layer in mesh.uv_layers if layer.active_render), mesh.uv_layers.active)
+        uvs = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2))[loops] if layer is not None else None
+        texspace = texture_space(positions, mesh)
         # Non-finite vertices: drop the triangles that touch them and say how many.
         bad = ~np.all(np.isfinite(positions), axis=1)
         if bad.any():
@@ -80,6 +65,6 @@ def convert(obj, warn, slots: list[Coordinates] | None = None) -> Mesh | None:
                 return None
         normals = np.where(np.isfinite(normals), normals, 0.0).astype(np.float32)
         return Mesh(name=obj.name, positions=positions, indices=indices, normals=normals, uvs=uvs,
-                    material_ids=np.maximum(material_ids, 0) if material_ids.any() else None)
+                    material_ids=np.maximum(material_ids, 0) if material_ids.any() else None, texspace=texspace)
     finally:
         obj.to_mesh_clear()

@@ -5,7 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 from ...scene import World
-from .coordinates import euler_to_matrix
+
+
+def euler_to_matrix(rx, ry, rz) -> np.ndarray:
+    """Blender's XYZ Euler angles (radians) as a rotation matrix."""
+    cx, sx, cy, sy, cz, sz = np.cos(rx), np.sin(rx), np.cos(ry), np.sin(ry), np.cos(rz), np.sin(rz)
+    x = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    y = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    z = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    return z @ y @ x
 
 
 def _image_pixels(image, warn, where) -> np.ndarray | None:

@@ -47,6 +47,7 @@ struct Lobes {
   vec3 diffuse;  // colour weights
   float specular, metal, glass;
   float p_diffuse, p_specular, p_metal, p_glass;  // sum to 1
+  float total;  // the lobes' summed weights (an estimate of the albedo): how closures are chosen
   // Principled: the diffuse under the specular layer gets (1 - F(cos_o)) (1 - F(cos_i)) / (1 - F_avg),
   // which is reciprocal and, with the layer's reflection F(cos_o), adds up to 1 for a white base.
   float layer_eta;           // 0: no layer
@@ -96,6 +97,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
   float wd = glm::max(average(l.diffuse), 0.0f) * (1.0f - l.fresnel_o), ws = l.specular * l.fresnel_o;
   float wm = l.metal, wg = l.glass;
   float total = wd + ws + wm + wg;
+  l.total = total;
   if (!(total > 0.0f)) {
     l.p_diffuse = l.p_specular = l.p_metal = l.p_glass = 0.0f;
     return l;

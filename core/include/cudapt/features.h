@@ -11,7 +11,8 @@ enum FeatureBits : uint32_t {
   kFeatureSpecular = 1u << 2,   // mirror, dielectric or Principled materials (specular and GGX lobes)
   kFeatureEnvironmentMap = 1u << 3,
   kFeatureDepthOfField = 1u << 4,
-  kFeatureAll = (1u << 5) - 1,
+  kFeaturePrograms = 1u << 5,   // shader programs (shader/eval.h): without it the interpreter is not compiled
+  kFeatureAll = (1u << 6) - 1,
 };
 
 }  // namespace cudapt

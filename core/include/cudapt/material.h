@@ -35,7 +35,14 @@ struct Material {
   int32_t metallic_texture = kNoTexture;    // luminance of the image replaces metallic
   int32_t normal_texture = kNoTexture;      // tangent-space normal map (meshes with UVs)
   float normal_strength = 1.0f;             // Blender's Normal Map strength: 0 = the surface's own normal
+  // A shader program (shader/program.h): words [program_begin, program_end) of SceneView::programs.
+  // When it has one, the program's closures shade the surface and the fields above only give the
+  // constant emission that light sampling knows (the program may add more).
+  uint32_t program_begin = 0;
+  uint32_t program_end = 0;
 };
+
+CUDAPT_HD inline bool has_program(const Material& m) { return m.program_end > m.program_begin; }
 
 CUDAPT_HD inline bool has_emission(const Material& m) {
   return m.emission.x > 0.0f || m.emission.y > 0.0f || m.emission.z > 0.0f;
@@ -43,8 +50,9 @@ CUDAPT_HD inline bool has_emission(const Material& m) {
 
 // Whether shading m needs the code kFeatureSpecular compiles (features.h): every kind but diffuse and
 // emission. A scene with none of these gets kernels without it; a path queue of them alone, too.
-CUDAPT_HD inline bool needs_specular_code(MaterialKind kind) {
-  return kind == MaterialKind::kMirror || kind == MaterialKind::kDielectric || kind == MaterialKind::kPrincipled;
+CUDAPT_HD inline bool needs_specular_code(const Material& m) {
+  return m.kind == MaterialKind::kMirror || m.kind == MaterialKind::kDielectric || m.kind == MaterialKind::kPrincipled ||
+         has_program(m);
 }
 
 }  // namespace cudapt

@@ -59,14 +59,14 @@ CUDAPT_HD inline vec3 material_albedo(const Material& m) {
 
 // At a hit of segment `depth` (1: the camera ray's) with the path's throughput before scattering.
 CUDAPT_HD inline void record_hit_passes(const CameraView& camera, uint32_t depth, vec3 throughput,
-                                        const SurfaceInteraction& si, const Material& m, PathPasses& p) {
+                                        const SurfaceInteraction& si, bool all_delta, vec3 albedo, PathPasses& p) {
   if (depth == 1) {
     p.depth = glm::dot(si.position - camera.origin, -camera.back);
     p.normal = si.shading_normal;
     p.alpha = 1.0f;
   }
-  if (p.denoising_done || is_delta(m)) return;
-  p.denoising_albedo = glm::clamp(throughput * material_albedo(m), vec3(0.0f), vec3(1.0f));
+  if (p.denoising_done || all_delta) return;
+  p.denoising_albedo = glm::clamp(throughput * albedo, vec3(0.0f), vec3(1.0f));
   p.denoising_normal = si.shading_normal;
   p.denoising_done = 1;
 }

@@ -7,6 +7,7 @@
 #include "camera.h"
 #include "emitters.h"
 #include "passes.h"
+#include "shader/eval.h"
 #include "surface.h"
 
 namespace cudapt {
@@ -114,16 +115,93 @@ CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& s
   s.radiance += s.throughput * emitted * w;
 }
 
+// How a surface scatters at one shading point, in one of two forms with the same shape: a material
+// record (MaterialShader: the fixed models of bsdf.h with their textures) or a shader program's closure
+// set (ProgramShader). shade_surface() is written once over either.
+struct MaterialShader {
+  Material m;
+  ShadingPoint sp;
+
+  CUDAPT_HD vec3 emission() const { return m.emission; }
+  CUDAPT_HD bool absorbs() const { return m.kind == MaterialKind::kEmission; }
+  CUDAPT_HD bool all_delta() const { return is_delta(m); }
+  CUDAPT_HD vec3 albedo() const { return material_albedo(m); }
+  template <uint32_t F>
+  CUDAPT_HD void prepare(vec3 wo, const SurfaceInteraction& si, const RenderSettings& settings) {
+    sp = shading_point<F>(m, wo, si.shading_normal, settings);
+  }
+  template <uint32_t F>
+  CUDAPT_HD vec3 eval(vec3 wi, const SurfaceInteraction& si, const RenderSettings& settings, float& pdf) const {
+    return eval_bsdf<F>(m, sp, wi, si.geometric_normal, si.front_face, settings, pdf);
+  }
+  template <uint32_t F>
+  CUDAPT_HD BsdfSample sample(vec3, const SurfaceInteraction& si, vec3 u, const RenderSettings& settings) const {
+    return scatter<F>(m, sp, si.geometric_normal, si.front_face, u, settings);
+  }
+};
+
+struct ProgramShader {
+  ClosureSet set;
+
+  CUDAPT_HD vec3 emission() const { return set.emission; }
+  CUDAPT_HD bool absorbs() const { return set.count == 0; }
+  CUDAPT_HD bool all_delta() const { return closures_all_delta(set); }
+  CUDAPT_HD vec3 albedo() const { return closures_albedo(set); }
+  template <uint32_t F>
+  CUDAPT_HD void prepare(vec3 wo, const SurfaceInteraction&, const RenderSettings& settings) {
+    prepare_closures<F>(set, wo, settings);
+  }
+  template <uint32_t F>
+  CUDAPT_HD vec3 eval(vec3 wi, const SurfaceInteraction& si, const RenderSettings& settings, float& pdf) const {
+    return eval_closures<F>(set, wi, si.geometric_normal, si.front_face, settings, pdf);
+  }
+  template <uint32_t F>
+  CUDAPT_HD BsdfSample sample(vec3 wo, const SurfaceInteraction& si, vec3 u, const RenderSettings& settings) const {
+    return sample_closures<F>(set, wo, si.geometric_normal, si.front_face, u, settings);
+  }
+};
+
+// What a program at this hit reads.
+CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const PathState& s, const Hit& hit,
+                                              const SurfaceInteraction& si) {
+  ShaderGlobals g;
+  const InstanceView& inst = scene.instances[hit.instance];
+  g.position = si.position;
+  g.normal = si.shading_normal;
+  g.true_normal = si.geometric_normal;
+  float length = glm::length(s.ray.direction);
+  g.incoming = -s.ray.direction / length;
+  g.object_position = si.object_position;
+  if (inst.shape == ShapeKind::kMesh) {
+    const MeshView& mesh = scene.meshes[inst.mesh];
+    g.generated = (si.object_position - mesh.texspace_low) * mesh.texspace_scale;
+  } else {
+    g.generated = si.object_position + vec3(0.5f);  // the unit shapes span [-0.5, 0.5]
+  }
+  g.uv = si.uv;
+  g.dpdu = si.dpdu;
+  g.dpdv = si.dpdv;
+  g.world_offset = scene.render_origin;
+  g.instance = &inst;
+  g.camera = &scene.camera;
+  g.backfacing = !si.front_face;
+  g.ray_depth = s.depth - 1;
+  g.diffuse_depth = s.diffuse_bounces;
+  g.glossy_depth = s.glossy_bounces;
+  g.transmission_depth = s.transmission_bounces;
+  g.ray_length = hit.t * length;
+  return g;
+}
+
 // The light sample at a non-delta vertex: its contribution, weighted against BSDF sampling, and the
 // shadow ray that decides whether it arrives.
-template <uint32_t F = kFeatureAll>
+template <uint32_t F, typename Shader>
 CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSettings& settings, const PathState& s,
-                                          const SurfaceInteraction& si, const Material& m, const ShadingPoint& sp,
-                                          ShadowRay& shadow) {
+                                          const SurfaceInteraction& si, const Shader& shader, ShadowRay& shadow) {
   LightSample ls;
   if (!sample_light<F>(scene, settings, si.position, s.rng, s.depth, ls)) return;
   float bsdf_pdf;
-  vec3 f = eval_bsdf<F>(m, sp, ls.direction, si.geometric_normal, si.front_face, settings, bsdf_pdf);
+  vec3 f = shader.template eval<F>(ls.direction, si, settings, bsdf_pdf);
   vec3 contribution = s.throughput * f * ls.radiance * ((ls.light_only ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf)) / ls.pdf);
   if (!(max_component(contribution) > 0.0f)) return;
   Ray& r = shadow.ray;
@@ -139,31 +217,30 @@ CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSe
   shadow.contribution = contribution;
 }
 
-// Shades the hit of segment s.depth (already counted). Returns false when the path ends. A light
-// sample, when taken, is left in shadow for the caller to trace.
-template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& settings,
-                                PathState& s, const Hit& hit, ShadowRay& shadow, PathPasses* passes = nullptr) {
-  shadow.contribution = vec3(0.0f);
-  add_lamp_hits(scene, settings, s, hit.t);
-  SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
-  const Material m = textured_material(scene, si);
-  apply_normal_map(scene, m, si);
-  if (passes) record_hit_passes(scene.camera, s.depth, s.throughput, si, m, *passes);
-  if (has_emission(m) && (si.front_face || !(m.flags & kMaterialOneSidedEmission))) {
-    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, hit, m)) : 1.0f;
-    s.radiance += s.throughput * m.emission * w;
+// Shades hit segment s.depth with a surface's shader: emission, the light sample, the BSDF sample
+// and roulette. Returns false when the path ends.
+template <uint32_t F, typename Shader>
+CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings& settings, PathState& s,
+                                    const Hit& hit, const SurfaceInteraction& si, Shader& shader, ShadowRay& shadow,
+                                    PathPasses* passes) {
+  const Material& base = scene.materials[si.material];
+  if (passes) record_hit_passes(scene.camera, s.depth, s.throughput, si, shader.all_delta(), shader.albedo(), *passes);
+  vec3 emitted = shader.emission();
+  if (max_component(emitted) > 0.0f && (si.front_face || !(base.flags & kMaterialOneSidedEmission))) {
+    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, hit, base)) : 1.0f;
+    s.radiance += s.throughput * emitted * w;
   }
-  if (m.kind == MaterialKind::kEmission || s.depth >= settings.max_depth || s.emission_only) return false;
+  if (shader.absorbs() || s.depth >= settings.max_depth || s.emission_only) return false;
 
   uint32_t bounce = s.depth;
+  vec3 wo = -s.ray.direction;
   // One frame and one set of lobes for the light sample's evaluation and the BSDF sample.
-  ShadingPoint sp = shading_point<F>(m, -s.ray.direction, si.shading_normal, settings);
-  if (settings.next_event_estimation && scene.lights.count > 0 && !is_delta(m))
-    sample_direct_light<F>(scene, settings, s, si, m, sp, shadow);
+  shader.template prepare<F>(wo, si, settings);
+  if (settings.next_event_estimation && scene.lights.count > 0 && !shader.all_delta())
+    sample_direct_light<F>(scene, settings, s, si, shader, shadow);
   vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),
          s.rng.uniform(bounce, kDimBsdfV));
-  BsdfSample bs = scatter<F>(m, sp, si.geometric_normal, si.front_face, u, settings);
+  BsdfSample bs = shader.template sample<F>(glm::normalize(wo), si, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
   s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
@@ -181,6 +258,31 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
   s.ray.tmax = kInfinity;
   s.ray.kind = kRayIndirect;
   return true;
+}
+
+// Shades the hit of segment s.depth (already counted). Returns false when the path ends. A light
+// sample, when taken, is left in shadow for the caller to trace.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& settings,
+                                PathState& s, const Hit& hit, ShadowRay& shadow, PathPasses* passes = nullptr) {
+  shadow.contribution = vec3(0.0f);
+  add_lamp_hits(scene, settings, s, hit.t);
+  SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
+  if constexpr ((F & kFeaturePrograms) != 0) {
+    const Material& base = scene.materials[si.material];
+    if (has_program(base)) {
+      ProgramShader shader;
+      vec4 registers[kShaderRegisters];
+      eval_program(scene, base.program_begin, base.program_end, shader_globals(scene, s, hit, si), shader.set,
+                   registers);
+      shader.set.emission += base.emission;  // the constant part the compiler folded out (a light)
+      return shade_surface<F>(scene, settings, s, hit, si, shader, shadow, passes);
+    }
+  }
+  MaterialShader shader;
+  shader.m = textured_material(scene, si);
+  apply_normal_map(scene, shader.m, si);
+  return shade_surface<F>(scene, settings, s, hit, si, shader, shadow, passes);
 }
 
 // The radiance a finished path adds to its pixel: scaled down to sample_clamp when that is set (a

@@ -7,6 +7,7 @@
 #include "ray.h"
 #include "math.h"
 #include "texture.h"
+#include "shader/program.h"
 
 namespace cudapt {
 
@@ -19,6 +20,8 @@ struct MeshView {
   const uint32_t* material_slots;  // per triangle: index into the instance's slot table
   uint32_t triangle_count;
   uint32_t pad;
+  vec3 texspace_low;    // Blender's texture space (Generated coordinates): its lowest corner
+  vec3 texspace_scale;  // and 1 / its extent
 };
 
 enum class ShapeKind : uint32_t { kMesh = 0, kSphere = 1, kBox = 2, kQuad = 3 };
@@ -71,6 +74,8 @@ struct SceneView {
   EnvironmentView environment;
   CameraView camera;
   LightsView lights;
+  ShaderProgramsView programs;  // every material's shader program (shader/program.h)
+  vec3 render_origin;           // world = render space + render_origin (rounded to float: for shading)
 };
 
 }  // namespace cudapt

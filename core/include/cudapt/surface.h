@@ -18,6 +18,7 @@ struct SurfaceInteraction {
   vec2 uv;                // texture coordinates: the mesh's UVs, or the shape's own mapping
   vec3 dpdu;              // render-space tangent along u (meshes with UVs; zero elsewhere)
   vec3 dpdv;
+  vec3 object_position;   // the hit in the object's own space
 };
 
 // The material of a hit: the instance's slot table, indexed by the triangle's slot for meshes. The
@@ -166,6 +167,7 @@ CUDAPT_HD inline SurfaceInteraction surface_interaction(const SceneView& scene, 
   si.uv = uv;
   si.dpdu = inst.to_render.vector(dpdu);
   si.dpdv = inst.to_render.vector(dpdv);
+  si.object_position = p;
   return si;
 }
 

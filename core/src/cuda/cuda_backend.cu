@@ -81,6 +81,10 @@ class CudaBackend : public Backend {
     meshes_.upload(meshes);
     materials_.upload(host.materials, host.material_count);
     slots_.upload(scene.material_slot_table());
+    program_code_.upload(host.programs.code, host.programs.code_size);
+    program_constants_.upload(host.programs.constants, host.programs.constant_count);
+    view_.programs.code = program_code_.data();
+    view_.programs.constants = program_constants_.data();
     view_.tlas_nodes = tlas_.data();
     view_.instances = instances_.data();
     view_.meshes = meshes_.data();
@@ -364,7 +368,7 @@ class CudaBackend : public Backend {
                          queue_counts_.data(), bound, alive_.data(), found_.data());
         CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If (queues)");
         timer.end();
-        work[0] = {f & ~kFeatureSpecular, queue_counts_.data(), diffuse_queue};
+        work[0] = {f & ~(kFeatureSpecular | kFeaturePrograms), queue_counts_.data(), diffuse_queue};
         work[1] = {f, queue_counts_.data() + 1, specular_queue};
       }
       timer.begin(kStageShade);
@@ -476,6 +480,8 @@ class CudaBackend : public Backend {
   DeviceBuffer<MeshView> meshes_;
   DeviceBuffer<Material> materials_;
   DeviceBuffer<uint32_t> slots_;
+  DeviceBuffer<uint32_t> program_code_;
+  DeviceBuffer<vec4> program_constants_;
   DeviceTexture env_image_;
   std::vector<DeviceTexture> textures_;
   DeviceBuffer<TextureView> texture_views_;

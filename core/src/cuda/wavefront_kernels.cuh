@@ -129,7 +129,7 @@ __global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t
   hits.store(i, hit);
   uint32_t material = f ? hit_material(scene, hit) : kMissKey - 1;
   found[i] = !f ? kFoundNothing
-                : classify && needs_specular_code(scene.materials[material].kind) ? kFoundSpecularSurface : kFoundSurface;
+                : classify && needs_specular_code(scene.materials[material]) ? kFoundSpecularSurface : kFoundSurface;
   keys[k] = material;
   atomicAdd(segments, 1ull);
 }
@@ -260,14 +260,17 @@ void dispatch_intersect(uint32_t f, Launch&& launch) {
   }
 }
 
+// Programs come with the specular code (feature_mask), so shading has six variants.
 template <typename Launch>
 void dispatch_shade(uint32_t f, Launch&& launch) {
-  constexpr uint32_t S = kFeatureSpecular, E = kFeatureEnvironmentMap;
-  switch (f & (S | E)) {
+  constexpr uint32_t S = kFeatureSpecular, E = kFeatureEnvironmentMap, P = kFeaturePrograms;
+  switch (f & (S | E | P)) {
     case 0: launch(std::integral_constant<uint32_t, 0>()); break;
     case S: launch(std::integral_constant<uint32_t, S>()); break;
     case E: launch(std::integral_constant<uint32_t, E>()); break;
-    default: launch(std::integral_constant<uint32_t, S | E>()); break;
+    case S | E: launch(std::integral_constant<uint32_t, S | E>()); break;
+    case S | P: launch(std::integral_constant<uint32_t, S | P>()); break;
+    default: launch(std::integral_constant<uint32_t, S | E | P>()); break;
   }
 }
 

@@ -1,0 +1,497 @@
+"""A Blender material's node tree compiled into a shader program (shader_build.py), after Blender's own
+rules: the Material Output that targets Cycles (or All), node groups flattened, Reroutes followed, muted
+nodes passed through their internal links, unconnected inputs as constants, Blender's implicit socket
+conversions (a colour read as a float is its luminance, a vector its average). Nodes the core does not
+evaluate are named once in a warning and replaced by what Blender gives an unlinked input."""
+from __future__ import annotations
+
+import numpy as np
+
+from ...shader_build import ProgramBuilder, Value, constant
+from ...shader_program import Table, tables
+
+KINDS = {"VALUE": "float", "INT": "float", "BOOLEAN": "float", "RGBA": "color", "VECTOR": "vector",
+         "ROTATION": "vector", "SHADER": "shader"}
+TABLE_SIZE = 256  # entries of a baked Color Ramp or curve (as Cycles bakes them)
+ZERO = constant(0.0, "float")
+ONE = constant(1.0, "float")
+
+
+def _socket(sockets, key):
+    """A socket by position, identifier or name (the first enabled one of that name)."""
+    if isinstance(key, int):
+        return sockets[key]
+    for s in sockets:
+        if s.identifier == key:
+            return s
+    return next((s for s in sockets if s.name == key and s.enabled), None)
+
+
+def _default(socket) -> Value:
+    kind = KINDS.get(socket.type, "float")
+    value = getattr(socket, "default_value", 0.0)
+    return constant(tuple(value) if hasattr(value, "__len__") else float(value), kind)
+
+
+class TreeCompiler:
+    """Compiles one material's tree. load_image(node) -> texture index (decoded to linear as the image's
+    colour space says) or None."""
+
+    def __init__(self, where: str, warn, load_image):
+        self.where, self.warn, self.load_image = where, warn, load_image
+        self.builder = ProgramBuilder()
+        self._outputs: dict = {}
+        self._depth = 0
+
+    # --- following links -------------------------------------------------------------------------
+    def source(self, socket, ctx):
+        """The node output feeding socket, through reroutes, groups and muted nodes: (output, ctx), or
+        None where it is unconnected (its own default applies)."""
+        for _ in range(256):
+            links = [l for l in socket.links if l.is_valid and not l.is_muted] if socket.is_linked else []
+            if not links:
+                return None
+            out, node = links[0].from_socket, links[0].from_node
+            if node.type == "REROUTE":
+                socket = node.inputs[0]
+            elif node.type == "GROUP_INPUT":
+                if not ctx:
+                    return None
+                socket, ctx = _socket(ctx[-1].inputs, out.identifier), ctx[:-1]
+                if socket is None:
+                    return None
+            elif node.type == "GROUP":
+                tree = node.node_tree
+                inner = tree and next((n for n in tree.nodes if n.type == "GROUP_OUTPUT" and n.is_active_output),
+                                      None)
+                inner = inner or (tree and next((n for n in tree.nodes if n.type == "GROUP_OUTPUT"), None))
+                socket = inner and _socket(inner.inputs, out.identifier)
+                if socket is None:
+                    return None
+                ctx = ctx + (node,)
+            elif node.mute:
+                through = next((l.from_socket for l in node.internal_links if l.to_socket == out), None)
+                if through is None:
+                    return ("muted", out), ctx
+                socket = through
+            else:
+                return out, ctx
+        self.warn(f"{self.where}: node links loop; the input is left unconnected")
+        return None
+
+    def input(self, node, key, ctx, kind: str | None = None) -> Value:
+        """The value at an input socket, converted to kind (default: the socket's own)."""
+        socket = _socket(node.inputs, key)
+        if socket is None:
+            return ZERO
+        kind = kind or KINDS.get(socket.type, "float")
+        found = self.source(socket, ctx)
+        value = _default(socket) if found is None else self.output(found[0], found[1])
+        return self.convert(value, kind)
+
+    def linked(self, node, key, ctx) -> bool:
+        socket = _socket(node.inputs, key)
+        return socket is not None and self.source(socket, ctx) is not None
+
+    def normal(self, node, key, ctx):
+        """A Normal input: None (the shading normal) unless something is connected."""
+        return self.input(node, key, ctx, "vector") if self.linked(node, key, ctx) else None
+
+    def convert(self, v: Value, kind: str) -> Value:
+        if kind == v.kind or kind == "shader" or v.kind == "shader":
+            return v
+        if kind == "float" and v.kind == "color":
+            return self.builder.emit("rgb_to_bw", [v], ["float"])[0]
+        if kind == "float" and v.kind == "vector":
+            third = constant((1 / 3, 1 / 3, 1 / 3), "vector")
+            return self.builder.emit("vector_math", [v, third, None, None], ["vector", "float"], "DOT_PRODUCT")[1]
+        return Value(kind, v.value, v.reg)  # floats are kept in every component; colour and vector alike
+
+    def output(self, out, ctx) -> Value:
+        if isinstance(out, tuple):  # an output of a muted node without an internal link
+            return constant(0.0, KINDS.get(out[1].type, "float"))
+        node = out.node
+        key = (tuple(n.as_pointer() for n in ctx), node.as_pointer())
+        if key not in self._outputs:
+            handler = NODES.get(node.type)
+            if handler is None:
+                self.warn(f"{self.at(node)}: {node.bl_label} is not supported; its outputs are taken as 0")
+                self._outputs[key] = {}
+            else:
+                self._outputs[key] = handler(self, node, ctx)
+        value = self._outputs[key].get(out.identifier)
+        return value if value is not None else constant(0.0, KINDS.get(out.type, "float"))
+
+    # --- shaders ---------------------------------------------------------------------------------
+    def shader(self, socket, ctx, weight: Value) -> None:
+        """Emits the closures of the shader graph at socket, each scaled by weight."""
+        found = self.source(socket, ctx)
+        if found is None or isinstance(found[0], tuple):
+            return  # nothing connected: no closure (black)
+        out, ctx = found
+        node = out.node
+        self._depth += 1
+        try:
+            if self._depth > 64:
+                self.warn(f"{self.where}: shader nodes nest too deeply; the rest is left out")
+                return
+            handler = SHADERS.get(node.type)
+            if handler is None:
+                self.warn(f"{self.at(node)}: shader '{node.bl_label}' is not supported; rendered as grey diffuse")
+                self.builder.closure("diffuse", weight, [constant((0.8, 0.8, 0.8), "color"), None])
+                return
+            handler(self, node, ctx, weight)
+        finally:
+            self._depth -= 1
+
+    def at(self, node) -> str:
+        """Where a node's warning points: the material and the node."""
+        return f"{self.where}, node '{node.name}'"
+
+    def scale(self, weight: Value, factor: Value) -> Value:
+        if factor.constant and factor.value[0] == 1.0:
+            return weight
+        return self.builder.emit("math", [weight, factor, None], ["float"], "MULTIPLY")[0]
+
+    def distribution(self, node) -> tuple:
+        d = getattr(node, "distribution", "MULTI_GGX")
+        if d not in ("MULTI_GGX", "GGX"):
+            self.warn(f"{self.at(node)}: distribution '{d}' is rendered as GGX")
+        return ("multiscatter",) if d == "MULTI_GGX" else ()
+
+    # --- texture coordinates ---------------------------------------------------------------------
+    def tex_coord(self, output: str) -> Value:
+        names = ["Generated", "Normal", "UV", "Object", "Camera", "Window", "Reflection"]
+        outs = self.builder.emit("tex_coord", [], ["vector"] * 7)
+        return outs[names.index(output)]
+
+    def vector(self, node, ctx, default: str) -> Value:
+        """A texture's Vector input, or the coordinates Blender gives it when unconnected."""
+        if self.linked(node, "Vector", ctx):
+            return self.input(node, "Vector", ctx, "vector")
+        return self.tex_coord(default)
+
+    def table(self, evaluate, lo=0.0, hi=1.0) -> Table:
+        xs = np.linspace(lo, hi, TABLE_SIZE)
+        return Table(tuple(tuple(float(c) for c in evaluate(float(x))) for x in xs))
+
+
+# --- the nodes: each returns {output identifier: Value} ----------------------------------------------
+
+def _value(c, node, ctx):
+    return {"Value": _default(node.outputs[0])}
+
+
+def _rgb(c, node, ctx):
+    return {"Color": _default(node.outputs[0])}
+
+
+def _math(c, node, ctx):
+    ins = [c.input(node, k, ctx, "float") for k in range(3)]
+    flags = ("clamp_result",) if node.use_clamp else ()
+    return {"Value": c.builder.emit("math", ins, ["float"], node.operation, flags)[0]}
+
+
+def _vector_math(c, node, ctx):
+    ins = [c.input(node, k, ctx, "vector") for k in range(3)] + [c.input(node, 3, ctx, "float")]
+    if node.operation not in tables()["vector_math"]:
+        c.warn(f"{c.at(node)}: operation {node.operation} is not supported; gives 0")
+        return {}
+    vector, value = c.builder.emit("vector_math", ins, ["vector", "float"], node.operation)
+    return {"Vector": vector, "Value": value}
+
+
+def _mix(c, node, ctx):
+    flags = tuple(f for f, on in (("clamp_factor", node.clamp_factor),) if on)
+    if node.data_type == "FLOAT":
+        ins = [c.input(node, k, ctx, "float") for k in ("Factor_Float", "A_Float", "B_Float")]
+        return {"Result_Float": c.builder.emit("mix_float", ins, ["float"], flags=flags)[0]}
+    if node.data_type == "VECTOR":
+        uniform = node.factor_mode == "UNIFORM"
+        fac = c.input(node, "Factor_Float", ctx, "float") if uniform else c.input(node, "Factor_Vector", ctx, "vector")
+        ins = [fac, c.input(node, "A_Vector", ctx, "vector"), c.input(node, "B_Vector", ctx, "vector")]
+        flags += () if uniform else ("non_uniform",)
+        return {"Result_Vector": c.builder.emit("mix_vector", ins, ["vector"], flags=flags)[0]}
+    if node.data_type == "RGBA":
+        ins = [c.input(node, "Factor_Float", ctx, "float"), c.input(node, "A_Color", ctx, "color"),
+               c.input(node, "B_Color", ctx, "color")]
+        flags += ("clamp_result",) if node.clamp_result else ()
+        return {"Result_Color": c.builder.emit("mix_color", ins, ["color"], node.blend_type, flags)[0]}
+    c.warn(f"{c.at(node)}: Mix of {node.data_type.lower()} values is not supported; gives 0")
+    return {}
+
+
+def _mix_rgb(c, node, ctx):
+    ins = [c.input(node, "Fac", ctx, "float"), c.input(node, "Color1", ctx, "color"),
+           c.input(node, "Color2", ctx, "color")]
+    flags = ("clamp_factor",) + (("clamp_result",) if node.use_clamp else ())
+    return {"Color": c.builder.emit("mix_color", ins, ["color"], node.blend_type, flags)[0]}
+
+
+def _map_range(c, node, ctx):
+    if node.data_type != "FLOAT":
+        c.warn(f"{c.at(node)}: Map Range on vectors is not supported; its vector passes unchanged")
+        return {"Vector": c.input(node, "Vector", ctx, "vector")}
+    ins = [c.input(node, k, ctx, "float") for k in ("Value", "From Min", "From Max", "To Min", "To Max", "Steps")]
+    flags = ("clamp_result",) if node.clamp else ()
+    return {"Result": c.builder.emit("map_range", ins, ["float"], node.interpolation_type, flags)[0]}
+
+
+def _clamp(c, node, ctx):
+    ins = [c.input(node, k, ctx, "float") for k in ("Value", "Min", "Max")]
+    return {"Result": c.builder.emit("clamp", ins, ["float"], node.clamp_type)[0]}
+
+
+def _simple(op, inputs, output, kind):
+    def handler(c, node, ctx):
+        ins = [c.input(node, name, ctx, k) for name, k in inputs]
+        return {output: c.builder.emit(op, ins, [kind])[0]}
+    return handler
+
+
+def _separate_color(c, node, ctx):
+    mode = getattr(node, "mode", "RGB")
+    r, g, b = c.builder.emit("separate_color", [c.input(node, "Color", ctx, "color")], ["float"] * 3, mode)
+    return {"Red": r, "Green": g, "Blue": b}
+
+
+def _combine_color(c, node, ctx):
+    ins = [c.input(node, k, ctx, "float") for k in ("Red", "Green", "Blue")]
+    return {"Color": c.builder.emit("combine_color", ins, ["color"], getattr(node, "mode", "RGB"))[0]}
+
+
+def _separate_xyz(c, node, ctx):
+    x, y, z = c.builder.emit("separate_xyz", [c.input(node, "Vector", ctx, "vector")], ["float"] * 3)
+    return {"X": x, "Y": y, "Z": z}
+
+
+def _color_ramp(c, node, ctx):
+    ramp = node.color_ramp
+    table = c.table(lambda x: ramp.evaluate(x))
+    flags = ("interpolate",) if ramp.interpolation != "CONSTANT" else ()
+    color, alpha = c.builder.emit("ramp", [c.input(node, "Fac", ctx, "float"), table], ["color", "float"],
+                                  flags=flags)
+    return {"Color": color, "Alpha": alpha}
+
+
+def _rgb_curves(c, node, ctx):
+    mapping = node.mapping
+    mapping.initialize()
+    lo, hi = mapping.clip_min_x if mapping.use_clip else 0.0, mapping.clip_max_x if mapping.use_clip else 1.0
+    if not hi > lo:
+        lo, hi = 0.0, 1.0
+    curves = mapping.curves
+    # Blender applies the combined curve first, then each channel's: baked together per channel.
+    table = c.table(lambda x: [mapping.evaluate(curves[k], mapping.evaluate(curves[3], x)) for k in range(3)] + [1.0],
+                    lo, hi)
+    flags = ("extrapolate",) if mapping.extend == "EXTRAPOLATED" else ()
+    ins = [c.input(node, "Fac", ctx, "float"), c.input(node, "Color", ctx, "color"), constant((lo, hi), "vector"),
+           table]
+    return {"Color": c.builder.emit("curves", ins, ["color"], flags=flags)[0]}
+
+
+def _checker(c, node, ctx):
+    ins = [c.vector(node, ctx, "Generated"), c.input(node, "Color1", ctx, "color"),
+           c.input(node, "Color2", ctx, "color"), c.input(node, "Scale", ctx, "float")]
+    color, fac = c.builder.emit("checker", ins, ["color", "float"])
+    return {"Color": color, "Fac": fac}
+
+
+def _gradient(c, node, ctx):
+    color, fac = c.builder.emit("gradient", [c.vector(node, ctx, "Generated")], ["color", "float"],
+                                node.gradient_type)
+    return {"Color": color, "Fac": fac}
+
+
+def _image(c, node, ctx):
+    image = node.image
+    if image is None:
+        c.warn(f"{c.at(node)}: the Image Texture has no image; it gives black")
+        return {}
+    texture = c.load_image(node)
+    if texture is None:
+        return {}
+    if node.projection != "FLAT":
+        c.warn(f"{c.at(node)}: {node.projection.lower()} projection is drawn as flat")
+    if node.interpolation not in ("Linear", "Closest"):
+        c.warn(f"{c.at(node)}: {node.interpolation} interpolation is drawn as linear")
+    flags = ("closest",) if node.interpolation == "Closest" else ()
+    color, alpha = c.builder.emit("image", [c.vector(node, ctx, "UV")], ["color", "float"], flags=flags,
+                                  texture=texture)
+    return {"Color": color, "Alpha": alpha}
+
+
+def _tex_coord(c, node, ctx):
+    if node.object is not None:
+        c.warn(f"{c.at(node)}: coordinates of another object "
+               f"('{node.object.name}') are taken in the shaded object's own space")
+    return {name: c.tex_coord(name) for name in ("Generated", "Normal", "UV", "Object", "Camera", "Window",
+                                                  "Reflection")}
+
+
+def _uv_map(c, node, ctx):
+    if node.uv_map:
+        c.warn(f"{c.at(node)}: map '{node.uv_map}' is read as the default (render) UV map")
+    return {"UV": c.tex_coord("UV")}
+
+
+def _geometry(c, node, ctx):
+    names = ["Position", "Normal", "Tangent", "True Normal", "Incoming", "Backfacing"]
+    outs = dict(zip(names, c.builder.emit("geometry", [], ["vector"] * 5 + ["float"])))
+    for missing in ("Parametric", "Pointiness", "Random Per Island"):
+        if any(l for l in node.outputs[missing].links):
+            c.warn(f"{c.at(node)}: output '{missing}' is not supported; gives 0")
+    return outs
+
+
+def _fresnel(c, node, ctx):
+    ins = [c.input(node, "IOR", ctx, "float"), c.normal(node, "Normal", ctx)]
+    return {"Fac": c.builder.emit("fresnel", ins, ["float"])[0]}
+
+
+def _layer_weight(c, node, ctx):
+    ins = [c.input(node, "Blend", ctx, "float"), c.normal(node, "Normal", ctx)]
+    fresnel, facing = c.builder.emit("layer_weight", ins, ["float", "float"])
+    return {"Fresnel": fresnel, "Facing": facing}
+
+
+def _mapping(c, node, ctx):
+    ins = [c.input(node, k, ctx, "vector") for k in ("Vector", "Location", "Rotation", "Scale")]
+    return {"Vector": c.builder.emit("mapping", ins, ["vector"], node.vector_type)[0]}
+
+
+def _normal_map(c, node, ctx):
+    space = {"BLENDER_OBJECT": "OBJECT", "BLENDER_WORLD": "WORLD"}.get(node.space, node.space)
+    color = c.input(node, "Color", ctx, "color")
+    if node.space in ("BLENDER_OBJECT", "BLENDER_WORLD"):  # Blender's convention: y and z flipped
+        color = c.builder.emit("vector_math", [color, constant((1, -1, -1), "vector"), constant((0, 1, 1), "vector"),
+                                               None], ["color", "float"], "MULTIPLY_ADD")[0]
+    if node.space == "TANGENT" and node.uv_map:
+        c.warn(f"{c.at(node)}: UV map '{node.uv_map}' is read as the default one")
+    ins = [c.input(node, "Strength", ctx, "float"), color]
+    return {"Normal": c.builder.emit("normal_map", ins, ["vector"], space)[0]}
+
+
+def _light_path(c, node, ctx):
+    names = ["Is Camera Ray", "Ray Length", "Ray Depth", "Diffuse Depth", "Glossy Depth", "Transmission Depth"]
+    outs = dict(zip(names, c.builder.emit("light_path", [], ["float"] * 6)))
+    outs["Is Shadow Ray"] = ZERO  # shadow rays never evaluate shaders in cudapt
+    for missing in ("Is Diffuse Ray", "Is Glossy Ray", "Is Singular Ray", "Is Reflection Ray",
+                    "Is Transmission Ray", "Is Volume Scatter Ray", "Transparent Depth", "Portal Depth"):
+        if any(l for l in node.outputs[missing].links):
+            c.warn(f"{c.at(node)}: output '{missing}' is not supported; gives 0")
+    return outs
+
+
+def _bump(c, node, ctx):
+    c.warn(f"{c.at(node)}: Bump is not supported yet; its Normal input passes through")
+    return {"Normal": c.input(node, "Normal", ctx, "vector") if c.linked(node, "Normal", ctx) else c.builder.emit(
+        "geometry", [], ["vector"] * 5 + ["float"])[1]}
+
+
+NODES = {
+    "VALUE": _value, "RGB": _rgb, "MATH": _math, "VECT_MATH": _vector_math, "MIX": _mix, "MIX_RGB": _mix_rgb,
+    "MAP_RANGE": _map_range, "CLAMP": _clamp,
+    "INVERT": _simple("invert", [("Fac", "float"), ("Color", "color")], "Color", "color"),
+    "GAMMA": _simple("gamma", [("Color", "color"), ("Gamma", "float")], "Color", "color"),
+    "BRIGHTCONTRAST": _simple("bright_contrast", [("Color", "color"), ("Bright", "float"), ("Contrast", "float")],
+                              "Color", "color"),
+    "HUE_SAT": _simple("hue_saturation", [("Hue", "float"), ("Saturation", "float"), ("Value", "float"),
+                                          ("Fac", "float"), ("Color", "color")], "Color", "color"),
+    "RGBTOBW": _simple("rgb_to_bw", [("Color", "color")], "Val", "float"),
+    "SEPARATE_COLOR": _separate_color, "COMBINE_COLOR": _combine_color, "SEPXYZ": _separate_xyz,
+    "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
+    "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
+    "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image,
+    "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
+    "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
+    "BUMP": _bump,
+}
+
+
+# --- the shaders: each emits closures ----------------------------------------------------------------
+
+def _principled(c, node, ctx, weight):
+    alpha = c.input(node, "Alpha", ctx, "float")
+    opaque = alpha.constant and alpha.value[0] >= 1.0
+    if not opaque:  # Blender's Alpha: the rest of the light passes through, as a Transparent BSDF
+        alpha = c.builder.emit("clamp", [alpha, ZERO, ONE], ["float"], "MINMAX")[0]
+        rest = c.builder.emit("math", [ONE, alpha, None], ["float"], "SUBTRACT")[0]
+        c.builder.closure("transparent", c.scale(weight, rest), [constant((1, 1, 1), "color")])
+        weight = c.scale(weight, alpha)
+    normal = c.normal(node, "Normal", ctx)
+    ins = [c.input(node, "Base Color", ctx, "color"), c.input(node, "Metallic", ctx, "float"),
+           c.input(node, "Roughness", ctx, "float"), c.input(node, "IOR", ctx, "float"),
+           c.input(node, "Transmission Weight", ctx, "float"), normal]
+    c.builder.closure("principled", weight, ins, c.distribution(node))
+    c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
+                                           c.input(node, "Emission Strength", ctx, "float")])
+    for layer in ("Coat Weight", "Sheen Weight", "Subsurface Weight"):
+        v = c.input(node, layer, ctx, "float")
+        if not v.constant or v.value[0] > 0.0:
+            c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
+
+
+def _diffuse(c, node, ctx, weight):
+    c.builder.closure("diffuse", weight, [c.input(node, "Color", ctx, "color"), c.normal(node, "Normal", ctx)])
+
+
+def _glossy(c, node, ctx, weight):
+    anisotropy = c.input(node, "Anisotropy", ctx, "float")
+    if not anisotropy.constant or anisotropy.value[0] != 0.0:
+        c.warn(f"{c.at(node)}: anisotropy is not modelled; rendered isotropic")
+    c.builder.closure("glossy", weight, [c.input(node, "Color", ctx, "color"), c.input(node, "Roughness", ctx, "float"),
+                                         c.normal(node, "Normal", ctx)], c.distribution(node))
+
+
+def _glass(c, node, ctx, weight):
+    if node.type == "BSDF_REFRACTION":
+        c.warn(f"{c.at(node)}: the Refraction BSDF is rendered as glass (it reflects too)")
+    c.builder.closure("glass", weight, [c.input(node, "Color", ctx, "color"), c.input(node, "Roughness", ctx, "float"),
+                                        c.input(node, "IOR", ctx, "float"), c.normal(node, "Normal", ctx)],
+                      c.distribution(node))
+
+
+def _transparent(c, node, ctx, weight):
+    c.builder.closure("transparent", weight, [c.input(node, "Color", ctx, "color")])
+
+
+def _translucent(c, node, ctx, weight):
+    c.builder.closure("translucent", weight, [c.input(node, "Color", ctx, "color"), c.normal(node, "Normal", ctx)])
+
+
+def _emission(c, node, ctx, weight):
+    c.builder.closure("emission", weight, [c.input(node, "Color", ctx, "color"),
+                                           c.input(node, "Strength", ctx, "float")])
+
+
+def _mix_shader(c, node, ctx, weight):
+    fac = c.input(node, "Fac", ctx, "float")
+    fac = c.builder.emit("clamp", [fac, ZERO, ONE], ["float"], "MINMAX")[0]
+    rest = c.builder.emit("math", [ONE, fac, None], ["float"], "SUBTRACT")[0]
+    c.shader(node.inputs[1], ctx, c.scale(weight, rest))
+    c.shader(node.inputs[2], ctx, c.scale(weight, fac))
+
+
+def _add_shader(c, node, ctx, weight):
+    c.shader(node.inputs[0], ctx, weight)
+    c.shader(node.inputs[1], ctx, weight)
+
+
+SHADERS = {"BSDF_PRINCIPLED": _principled, "BSDF_DIFFUSE": _diffuse, "BSDF_GLOSSY": _glossy,
+           "BSDF_ANISOTROPIC": _glossy, "BSDF_GLASS": _glass, "BSDF_REFRACTION": _glass,
+           "BSDF_TRANSPARENT": _transparent, "BSDF_TRANSLUCENT": _translucent, "EMISSION": _emission,
+           "BACKGROUND": _emission, "MIX_SHADER": _mix_shader, "ADD_SHADER": _add_shader}
+
+
+def output_node(tree):
+    """The Material Output Cycles renders: the active one among those targeting Cycles or All."""
+    outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL" and n.target in ("CYCLES", "ALL")]
+    return next((n for n in outputs if n.is_active_output), None) or (outputs[0] if outputs else None)
+
+
+def compile_surface(output, where, warn, load_image):
+    """The closures of output's Surface as a builder's program (ShaderProgram)."""
+    c = TreeCompiler(where, warn, load_image)
+    c.shader(output.inputs["Surface"], (), ONE)
+    return c.builder.finish()

@@ -1,0 +1,171 @@
+"""Building a shader program (shader_program.py) the way a compiler would: instructions over unlimited
+virtual registers, constant nodes folded as they are emitted (by the core's own interpreter, through
+_core.probes.eval_shader, so there is one implementation of every node), unused instructions dropped,
+registers allocated, and a program of constants alone turned back into a plain material.
+
+bpy-free: the Blender side (blender/export/shader_nodes.py) walks the node tree and calls emit()."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .scene import Material
+from .shader_program import Instruction, ShaderProgram, Table, encode, tables
+
+CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"}
+# Instructions whose result depends on the shading point: never folded.
+VARYING = {"image", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path"} | CLOSURES
+
+
+class ProgramTooLarge(Exception):
+    """More live values than the core's registers hold."""
+
+
+@dataclass(frozen=True)
+class Value:
+    """A constant (value: 4 floats) or a virtual register (reg); kind: float | color | vector."""
+    kind: str
+    value: tuple | None = None
+    reg: int | None = None
+
+    @property
+    def constant(self) -> bool:
+        return self.value is not None
+
+
+def constant(value, kind: str) -> Value:
+    v = tuple(float(x) for x in value) if hasattr(value, "__len__") else (float(value),)
+    if len(v) == 1:
+        v = (v[0], v[0], v[0], 0.0)
+    return Value(kind, (v + (0.0,) * 4)[:4])
+
+
+def _operand(v):
+    if isinstance(v, Value):
+        return v.value if v.constant else ("vreg", v.reg)
+    return v  # None or a Table
+
+
+class ProgramBuilder:
+    def __init__(self):
+        self.instructions: list[Instruction] = []
+        self._next = 0
+
+    def emit(self, op: str, inputs: list, kinds: list[str], mode: str = "", flags: tuple = (),
+             texture: int = -1) -> list[Value]:
+        """Appends op over inputs (Values, None for a default, or Tables); returns its outputs as
+        Values of the given kinds, folded to constants when every input is one and op is pure."""
+        foldable = op not in VARYING and all(not isinstance(v, Value) or v.constant for v in inputs)
+        if foldable:
+            return self._fold(op, inputs, kinds, mode, flags)
+        outs = []
+        for kind in kinds:
+            outs.append(Value(kind, reg=self._next))
+            self._next += 1
+        self.instructions.append(Instruction(op, [_operand(v) for v in inputs], [("vreg", o.reg) for o in outs],
+                                             mode, tuple(flags), texture))
+        return outs
+
+    def closure(self, op: str, weight: Value, inputs: list, flags: tuple = ()) -> None:
+        if weight.constant and not weight.value[0] > 0.0:
+            return  # a closure of no weight: dead branch
+        self.emit(op, [weight] + inputs, [], flags=flags)
+
+    def _fold(self, op, inputs, kinds, mode, flags) -> list[Value]:
+        from . import _core
+        ins = Instruction(op, [v.value if isinstance(v, Value) else v for v in inputs], list(range(len(kinds))),
+                          mode, tuple(flags))
+        registers = _core.probes.eval_shader(encode(ShaderProgram([ins])))["registers"]
+        return [Value(kind, tuple(float(x) for x in registers[k])) for k, kind in enumerate(kinds)]
+
+    def finish(self) -> ShaderProgram:
+        """The program with unused instructions dropped and real registers allocated."""
+        live: set = set()
+        kept = []
+        for ins in reversed(self.instructions):
+            if ins.op in CLOSURES or any(o in live for o in ins.outputs):
+                kept.append(ins)
+                live.update(v for v in ins.inputs if isinstance(v, tuple) and v and v[0] == "vreg")
+        kept.reverse()
+        last_use: dict = {}
+        for k, ins in enumerate(kept):
+            for v in ins.inputs:
+                if isinstance(v, tuple) and v and v[0] == "vreg":
+                    last_use[v] = k
+        limit = tables()["registers"]
+        free = list(range(limit))
+        assigned: dict = {}
+        program = ShaderProgram()
+        for k, ins in enumerate(kept):
+            inputs = [assigned[v] if isinstance(v, tuple) and v and v[0] == "vreg" else v for v in ins.inputs]
+            for v in set(v for v in ins.inputs if isinstance(v, tuple) and v and v[0] == "vreg"):
+                if last_use[v] == k:
+                    free.append(assigned[v])  # read before the outputs are written: reusable by them
+            free.sort(reverse=True)
+            outputs = []
+            for o in ins.outputs:
+                if o not in last_use:
+                    outputs.append(None)
+                    continue
+                if not free:
+                    raise ProgramTooLarge(f"needs more than {limit} registers")
+                assigned[o] = free.pop()
+                outputs.append(assigned[o])
+            program.instructions.append(Instruction(ins.op, inputs, outputs, ins.mode, ins.flags, ins.texture))
+        return program
+
+
+def _all_constant(ins: Instruction) -> bool:
+    return all(not isinstance(v, int) for v in ins.inputs)
+
+
+def take_constant_emission(program: ShaderProgram) -> tuple:
+    """Removes the emission instructions whose every input is a constant and returns their summed
+    radiance: the part of the emission light sampling can know."""
+    total = [0.0, 0.0, 0.0]
+    rest = []
+    for ins in program.instructions:
+        if ins.op == "emission" and _all_constant(ins) and all(v is not None for v in ins.inputs):
+            weight, color, strength = ins.inputs[0][0], ins.inputs[1], ins.inputs[2][0]
+            for c in range(3):
+                total[c] += max(weight, 0.0) * max(color[c], 0.0) * max(strength, 0.0)
+        else:
+            rest.append(ins)
+    program.instructions = rest
+    return tuple(total)
+
+
+def plain_material(program: ShaderProgram, material: Material) -> bool:
+    """When the program is one constant closure of weight 1 at the shading normal, writes it into
+    material's fields (the fixed models of the core) and returns True: such a material needs no program."""
+    if not program.instructions:
+        material.kind = "emission" if any(c > 0 for c in material.emission) else "diffuse"
+        if material.kind == "diffuse":
+            material.base_color = (0.0, 0.0, 0.0)
+        return True
+    if len(program.instructions) != 1:
+        return False
+    ins = program.instructions[0]
+    if not _all_constant(ins) or ins.op in ("transparent", "translucent") or ins.inputs[0][0] != 1.0:
+        return False
+    args = ins.inputs[1:]
+    if not args or args[-1] is not None or any(v is None for v in args[:-1]):
+        return False  # a normal other than the shading normal needs the program
+    args = args[:-1]
+    material.multiscatter = "multiscatter" in ins.flags
+    rgb = lambda v: tuple(max(float(x), 0.0) for x in v[:3])
+    unit = lambda v: min(max(float(v[0]), 0.0), 1.0)
+    if ins.op == "principled":
+        material.kind = "principled"
+        material.base_color, material.metallic, material.roughness = rgb(args[0]), unit(args[1]), unit(args[2])
+        material.ior, material.transmission = max(float(args[3][0]), 1.0001), unit(args[4])
+    elif ins.op == "diffuse":
+        material.kind, material.base_color = "diffuse", rgb(args[0])
+    elif ins.op == "glossy":
+        material.kind, material.roughness = "mirror", unit(args[1])
+        material.base_color = material.specular_color = rgb(args[0])
+    elif ins.op == "glass":
+        material.kind, material.base_color, material.specular_color = "dielectric", rgb(args[0]), (1.0, 1.0, 1.0)
+        material.roughness, material.ior = unit(args[1]), max(float(args[2][0]), 1e-4)
+    else:
+        return False
+    return True

@@ -1,0 +1,162 @@
+// A shading point's closure set, as a shader program yields it: weighted lobes (each one of the
+// material models of bsdf.h at its own normal, or a transparent or translucent lobe) and emission.
+// Scattering picks one closure in proportion to its weight times its albedo estimate; evaluating a
+// direction (light sampling, MIS) sums every closure, and the pdf is the mixture's, so a sample
+// is weighted by f_sum / pdf_sum as Cycles' multi-closure evaluation does.
+#pragma once
+#include "bsdf.h"
+#include "lobe_translucent.h"
+#include "lobe_transparent.h"
+#include "passes.h"
+
+namespace cudapt {
+
+enum class ClosureKind : uint32_t { kBsdf = 0, kTransparent = 1, kTranslucent = 2 };
+constexpr uint32_t kMaxClosures = 8;
+
+struct Closure {
+  Material material;  // kBsdf: the model, its colours included
+  vec3 weight;        // the Mix / Add Shader weight; times the colour for transparent and translucent
+  vec3 normal;        // unit, on the incoming side
+  ClosureKind kind;
+  float pick;         // probability of being chosen to scatter (prepare_closures)
+  ShadingPoint sp;
+};
+
+struct ClosureSet {
+  Closure closures[kMaxClosures];
+  uint32_t count;
+  vec3 emission;  // radiance
+};
+
+CUDAPT_HD inline void clear_closures(ClosureSet& set) {
+  set.count = 0;
+  set.emission = vec3(0.0f);
+}
+
+// Keeps the kMaxClosures heaviest closures when a program yields more.
+CUDAPT_HD inline Closure* add_closure(ClosureSet& set, float weight) {
+  if (set.count < kMaxClosures) return &set.closures[set.count++];
+  uint32_t lightest = 0;
+  for (uint32_t i = 1; i < kMaxClosures; ++i)
+    if (average(set.closures[i].weight) < average(set.closures[lightest].weight)) lightest = i;
+  return average(set.closures[lightest].weight) < weight ? &set.closures[lightest] : nullptr;
+}
+
+CUDAPT_HD inline bool closure_is_delta(const Closure& c) {
+  return c.kind == ClosureKind::kTransparent || (c.kind == ClosureKind::kBsdf && is_delta(c.material));
+}
+
+CUDAPT_HD inline bool closures_all_delta(const ClosureSet& set) {
+  for (uint32_t i = 0; i < set.count; ++i)
+    if (!closure_is_delta(set.closures[i])) return false;
+  return true;
+}
+
+// Each closure's frame and lobes for wo, and the probabilities of choosing them. A set that reflects
+// nothing is emptied.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline void prepare_closures(ClosureSet& set, vec3 wo, const RenderSettings& settings) {
+  float total = 0.0f;
+  for (uint32_t i = 0; i < set.count; ++i) {
+    Closure& c = set.closures[i];
+    float albedo = 1.0f;
+    if (c.kind == ClosureKind::kBsdf) {
+      c.sp = shading_point<F>(c.material, wo, c.normal, settings);
+      albedo = c.sp.lobes.total;
+      if (c.material.kind == MaterialKind::kMirror) albedo *= average(c.material.specular_color);
+      if (c.material.kind == MaterialKind::kDielectric)
+        albedo *= 0.5f * (average(c.material.specular_color) + average(c.material.base_color));
+    } else {
+      c.sp.frame = Frame::from_normal(c.normal);
+      c.sp.wo_local = c.sp.frame.to_local(wo);
+    }
+    c.pick = glm::max(average(c.weight) * albedo, 0.0f);
+    total += c.pick;
+  }
+  if (!(total > 0.0f)) {
+    set.count = 0;
+    return;
+  }
+  for (uint32_t i = 0; i < set.count; ++i) set.closures[i].pick /= total;
+}
+
+// The sum of the closures' f |cos| towards wi (world) and the pdf with which sample_closures gives wi.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline vec3 eval_closures(const ClosureSet& set, vec3 wi, vec3 ng, bool front_face,
+                                    const RenderSettings& settings, float& pdf) {
+  vec3 f(0.0f);
+  pdf = 0.0f;
+  for (uint32_t i = 0; i < set.count; ++i) {
+    const Closure& c = set.closures[i];
+    float lobe_pdf = 0.0f;
+    vec3 value(0.0f);
+    if (c.kind == ClosureKind::kBsdf) {
+      value = eval_bsdf<F>(c.material, c.sp, wi, ng, front_face, settings, lobe_pdf);
+    } else if (c.kind == ClosureKind::kTranslucent && glm::dot(wi, ng) < 0.0f && c.sp.wo_local.z > 0.0f) {
+      value = vec3(translucent_eval(c.sp.frame.to_local(wi), lobe_pdf));
+    }
+    f += c.weight * value;
+    pdf += c.pick * lobe_pdf;
+  }
+  return f;
+}
+
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3 ng, bool front_face, vec3 u,
+                                            const RenderSettings& settings) {
+  BsdfSample s;
+  s.valid = false;
+  s.transmitted = s.delta = s.diffuse = false;
+  s.pdf = 0.0f;
+  s.weight = vec3(0.0f);
+  if (set.count == 0) return s;
+  // Choose a closure with u.x and reuse what is left of it inside the chosen interval.
+  uint32_t chosen = set.count - 1;
+  float pick = u.x;
+  for (uint32_t i = 0; i + 1 < set.count; ++i) {
+    if (pick < set.closures[i].pick) {
+      chosen = i;
+      break;
+    }
+    pick -= set.closures[i].pick;
+  }
+  const Closure& c = set.closures[chosen];
+  if (!(c.pick > 0.0f)) return s;
+  u.x = glm::clamp(pick / c.pick, 0.0f, 0.99999994f);
+  if (c.kind == ClosureKind::kTransparent) {
+    s = transparent_sample(wo);
+  } else if (c.kind == ClosureKind::kTranslucent) {
+    if (!(c.sp.wo_local.z > 0.0f)) return s;
+    s = translucent_sample(c.sp.frame, ng, vec2(u.y, u.z));
+  } else {
+    s = scatter<F>(c.material, c.sp, ng, front_face, u, settings);
+  }
+  if (!s.valid) return s;
+  if (s.delta) {  // only this closure makes the direction: its share of the mixture
+    s.weight *= c.weight / c.pick;
+    s.pdf *= c.pick;
+    return s;
+  }
+  float pdf;
+  vec3 f = eval_closures<F>(set, s.direction, ng, front_face, settings, pdf);
+  if (!(pdf > 0.0f)) {
+    s.valid = false;
+    return s;
+  }
+  s.weight = f / pdf;
+  s.pdf = pdf;
+  return s;
+}
+
+// What the set reflects at most (the denoising albedo).
+CUDAPT_HD inline vec3 closures_albedo(const ClosureSet& set) {
+  vec3 a(0.0f);
+  for (uint32_t i = 0; i < set.count; ++i) {
+    const Closure& c = set.closures[i];
+    a += c.weight * (c.kind == ClosureKind::kBsdf ? material_albedo(c.material) : vec3(1.0f));
+  }
+  return a;
+}
+
+}  // namespace cudapt

@@ -1,0 +1,282 @@
+// Runs a shader program (program.h) at a shading point and yields its closure set: the one
+// interpreter of both backends. Programs are validated when the scene is built (Scene::add_material:
+// ops, operand counts, registers, constants, textures and tables in range), so nothing is checked here.
+#pragma once
+#include "../closures.h"
+#include "color.h"
+#include "input_nodes.h"
+#include "texture_nodes.h"
+
+namespace cudapt {
+
+namespace shader_detail {
+
+CUDAPT_HD inline Material closure_material(MaterialKind kind, uint32_t param) {
+  Material m{};
+  m.kind = kind;
+  m.base_color = vec3(1.0f);
+  m.specular_color = vec3(1.0f);
+  m.emission = vec3(0.0f);
+  m.ior = 1.5f;
+  m.flags = (param_flags(param) & kFlagMultiscatter) ? 0u : uint32_t(kMaterialSingleScatter);
+  m.roughness = m.metallic = m.transmission = 0.0f;
+  m.base_color_texture = m.roughness_texture = m.metallic_texture = m.normal_texture = kNoTexture;
+  m.normal_strength = 1.0f;
+  return m;
+}
+
+CUDAPT_HD inline vec3 clamp_color(vec3 c) { return glm::max(c, vec3(0.0f)); }
+CUDAPT_HD inline float unit(float v) { return glm::clamp(v, 0.0f, 1.0f); }
+
+}  // namespace shader_detail
+
+// begin, end: the program's word range in scene.programs.code; regs: kShaderRegisters of scratch.
+CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint32_t end, const ShaderGlobals& g,
+                                   ClosureSet& set, vec4* regs) {
+  using namespace shader_detail;
+  clear_closures(set);
+  const uint32_t* code = scene.programs.code;
+  const vec4* constants = scene.programs.constants;
+  for (uint32_t pc = begin; pc < end;) {
+    const uint32_t header = code[pc], param = code[pc + 1];
+    const uint32_t n_in = (header >> 16) & 0xffu, n_out = header >> 24;
+    const uint32_t* ins = code + pc + 2;
+    const uint32_t* outs = ins + n_in;
+    pc += 2 + n_in + n_out;
+    auto in = [&](uint32_t k) -> vec4 {
+      uint32_t o = ins[k];
+      if (o == kOperandNone) return vec4(0.0f);
+      return (o & kOperandConstant) ? constants[o & ~kOperandConstant] : regs[o];
+    };
+    auto f = [&](uint32_t k) { return in(k).x; };
+    auto v = [&](uint32_t k) { return vec3(in(k)); };
+    auto out = [&](uint32_t k, vec4 value) {
+      if (outs[k] != kOperandNone) regs[outs[k]] = value;
+    };
+    auto out3 = [&](uint32_t k, vec3 value) { out(k, vec4(value, 0.0f)); };
+    auto out1 = [&](uint32_t k, float value) { out(k, vec4(value, value, value, 0.0f)); };
+    const uint32_t mode = param_mode(param), flags = param_flags(param);
+    switch (ShaderOp(header & 0xffffu)) {
+      case ShaderOp::kMath: {
+        float r = math_node(MathMode(mode), f(0), f(1), f(2));
+        out1(0, (flags & kFlagClampResult) ? unit(r) : r);
+        break;
+      }
+      case ShaderOp::kVectorMath: {
+        vec3 vector;
+        float value;
+        vector_math_node(VectorMathMode(mode), v(0), v(1), v(2), f(3), vector, value);
+        out3(0, vector);
+        out1(1, value);
+        break;
+      }
+      case ShaderOp::kMixFloat: {
+        float t = (flags & kFlagClampFactor) ? unit(f(0)) : f(0);
+        float r = t == 1.0f ? f(2) : (1.0f - t) * f(1) + t * f(2);
+        out1(0, (flags & kFlagClampResult) ? unit(r) : r);
+        break;
+      }
+      case ShaderOp::kMixVector: {
+        vec3 t = (flags & kFlagNonUniform) ? v(0) : vec3(f(0));
+        if (flags & kFlagClampFactor) t = glm::clamp(t, vec3(0.0f), vec3(1.0f));
+        out3(0, (vec3(1.0f) - t) * v(1) + t * v(2));
+        break;
+      }
+      case ShaderOp::kMixColor: {
+        float t = (flags & kFlagClampFactor) ? unit(f(0)) : f(0);
+        vec3 r = blend_colors(BlendMode(mode), t, v(1), v(2));
+        out3(0, (flags & kFlagClampResult) ? glm::clamp(r, vec3(0.0f), vec3(1.0f)) : r);
+        break;
+      }
+      case ShaderOp::kMapRange:
+        out1(0, map_range_node(MapRangeMode(mode), flags & kFlagClampResult, f(0), f(1), f(2), f(3), f(4), f(5)));
+        break;
+      case ShaderOp::kClamp: out1(0, clamp_node(ClampMode(mode), f(0), f(1), f(2))); break;
+      case ShaderOp::kInvert: {
+        vec3 c = v(1);
+        out3(0, glm::mix(c, vec3(1.0f) - c, f(0)));
+        break;
+      }
+      case ShaderOp::kGamma: {
+        vec3 c = v(0);
+        float gamma = f(1);
+        if (gamma == 0.0f) {
+          c = vec3(1.0f);
+        } else {
+          for (int i = 0; i < 3; ++i)
+            if (c[i] > 0.0f) c[i] = glm::pow(c[i], gamma);
+        }
+        out3(0, c);
+        break;
+      }
+      case ShaderOp::kBrightContrast: {
+        float contrast = f(2);
+        out3(0, glm::max((1.0f + contrast) * v(0) + vec3(f(1) - contrast * 0.5f), vec3(0.0f)));
+        break;
+      }
+      case ShaderOp::kHueSaturation: {
+        vec3 color = v(4), hsv = rgb_to_hsv(color);
+        hsv.x = fract(hsv.x + f(0) + 0.5f);
+        hsv.y = unit(hsv.y * f(1));
+        hsv.z *= f(2);
+        float t = f(3);
+        out3(0, glm::max(t * hsv_to_rgb(hsv) + (1.0f - t) * color, vec3(0.0f)));
+        break;
+      }
+      case ShaderOp::kRgbToBw: out1(0, color_luminance(v(0))); break;
+      case ShaderOp::kSeparateColor: {
+        vec3 c = v(0);
+        if (ColorMode(mode) == ColorMode::kHsv) c = rgb_to_hsv(c);
+        if (ColorMode(mode) == ColorMode::kHsl) c = rgb_to_hsl(c);
+        out1(0, c.x);
+        out1(1, c.y);
+        out1(2, c.z);
+        break;
+      }
+      case ShaderOp::kCombineColor: {
+        vec3 c(f(0), f(1), f(2));
+        if (ColorMode(mode) == ColorMode::kHsv) c = hsv_to_rgb(c);
+        if (ColorMode(mode) == ColorMode::kHsl) c = hsl_to_rgb(c);
+        out3(0, c);
+        break;
+      }
+      case ShaderOp::kSeparateXyz: {
+        vec3 c = v(0);
+        out1(0, c.x);
+        out1(1, c.y);
+        out1(2, c.z);
+        break;
+      }
+      case ShaderOp::kCombineXyz: out3(0, vec3(f(0), f(1), f(2))); break;
+      case ShaderOp::kRamp: {
+        vec4 c = table_lookup(constants + (ins[1] & ~kOperandConstant), param_table(param), f(0),
+                              flags & kFlagInterpolate, false);
+        out(0, vec4(vec3(c), 0.0f));
+        out1(1, c.w);
+        break;
+      }
+      case ShaderOp::kCurves: {
+        // Each channel through its own curve (the combined curve is baked in); the range maps the
+        // input onto the table's [0, 1].
+        vec3 color = v(1);
+        vec4 range = in(2);
+        const vec4* table = constants + (ins[3] & ~kOperandConstant);
+        vec3 rel = (color - vec3(range.x)) / (range.y - range.x);
+        bool extrapolate = flags & kFlagExtrapolate;
+        uint32_t n = param_table(param);
+        vec3 mapped(table_lookup(table, n, rel.x, true, extrapolate).x, table_lookup(table, n, rel.y, true, extrapolate).y,
+                    table_lookup(table, n, rel.z, true, extrapolate).z);
+        out3(0, glm::mix(color, mapped, f(0)));
+        break;
+      }
+      case ShaderOp::kChecker: {
+        float fac = checker_node(v(0) * f(3));
+        out3(0, fac == 1.0f ? v(1) : v(2));
+        out1(1, fac);
+        break;
+      }
+      case ShaderOp::kGradient: {
+        float fac = gradient_node(GradientMode(mode), v(0));
+        out1(0, fac);
+        out1(1, fac);
+        break;
+      }
+      case ShaderOp::kImage: {
+        const TextureView& t = scene.textures[param_table(param)];
+        vec2 uv = vec2(v(0));
+        vec4 c = (flags & kFlagClosest) ? sample_texture_closest(t, uv) : sample_texture(t, uv);
+        out3(0, vec3(c));
+        out1(1, c.w);
+        break;
+      }
+      case ShaderOp::kTexCoord: {
+        vec3 r[7];
+        tex_coord_node(g, r);
+        for (uint32_t k = 0; k < 7; ++k) out3(k, r[k]);
+        break;
+      }
+      case ShaderOp::kGeometry: {
+        vec3 r[6];
+        geometry_node(g, r);
+        for (uint32_t k = 0; k < 6; ++k) out3(k, r[k]);
+        break;
+      }
+      case ShaderOp::kFresnel: out1(0, fresnel_node(g, f(0), normal_or_default(g, v(1)))); break;
+      case ShaderOp::kLayerWeight: {
+        float fresnel, facing;
+        layer_weight_node(g, f(0), normal_or_default(g, v(1)), fresnel, facing);
+        out1(0, fresnel);
+        out1(1, facing);
+        break;
+      }
+      case ShaderOp::kMapping: out3(0, mapping_node(MappingMode(mode), v(0), v(1), v(2), v(3))); break;
+      case ShaderOp::kNormalMap: out3(0, normal_map_node(g, NormalMapMode(mode), f(0), v(1))); break;
+      case ShaderOp::kLightPath: {
+        float r[6];
+        light_path_node(g, r);
+        for (uint32_t k = 0; k < 6; ++k) out1(k, r[k]);
+        break;
+      }
+      case ShaderOp::kEmission: {
+        float w = f(0);
+        if (w > 0.0f) set.emission += w * clamp_color(v(1)) * glm::max(f(2), 0.0f);
+        break;
+      }
+      default: {  // the closures: the weight first, then the node's inputs
+        float w = f(0);
+        if (!(w > 0.0f)) break;
+        Closure* c = add_closure(set, w);
+        if (!c) break;
+        c->weight = vec3(w);
+        c->kind = ClosureKind::kBsdf;
+        uint32_t normal_input = 0;
+        switch (ShaderOp(header & 0xffffu)) {
+          case ShaderOp::kPrincipled:
+            c->material = closure_material(MaterialKind::kPrincipled, param);
+            c->material.base_color = clamp_color(v(1));
+            c->material.metallic = unit(f(2));
+            c->material.roughness = unit(f(3));
+            c->material.ior = glm::max(f(4), 1.0001f);
+            c->material.transmission = unit(f(5));
+            normal_input = 6;
+            break;
+          case ShaderOp::kDiffuse:
+            c->material = closure_material(MaterialKind::kDiffuse, param);
+            c->material.base_color = clamp_color(v(1));
+            normal_input = 2;
+            break;
+          case ShaderOp::kGlossy:
+            c->material = closure_material(MaterialKind::kMirror, param);
+            c->material.specular_color = c->material.base_color = clamp_color(v(1));
+            c->material.roughness = unit(f(2));
+            normal_input = 3;
+            break;
+          case ShaderOp::kGlass:
+            c->material = closure_material(MaterialKind::kDielectric, param);
+            c->material.base_color = clamp_color(v(1));
+            c->material.roughness = unit(f(2));
+            c->material.ior = glm::max(f(3), 1e-4f);
+            normal_input = 4;
+            break;
+          case ShaderOp::kTransparent:
+            c->kind = ClosureKind::kTransparent;
+            c->weight *= clamp_color(v(1));
+            break;
+          case ShaderOp::kTranslucent:
+            c->kind = ClosureKind::kTranslucent;
+            c->weight *= clamp_color(v(1));
+            normal_input = 2;
+            break;
+          default: break;
+        }
+        vec3 n = normal_input ? normal_or_default(g, v(normal_input)) : g.normal;
+        // A normal turned away from the viewer (a bent or flipped map) would shade nothing: the
+        // surface's own normal stands in.
+        c->normal = glm::dot(n, g.true_normal) > 0.0f ? n : g.normal;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace cudapt

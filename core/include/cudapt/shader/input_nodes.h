@@ -1,0 +1,139 @@
+// The input and vector nodes: Texture Coordinate, Geometry, Fresnel, Layer Weight, Mapping, Normal
+// Map and Light Path, over the shading point's globals. Positions and directions are in world space
+// as Blender's are (render space plus the render origin).
+#pragma once
+#include "globals.h"
+#include "math_nodes.h"
+
+namespace cudapt {
+
+// Dielectric Fresnel reflectance for the cosine between the incoming direction and the normal
+// (unpolarised, exact; 1 under total internal reflection), as the Fresnel and Layer Weight nodes use.
+CUDAPT_HD inline float fresnel_node_reflectance(float cos_i, float eta) {
+  float c = glm::abs(cos_i);
+  float g = eta * eta - 1.0f + c * c;
+  if (g <= 0.0f) return 1.0f;
+  g = glm::sqrt(g);
+  float a = (g - c) / (g + c);
+  float b = (c * (g + c) - 1.0f) / (c * (g - c) + 1.0f);
+  return 0.5f * a * a * (1.0f + b * b);
+}
+
+CUDAPT_HD inline vec3 normal_or_default(const ShaderGlobals& g, vec3 n) {
+  return glm::dot(n, n) > 0.0f ? glm::normalize(n) : g.normal;
+}
+
+CUDAPT_HD inline float fresnel_node(const ShaderGlobals& g, float ior, vec3 n) {
+  float eta = glm::max(ior, 1e-5f);
+  return fresnel_node_reflectance(glm::dot(g.incoming, n), g.backfacing ? 1.0f / eta : eta);
+}
+
+CUDAPT_HD inline void layer_weight_node(const ShaderGlobals& g, float blend, vec3 n, float& fresnel, float& facing) {
+  float eta = glm::max(1.0f - blend, 1e-5f);
+  fresnel = fresnel_node_reflectance(glm::dot(g.incoming, n), g.backfacing ? eta : 1.0f / eta);
+  float f = glm::abs(glm::dot(g.incoming, n));
+  if (blend != 0.5f) {
+    blend = glm::clamp(blend, 0.0f, 1.0f - 1e-5f);
+    f = glm::pow(f, blend < 0.5f ? 2.0f * blend : 0.5f / (1.0f - blend));
+  }
+  facing = 1.0f - f;
+}
+
+// Blender's XYZ Euler rotation, applied to v (transposed: its inverse).
+CUDAPT_HD inline vec3 euler_rotate(vec3 euler, vec3 v, bool inverse) {
+  float cx = glm::cos(euler.x), sx = glm::sin(euler.x), cy = glm::cos(euler.y), sy = glm::sin(euler.y);
+  float cz = glm::cos(euler.z), sz = glm::sin(euler.z);
+  // Rows of Rz Ry Rx.
+  vec3 r0(cy * cz, sy * sx * cz - cx * sz, sy * cx * cz + sx * sz);
+  vec3 r1(cy * sz, sy * sx * sz + cx * cz, sy * cx * sz - sx * cz);
+  vec3 r2(-sy, cy * sx, cy * cx);
+  if (inverse) return v.x * r0 + v.y * r1 + v.z * r2;
+  return vec3(glm::dot(r0, v), glm::dot(r1, v), glm::dot(r2, v));
+}
+
+CUDAPT_HD inline vec3 mapping_node(MappingMode mode, vec3 v, vec3 location, vec3 rotation, vec3 scale) {
+  auto divide = [](vec3 a, vec3 b) { return vec3(safe_divide(a.x, b.x), safe_divide(a.y, b.y), safe_divide(a.z, b.z)); };
+  switch (mode) {
+    case MappingMode::kPoint: return euler_rotate(rotation, v * scale, false) + location;
+    case MappingMode::kTexture: return divide(euler_rotate(rotation, v - location, true), scale);
+    case MappingMode::kVector: return euler_rotate(rotation, v * scale, false);
+    case MappingMode::kNormal: return safe_normalize(euler_rotate(rotation, divide(v, scale), false));
+    default: return v;
+  }
+}
+
+// The outputs in Blender's order: Generated, Normal, UV, Object, Camera, Window, Reflection.
+CUDAPT_HD inline void tex_coord_node(const ShaderGlobals& g, vec3 out[7]) {
+  out[0] = g.generated;
+  vec3 n = g.normal;
+  if (g.instance) n = safe_normalize(g.instance->to_render.transpose_vector(n));  // object-space normal
+  out[1] = n;
+  out[2] = vec3(g.uv, 0.0f);
+  out[3] = g.object_position;
+  const CameraView& cam = *g.camera;
+  vec3 d = g.position - cam.origin;
+  vec3 camera_space(glm::dot(d, cam.right), glm::dot(d, cam.up), -glm::dot(d, cam.back));  // +z ahead, as Cycles
+  out[4] = camera_space;
+  vec2 window(0.0f);
+  if (cam.orthographic) {
+    window = vec2(camera_space.x, camera_space.y);
+  } else if (camera_space.z != 0.0f) {
+    window = vec2(camera_space.x, camera_space.y) / camera_space.z;
+  }
+  out[5] = vec3((window.x - cam.window[0]) / (cam.window[1] - cam.window[0]),
+                (window.y - cam.window[2]) / (cam.window[3] - cam.window[2]), 0.0f);
+  out[6] = 2.0f * glm::dot(g.normal, g.incoming) * g.normal - g.incoming;
+}
+
+// Position, Normal, Tangent, True Normal, Incoming, Backfacing.
+CUDAPT_HD inline void geometry_node(const ShaderGlobals& g, vec3 out[6]) {
+  out[0] = g.position + g.world_offset;
+  out[1] = g.normal;
+  vec3 t = g.dpdu - g.normal * glm::dot(g.normal, g.dpdu);
+  out[2] = safe_normalize(t);
+  out[3] = g.true_normal;
+  out[4] = g.incoming;
+  out[5] = vec3(g.backfacing ? 1.0f : 0.0f);
+}
+
+// The Normal Map node: a colour-coded normal in tangent, object or world space, blended with the
+// shading normal by strength. Tangent space needs the surface's UV tangents; without them, or for a
+// result that is not a direction, the shading normal stays.
+CUDAPT_HD inline vec3 normal_map_node(const ShaderGlobals& g, NormalMapMode mode, float strength, vec3 color) {
+  vec3 c = 2.0f * (color - vec3(0.5f));
+  vec3 n;
+  if (mode == NormalMapMode::kTangent) {
+    vec3 base = g.normal;
+    vec3 t = g.dpdu - base * glm::dot(base, g.dpdu);
+    float t_length = glm::length(t);
+    if (!(t_length > 0.0f)) return g.normal;
+    t /= t_length;
+    vec3 b = glm::cross(base, t);
+    if (glm::dot(b, g.dpdv) < 0.0f) b = -b;  // mirrored UVs
+    // A back face maps in the outward frame and is flipped after: its tangents point the other way.
+    if (g.backfacing) {
+      t = -t;
+      b = -b;
+    }
+    n = c.x * t + c.y * b + c.z * base;
+  } else {
+    n = mode == NormalMapMode::kObject && g.instance ? g.instance->to_object.transpose_vector(c) : c;
+    if (g.backfacing) n = -n;
+  }
+  n = safe_normalize(n);
+  if (strength != 1.0f) n = safe_normalize(g.normal + (n - g.normal) * glm::max(strength, 0.0f));
+  if (!(glm::dot(n, n) > 0.0f) || !is_finite(n)) return g.normal;
+  return n;
+}
+
+// Is Camera Ray, Ray Length, Ray Depth, Diffuse Depth, Glossy Depth, Transmission Depth.
+CUDAPT_HD inline void light_path_node(const ShaderGlobals& g, float out[6]) {
+  out[0] = g.ray_depth == 0 ? 1.0f : 0.0f;
+  out[1] = g.ray_length;
+  out[2] = float(g.ray_depth);
+  out[3] = float(g.diffuse_depth);
+  out[4] = float(g.glossy_depth);
+  out[5] = float(g.transmission_depth);
+}
+
+}  // namespace cudapt

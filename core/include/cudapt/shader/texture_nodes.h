@@ -1,0 +1,69 @@
+// The texture nodes: Checker, Gradient and Image, and the baked lookup tables of Color Ramp and RGB
+// Curves (the add-on evaluates Blender's own curve and ramp code into a table of evenly spaced
+// entries, so every interpolation mode Blender has is reproduced).
+#pragma once
+#include "../texture.h"
+#include "program.h"
+
+namespace cudapt {
+
+// 1 on the squares of the first colour.
+CUDAPT_HD inline float checker_node(vec3 p) {
+  p = (p + vec3(1e-6f)) * 0.999999f;  // unit coordinates fall inside a square, not on its edge
+  int x = glm::abs(int(glm::floor(glm::clamp(p.x, -2.0e9f, 2.0e9f))));
+  int y = glm::abs(int(glm::floor(glm::clamp(p.y, -2.0e9f, 2.0e9f))));
+  int z = glm::abs(int(glm::floor(glm::clamp(p.z, -2.0e9f, 2.0e9f))));
+  return ((x % 2 == y % 2) == bool(z % 2)) ? 1.0f : 0.0f;
+}
+
+CUDAPT_HD inline float gradient_node(GradientMode mode, vec3 p) {
+  float f = 0.0f;
+  switch (mode) {
+    case GradientMode::kLinear: f = p.x; break;
+    case GradientMode::kQuadratic: {
+      float r = glm::max(p.x, 0.0f);
+      f = r * r;
+      break;
+    }
+    case GradientMode::kEasing: {
+      float r = glm::clamp(p.x, 0.0f, 1.0f), t = r * r;
+      f = 3.0f * t - 2.0f * t * r;
+      break;
+    }
+    case GradientMode::kDiagonal: f = (p.x + p.y) * 0.5f; break;
+    case GradientMode::kRadial: f = glm::atan(p.y, p.x) / (2.0f * kPi) + 0.5f; break;
+    default: {
+      float r = glm::max(0.999999f - glm::length(p), 0.0f);  // exactly 0 on a unit vector
+      f = mode == GradientMode::kQuadraticSphere ? r * r : r;
+      break;
+    }
+  }
+  return glm::clamp(f, 0.0f, 1.0f);
+}
+
+// The texel nearest to uv (Blender's Closest interpolation).
+CUDAPT_HD inline vec4 sample_texture_closest(const TextureView& t, vec2 uv) {
+  float fx = glm::clamp(glm::floor(uv.x * float(t.width)), -4.0e8f, 4.0e8f);
+  float fy = glm::clamp(glm::floor((1.0f - uv.y) * float(t.height)), -4.0e8f, 4.0e8f);
+  return texel(t, wrap_texel(int(fx), int(t.width), t.wrap_x), wrap_texel(int(fy), int(t.height), t.wrap_y));
+}
+
+// A baked table of n entries over [0, 1]: linear between entries or constant steps; beyond [0, 1] it
+// extends the end slopes (extrapolate) or holds the end values.
+CUDAPT_HD inline vec4 table_lookup(const vec4* table, uint32_t n, float f, bool interpolate, bool extrapolate) {
+  if (extrapolate && n > 1 && (f < 0.0f || f > 1.0f)) {
+    vec4 end = f < 0.0f ? table[0] : table[n - 1];
+    vec4 slope = f < 0.0f ? table[0] - table[1] : table[n - 1] - table[n - 2];
+    float beyond = f < 0.0f ? -f : f - 1.0f;
+    return end + slope * beyond * float(n - 1);
+  }
+  f = glm::clamp(f, 0.0f, 1.0f) * float(n - 1);
+  if (!(f == f)) f = 0.0f;  // NaN
+  uint32_t i = glm::min(uint32_t(f), n - 1);
+  float t = f - float(i);
+  vec4 result = table[i];
+  if (interpolate && t > 0.0f && i + 1 < n) result = (1.0f - t) * result + t * table[i + 1];
+  return result;
+}
+
+}  // namespace cudapt

@@ -1,0 +1,453 @@
+"""Shader nodes against Cycles, one node (and its modes) at a time: a plane seen straight from above
+whose Emission colour is the node's output, so each pixel is the node's value exactly (no lighting, no
+noise), driven across the plane by Generated coordinates so that every input sweeps a range. Then
+lit scenes that mix shaders, as the issue's third-party scenes do."""
+import math
+
+import bpy
+import numpy as np
+import pytest
+
+import blender_scenes
+from tests.blender.conftest import render_to_array
+from tests.blender.test_cycles_brightness import cycles_settings
+
+SIZE = 24
+
+
+def _by_id(sockets, identifier):
+    """A socket by identifier (the Mix node has several sockets of each name)."""
+    return next(s for s in sockets if s.identifier == identifier)
+
+
+def _emission_plane():
+    """A 2x2 plane seen orthographically from above, its material an Emission shader; returns
+    (scene, material node tree, emission node)."""
+    scene = blender_scenes.world_lit()
+    for name in ("Ball", "Floor"):
+        bpy.data.objects.remove(bpy.data.objects[name])
+    scene.world.node_tree.nodes["Background"].inputs["Color"].default_value = (0, 0, 0, 1)
+    bpy.ops.mesh.primitive_plane_add(size=2.0, location=(0.0, 0.0, 0.0))
+    plane = bpy.context.active_object
+    mat = bpy.data.materials.new("nodes")
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    for n in list(nodes):
+        if n.type != "OUTPUT_MATERIAL":
+            nodes.remove(n)
+    emission = nodes.new("ShaderNodeEmission")
+    mat.node_tree.links.new(emission.outputs[0], nodes["Material Output"].inputs["Surface"])
+    plane.data.materials.append(mat)
+    cam = scene.camera
+    cam.location, cam.rotation_euler = (0.0, 0.0, 5.0), (0.0, 0.0, 0.0)
+    # The view stays inside the plane: Cycles' wider pixel filter would blend in the edge.
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 1.8
+    scene.render.resolution_x = scene.render.resolution_y = SIZE
+    return scene, mat.node_tree, emission
+
+
+def _render_pair(tmp_path, scene):
+    """Cycles' and cudapt's pictures, each pixel sampled at its centre (Cycles' filter made a point, cudapt's
+    anti-aliasing off): an emission-only picture is then the nodes' values at the same points."""
+    cycles_settings(scene, 1)
+    scene.cycles.filter_width = 0.01
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
+    scene.cudapt.samples, scene.cudapt.device, scene.cudapt.anti_aliasing = 1, "CPU", False
+    ours = render_to_array(tmp_path, scene, name="cudapt")[..., :3]
+    return ours, reference
+
+
+def _compare(tmp_path, scene, atol=0.01, min_spread=0.05):
+    ours, reference = _render_pair(tmp_path, scene)
+    assert np.ptp(reference) > min_spread  # the node really varies across the plane
+    blocks = lambda a: a.reshape(SIZE // 4, 4, SIZE // 4, 4, 3).mean(axis=(1, 3))
+    difference = np.abs(blocks(ours) - blocks(reference))
+    print(f"largest 4x4 block difference {difference.max():.4f}")
+    np.testing.assert_allclose(blocks(ours), blocks(reference), atol=atol)
+
+
+def _sweep(tree, lo=-2.0, hi=2.0):
+    """Generated x and y mapped onto [lo, hi]: (x socket, y socket)."""
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    separate = tree.nodes.new("ShaderNodeSeparateXYZ")
+    tree.links.new(coords.outputs["Generated"], separate.inputs[0])
+    out = []
+    for axis in ("X", "Y"):
+        m = tree.nodes.new("ShaderNodeMapRange")
+        m.clamp = False
+        m.inputs["To Min"].default_value, m.inputs["To Max"].default_value = lo, hi
+        tree.links.new(separate.outputs[axis], m.inputs["Value"])
+        out.append(m.outputs["Result"])
+    return out
+
+
+def _show_float(tree, emission, socket, scale=0.25, offset=0.5):
+    """Emits offset + scale * value, grey, so that signed values stay visible."""
+    m = tree.nodes.new("ShaderNodeMath")
+    m.operation = "MULTIPLY_ADD"
+    tree.links.new(socket, m.inputs[0])
+    m.inputs[1].default_value, m.inputs[2].default_value = scale, offset
+    tree.links.new(m.outputs[0], emission.inputs["Color"])
+
+
+MATH_OPERATIONS = ["ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "POWER", "LOGARITHM", "SQRT",
+                   "INVERSE_SQRT", "ABSOLUTE", "EXPONENT", "MINIMUM", "MAXIMUM", "LESS_THAN", "GREATER_THAN", "SIGN",
+                   "COMPARE", "SMOOTH_MIN", "SMOOTH_MAX", "ROUND", "FLOOR", "CEIL", "TRUNC", "FRACT", "MODULO",
+                   "FLOORED_MODULO", "WRAP", "SNAP", "PINGPONG", "SINE", "COSINE", "TANGENT", "ARCSINE", "ARCCOSINE",
+                   "ARCTANGENT", "ARCTAN2", "SINH", "COSH", "TANH", "RADIANS", "DEGREES"]
+
+
+def test_math_node_every_operation_matches_cycles(tmp_path):
+    """Every Math operation in one image: a row of planes, one per operation, each showing a(x) op b(y)."""
+    scene, tree, emission = _emission_plane()
+    plane = bpy.context.active_object
+    columns = 7
+    rows = math.ceil(len(MATH_OPERATIONS) / columns)
+    plane.scale = (1.0 / columns, 1.0 / rows, 1.0)
+    materials = []
+    for k, operation in enumerate(MATH_OPERATIONS):
+        copy = plane.copy()
+        copy.data = plane.data.copy()
+        scene.collection.objects.link(copy)
+        copy.location = (-1 + (2 * (k % columns) + 1) / columns, 1 - (2 * (k // columns) + 1) / rows, 0.0)
+        mat = plane.active_material.copy()
+        copy.data.materials[0] = mat
+        t = mat.node_tree
+        x, y = _sweep(t)
+        node = t.nodes.new("ShaderNodeMath")
+        node.operation = operation
+        t.links.new(x, node.inputs[0])
+        t.links.new(y, node.inputs[1])
+        node.inputs[2].default_value = 0.7
+        _show_float(t, t.nodes["Emission"], node.outputs[0], scale=0.1)
+        materials.append(mat)
+    bpy.data.objects.remove(plane)
+    scene.render.resolution_x, scene.render.resolution_y = columns * 8, rows * 8
+    ours, reference = _render_pair(tmp_path, scene)
+    for k, operation in enumerate(MATH_OPERATIONS):
+        r, c = divmod(k, columns)
+        cell = lambda a: a[r * 8 + 1:r * 8 + 7, c * 8 + 1:c * 8 + 7]  # inside the cell, away from its edges
+        # cudapt emits no negative light (Cycles does): compare where Cycles' value is not below 0.
+        shown = cell(reference) >= 0.0
+        np.testing.assert_allclose(cell(ours)[shown], cell(reference)[shown], atol=0.02, err_msg=operation)
+
+
+@pytest.mark.parametrize("blend", ["MIX", "DARKEN", "MULTIPLY", "BURN", "LIGHTEN", "SCREEN", "DODGE", "ADD",
+                                   "OVERLAY", "SOFT_LIGHT", "LINEAR_LIGHT", "DIFFERENCE", "EXCLUSION", "SUBTRACT",
+                                   "DIVIDE", "HUE", "SATURATION", "COLOR", "VALUE"])
+def test_mix_color_blend_modes_match_cycles(tmp_path, blend):
+    scene, tree, emission = _emission_plane()
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    gradient = tree.nodes.new("ShaderNodeTexGradient")
+    tree.links.new(coords.outputs["Generated"], gradient.inputs[0])
+    mix = tree.nodes.new("ShaderNodeMix")
+    mix.data_type, mix.blend_type, mix.clamp_result = "RGBA", blend, blend in ("ADD", "LINEAR_LIGHT", "SUBTRACT")
+    tree.links.new(coords.outputs["Generated"], _by_id(mix.inputs, "A_Color"))
+    _by_id(mix.inputs, "B_Color").default_value = (0.9, 0.3, 0.1, 1.0)
+    tree.links.new(gradient.outputs["Fac"], _by_id(mix.inputs, "Factor_Float"))
+    tree.links.new(_by_id(mix.outputs, "Result_Color"), emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.01)
+
+
+@pytest.mark.parametrize("node_type, settings", [
+    ("ShaderNodeInvert", {}), ("ShaderNodeGamma", {"Gamma": 2.2}), ("ShaderNodeBrightContrast", {"Bright": 0.1,
+                                                                                                 "Contrast": 0.4}),
+    ("ShaderNodeHueSaturation", {"Hue": 0.3, "Saturation": 1.5, "Value": 0.8}), ("ShaderNodeRGBToBW", {}),
+], ids=["invert", "gamma", "bright_contrast", "hue_saturation", "rgb_to_bw"])
+def test_colour_nodes_match_cycles(tmp_path, node_type, settings):
+    scene, tree, emission = _emission_plane()
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    node = tree.nodes.new(node_type)
+    for name, value in settings.items():
+        node.inputs[name].default_value = value
+    tree.links.new(coords.outputs["Generated"], node.inputs["Color"])
+    tree.links.new(node.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("mode", ["RGB", "HSV", "HSL"])
+def test_separate_and_combine_colour_match_cycles(tmp_path, mode):
+    """Separate in one mode, swap the channels, combine in RGB (both directions of the conversion)."""
+    scene, tree, emission = _emission_plane()
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    separate, combine, back = (tree.nodes.new(t) for t in ("ShaderNodeSeparateColor", "ShaderNodeCombineColor",
+                                                           "ShaderNodeCombineColor"))
+    separate.mode, combine.mode, back.mode = mode, "RGB", mode
+    tree.links.new(coords.outputs["Generated"], separate.inputs[0])
+    tree.links.new(separate.outputs[0], combine.inputs[1])
+    tree.links.new(separate.outputs[1], combine.inputs[2])
+    tree.links.new(separate.outputs[2], combine.inputs[0])
+    mix = tree.nodes.new("ShaderNodeMix")
+    mix.data_type = "RGBA"
+    _by_id(mix.inputs, "Factor_Float").default_value = 0.5
+    tree.links.new(combine.outputs[0], _by_id(mix.inputs, "A_Color"))
+    tree.links.new(coords.outputs["Generated"], back.inputs[0])  # Generated read as (h, s, v) or (h, s, l)
+    tree.links.new(back.outputs[0], _by_id(mix.inputs, "B_Color"))
+    tree.links.new(_by_id(mix.outputs, "Result_Color"), emission.inputs["Color"])
+    _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("interpolation", ["LINEAR", "CONSTANT", "EASE", "B_SPLINE", "CARDINAL"])
+def test_color_ramp_matches_cycles(tmp_path, interpolation):
+    scene, tree, emission = _emission_plane()
+    x, _ = _sweep(tree, -0.2, 1.2)
+    ramp = tree.nodes.new("ShaderNodeValToRGB")
+    ramp.color_ramp.interpolation = interpolation
+    ramp.color_ramp.elements[0].color = (0.1, 0.6, 0.2, 1.0)
+    ramp.color_ramp.elements[1].color = (0.9, 0.2, 0.7, 1.0)
+    middle = ramp.color_ramp.elements.new(0.4)
+    middle.color = (0.2, 0.2, 0.9, 1.0)
+    tree.links.new(x, ramp.inputs["Fac"])
+    tree.links.new(ramp.outputs["Color"], emission.inputs["Color"])
+    _compare(tmp_path, scene)
+
+
+def test_rgb_curves_match_cycles(tmp_path):
+    scene, tree, emission = _emission_plane()
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    curves = tree.nodes.new("ShaderNodeRGBCurve")
+    curves.mapping.curves[0].points.new(0.3, 0.7)
+    curves.mapping.curves[3].points.new(0.6, 0.3)
+    curves.mapping.update()
+    tree.links.new(coords.outputs["Generated"], curves.inputs["Color"])
+    tree.links.new(curves.outputs["Color"], emission.inputs["Color"])
+    _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("operation", ["ADD", "CROSS_PRODUCT", "PROJECT", "REFLECT", "REFRACT", "FACEFORWARD",
+                                       "DOT_PRODUCT", "DISTANCE", "LENGTH", "SCALE", "NORMALIZE", "WRAP", "SNAP",
+                                       "MODULO", "FRACTION", "POWER", "SINE", "MINIMUM"])
+def test_vector_math_matches_cycles(tmp_path, operation):
+    scene, tree, emission = _emission_plane()
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    node = tree.nodes.new("ShaderNodeVectorMath")
+    node.operation = operation
+    tree.links.new(coords.outputs["Generated"], node.inputs[0])
+    node.inputs[1].default_value = (0.3, -0.8, 0.35)  # Generated z is 0.5 on the plane: away from steps
+    node.inputs[2].default_value = (0.9, 0.2, -0.4)
+    node.inputs[3].default_value = 0.7
+    out = node.outputs["Value"] if operation in ("DOT_PRODUCT", "DISTANCE", "LENGTH") else node.outputs["Vector"]
+    shift = tree.nodes.new("ShaderNodeVectorMath")
+    shift.operation = "MULTIPLY_ADD"  # signed results stay visible
+    tree.links.new(out, shift.inputs[0])
+    shift.inputs[1].default_value, shift.inputs[2].default_value = (0.3, 0.3, 0.3), (0.5, 0.5, 0.5)
+    tree.links.new(shift.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.015)
+
+
+@pytest.mark.parametrize("interpolation", ["LINEAR", "STEPPED", "SMOOTHSTEP", "SMOOTHERSTEP"])
+def test_map_range_and_clamp_match_cycles(tmp_path, interpolation):
+    scene, tree, emission = _emission_plane()
+    x, y = _sweep(tree, -0.5, 1.5)
+    node = tree.nodes.new("ShaderNodeMapRange")
+    node.interpolation_type, node.clamp = interpolation, True
+    node.inputs["From Min"].default_value, node.inputs["From Max"].default_value = 0.8, 0.1  # reversed
+    node.inputs["To Min"].default_value, node.inputs["To Max"].default_value = 0.2, 0.9
+    _by_id(node.inputs, "Steps").default_value = 3.0
+    tree.links.new(x, node.inputs["Value"])
+    clamp = tree.nodes.new("ShaderNodeClamp")
+    clamp.clamp_type = "RANGE"
+    clamp.inputs["Min"].default_value, clamp.inputs["Max"].default_value = 0.7, 0.3
+    tree.links.new(y, clamp.inputs["Value"])
+    combine = tree.nodes.new("ShaderNodeCombineXYZ")
+    tree.links.new(node.outputs["Result"], combine.inputs["X"])
+    tree.links.new(clamp.outputs["Result"], combine.inputs["Y"])
+    tree.links.new(combine.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("texture", ["checker", "gradient"])
+def test_procedural_textures_match_cycles(tmp_path, texture):
+    scene, tree, emission = _emission_plane()
+    if texture == "checker":
+        node = tree.nodes.new("ShaderNodeTexChecker")
+        node.inputs["Scale"].default_value = 3.0
+        node.inputs["Color1"].default_value = (0.9, 0.5, 0.1, 1)
+    else:
+        node = tree.nodes.new("ShaderNodeTexGradient")
+        mapping = tree.nodes.new("ShaderNodeMapping")
+        mapping.inputs["Location"].default_value = (-0.5, -0.5, 0.0)
+        coords = tree.nodes.new("ShaderNodeTexCoord")
+        tree.links.new(coords.outputs["Generated"], mapping.inputs[0])
+        tree.links.new(mapping.outputs[0], node.inputs[0])
+    tree.links.new(node.outputs["Color"], emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.03)  # the checker's edges are anti-aliased differently
+
+
+@pytest.mark.parametrize("gradient_type", ["LINEAR", "QUADRATIC", "EASING", "DIAGONAL", "SPHERICAL",
+                                           "QUADRATIC_SPHERE", "RADIAL"])
+def test_gradient_types_match_cycles(tmp_path, gradient_type):
+    scene, tree, emission = _emission_plane()
+    coords, mapping, node = (tree.nodes.new(t) for t in ("ShaderNodeTexCoord", "ShaderNodeMapping",
+                                                          "ShaderNodeTexGradient"))
+    node.gradient_type = gradient_type
+    mapping.inputs["Location"].default_value = (-0.4, -0.6, 0.0)
+    mapping.inputs["Scale"].default_value = (1.5, 1.5, 1.0)
+    tree.links.new(coords.outputs["Generated"], mapping.inputs[0])
+    tree.links.new(mapping.outputs[0], node.inputs[0])
+    tree.links.new(node.outputs["Fac"], emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.015)
+
+
+@pytest.mark.parametrize("output", ["Generated", "Normal", "UV", "Object", "Camera", "Window", "Reflection"])
+def test_texture_coordinate_outputs_match_cycles(tmp_path, output):
+    scene, tree, emission = _emission_plane()
+    plane = bpy.data.objects["Plane"]
+    plane.location, plane.rotation_euler, plane.scale = (0.1, -0.2, 0.3), (0.2, -0.1, 0.4), (1.2, 1.0, 1.0)
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    shift = tree.nodes.new("ShaderNodeVectorMath")
+    shift.operation = "MULTIPLY_ADD"
+    tree.links.new(coords.outputs[output], shift.inputs[0])
+    shift.inputs[1].default_value, shift.inputs[2].default_value = (0.25, 0.25, 0.25), (0.5, 0.5, 0.5)
+    tree.links.new(shift.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.015, min_spread=0.0)
+
+
+@pytest.mark.parametrize("node_type", ["ShaderNodeFresnel", "ShaderNodeLayerWeight"])
+def test_facing_nodes_match_cycles_on_a_sphere(tmp_path, node_type):
+    scene, tree, emission = _emission_plane()
+    bpy.data.objects.remove(bpy.data.objects["Plane"])
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=1.0, segments=64, ring_count=32)
+    sphere = bpy.context.active_object
+    bpy.ops.object.shade_smooth()
+    sphere.data.materials.append(bpy.data.materials["nodes"])
+    node = tree.nodes.new(node_type)
+    if node_type == "ShaderNodeFresnel":
+        node.inputs["IOR"].default_value = 1.8
+        colour = node.outputs["Fac"]
+    else:
+        node.inputs["Blend"].default_value = 0.3
+        combine = tree.nodes.new("ShaderNodeCombineXYZ")
+        tree.links.new(node.outputs["Fresnel"], combine.inputs["X"])
+        tree.links.new(node.outputs["Facing"], combine.inputs["Y"])
+        colour = combine.outputs[0]
+    tree.links.new(colour, emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.02)
+
+
+def test_groups_reroutes_and_muted_nodes_follow_blender(tmp_path):
+    """A node group (with a nested Reroute) and a muted Math node: flattened and passed through."""
+    scene, tree, emission = _emission_plane()
+    group = bpy.data.node_groups.new("tint", "ShaderNodeTree")
+    group.interface.new_socket("Color", in_out="INPUT", socket_type="NodeSocketColor")
+    group.interface.new_socket("Color", in_out="OUTPUT", socket_type="NodeSocketColor")
+    gin, gout = group.nodes.new("NodeGroupInput"), group.nodes.new("NodeGroupOutput")
+    mix = group.nodes.new("ShaderNodeMix")
+    mix.data_type, mix.blend_type = "RGBA", "MULTIPLY"
+    _by_id(mix.inputs, "Factor_Float").default_value = 1.0
+    _by_id(mix.inputs, "B_Color").default_value = (1.0, 0.5, 0.25, 1.0)
+    reroute = group.nodes.new("NodeReroute")
+    group.links.new(gin.outputs[0], reroute.inputs[0])
+    group.links.new(reroute.outputs[0], _by_id(mix.inputs, "A_Color"))
+    group.links.new(_by_id(mix.outputs, "Result_Color"), gout.inputs[0])
+    node = tree.nodes.new("ShaderNodeGroup")
+    node.node_tree = group
+    coords = tree.nodes.new("ShaderNodeTexCoord")
+    muted = tree.nodes.new("ShaderNodeVectorMath")
+    muted.operation, muted.mute = "NORMALIZE", True
+    tree.links.new(coords.outputs["Generated"], muted.inputs[0])
+    tree.links.new(muted.outputs[0], node.inputs[0])
+    tree.links.new(node.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene)
+
+
+# --- lit scenes: shaders mixed and added, as real materials do --------------------------------------
+
+def _lit_checker_floor(scene):
+    """A checker floor (Principled base colour from a Checker Texture) under a point, a spot and an area
+    lamp: the first scene of the issue."""
+    floor = bpy.data.objects["Floor"]
+    mat = bpy.data.materials.new("checker floor")
+    mat.use_nodes = True
+    tree = mat.node_tree
+    checker = tree.nodes.new("ShaderNodeTexChecker")
+    checker.inputs["Scale"].default_value = 6.0
+    checker.inputs["Color1"].default_value = (0.8, 0.75, 0.7, 1)
+    checker.inputs["Color2"].default_value = (0.05, 0.05, 0.06, 1)
+    tree.links.new(checker.outputs["Color"], tree.nodes["Principled BSDF"].inputs["Base Color"])
+    floor.data.materials.clear()
+    floor.data.materials.append(mat)
+    for kind, location, energy in (("POINT", (1.5, -1.0, 3.0), 300.0), ("SPOT", (-1.5, -1.5, 3.0), 500.0),
+                                   ("AREA", (0.0, 1.5, 2.5), 200.0)):
+        lamp = bpy.data.objects.new(kind, bpy.data.lights.new(kind, kind))
+        lamp.data.energy, lamp.location = energy, location
+        scene.collection.objects.link(lamp)
+    return scene
+
+
+def _mix_and_add(scene):
+    """The ball: a Mix Shader of Diffuse and rough Glossy by a Layer Weight, plus an Emission through an
+    Add Shader; both halves matter (the old export kept the heavier one)."""
+    ball = bpy.data.objects["Ball"]
+    mat = bpy.data.materials.new("layered")
+    mat.use_nodes = True
+    tree = mat.node_tree
+    for n in list(tree.nodes):
+        if n.type != "OUTPUT_MATERIAL":
+            tree.nodes.remove(n)
+    diffuse, glossy, mix, weight, emission, add = (tree.nodes.new(t) for t in (
+        "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy", "ShaderNodeMixShader", "ShaderNodeLayerWeight",
+        "ShaderNodeEmission", "ShaderNodeAddShader"))
+    diffuse.inputs["Color"].default_value = (0.1, 0.3, 0.8, 1)
+    glossy.inputs["Roughness"].default_value = 0.3
+    weight.inputs["Blend"].default_value = 0.4
+    emission.inputs["Color"].default_value, emission.inputs["Strength"].default_value = (1.0, 0.4, 0.1, 1), 0.5
+    tree.links.new(weight.outputs["Fresnel"], mix.inputs["Fac"])
+    tree.links.new(diffuse.outputs[0], mix.inputs[1])
+    tree.links.new(glossy.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], add.inputs[0])
+    tree.links.new(emission.outputs[0], add.inputs[1])
+    tree.links.new(add.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    ball.data.materials.clear()
+    ball.data.materials.append(mat)
+    return scene
+
+
+def _two_outputs(scene):
+    """The floor's material has an EEVEE output (active, Principled) and a Cycles one (Diffuse)."""
+    floor = bpy.data.objects["Floor"]
+    mat = floor.active_material
+    tree = mat.node_tree
+    eevee = tree.nodes["Material Output"]
+    eevee.target = "EEVEE"
+    cycles_output = tree.nodes.new("ShaderNodeOutputMaterial")
+    cycles_output.target = "CYCLES"
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    diffuse.inputs["Color"].default_value = (0.8, 0.2, 0.2, 1)
+    tree.links.new(diffuse.outputs[0], cycles_output.inputs["Surface"])
+    eevee.is_active_output = True
+    return scene
+
+
+def _alpha_cards(scene):
+    """The ball's Principled Alpha from a checker: half of it lets the world through."""
+    ball = bpy.data.objects["Ball"]
+    mat = bpy.data.materials.new("cutout")
+    mat.use_nodes = True
+    tree = mat.node_tree
+    checker = tree.nodes.new("ShaderNodeTexChecker")
+    checker.inputs["Scale"].default_value = 4.0
+    checker.inputs["Color1"].default_value, checker.inputs["Color2"].default_value = (1, 1, 1, 1), (0, 0, 0, 1)
+    tree.links.new(checker.outputs["Fac"], tree.nodes["Principled BSDF"].inputs["Alpha"])
+    ball.data.materials.clear()
+    ball.data.materials.append(mat)
+    return scene
+
+
+@pytest.mark.parametrize("build", [_lit_checker_floor, _mix_and_add, _two_outputs, _alpha_cards],
+                         ids=["checker_floor_three_lamps", "mix_and_add_shaders", "cycles_output_of_two",
+                              "principled_alpha"])
+def test_lit_node_scenes_match_cycles(tmp_path, build):
+    """Mean within 2% of Cycles' and 90% of the 8x8 blocks within 10%, as the issue asks."""
+    scene = build(blender_scenes.world_lit())
+    scene.render.resolution_x, scene.render.resolution_y = 48, 32
+    cycles_settings(scene, 128)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
+    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")[..., :3]
+    ratio = ours.mean() / reference.mean()
+    blocks = lambda a: a.reshape(4, 8, 6, 8, 3).mean(axis=(1, 3, 4))
+    close = np.abs(blocks(ours) / np.maximum(blocks(reference), 1e-4) - 1) < 0.1
+    print(f"cudapt / Cycles mean {ratio:.4f}; blocks within 10%: {close.mean():.2f}")
+    assert abs(ratio - 1) < 0.02
+    assert close.mean() >= 0.9
