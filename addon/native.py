@@ -9,16 +9,22 @@ import numpy as np
 from . import _core
 from .scene import Camera, Light, Material, SceneDescription, World
 from .settings import make_settings
-from .shader_program import encode
+from .shader_program import attribute_names, encode
 
 
-def material_args(m: Material) -> dict:
-    """The keyword arguments of Scene.add_material / set_material for m."""
+def material_args(m: Material, attribute_ids: dict | None = None) -> dict:
+    """The keyword arguments of Scene.add_material / set_material for m (attribute_ids: the scene's, from
+    attribute_ids())."""
     return dict(name=m.name, kind=m.kind, base_color=m.base_color, specular_color=m.specular_color,
                 emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
                 transmission=m.transmission, one_sided_emission=m.one_sided, multiscatter=m.multiscatter,
                 textures=dict(m.textures), normal_strength=m.normal_strength,
-                program=None if m.program is None else encode(m.program))
+                program=None if m.program is None else encode(m.program, attribute_ids))
+
+
+def attribute_ids(desc: SceneDescription) -> dict:
+    """The ids of the mesh attributes the scene's programs read, by name."""
+    return {name: k for k, name in enumerate(attribute_names(m.program for m in desc.materials))}
 
 
 def set_camera(scene: _core.Scene, cam: Camera) -> None:
@@ -45,11 +51,15 @@ def build(desc: SceneDescription) -> _core.Scene:
         if image.ndim == 3 and image.shape[2] == 3:
             image = np.concatenate([image, np.ones(image.shape[:2] + (1,), np.float32)], axis=-1)
         scene.add_texture(t.name, np.ascontiguousarray(image), t.wrap)
+    ids = attribute_ids(desc)
     for m in desc.materials:
-        scene.add_material(**material_args(m))
+        scene.add_material(**material_args(m, ids))
     for mesh in desc.meshes:
-        scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids, mesh.uvs,
-                       None if mesh.texspace is None else np.asarray(mesh.texspace, np.float32))
+        index = scene.add_mesh(mesh.name, mesh.positions, mesh.indices, mesh.normals, mesh.material_ids, mesh.uvs,
+                               None if mesh.texspace is None else np.asarray(mesh.texspace, np.float32))
+        for name, corners in mesh.attributes.items():
+            if name in ids:
+                scene.add_mesh_attribute(index, ids[name], np.ascontiguousarray(corners, np.float32))
     for inst in desc.instances:
         visibility = dict(visible_camera=inst.visible_camera, visible_shadow=inst.visible_shadow,
                           visible_indirect=inst.visible_indirect)

@@ -22,6 +22,8 @@ class Mesh:
     # Blender's texture space (Generated coordinates) as float32 (2, 3): lowest corner, extent; None: the
     # bounding box (Blender's automatic texture space).
     texspace: np.ndarray | None = None
+    # Per-corner attributes shader programs read by name (UV maps, colour attributes, ...): float32 (T, 3, 4).
+    attributes: dict = field(default_factory=dict)
 
 
 @dataclass

@@ -13,7 +13,8 @@ from .shader_program import Instruction, ShaderProgram, Table, encode, tables
 
 CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"}
 # Instructions whose result depends on the shading point: never folded.
-VARYING = {"image", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path"} | CLOSURES
+VARYING = {"image", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
+           "attribute"} | CLOSURES
 
 
 class ProgramTooLarge(Exception):
@@ -51,7 +52,7 @@ class ProgramBuilder:
         self._next = 0
 
     def emit(self, op: str, inputs: list, kinds: list[str], mode: str = "", flags: tuple = (),
-             texture: int = -1) -> list[Value]:
+             texture: int = -1, attribute: str = "") -> list[Value]:
         """Appends op over inputs (Values, None for a default, or Tables); returns its outputs as
         Values of the given kinds, folded to constants when every input is one and op is pure."""
         foldable = op not in VARYING and all(not isinstance(v, Value) or v.constant for v in inputs)
@@ -62,7 +63,7 @@ class ProgramBuilder:
             outs.append(Value(kind, reg=self._next))
             self._next += 1
         self.instructions.append(Instruction(op, [_operand(v) for v in inputs], [("vreg", o.reg) for o in outs],
-                                             mode, tuple(flags), texture))
+                                             mode, tuple(flags), texture, attribute))
         return outs
 
     def closure(self, op: str, weight: Value, inputs: list, flags: tuple = ()) -> None:
@@ -110,7 +111,8 @@ class ProgramBuilder:
                     raise ProgramTooLarge(f"needs more than {limit} registers")
                 assigned[o] = free.pop()
                 outputs.append(assigned[o])
-            program.instructions.append(Instruction(ins.op, inputs, outputs, ins.mode, ins.flags, ins.texture))
+            program.instructions.append(Instruction(ins.op, inputs, outputs, ins.mode, ins.flags, ins.texture,
+                                                    ins.attribute))
         return program
 
 

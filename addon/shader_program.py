@@ -27,6 +27,7 @@ class Instruction:
     mode: str = ""          # Blender's name of the op's mode (math operation, blend type, ...)
     flags: tuple = ()       # names from shader_tables()["flags"]
     texture: int = -1       # image: index into SceneDescription.textures
+    attribute: str = ""     # attribute: the mesh attribute's name ("" for Blender's default colour attribute)
 
 
 @dataclass
@@ -52,9 +53,15 @@ def _constant4(value) -> tuple:
     return (v + (0.0, 0.0, 0.0, 0.0))[:4]
 
 
-def encode(program: ShaderProgram) -> tuple[np.ndarray, np.ndarray]:
-    """(code uint32, constants float32 (K, 4)) for _core.Scene.add_material's `program`. Raises
-    ValueError naming the instruction for an unknown op, mode or flag, or a wrong operand count."""
+def attribute_names(programs) -> list[str]:
+    """The mesh attributes some program reads, sorted: a name's position is its id in the core."""
+    return sorted({ins.attribute for p in programs if p is not None for ins in p.instructions if ins.op == "attribute"})
+
+
+def encode(program: ShaderProgram, attribute_ids: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(code uint32, constants float32 (K, 4)) for _core.Scene.add_material's `program`; attribute_ids maps
+    attribute names to ids (attribute_names' order). Raises ValueError naming the instruction for an
+    unknown op, mode or flag, or a wrong operand count."""
     t = tables()
     ops, flag_bits = t["ops"], t["flags"]
     constant_bit, none = t["constant"], t["none"]
@@ -89,6 +96,11 @@ def encode(program: ShaderProgram) -> tuple[np.ndarray, np.ndarray]:
                 raise ValueError(f"{where}: unknown flag {name!r}")
             flags |= flag_bits[name]
         table = max(ins.texture, 0)
+        if ins.op == "attribute":
+            ids = attribute_ids or {}
+            if ins.attribute not in ids:
+                raise ValueError(f"{where}: attribute {ins.attribute!r} has no id")
+            table = ids[ins.attribute]
         words = []
         for value in ins.inputs:
             if value is None:
@@ -121,6 +133,8 @@ def to_json(program: ShaderProgram) -> list:
             d["flags"] = list(ins.flags)
         if ins.texture >= 0:
             d["texture"] = ins.texture
+        if ins.op == "attribute":
+            d["attribute"] = ins.attribute
         out.append(d)
     return out
 
@@ -153,11 +167,11 @@ def from_json(data, where: str) -> ShaderProgram:
         texture = d.get("texture", -1)
         if not isinstance(texture, int) or isinstance(texture, bool):
             raise ValueError(f"{at}: 'texture' must be an integer")
-        mode = d.get("mode", "")
-        if not isinstance(mode, str):
-            raise ValueError(f"{at}: 'mode' must be a string")
+        mode, attribute = d.get("mode", ""), d.get("attribute", "")
+        if not isinstance(mode, str) or not isinstance(attribute, str):
+            raise ValueError(f"{at}: 'mode' and 'attribute' must be strings")
         program.instructions.append(Instruction(d["op"], [_input_from_json(v, at) for v in inputs], list(outputs),
-                                                mode, tuple(flags), texture))
+                                                mode, tuple(flags), texture, attribute))
     return program
 
 

@@ -49,7 +49,7 @@ class ViewportSession:
         for i, m in enumerate(transforms or []):
             self.scene.set_instance_transform(i, np.asarray(m, np.float64))
         for i, m in enumerate(materials or []):
-            self.scene.set_material(i, **native.material_args(m))
+            self.scene.set_material(i, **native.material_args(m, native.attribute_ids(self.desc)))
         if world is not None:
             native.set_world(self.scene, world)
         if lights is not None:

@@ -89,7 +89,8 @@ def main():
                   f"{np.round(image[..., :3].mean(axis=(0, 1)) / mi_img.mean(axis=(0, 1)), 4).tolist()})")
         return
     for name, res, spp in (("mitsuba_cornell.json", 1024, 256), ("cornell.json", 1024, 64), ("mesh.json", 1024, 64),
-                           ("glass.json", 1024, 64), ("environment.json", 1024, 64), ("materials.json", 1024, 64)):
+                           ("glass.json", 1024, 64), ("environment.json", 1024, 64), ("materials.json", 1024, 64),
+                           ("nodes.json", 1024, 64)):
         if args.only and name != args.only:
             continue
         for label, switches in SWITCHES.items():

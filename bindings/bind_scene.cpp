@@ -96,6 +96,14 @@ void bind_scene(py::module_& m) {
            py::arg("visible_camera") = true, py::arg("visible_shadow") = true, py::arg("visible_indirect") = true,
            "Places a shape. visible_*: whether camera rays, shadow rays and the rays a surface scatters "
            "(Blender's diffuse, glossy and transmission rays) see it; hidden ones pass through it.")
+      .def("add_mesh_attribute", [](Scene& s, uint32_t mesh, uint32_t id, py::handle corners) {
+             if (mesh >= s.meshes().size()) throw SceneError("mesh index " + std::to_string(mesh) + " out of range");
+             py::ssize_t t = py::ssize_t(s.meshes()[mesh].triangle_index.size());
+             auto c = checked_array<float>(corners, "mesh '" + s.meshes()[mesh].name + "': attribute", {t, 3, 4});
+             s.add_mesh_attribute(mesh, id, c.data());
+           },
+           py::arg("mesh"), py::arg("id"), py::arg("corners"),
+           "Attribute `id` of a mesh, float32 (T, 3, 4) per triangle corner, for programs' attribute instruction.")
       .def("set_instance_transform", [](Scene& s, uint32_t i, py::handle to_world) {
              s.set_instance_transform(i, to_matrix(to_world, "instance " + std::to_string(i) + ": to_world"));
            })

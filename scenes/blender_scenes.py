@@ -194,5 +194,113 @@ def rough_metal_and_glass(distribution="MULTI_GGX"):
     return scene
 
 
+def _link(tree, a, b):
+    tree.links.new(a, b)
+
+
+def shader_nodes():
+    """Node-graph materials of the kinds downloaded scenes use, lit by a lamp and the world: a checker
+    floor mixing Diffuse and a Glossy whose roughness follows the checker through Math; a ball mixing Diffuse and rough Glossy by
+    Layer Weight plus an Emission through Add Shader; an alpha-masked Principled card (Gradient through a
+    Color Ramp); a cube whose base colour and normal come from one small image through a Mapping node,
+    with Hue/Saturation; a translucent leaf mixed with glass."""
+    scene = world_lit()
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.data.energy, lamp.location = 400.0, (2.0, -2.0, 4.0)
+    scene.collection.objects.link(lamp)
+
+    # (Diffuse and Glossy rather than a Principled base: cudapt's Principled layering is 2% darker than
+    # Cycles' on its own, issue 17's to fix, and would hide what the nodes do.)
+    floor = bpy.data.materials.new("checker floor")
+    floor.use_nodes = True
+    t = floor.node_tree
+    t.nodes.remove(t.nodes["Principled BSDF"])
+    checker, rough, diffuse, glossy, mix = (t.nodes.new(n) for n in (
+        "ShaderNodeTexChecker", "ShaderNodeMath", "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy",
+        "ShaderNodeMixShader"))
+    checker.inputs["Scale"].default_value = 8.0
+    checker.inputs["Color1"].default_value, checker.inputs["Color2"].default_value = (0.8, 0.7, 0.6, 1), (0.1, 0.1, 0.15, 1)
+    rough.operation = "MULTIPLY_ADD"
+    rough.inputs[1].default_value, rough.inputs[2].default_value = 0.6, 0.2
+    mix.inputs["Fac"].default_value = 0.15
+    _link(t, checker.outputs["Color"], diffuse.inputs["Color"])
+    _link(t, checker.outputs["Fac"], rough.inputs[0])
+    _link(t, rough.outputs[0], glossy.inputs["Roughness"])
+    _link(t, diffuse.outputs[0], mix.inputs[1])
+    _link(t, glossy.outputs[0], mix.inputs[2])
+    _link(t, mix.outputs[0], t.nodes["Material Output"].inputs["Surface"])
+    bpy.data.objects["Floor"].data.materials[0] = floor
+
+    ball = bpy.data.materials.new("layered")
+    ball.use_nodes = True
+    t = ball.node_tree
+    t.nodes.remove(t.nodes["Principled BSDF"])
+    diffuse, glossy, mix, weight, emission, add = (t.nodes.new(n) for n in (
+        "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy", "ShaderNodeMixShader", "ShaderNodeLayerWeight",
+        "ShaderNodeEmission", "ShaderNodeAddShader"))
+    diffuse.inputs["Color"].default_value = (0.1, 0.3, 0.8, 1)
+    glossy.inputs["Roughness"].default_value = 0.25
+    weight.inputs["Blend"].default_value = 0.4
+    emission.inputs["Color"].default_value, emission.inputs["Strength"].default_value = (1.0, 0.4, 0.1, 1), 0.3
+    _link(t, weight.outputs["Fresnel"], mix.inputs["Fac"])
+    _link(t, diffuse.outputs[0], mix.inputs[1])
+    _link(t, glossy.outputs[0], mix.inputs[2])
+    _link(t, mix.outputs[0], add.inputs[0])
+    _link(t, emission.outputs[0], add.inputs[1])
+    _link(t, add.outputs[0], t.nodes["Material Output"].inputs["Surface"])
+    bpy.data.objects["Ball"].data.materials[0] = ball
+
+    card = bpy.data.materials.new("alpha card")
+    card.use_nodes = True
+    t = card.node_tree
+    coords, gradient, ramp = (t.nodes.new(n) for n in ("ShaderNodeTexCoord", "ShaderNodeTexGradient",
+                                                        "ShaderNodeValToRGB"))
+    ramp.color_ramp.elements[0].position, ramp.color_ramp.elements[1].position = 0.3, 0.7
+    _link(t, coords.outputs["Generated"], gradient.inputs[0])
+    _link(t, gradient.outputs["Fac"], ramp.inputs["Fac"])
+    _link(t, ramp.outputs["Color"], t.nodes["Principled BSDF"].inputs["Base Color"])
+    _link(t, ramp.outputs["Alpha"], t.nodes["Principled BSDF"].inputs["Alpha"])
+    ramp.color_ramp.elements[0].color = (0.9, 0.2, 0.1, 0.0)
+    ramp.color_ramp.elements[1].color = (0.2, 0.9, 0.3, 1.0)
+    _add("plane", "Card", card, size=1.5, location=(-2.2, 0.5, 1.0), rotation=(math.pi / 2, 0, 0.3))
+
+    boxed = bpy.data.materials.new("image box")
+    boxed.use_nodes = True
+    t = boxed.node_tree
+    image = bpy.data.images.new("pattern", 4, 4, float_buffer=True)
+    image.pixels.foreach_set([(0.2 + 0.6 * ((i * 7 + c * 3) % 5) / 4) if c < 3 else 1.0
+                              for i in range(16) for c in range(4)])
+    tex, mapping, coords, hue, normal = (t.nodes.new(n) for n in (
+        "ShaderNodeTexImage", "ShaderNodeMapping", "ShaderNodeTexCoord", "ShaderNodeHueSaturation",
+        "ShaderNodeNormalMap"))
+    tex.image, tex.interpolation = image, "Closest"
+    mapping.inputs["Scale"].default_value = (2.0, 2.0, 1.0)
+    hue.inputs["Hue"].default_value = 0.6
+    normal.inputs["Strength"].default_value = 0.5
+    _link(t, coords.outputs["UV"], mapping.inputs["Vector"])
+    _link(t, mapping.outputs["Vector"], tex.inputs["Vector"])
+    _link(t, tex.outputs["Color"], hue.inputs["Color"])
+    _link(t, hue.outputs["Color"], t.nodes["Principled BSDF"].inputs["Base Color"])
+    _link(t, tex.outputs["Color"], normal.inputs["Color"])
+    _link(t, normal.outputs["Normal"], t.nodes["Principled BSDF"].inputs["Normal"])
+    t.nodes["Principled BSDF"].inputs["Metallic"].default_value = 0.5
+    _add("cube", "Box", boxed, size=1.0, location=(2.0, 0.8, 0.5), rotation=(0, 0, 0.5))
+
+    leaf = bpy.data.materials.new("leaf")
+    leaf.use_nodes = True
+    t = leaf.node_tree
+    t.nodes.remove(t.nodes["Principled BSDF"])
+    translucent, glass, mix = (t.nodes.new(n) for n in ("ShaderNodeBsdfTranslucent", "ShaderNodeBsdfGlass",
+                                                         "ShaderNodeMixShader"))
+    translucent.inputs["Color"].default_value = (0.3, 0.8, 0.2, 1)
+    glass.inputs["Roughness"].default_value = 0.2
+    mix.inputs["Fac"].default_value = 0.3
+    _link(t, translucent.outputs[0], mix.inputs[1])
+    _link(t, glass.outputs[0], mix.inputs[2])
+    _link(t, mix.outputs[0], t.nodes["Material Output"].inputs["Surface"])
+    _add("uv_sphere", "Leaf", leaf, radius=0.5, location=(0.3, -1.8, 0.5), segments=24, ring_count=12)
+    return scene
+
+
 def save(path):
     bpy.ops.wm.save_as_mainfile(filepath=path)

@@ -214,6 +214,7 @@ class ViewportSync:
         same_layout = (len(desc.meshes) == len(old.meshes) and all(a is b for a, b in zip(desc.meshes, old.meshes)) and
                        len(desc.materials) == len(old.materials) and
                        [t.name for t in desc.textures] == [t.name for t in old.textures] and
+                       native.attribute_ids(desc) == native.attribute_ids(old) and
                        [layout(i) for i in desc.instances] == [layout(i) for i in old.instances])
         if "geometry" in kinds or not same_layout:
             self.viewport.replace_scene(desc)

@@ -161,6 +161,29 @@ void Scene::set_material(uint32_t index, const Material& m, ShaderProgram progra
   programs_dirty_ = true;
 }
 
+void Scene::add_mesh_attribute(uint32_t index, uint32_t id, const float* corners) {
+  check_not_rendering("add a mesh attribute");
+  if (index >= meshes_.size()) throw SceneError("mesh index " + std::to_string(index) + " out of range");
+  MeshData& mesh = meshes_[index];
+  const size_t triangles = mesh.triangle_index.size();
+  for (size_t i = 0; i < 12 * triangles; ++i)
+    if (!std::isfinite(corners[i]))
+      throw SceneError("mesh '" + mesh.name + "': attribute " + std::to_string(id) + " of triangle " +
+                       std::to_string(i / 12) + " is not finite");
+  std::vector<vec4> data(3 * triangles);
+  for (size_t j = 0; j < triangles; ++j)
+    for (int k = 0; k < 3; ++k) {
+      const float* c = corners + 12 * size_t(mesh.triangle_index[j]) + 4 * k;
+      data[3 * j + k] = vec4(c[0], c[1], c[2], c[3]);
+    }
+  for (auto& a : mesh.attributes)
+    if (a.first == id) {
+      a.second = std::move(data);
+      return;
+    }
+  mesh.attributes.emplace_back(id, std::move(data));
+}
+
 uint32_t Scene::add_texture(TextureData texture) {
   check_not_rendering("add a texture");
   const std::string where = "texture '" + texture.name + "': ";
@@ -368,10 +391,15 @@ const SceneView& Scene::prepare() {
     top_level_dirty_ = false;
   }
   mesh_views_.clear();
-  for (const MeshData& m : meshes_)
+  mesh_attribute_views_.assign(meshes_.size(), {});
+  for (size_t i = 0; i < meshes_.size(); ++i) {
+    const MeshData& m = meshes_[i];
+    for (const auto& a : m.attributes) mesh_attribute_views_[i].push_back(MeshAttribute{a.first, 0, a.second.data()});
     mesh_views_.push_back(MeshView{m.nodes.data(), m.vertices.data(), m.smooth ? m.normals.data() : nullptr,
                                    m.uvs.empty() ? nullptr : m.uvs.data(), m.slots.data(), uint32_t(m.slots.size()), 0,
-                                   m.texspace_low, vec3(1.0f) / m.texspace_extent});
+                                   m.texspace_low, vec3(1.0f) / m.texspace_extent, mesh_attribute_views_[i].data(),
+                                   uint32_t(mesh_attribute_views_[i].size())});
+  }
   SceneView& v = view_;
   if (programs_dirty_) {
     linked_programs_ = link_programs(programs_);

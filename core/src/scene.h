@@ -32,6 +32,8 @@ struct MeshData {
   std::vector<uint32_t> triangle_index;  // original index of each reordered triangle
   BvhStatistics bvh;
   vec3 texspace_low = vec3(0.0f), texspace_extent = vec3(1.0f);  // Blender's texture space (Generated)
+  // Per-corner attributes by scene-wide id (shader programs' attribute instruction), in BVH order.
+  std::vector<std::pair<uint32_t, std::vector<vec4>>> attributes;
 };
 
 struct InstanceData {
@@ -113,6 +115,9 @@ class Scene {
   uint32_t add_mesh(const std::string& name, const float* positions, size_t vertex_count,
                     const int32_t* indices, size_t triangle_count, const float* corner_normals,
                     const int32_t* material_ids, const float* corner_uvs = nullptr, const float* texspace = nullptr);
+  // Attribute `id` of a mesh: RGBA per triangle corner (triangle_count x 3 x 4 floats, in the order the
+  // triangles were given); a shader program's attribute instruction with that id reads it.
+  void add_mesh_attribute(uint32_t mesh, uint32_t id, const float* corners);
   uint32_t add_texture(TextureData texture);
   const std::vector<TextureData>& textures() const { return textures_; }
   // Which textures a material of some instance refers to: only those are uploaded to a device.
@@ -187,6 +192,7 @@ class Scene {
   std::vector<uint32_t> instance_order_;
   std::vector<uint32_t> slot_table_;
   std::vector<MeshView> mesh_views_;
+  std::vector<std::vector<MeshAttribute>> mesh_attribute_views_;
   BvhStatistics tlas_stats_;
   BuildCounters counters_;
   SceneView view_{};

@@ -434,12 +434,13 @@ def _alpha_cards(scene):
     return scene
 
 
-@pytest.mark.parametrize("build", [_lit_checker_floor, _mix_and_add, _two_outputs, _alpha_cards],
+@pytest.mark.parametrize("build", [_lit_checker_floor, _mix_and_add, _two_outputs, _alpha_cards, None],
                          ids=["checker_floor_three_lamps", "mix_and_add_shaders", "cycles_output_of_two",
-                              "principled_alpha"])
+                              "principled_alpha", "showcase"])
 def test_lit_node_scenes_match_cycles(tmp_path, build):
-    """Mean within 2% of Cycles' and 90% of the 8x8 blocks within 10%, as the issue asks."""
-    scene = build(blender_scenes.world_lit())
+    """Mean within 2% of Cycles' and 90% of the 8x8 blocks within 10%, as the issue asks. The showcase
+    is scenes/nodes.json's (blender_scenes.shader_nodes)."""
+    scene = build(blender_scenes.world_lit()) if build else blender_scenes.shader_nodes()
     scene.render.resolution_x, scene.render.resolution_y = 48, 32
     cycles_settings(scene, 128)
     reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]

@@ -1,5 +1,6 @@
-"""Image Texture coordinates on export: UV maps, Generated and Object coordinates through Mapping nodes,
-per material slot, with warnings for what is not followed."""
+"""Image Texture coordinates, evaluated by the shader program: UV maps (the render one and named ones,
+exported as mesh attributes), Generated and Object coordinates through Mapping nodes and Reroutes, per
+material slot, against Cycles' pictures, with warnings for what is not followed."""
 
 import math
 
@@ -10,6 +11,7 @@ import pytest
 import blender_scenes
 from cudapt import native
 from cudapt.blender import export
+from tests.blender.test_shader_nodes import _render_pair
 
 
 def _textured_plane(name="Plane", location=(0.3, -0.2, 0.0), rotation=(0.0, 0.0, 0.0)):
@@ -40,7 +42,7 @@ def _textured_plane(name="Plane", location=(0.3, -0.2, 0.0), rotation=(0.0, 0.0,
 def _mapping(mat, tex, source_socket, vector_type="POINT", location=(0, 0, 0), rotation=(0, 0, 0), scale=(1, 1, 1)):
     mapping = mat.node_tree.nodes.new("ShaderNodeMapping")
     mapping.vector_type = vector_type
-    if vector_type != "VECTOR":  # a vector has no location
+    if vector_type not in ("VECTOR", "NORMAL"):  # a direction has no location
         mapping.inputs["Location"].default_value = location
     mapping.inputs["Rotation"].default_value = rotation
     mapping.inputs["Scale"].default_value = scale
@@ -67,12 +69,6 @@ def _layer_uvs(obj, layer=None):
     return uv[np.array([t.loops[:] for t in mesh.loop_triangles])]
 
 
-def _corners(obj):
-    mesh = obj.data
-    co = np.array([v.co[:] for v in mesh.vertices])
-    return co[np.array([t.vertices[:] for t in mesh.loop_triangles])]
-
-
 def test_unlinked_vector_samples_the_active_render_uv_map():
     obj, _, _ = _textured_plane()
     second = obj.data.uv_layers.new(name="second")
@@ -84,83 +80,86 @@ def test_unlinked_vector_samples_the_active_render_uv_map():
     assert not any("Plane paint" in w for w in exported.warnings)
 
 
-@pytest.mark.parametrize("vector_type", ["POINT", "TEXTURE", "VECTOR"])
-def test_mapping_of_the_uv_map(vector_type):
-    obj, mat, tex = _textured_plane()
+def _image_emission(obj, mat, tex):
+    """Turns the textured plane's material into an Emission of its texture, seen straight from above, so
+    that the picture is the texture at the coordinates the nodes give."""
+    nodes = mat.node_tree.nodes
+    emission = nodes.new("ShaderNodeEmission")
+    mat.node_tree.links.new(tex.outputs["Color"], emission.inputs["Color"])
+    mat.node_tree.links.new(emission.outputs[0], nodes["Material Output"].inputs["Surface"])
+    scene = bpy.context.scene
+    scene.world.node_tree.nodes["Background"].inputs["Color"].default_value = (0, 0, 0, 1)
+    for name in ("Ball", "Floor"):
+        bpy.data.objects.remove(bpy.data.objects[name])
+    cam = scene.camera
+    cam.location, cam.rotation_euler = (*obj.location[:2], 5.0), (0.0, 0.0, 0.0)
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 1.8
+    scene.render.resolution_x = scene.render.resolution_y = 24
+    tex.interpolation = "Closest"  # texel edges where both put them, so that the comparison is exact
+    return scene
+
+
+def _matches_cycles(tmp_path, scene, atol=0.02):
+    for mesh in bpy.data.meshes:
+        mesh.update()
+    ours, reference = _render_pair(tmp_path, scene)
+    assert np.ptp(reference) > 0.05  # the texture shows
+    assert (np.abs(ours - reference) > atol).mean() < 0.02, np.abs(ours - reference).max()
+
+
+@pytest.mark.parametrize("vector_type", ["POINT", "TEXTURE", "VECTOR", "NORMAL"])
+def test_mapping_of_the_uv_map_matches_cycles(tmp_path, vector_type):
+    obj, mat, tex = _textured_plane(location=(0.0, 0.0, 0.0))
     coords = mat.node_tree.nodes.new("ShaderNodeTexCoord")
-    location, rotation, scale = np.array([0.5, -0.25, 0.0]), np.array([0.0, 0.0, 0.3]), np.array([2.0, 3.0, 1.0])
-    _mapping(mat, tex, coords.outputs["UV"], vector_type, location, rotation, scale)
-    exported, mesh = _export()
-    uv = _layer_uvs(obj)
-    points = np.concatenate([uv, np.zeros(uv.shape[:2] + (1,))], axis=-1)
-    c, s = math.cos(0.3), math.sin(0.3)
-    r = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-    if vector_type == "POINT":
-        expected = (points * scale) @ r.T + location
-    elif vector_type == "TEXTURE":
-        expected = ((points - location) @ r) / scale
-    else:
-        expected = (points * scale) @ r.T
-    np.testing.assert_allclose(mesh.uvs, expected[..., :2], atol=1e-5)
-    assert not any("Plane paint" in w for w in exported.warnings), exported.warnings
+    _mapping(mat, tex, coords.outputs["UV"], vector_type, (0.5, -0.25, 0.0), (0.0, 0.0, 0.3), (2.0, 3.0, 1.0))
+    _matches_cycles(tmp_path, _image_emission(obj, mat, tex))
 
 
-def test_reroutes_are_followed():
-    obj, mat, tex = _textured_plane()
+def test_reroutes_are_followed(tmp_path):
+    obj, mat, tex = _textured_plane(location=(0.0, 0.0, 0.0))
     coords = mat.node_tree.nodes.new("ShaderNodeTexCoord")
     reroute = mat.node_tree.nodes.new("NodeReroute")
     mat.node_tree.links.new(coords.outputs["UV"], reroute.inputs[0])
     _mapping(mat, tex, reroute.outputs[0], scale=(2.0, 2.0, 1.0))
-    exported, mesh = _export()
-    np.testing.assert_allclose(mesh.uvs, _layer_uvs(obj) * 2.0, atol=1e-6)
-    assert not any("Plane paint" in w for w in exported.warnings), exported.warnings
-    # A Reroute left unconnected is no link: the texture's own default, or the Mapping's (0, 0, 0).
+    scene = _image_emission(obj, mat, tex)
+    _matches_cycles(tmp_path, scene)
+    # A Reroute left unconnected is no link: the Mapping's vector is then (0, 0, 0), one texel.
     mat.node_tree.links.remove(reroute.inputs[0].links[0])
-    _, mesh = _export()
-    assert np.all(mesh.uvs == 0.0)
-    mat.node_tree.links.new(reroute.outputs[0], tex.inputs["Vector"])
-    _, mesh = _export()
-    np.testing.assert_allclose(mesh.uvs, _layer_uvs(obj), atol=1e-7)
+    ours, reference = _render_pair(tmp_path, scene)
+    assert np.ptp(ours.reshape(-1, 3), axis=0).max() == 0.0
+    np.testing.assert_allclose(ours, reference, atol=1e-3)
 
 
-def test_named_uv_map_node():
-    obj, mat, tex = _textured_plane()
+def test_named_uv_map_node_matches_cycles(tmp_path):
+    obj, mat, tex = _textured_plane(location=(0.0, 0.0, 0.0))
     second = obj.data.uv_layers.new(name="second")
     for d in second.uv:
         d.vector = (0.75 - d.vector[1], d.vector[0])
     uvmap = mat.node_tree.nodes.new("ShaderNodeUVMap")
     uvmap.uv_map = "second"
     mat.node_tree.links.new(uvmap.outputs["UV"], tex.inputs["Vector"])
-    _, mesh = _export()
-    np.testing.assert_allclose(mesh.uvs, _layer_uvs(obj, second), atol=1e-7)
-    assert not np.allclose(mesh.uvs, _layer_uvs(obj))
+    exported, mesh = _export()
+    assert set(mesh.attributes) == {"second"}  # exported because the material reads it
+    _matches_cycles(tmp_path, _image_emission(obj, mat, tex))
 
 
-def test_generated_and_object_coordinates():
-    obj, mat, tex = _textured_plane()
+def test_generated_and_object_coordinates_match_cycles(tmp_path):
+    obj, mat, tex = _textured_plane(location=(0.0, 0.0, 0.0))
     coords = mat.node_tree.nodes.new("ShaderNodeTexCoord")
     link = mat.node_tree.links.new(coords.outputs["Generated"], tex.inputs["Vector"])
-    _, mesh = _export()
-    corners = _corners(obj)  # the plane spans [-1, 1]^2 in object space, flat in z
-    np.testing.assert_allclose(mesh.uvs, (corners[..., :2] + 1.0) / 2.0, atol=1e-6)
+    scene = _image_emission(obj, mat, tex)
+    _matches_cycles(tmp_path, scene)
     mat.node_tree.links.remove(link)
     _mapping(mat, tex, coords.outputs["Object"], scale=(0.5, 0.5, 1.0))
-    _, mesh = _export()
-    np.testing.assert_allclose(mesh.uvs, corners[..., :2] * 0.5, atol=1e-6)
+    _matches_cycles(tmp_path, scene)
 
 
-def test_unconnected_mapping_samples_one_point():
-    _, mat, tex = _textured_plane()
-    _mapping(mat, tex, None, location=(0.3, 0.6, 0.0), scale=(5, 5, 5))
-    _, mesh = _export()
-    np.testing.assert_allclose(mesh.uvs.reshape(-1, 2), np.tile([0.3, 0.6], (mesh.uvs.size // 2, 1)), atol=1e-6)
-
-
-def test_coordinates_per_material_slot_and_shared_meshes():
-    obj, mat, tex = _textured_plane()
+def test_coordinates_per_material_slot_and_shared_meshes_match_cycles(tmp_path):
+    obj, mat, tex = _textured_plane(location=(0.0, 0.0, 0.0))
     bpy.ops.object.mode_set(mode="EDIT")
     bpy.ops.mesh.subdivide()  # 4 quads, 8 triangles: two slots to share them
     bpy.ops.object.mode_set(mode="OBJECT")
+    scene = _image_emission(obj, mat, tex)
     plain = mat.copy()
     plain.name = "plain paint"
     coords = mat.node_tree.nodes.new("ShaderNodeTexCoord")
@@ -168,21 +167,19 @@ def test_coordinates_per_material_slot_and_shared_meshes():
     obj.data.materials.append(plain)
     for k, poly in enumerate(obj.data.polygons):
         poly.material_index = k % 2
-    # A linked duplicate with only the plain material on its object slot samples the map unscaled.
+    # A linked duplicate, beside it in the view, with only the plain material on its object slot.
     twin = obj.copy()
-    bpy.context.scene.collection.objects.link(twin)
+    scene.collection.objects.link(twin)
+    twin.location.x += 2.0
     twin.material_slots[0].link = "OBJECT"
     twin.material_slots[0].material = plain
+    scene.camera.location.x += 1.0
+    scene.camera.data.ortho_scale = 3.6
+    scene.render.resolution_x = 48
     exported, mesh = _export()
-    uv = _layer_uvs(obj)
-    obj.data.calc_loop_triangles()
-    slot = np.array([t.material_index for t in obj.data.loop_triangles])
-    expected = np.where((slot == 0)[:, None, None], uv * 4.0, uv)
-    np.testing.assert_allclose(mesh.uvs, expected, atol=1e-6)
-    twin_instance = next(i for i in exported.description.instances if i.name == twin.name)
-    twin_mesh = exported.description.meshes[twin_instance.shape]
-    assert twin_mesh is not mesh
-    np.testing.assert_allclose(twin_mesh.uvs, uv, atol=1e-6)
+    twin_mesh = exported.description.meshes[next(i for i in exported.description.instances if i.name == twin.name).shape]
+    assert twin_mesh is mesh  # programs, not per-material UVs: the linked duplicate shares the mesh
+    _matches_cycles(tmp_path, scene)
 
 
 def test_what_is_not_followed_warns():
@@ -190,22 +187,10 @@ def test_what_is_not_followed_warns():
     tex.projection = "BOX"
     coords = mat.node_tree.nodes.new("ShaderNodeTexCoord")
     mat.node_tree.links.new(coords.outputs["Normal"], tex.inputs["Vector"])
-    second = mat.node_tree.nodes.new("ShaderNodeTexImage")
-    second.image = tex.image
-    mat.node_tree.links.new(coords.outputs["Generated"], second.inputs["Vector"])
-    diffuse = next(n for n in mat.node_tree.nodes if n.type == "BSDF_DIFFUSE")
-    principled = mat.node_tree.nodes.new("ShaderNodeBsdfPrincipled")
-    output = next(n for n in mat.node_tree.nodes if n.type == "OUTPUT_MATERIAL")
-    mat.node_tree.links.new(tex.outputs["Color"], principled.inputs["Base Color"])
-    mat.node_tree.links.new(second.outputs["Color"], principled.inputs["Roughness"])
-    mat.node_tree.links.new(principled.outputs[0], output.inputs["Surface"])
-    mat.node_tree.nodes.remove(diffuse)
     exported, mesh = _export()
     text = "\n".join(exported.warnings)
     assert "box projection is drawn as flat" in text
-    assert "coordinates from 'Texture Coordinate'" in text and "default UV map is used" in text
-    assert f"'{second.name}' use other coordinates than '{tex.name}'" in text
-    np.testing.assert_allclose(mesh.uvs, _layer_uvs(obj), atol=1e-7)  # the first texture's: the default map
+    assert "coordinates" not in text  # Normal coordinates are evaluated, not approximated
 
 
 def test_missing_uv_map_warns_and_renders():
@@ -214,8 +199,7 @@ def test_missing_uv_map_warns_and_renders():
     uvmap.uv_map = "nowhere"
     mat.node_tree.links.new(uvmap.outputs["UV"], tex.inputs["Vector"])
     exported, mesh = _export()
-    assert any("no UV map 'nowhere'" in w for w in exported.warnings)
-    assert np.all(mesh.uvs == 0.0)
+    assert any("no attribute 'nowhere'" in w for w in exported.warnings), exported.warnings
     desc = exported.description
     image, _ = native.render(native.build(desc), native.settings_for(desc, width=16, height=12, samples=2, device="cpu"))
     assert np.all(np.isfinite(image))

@@ -86,8 +86,9 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     sync.close()
 
 
-def test_texture_mapping_edit_rebuilds_the_scene_with_new_uvs():
-    """A Mapping node changes the mesh's UVs: a material edit that must not be sent as materials alone."""
+def test_node_value_edit_sends_the_material_alone():
+    """A Mapping node's value changes the material's program only: the scene (meshes, BVHs) stays and the
+    new program renders."""
     scene = blender_scenes.world_lit()
     scene.cudapt.viewport_samples = 2
     scene.cudapt.device = "CPU"
@@ -101,15 +102,16 @@ def test_texture_mapping_edit_rebuilds_the_scene_with_new_uvs():
     sync = ViewportSync(lambda kind, message: None)
     depsgraph = bpy.context.evaluated_depsgraph_get()
     sync.update(depsgraph, 32, 24)
-    ball = lambda: next(m for m in sync.viewport.desc.meshes if m.name == "Ball")
-    before = ball().uvs.copy()
+    native_scene = sync.viewport.scene
     restarts = sync.viewport.restarts
     mapping.inputs["Scale"].default_value = (3.0, 3.0, 1.0)
     bpy.context.view_layer.update()
     sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(mat)])))
-    np.testing.assert_allclose(ball().uvs, before * 3.0, atol=1e-5)
+    assert sync.viewport.scene is native_scene  # not rebuilt
     assert sync.viewport.restarts == restarts + 1
-    assert sync.viewport.scene.bvh_statistics()["meshes"][0]["primitives"] > 0
+    sent = next(m for m in sync.exported.description.materials if m.name == "clay").program
+    scale = next(ins for ins in sent.instructions if ins.op == "mapping").inputs[3]
+    assert scale[:3] == (3.0, 3.0, 1.0)
     sync.close()
 
 

@@ -112,6 +112,21 @@ def test_cuda_agrees_with_cpu_on_random_scenes(seed):
     np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_cuda_agrees_with_cpu_on_random_programs(seed):
+    """Shader programs using every instruction (tests/core/test_shader_program.py), the texture as a
+    texture object and a mesh attribute: the one interpreter on both backends."""
+    from tests.core.test_shader_program import random_program_scene
+    desc = random_program_scene(seed)
+    kw = dict(width=64, height=64, samples=256, seed=seed, max_depth=8)
+    gpu, _ = render(desc, "cuda", **kw)
+    cpu, _ = render(desc, "cpu", threads=16, **kw)
+    g, c = gpu[..., :3].astype(np.float64), cpu[..., :3].astype(np.float64)
+    assert np.all(np.isfinite(g)) and abs(g.mean() / c.mean() - 1) < 0.005
+    blocks = lambda a: a.reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
+
+
 def test_cuda_agrees_with_cpu_on_textures():
     # Every texture slot, as texture objects on the device: a mirrored checker on the base colour,
     # roughness and metallic ramps and a normal map, on a Principled quad under a panel and a world.

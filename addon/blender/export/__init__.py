@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...scene import Instance, SceneDescription
+from ...shader_program import attribute_names
 from . import camera, lights, materials, meshes, textures, world
 from .visibility import instance_visibility
 
@@ -42,6 +43,7 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
     scene = depsgraph.scene
     desc = SceneDescription()
     material_index: dict = {}
+    material_attributes: list = []  # per material: the mesh attributes its program reads
     mesh_index: dict = {}
     texture_cache = textures.TextureCache(desc.textures)
 
@@ -50,6 +52,8 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
         if key not in material_index:
             material_index[key] = len(desc.materials)
             desc.materials.append(materials.convert(mat, warn, texture_cache))
+            program = desc.materials[-1].program
+            material_attributes.append(set(attribute_names([program])))
         return material_index[key]
 
     for inst in depsgraph.object_instances:
@@ -79,11 +83,15 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
             key = ("data", original.data.name)
         else:
             key = ("object", obj.name)
+        # The attributes its materials read are exported with it (another set: another mesh).
+        wanted = sorted(set().union(*(material_attributes[s] for s in slots)))
+        if wanted:
+            key += (tuple(wanted),)
         if key not in mesh_index and reuse is not None and key in reuse.mesh_keys:
             mesh_index[key] = len(desc.meshes)
             desc.meshes.append(reuse.description.meshes[reuse.mesh_keys[key]])
         if key not in mesh_index:
-            mesh = meshes.convert(obj, warn)
+            mesh = meshes.convert(obj, warn, wanted)
             mesh_index[key] = len(desc.meshes) if mesh is not None else None
             if mesh is not None:
                 desc.meshes.append(mesh)

@@ -28,8 +28,49 @@ def texture_space(positions: np.ndarray, mesh) -> np.ndarray:
     return np.array([centre - half, 2.0 * half], np.float32)
 
 
-def convert(obj, warn) -> Mesh | None:
-    """The evaluated object's geometry in object space, or None (with a warning) when it has none."""
+# Blender attribute types: the property holding the value and how many components it has.
+ATTRIBUTE_VALUES = {"FLOAT": ("value", 1), "INT": ("value", 1), "BOOLEAN": ("value", 1), "INT8": ("value", 1),
+                    "FLOAT2": ("vector", 2), "FLOAT_VECTOR": ("vector", 3), "FLOAT_COLOR": ("color", 4),
+                    "BYTE_COLOR": ("color", 4)}
+
+
+def _attribute(obj, mesh, name: str, loops, vertices, polygons, warn) -> np.ndarray | None:
+    """Attribute `name` (a UV map, a colour attribute or another mesh attribute; "" for the default colour
+    attribute) per triangle corner as float32 (T, 3, 4), or None with a warning where the mesh has none.
+    Scalars fill RGB, missing components are 0 and alpha 1, as Blender's Attribute node reads them."""
+    if name in mesh.uv_layers:
+        layer = mesh.uv_layers[name]
+        data, domain, width = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2)), "CORNER", 2
+    else:
+        if name == "":
+            colors = mesh.color_attributes
+            index = colors.render_color_index
+            attr = colors[index] if 0 <= index < len(colors) else None
+        else:
+            attr = mesh.attributes.get(name)
+        if attr is None or attr.data_type not in ATTRIBUTE_VALUES or attr.domain not in ("POINT", "CORNER", "FACE"):
+            what = f"attribute '{name}'" if name else "colour attribute"
+            warn(f"object '{obj.name}': has no {what} that its material reads (or of a kind cudapt does not "
+                 "read); it reads 0")
+            return None
+        prop, width = ATTRIBUTE_VALUES[attr.data_type]
+        count = len(attr.data)
+        data = _read(attr.data, prop, np.float32, (count, width) if width > 1 else (count,)).reshape(count, width)
+        domain = attr.domain
+    index = {"CORNER": loops, "POINT": vertices, "FACE": np.repeat(polygons[:, None], 3, axis=1)}[domain]
+    corners = np.zeros(index.shape + (4,), np.float32)
+    corners[..., 3] = 1.0
+    values = data[index]
+    if width == 1:
+        corners[..., :3] = values
+    else:
+        corners[..., :width] = values
+    return np.nan_to_num(corners, nan=0.0, posinf=0.0, neginf=0.0)
+
+
+def convert(obj, warn, attributes=()) -> Mesh | None:
+    """The evaluated object's geometry in object space, or None (with a warning) when it has none;
+    attributes: the names of the per-corner attributes its materials read."""
     try:
         mesh = obj.to_mesh()
     except RuntimeError as e:
@@ -52,6 +93,9 @@ def convert(obj, warn) -> Mesh | None:
         layer = next((layer for layer in mesh.uv_layers if layer.active_render), mesh.uv_layers.active)
         uvs = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2))[loops] if layer is not None else None
         texspace = texture_space(positions, mesh)
+        polygons = _read(mesh.loop_triangles, "polygon_index", np.int32, (t,))
+        read = {name: _attribute(obj, mesh, name, loops, indices, polygons, warn) for name in attributes}
+        read = {name: corners for name, corners in read.items() if corners is not None}
         # Non-finite vertices: drop the triangles that touch them and say how many.
         bad = ~np.all(np.isfinite(positions), axis=1)
         if bad.any():
@@ -61,10 +105,12 @@ def convert(obj, warn) -> Mesh | None:
             positions = np.where(bad[:, None], 0.0, positions).astype(np.float32)
             indices, normals, material_ids = indices[keep], normals[keep], material_ids[keep]
             uvs = uvs[keep] if uvs is not None else None
+            read = {name: corners[keep] for name, corners in read.items()}
             if len(indices) == 0:
                 return None
         normals = np.where(np.isfinite(normals), normals, 0.0).astype(np.float32)
         return Mesh(name=obj.name, positions=positions, indices=indices, normals=normals, uvs=uvs,
-                    material_ids=np.maximum(material_ids, 0) if material_ids.any() else None, texspace=texspace)
+                    material_ids=np.maximum(material_ids, 0) if material_ids.any() else None, texspace=texspace,
+                    attributes=read)
     finally:
         obj.to_mesh_clear()

@@ -329,10 +329,28 @@ def _tex_coord(c, node, ctx):
                                                   "Reflection")}
 
 
+def _attribute(c, name):
+    """The mesh attribute called name (exported with the mesh): (Color or Vector, Fac, Alpha)."""
+    return c.builder.emit("attribute", [], ["color", "float", "float"], attribute=name)
+
+
 def _uv_map(c, node, ctx):
-    if node.uv_map:
-        c.warn(f"{c.at(node)}: map '{node.uv_map}' is read as the default (render) UV map")
-    return {"UV": c.tex_coord("UV")}
+    if not node.uv_map:
+        return {"UV": c.tex_coord("UV")}
+    return {"UV": c.convert(_attribute(c, node.uv_map)[0], "vector")}
+
+
+def _attribute_node(c, node, ctx):
+    if node.attribute_type != "GEOMETRY":
+        c.warn(f"{c.at(node)}: {node.attribute_type.lower()} attributes are not supported; gives 0")
+        return {}
+    color, fac, alpha = _attribute(c, node.attribute_name)
+    return {"Color": color, "Vector": c.convert(color, "vector"), "Fac": fac, "Alpha": alpha}
+
+
+def _color_attribute(c, node, ctx):
+    color, _, alpha = _attribute(c, node.layer_name)  # "": the mesh's default colour attribute
+    return {"Color": color, "Alpha": alpha}
 
 
 def _geometry(c, node, ctx):
@@ -403,7 +421,7 @@ NODES = {
     "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
     "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image,
-    "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
+    "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,
 }
@@ -415,6 +433,8 @@ def _principled(c, node, ctx, weight):
     alpha = c.input(node, "Alpha", ctx, "float")
     opaque = alpha.constant and alpha.value[0] >= 1.0
     if not opaque:  # Blender's Alpha: the rest of the light passes through, as a Transparent BSDF
+        c.warn(f"{c.at(node)}: 'Alpha' lets camera and scattered rays through; shadow rays are still blocked "
+               "as by an opaque surface")
         alpha = c.builder.emit("clamp", [alpha, ZERO, ONE], ["float"], "MINMAX")[0]
         rest = c.builder.emit("math", [ONE, alpha, None], ["float"], "SUBTRACT")[0]
         c.builder.closure("transparent", c.scale(weight, rest), [constant((1, 1, 1), "color")])
@@ -453,6 +473,8 @@ def _glass(c, node, ctx, weight):
 
 
 def _transparent(c, node, ctx, weight):
+    c.warn(f"{c.at(node)}: the Transparent BSDF lets camera and scattered rays through; shadow rays are still "
+           "blocked as by an opaque surface")
     c.builder.closure("transparent", weight, [c.input(node, "Color", ctx, "color")])
 
 

@@ -183,6 +183,10 @@ CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const Path
   g.dpdv = si.dpdv;
   g.world_offset = scene.render_origin;
   g.instance = &inst;
+  g.mesh = inst.shape == ShapeKind::kMesh ? &scene.meshes[inst.mesh] : nullptr;
+  g.primitive = hit.primitive;
+  g.b1 = hit.b1;
+  g.b2 = hit.b2;
   g.camera = &scene.camera;
   g.backfacing = !si.front_face;
   g.ray_depth = s.depth - 1;

@@ -11,6 +11,14 @@
 
 namespace cudapt {
 
+// A per-corner attribute of a mesh (a UV map, a colour attribute, ...) that shader programs read by
+// the scene-wide id of its name: 3 RGBA values per triangle, in the mesh's triangle order.
+struct MeshAttribute {
+  uint32_t id;
+  uint32_t pad;
+  const vec4* corners;
+};
+
 // Triangle data stored in BVH leaf order, so a leaf's triangles are contiguous.
 struct MeshView {
   const BvhNode* nodes;
@@ -22,6 +30,8 @@ struct MeshView {
   uint32_t pad;
   vec3 texspace_low;    // Blender's texture space (Generated coordinates): its lowest corner
   vec3 texspace_scale;  // and 1 / its extent
+  const MeshAttribute* attributes;
+  uint32_t attribute_count;
 };
 
 enum class ShapeKind : uint32_t { kMesh = 0, kSphere = 1, kBox = 2, kQuad = 3 };

@@ -64,6 +64,8 @@ class CudaBackend : public Backend {
     mesh_normals_.resize(host.mesh_count);
     mesh_slots_.resize(host.mesh_count);
     mesh_uvs_.resize(host.mesh_count);
+    mesh_attribute_data_.resize(host.mesh_count);
+    mesh_attributes_.resize(host.mesh_count);
     for (uint32_t m = 0; m < host.mesh_count; ++m) {
       const MeshData& data = scene.meshes()[m];
       mesh_nodes_[m].upload(data.nodes);
@@ -77,6 +79,15 @@ class CudaBackend : public Backend {
       meshes[m].normals = data.smooth ? mesh_normals_[m].data() : nullptr;
       meshes[m].uvs = data.uvs.empty() ? nullptr : mesh_uvs_[m].data();
       meshes[m].material_slots = mesh_slots_[m].data();
+      // Attributes: each one's corners, then the table of (id, pointer) the programs search.
+      mesh_attribute_data_[m].resize(data.attributes.size());
+      std::vector<MeshAttribute> attributes;
+      for (size_t a = 0; a < data.attributes.size(); ++a) {
+        mesh_attribute_data_[m][a].upload(data.attributes[a].second);
+        attributes.push_back(MeshAttribute{data.attributes[a].first, 0, mesh_attribute_data_[m][a].data()});
+      }
+      mesh_attributes_[m].upload(attributes);
+      meshes[m].attributes = mesh_attributes_[m].data();
     }
     meshes_.upload(meshes);
     materials_.upload(host.materials, host.material_count);
@@ -477,6 +488,8 @@ class CudaBackend : public Backend {
   std::vector<DeviceBuffer<vec3>> mesh_vertices_, mesh_normals_;
   std::vector<DeviceBuffer<uint32_t>> mesh_slots_;
   std::vector<DeviceBuffer<vec2>> mesh_uvs_;
+  std::vector<std::vector<DeviceBuffer<vec4>>> mesh_attribute_data_;
+  std::vector<DeviceBuffer<MeshAttribute>> mesh_attributes_;
   DeviceBuffer<MeshView> meshes_;
   DeviceBuffer<Material> materials_;
   DeviceBuffer<uint32_t> slots_;

@@ -26,6 +26,26 @@ CUDAPT_HD inline Material closure_material(MaterialKind kind, uint32_t param) {
 }
 
 CUDAPT_HD inline vec3 clamp_color(vec3 c) { return glm::max(c, vec3(0.0f)); }
+
+// A bent normal (a normal map) can mirror the viewing direction below the surface, where a glossy lobe
+// would reflect nothing. As Cycles does (its bump map correction, on by default), such a normal is
+// tilted towards the true normal ng, in the plane they span, just until the mirrored direction leaves
+// the surface at a small angle t: with z along ng and x the normal's tangential direction, the tilted
+// normal (sqrt(1 - z^2), z) solves 2 (n . i) n_z - i_z = t, a quadratic in z^2.
+CUDAPT_HD inline vec3 valid_reflection_normal(vec3 ng, vec3 i, vec3 n) {
+  float iz = glm::dot(i, ng);
+  float t = glm::min(0.9f * iz, 0.01f);
+  vec3 r = 2.0f * glm::dot(n, i) * n - i;
+  if (glm::dot(ng, r) >= t) return n;
+  vec3 x = n - glm::dot(n, ng) * ng;
+  float x_length = glm::length(x);
+  x = x_length > 0.0f ? x / x_length : n;
+  float ix = glm::dot(i, x);
+  float a = ix * ix + iz * iz, b = 2.0f * (a + iz * t), c = (t + iz) * (t + iz);
+  float root = glm::sqrt(glm::max(b * b - 4.0f * a * c, 0.0f));
+  float z2 = 0.25f * (ix < 0.0f ? b + root : b - root) / a;  // the root of the unsquared equation
+  return glm::sqrt(glm::max(1.0f - z2, 0.0f)) * x + glm::sqrt(glm::max(z2, 0.0f)) * ng;
+}
 CUDAPT_HD inline float unit(float v) { return glm::clamp(v, 0.0f, 1.0f); }
 
 }  // namespace shader_detail
@@ -217,6 +237,13 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         for (uint32_t k = 0; k < 6; ++k) out1(k, r[k]);
         break;
       }
+      case ShaderOp::kAttribute: {  // Color (or Vector), Fac, Alpha
+        vec4 a = attribute_node(g, param_table(param));
+        out3(0, vec3(a));
+        out1(1, (a.x + a.y + a.z) * (1.0f / 3.0f));
+        out1(2, a.w);
+        break;
+      }
       case ShaderOp::kEmission: {
         float w = f(0);
         if (w > 0.0f) set.emission += w * clamp_color(v(1)) * glm::max(f(2), 0.0f);
@@ -272,7 +299,10 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         vec3 n = normal_input ? normal_or_default(g, v(normal_input)) : g.normal;
         // A normal turned away from the viewer (a bent or flipped map) would shade nothing: the
         // surface's own normal stands in.
-        c->normal = glm::dot(n, g.true_normal) > 0.0f ? n : g.normal;
+        if (!(glm::dot(n, g.true_normal) > 0.0f)) n = g.normal;
+        bool glossy = c->kind == ClosureKind::kBsdf && c->material.kind != MaterialKind::kDiffuse;
+        if (glossy && n != g.normal) n = valid_reflection_normal(g.true_normal, g.incoming, n);
+        c->normal = n;
         break;
       }
     }

@@ -16,6 +16,9 @@ struct ShaderGlobals {
   vec3 dpdu, dpdv;        // render-space tangents along the UVs (zero without UVs)
   vec3 world_offset;      // render space + world_offset = world space (the render origin)
   const InstanceView* instance;  // null for the world
+  const MeshView* mesh;          // the mesh hit, or null (attributes are read from it)
+  uint32_t primitive;            // the triangle, and its barycentrics
+  float b1, b2;
   const CameraView* camera;
   bool backfacing;
   uint32_t ray_depth;     // bounces before this hit (0: a camera ray's)

@@ -96,8 +96,8 @@ CUDAPT_HD inline void geometry_node(const ShaderGlobals& g, vec3 out[6]) {
   out[5] = vec3(g.backfacing ? 1.0f : 0.0f);
 }
 
-// The Normal Map node: a colour-coded normal in tangent, object or world space, blended with the
-// shading normal by strength. Tangent space needs the surface's UV tangents; without them, or for a
+// The Normal Map node: a colour-coded normal in tangent, object or world space; strength scales the
+// tangent-space bend, or blends an object- or world-space normal with the shading normal. Tangent space needs the surface's UV tangents; without them, or for a
 // result that is not a direction, the shading normal stays.
 CUDAPT_HD inline vec3 normal_map_node(const ShaderGlobals& g, NormalMapMode mode, float strength, vec3 color) {
   vec3 c = 2.0f * (color - vec3(0.5f));
@@ -115,15 +115,29 @@ CUDAPT_HD inline vec3 normal_map_node(const ShaderGlobals& g, NormalMapMode mode
       t = -t;
       b = -b;
     }
-    n = c.x * t + c.y * b + c.z * base;
+    // Strength scales the tangent-plane part, as Blender does since 4.0.
+    float s = glm::max(strength, 0.0f);
+    n = safe_normalize(c.x * s * t + c.y * s * b + glm::mix(1.0f, c.z, glm::min(s, 1.0f)) * base);
   } else {
     n = mode == NormalMapMode::kObject && g.instance ? g.instance->to_object.transpose_vector(c) : c;
     if (g.backfacing) n = -n;
+    n = safe_normalize(n);
+    if (strength != 1.0f) n = safe_normalize(g.normal + (n - g.normal) * glm::max(strength, 0.0f));
   }
-  n = safe_normalize(n);
-  if (strength != 1.0f) n = safe_normalize(g.normal + (n - g.normal) * glm::max(strength, 0.0f));
   if (!(glm::dot(n, n) > 0.0f) || !is_finite(n)) return g.normal;
   return n;
+}
+
+// The value of attribute `id` at the shading point: 0 where the mesh has none.
+CUDAPT_HD inline vec4 attribute_node(const ShaderGlobals& g, uint32_t id) {
+  if (!g.mesh) return vec4(0.0f);
+  for (uint32_t k = 0; k < g.mesh->attribute_count; ++k) {
+    const MeshAttribute& a = g.mesh->attributes[k];
+    if (a.id != id) continue;
+    const vec4* c = a.corners + 3 * size_t(g.primitive);
+    return (1.0f - g.b1 - g.b2) * c[0] + g.b1 * c[1] + g.b2 * c[2];
+  }
+  return vec4(0.0f);
 }
 
 // Is Camera Ray, Ray Length, Ray Depth, Diffuse Depth, Glossy Depth, Transmission Depth.

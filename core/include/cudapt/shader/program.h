@@ -43,6 +43,7 @@ namespace cudapt {
   X(kMapping, "mapping", 4, 1)                 \
   X(kNormalMap, "normal_map", 2, 1)            \
   X(kLightPath, "light_path", 0, 6)            \
+  X(kAttribute, "attribute", 0, 3)             \
   X(kPrincipled, "principled", 7, 0)           \
   X(kDiffuse, "diffuse", 3, 0)                 \
   X(kGlossy, "glossy", 4, 0)                   \
@@ -137,7 +138,7 @@ CUDAPT_HD inline uint32_t instruction_words(uint32_t header) { return 2u + ((hea
 // The parameter word's fields.
 CUDAPT_HD inline uint32_t param_mode(uint32_t p) { return p & 0xffu; }
 CUDAPT_HD inline uint32_t param_flags(uint32_t p) { return (p >> 8) & 0xffu; }
-CUDAPT_HD inline uint32_t param_table(uint32_t p) { return p >> 16; }  // texture index or table length
+CUDAPT_HD inline uint32_t param_table(uint32_t p) { return p >> 16; }  // texture, attribute or table size
 
 // Every program of a scene, concatenated: materials and the world name their word range.
 struct ShaderProgramsView {

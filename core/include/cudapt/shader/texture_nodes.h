@@ -41,11 +41,13 @@ CUDAPT_HD inline float gradient_node(GradientMode mode, vec3 p) {
   return glm::clamp(f, 0.0f, 1.0f);
 }
 
-// The texel nearest to uv (Blender's Closest interpolation).
+// The texel nearest to uv (Blender's Closest interpolation). Rows are counted from the bottom, as
+// Blender counts them, before the flip to the stored order: v = 0 is the bottom row's lower edge.
 CUDAPT_HD inline vec4 sample_texture_closest(const TextureView& t, vec2 uv) {
   float fx = glm::clamp(glm::floor(uv.x * float(t.width)), -4.0e8f, 4.0e8f);
-  float fy = glm::clamp(glm::floor((1.0f - uv.y) * float(t.height)), -4.0e8f, 4.0e8f);
-  return texel(t, wrap_texel(int(fx), int(t.width), t.wrap_x), wrap_texel(int(fy), int(t.height), t.wrap_y));
+  float fy = glm::clamp(glm::floor(uv.y * float(t.height)), -4.0e8f, 4.0e8f);
+  int row = wrap_texel(int(fy), int(t.height), t.wrap_y);
+  return texel(t, wrap_texel(int(fx), int(t.width), t.wrap_x), row < 0 ? -1 : int(t.height) - 1 - row);
 }
 
 // A baked table of n entries over [0, 1]: linear between entries or constant steps; beyond [0, 1] it

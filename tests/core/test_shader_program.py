@@ -1,0 +1,336 @@
+"""Shader programs without Blender: encoding and the core's validation of hostile programs, the
+interpreter through its probe, folding, closure mixtures in the furnace, and the JSON round trip."""
+import json
+
+import numpy as np
+import pytest
+
+from cudapt import SceneError, _core, native, scene_json
+from cudapt.scene import Material
+from cudapt.shader_build import ProgramBuilder, constant, plain_material, take_constant_emission
+from cudapt.shader_program import Instruction, ShaderProgram, Table, encode, from_json, tables, to_json
+from tests.conftest import furnace_scene, render
+from tests.numerics.test_furnace import centre
+
+WHITE = (1.0, 1.0, 1.0)
+
+
+def program(*instructions):
+    return ShaderProgram(list(instructions))
+
+
+def evaluate(p, **globals_):
+    return _core.probes.eval_shader(encode(p), **globals_)
+
+
+def test_every_instruction_of_the_core_has_a_name_and_counts():
+    ops = tables()["ops"]
+    assert {"math", "mix_color", "image", "principled", "emission", "attribute"} <= set(ops)
+    assert len({code for code, _, _ in ops.values()}) == len(ops)
+
+
+def test_encode_refuses_what_the_core_does_not_know():
+    with pytest.raises(ValueError, match="unknown op"):
+        encode(program(Instruction("toon", [], [])))
+    with pytest.raises(ValueError, match="needs 3 inputs"):
+        encode(program(Instruction("math", [(1.0,)], [0], "ADD")))
+    with pytest.raises(ValueError, match="unknown mode"):
+        encode(program(Instruction("math", [(1.0,), (2.0,), None], [0], "NOPE")))
+    with pytest.raises(ValueError, match="unknown flag"):
+        encode(program(Instruction("math", [(1.0,), (2.0,), None], [0], "ADD", ("sticky",))))
+
+
+def _material_with(code, constants, textures=0):
+    scene = _core.Scene()
+    for k in range(textures):
+        scene.add_texture(f"t{k}", np.ones((2, 2, 4), np.float32), "repeat")
+    return scene.add_material("hostile", "diffuse", program=(np.asarray(code, np.uint32),
+                                                             np.asarray(constants, np.float32).reshape(-1, 4)))
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c, k: (c[:3], k), "truncated"),
+    (lambda c, k: ([c[0] | 0x7fff] + c[1:], k), "unknown op"),
+    (lambda c, k: ([(c[0] & 0xffff) | (2 << 16) | (1 << 24)] + c[1:4] + c[5:], k), "inputs"),
+    (lambda c, k: (c[:2] + [40] + c[3:], k), "register 40"),
+    (lambda c, k: (c[:2] + [0x80000000 | 9] + c[3:], k), "constant 9"),
+    (lambda c, k: (c[:5] + [33], k), "output 0 names register 33"),
+    (lambda c, k: (c[:1] + [200] + c[2:], k), "mode 200"),
+    (lambda c, k: (c, [[np.nan, 0, 0, 0]] + k[1:]), "not finite"),
+])
+def test_the_core_refuses_malformed_programs_by_name(edit, message):
+    code, constants = encode(program(Instruction("math", [(1.0,), (2.0,), None], [0], "ADD")))
+    code, constants = edit(list(int(w) for w in code), constants.tolist())
+    with pytest.raises(SceneError, match=f"material 'hostile'.*{message}"):
+        _material_with(code, constants)
+
+
+def test_images_and_tables_must_be_in_range():
+    image = program(Instruction("image", [None], [0, None], texture=3))
+    with pytest.raises(SceneError, match="texture 3 out of range"):
+        _material_with(*encode(image), textures=1)
+    code, constants = encode(program(Instruction("ramp", [(0.5,), Table(((0, 0, 0, 1), (1, 1, 1, 1)))], [0, 1])))
+    code[1] = (code[1] & 0xffff) | (5 << 16)  # claims five entries: past the constants
+    with pytest.raises(SceneError, match="table of 5 entries"):
+        _material_with(code, constants)
+
+
+def test_random_words_never_crash_the_core():
+    """Fuzz: random programs are refused with a SceneError or render a finite image."""
+    rng = np.random.default_rng(7)
+    ops = list(tables()["ops"].values())
+    rendered = 0
+    for trial in range(300):
+        code, (op, n_in, n_out) = [], ops[rng.integers(len(ops))]
+        for _ in range(rng.integers(1, 4)):
+            param = int(rng.choice([0, rng.integers(0, 6)])) | (int(rng.integers(0, 128)) << 8)  # texture 0
+            if rng.random() < 0.05:
+                param = int(rng.integers(0, 1 << 32))
+            code += [op | (n_in << 16) | (n_out << 24), param]
+            code += [int(rng.choice([rng.integers(0, 32), 0x80000000 | int(rng.integers(0, 2)), 0xffffffff],
+                                    p=[0.6, 0.3, 0.1])) for _ in range(n_in)]
+            code += [int(rng.choice([rng.integers(0, 32), 0xffffffff])) for _ in range(n_out)]
+        if rng.random() < 0.1:  # now and then a word out of every range
+            code[rng.integers(len(code))] = int(rng.integers(0, 1 << 32))
+        if rng.random() < 0.2:
+            code = code[:rng.integers(len(code) + 1)]
+        constants = rng.normal(0, 5, (2, 4)).astype(np.float32)
+        desc = furnace_scene(Material("m"))
+        desc.textures.append(__import__("cudapt.scene", fromlist=["Texture"]).Texture("t", np.ones((2, 2, 4), np.float32)))
+        try:
+            scene = native.build(desc)
+            scene.set_material(0, **native.material_args(desc.materials[0]) | {
+                "program": (np.array(code, np.uint32), constants)})
+        except SceneError:
+            continue
+        image, _ = native.render(scene, native.settings_for(desc, width=4, height=4, samples=2, device="cpu"))
+        assert np.all(np.isfinite(image))
+        rendered += 1
+    assert rendered > 60
+
+
+def test_interpreter_registers_and_unwritten_outputs():
+    p = program(Instruction("math", [(2.0,), (3.0,), None], [4], "MULTIPLY"),
+                Instruction("vector_math", [4, (1.0, 2.0, 3.0), None, None], [None, 7], "DOT_PRODUCT"),
+                Instruction("separate_xyz", [(0.1, 0.2, 0.3)], [1, None, 2]))
+    r = evaluate(p)["registers"]
+    assert r[4, 0] == 6.0 and r[7, 0] == pytest.approx(36.0)
+    assert r[1, 0] == pytest.approx(0.1) and r[2, 0] == pytest.approx(0.3)
+    assert np.all(r[0] == 0.0)  # nothing else is written
+
+
+def test_closures_take_their_weights_and_clamp_their_inputs():
+    p = program(Instruction("diffuse", [(0.25,), (2.0, -1.0, 0.5), None], []),
+                Instruction("glossy", [(0.75,), (0.5, 0.5, 0.5), (3.0,), None], [], flags=("multiscatter",)),
+                Instruction("emission", [(0.5,), (1.0, 2.0, 3.0), (4.0,)], []),
+                Instruction("transparent", [(0.0,), WHITE], []))  # no weight: no closure
+    out = evaluate(p)
+    assert [c["model"] for c in out["closures"]] == ["diffuse", "mirror"]
+    assert out["closures"][0]["weight"] == pytest.approx((0.25,) * 3)
+    assert out["closures"][0]["base_color"] == pytest.approx((2.0, 0.0, 0.5))  # negative colours clamp to 0
+    assert out["closures"][1]["roughness"] == 1.0 and out["closures"][1]["multiscatter"]
+    assert out["emission"] == pytest.approx((2.0, 4.0, 6.0))
+
+
+def test_a_bent_normal_is_lifted_so_its_mirror_direction_leaves_the_surface():
+    """A glossy normal that mirrors the viewer below the surface is tilted just enough (as Cycles does);
+    a diffuse one is kept."""
+    incoming = np.array([0.0, -0.95, 0.312])
+    incoming /= np.linalg.norm(incoming)
+    bent = (0.0, 0.8, 0.6)  # leans away from the viewer: the mirror direction goes into the surface
+    out = evaluate(program(Instruction("glossy", [(1.0,), WHITE, (0.2,), bent], []),
+                           Instruction("diffuse", [(1.0,), WHITE, bent], [])), incoming=incoming.tolist())
+    glossy, diffuse = (np.array(c["normal"]) for c in out["closures"])
+    reflected = 2 * glossy.dot(incoming) * glossy - incoming
+    assert 0.0 < reflected[2] < 0.02 and np.linalg.norm(glossy) == pytest.approx(1.0, abs=1e-5)
+    np.testing.assert_allclose(diffuse, bent, atol=1e-6)
+
+
+def test_constant_nodes_fold_through_the_interpreter():
+    b = ProgramBuilder()
+    (v,) = b.emit("math", [constant(2.0, "float"), constant(0.5, "float"), None], ["float"], "POWER")
+    assert v.constant and v.value[0] == pytest.approx(2 ** 0.5)
+    coords = b.emit("tex_coord", [], ["vector"] * 7)
+    (varying,) = b.emit("math", [coords[0], v, None], ["float"], "ADD")
+    assert not varying.constant  # depends on the shading point: kept
+    b.closure("diffuse", constant(1.0, "float"), [varying, None])
+    p = b.finish()
+    assert [ins.op for ins in p.instructions] == ["tex_coord", "math", "diffuse"]
+    assert p.instructions[0].outputs == [p.instructions[1].inputs[0]] + [None] * 6  # unused outputs dropped
+
+
+def test_registers_are_reused_once_their_value_is_read():
+    b = ProgramBuilder()
+    value = b.emit("tex_coord", [], ["vector"] * 7)[0]
+    for _ in range(100):  # a chain far longer than the registers
+        value = b.emit("vector_math", [value, constant(0.5, "vector"), None, None], ["vector", "float"], "ADD")[0]
+    b.closure("diffuse", constant(1.0, "float"), [value, None])
+    p = b.finish()
+    used = {r for ins in p.instructions for r in ins.outputs if r is not None}
+    assert len(p.instructions) == 102 and len(used) <= 2
+
+
+def test_a_constant_tree_is_a_plain_material_and_constant_emission_is_a_light():
+    b = ProgramBuilder()
+    (color,) = b.emit("mix_color", [constant(0.5, "float"), constant((1, 0, 0), "color"),
+                                    constant((0, 0, 1), "color")], ["color"], "MIX")
+    b.closure("principled", constant(1.0, "float"), [color, constant(0.0, "float"), constant(0.3, "float"),
+                                                      constant(1.45, "float"), constant(0.0, "float"), None],
+              ("multiscatter",))
+    b.closure("emission", constant(1.0, "float"), [constant((1, 1, 1), "color"), constant(2.0, "float")])
+    p = b.finish()
+    m = Material("m")
+    assert take_constant_emission(p) == (2.0, 2.0, 2.0)
+    assert plain_material(p, m) and m.kind == "principled"
+    assert m.base_color == pytest.approx((0.5, 0.0, 0.5)) and m.roughness == pytest.approx(0.3)
+
+
+def _mix(weights_and_ops):
+    return program(*[Instruction(op, [(w,)] + list(args), [], flags=flags) for w, op, args, flags in weights_and_ops])
+
+
+def test_mixed_closures_render_as_their_weighted_sum():
+    """0.3 red diffuse + 0.7 blue diffuse is a diffuse of the mixed colour (same mean in the furnace)."""
+    mixed = Material("mixed", program=_mix([(0.3, "diffuse", [(1, 0, 0), None], ()),
+                                            (0.7, "diffuse", [(0, 0, 1), None], ())]))
+    image, stats = render(furnace_scene(mixed), width=24, height=24, samples=256, max_depth=8, russian_roulette=False)
+    np.testing.assert_allclose(centre(image).mean(axis=(0, 1)), (0.3, 0.0, 0.7), atol=0.01)
+    assert stats["dropped_samples"] == 0
+
+
+def test_white_closure_mixtures_conserve_energy_in_the_furnace():
+    """Diffuse, rough glossy and rough glass mixed: one-sample MIS over closures keeps the white furnace
+    at 1 (a wrong mixture pdf would not)."""
+    white = Material("white", program=_mix([(0.4, "diffuse", [WHITE, None], ()),
+                                            (0.35, "glossy", [WHITE, (0.4,), None], ("multiscatter",)),
+                                            (0.25, "glass", [WHITE, (0.3,), (1.5,), None], ("multiscatter",))]))
+    image, _ = render(furnace_scene(white), width=24, height=24, samples=512, max_depth=64, russian_roulette=False)
+    assert centre(image).mean() == pytest.approx(1.0, abs=0.03)
+
+
+def test_a_fully_transparent_object_is_not_seen():
+    clear = Material("clear", program=_mix([(1.0, "transparent", [WHITE], ())]))
+    image, _ = render(furnace_scene(clear, radiance=0.7), width=16, height=16, samples=4, max_depth=8)
+    np.testing.assert_allclose(image[..., :3], 0.7, rtol=1e-6)
+
+
+def test_programs_round_trip_through_json(tmp_path):
+    desc = scene_json.load("scenes/nodes.json")
+    assert sum(m.program is not None for m in desc.materials) >= 4
+    scene_json.write(desc, str(tmp_path / "again.json"))
+    again = scene_json.load(str(tmp_path / "again.json"))
+    for a, b in zip(desc.materials, again.materials):
+        assert a.program == b.program or [(i.op, i.inputs) for i in a.program.instructions] == \
+            [(i.op, i.inputs) for i in b.program.instructions]
+    for a, b in zip(desc.meshes, again.meshes):
+        np.testing.assert_array_equal(a.texspace, b.texspace)
+    settings = dict(width=24, height=16, samples=2, device="cpu")
+    first = native.render(native.build(desc), native.settings_for(desc, **settings))[0]
+    second = native.render(native.build(again), native.settings_for(again, **settings))[0]
+    np.testing.assert_array_equal(first, second)
+
+
+def test_json_programs_are_checked_by_name(tmp_path):
+    data = json.load(open("scenes/nodes.json"))
+    name = next(k for k, v in data["Materials"].items() if "PROGRAM" in v)
+    folder = tmp_path
+    for key, value, message in [("PROGRAM", 5, "must be a list"), ("PROGRAM", [{"op": 3}], "'op' string"),
+                                ("PROGRAM", [{"op": "math", "in": [True], "out": [0]}], "boolean"),
+                                ("PROGRAM", [{"op": "math", "mode": "ADD", "in": [[1], [2], None], "out": [0]},
+                                             {"op": "image", "in": [None], "out": [0, None], "texture": 4}],
+                                 "texture 4 is not in PROGRAM_TEXTURES")]:
+        bad = json.loads(json.dumps(data))
+        bad["Materials"][name][key] = value
+        bad["Materials"][name]["PROGRAM_TEXTURES"] = []
+        bad["Materials"][name]["PROGRAM_WRAPS"] = []
+        path = folder / "bad.json"
+        path.write_text(json.dumps(bad))
+        for asset in ("nodes_assets",):
+            target = folder / asset
+            if not target.exists():
+                target.symlink_to(__import__("os").path.abspath(f"scenes/{asset}"))
+        with pytest.raises(SceneError, match=message):
+            scene_json.load(str(path))
+
+
+def test_from_json_inverts_to_json():
+    p = program(Instruction("ramp", [3, Table(((0, 0, 0, 1), (1, 0.5, 0.25, 1)))], [1, None], flags=("interpolate",)),
+                Instruction("attribute", [], [2, None, None], attribute="Col"),
+                Instruction("image", [None], [0, 5], texture=2, flags=("closest",)))
+    assert from_json(json.loads(json.dumps(to_json(p))), "m") == p
+
+
+def random_program(rng, texture=0) -> ShaderProgram:
+    """A valid program that uses every instruction once, in random order, its inputs drawn from earlier
+    results and random constants, ending in every closure with weights from those results: for the
+    fuzz tests here and the CPU-vs-CUDA agreement test (tests/gpu)."""
+    t = tables()
+    mode_of = {"math": "math", "vector_math": "vector_math", "mix_color": "blend", "map_range": "map_range",
+               "clamp": "clamp", "separate_color": "color", "combine_color": "color", "gradient": "gradient",
+               "mapping": "mapping", "normal_map": "normal_map"}
+    closures = ["principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"]
+    b = ProgramBuilder()
+    values = list(b.emit("tex_coord", [], ["vector"] * 7)) + list(b.emit("geometry", [], ["vector"] * 5 + ["float"]))
+    flag_names = list(t["flags"])
+    ops = [op for op in t["ops"] if op not in closures + ["tex_coord", "geometry"]]
+    total = None
+    for op in rng.permutation(ops):
+        _, n_in, n_out = t["ops"][op]
+        inputs = []
+        for k in range(n_in):
+            if (op, k) in (("ramp", 1), ("curves", 3)):
+                inputs.append(Table(tuple(tuple(rng.uniform(0, 1, 4)) for _ in range(int(rng.integers(2, 9))))))
+            elif k == 0 or rng.random() < 0.7:  # the first from the shading point: nothing folds away
+                inputs.append(values[rng.integers(len(values))])
+            else:
+                inputs.append(constant(tuple(rng.uniform(-2, 2, 3)), "vector"))
+        mode = str(rng.choice(list(t[mode_of[op]]))) if op in mode_of else ""
+        flags = tuple(str(f) for f in rng.choice(flag_names, size=int(rng.integers(0, 3)), replace=False))
+        outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op == "image" else -1,
+                      attribute="Col" if op == "attribute" else "")
+        # Every result reaches the closures through a running sum, so no instruction is dead.
+        total = outs[0] if total is None else b.emit("vector_math", [total, outs[0], None, None],
+                                                     ["vector", "float"], "ADD")[0]
+        values += outs + [total]
+    for op in closures:
+        _, n_in, _ = t["ops"][op]
+        (weight,) = b.emit("math", [total, constant(0.3, "float"), None], ["float"], "MULTIPLY")
+        (weight,) = b.emit("clamp", [weight, constant(0.0, "float"), constant(0.4, "float")], ["float"], "MINMAX")
+        b.closure(op, weight, [total] + [values[rng.integers(len(values))] for _ in range(n_in - 2)],
+                  ("multiscatter",))
+    return b.finish()
+
+
+def random_program_scene(seed):
+    """Spheres and a mesh, each with its own random program, under a lamp and the world."""
+    from cudapt import transforms
+    from cudapt.scene import Instance, Light, Mesh, SceneDescription, Texture, World
+    from tests.conftest import camera_looking_at
+    rng = np.random.default_rng(seed)
+    desc = SceneDescription(textures=[Texture("noise", rng.uniform(0, 1, (8, 8, 4)).astype(np.float32))])
+    grid = np.array([[x, y, 0.0] for y in range(4) for x in range(4)], np.float32) * 0.5 - 0.75
+    faces = np.array([[i, i + 1, i + 4] for i in range(11) if i % 4 != 3], np.int32)
+    corners = rng.uniform(0, 1, (len(faces), 3, 4)).astype(np.float32)
+    desc.meshes = [Mesh("sheet", grid, faces, uvs=rng.uniform(0, 1, (len(faces), 3, 2)).astype(np.float32),
+                        attributes={"Col": corners})]
+    for k in range(4):
+        desc.materials.append(Material(f"random{k}", program=random_program(rng)))
+    for k in range(3):
+        desc.instances.append(Instance(f"ball{k}", "sphere", transforms.translate((k - 1.0, 0.0, 0.5)), [k]))
+    desc.instances.append(Instance("sheet", 0, transforms.translate((0.0, 0.6, 0.1)), [3]))
+    desc.lights = [Light("lamp", "point", transforms.translate((1.0, -2.0, 3.0)), power=200.0, radius=0.2)]
+    desc.world = World(color=(0.3, 0.35, 0.4))
+    desc.camera = camera_looking_at((0.0, -3.5, 2.0), (0.0, 0.0, 0.3), half_fov_deg=25)
+    return desc
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_random_programs_render_finite_and_deterministic(seed):
+    desc = random_program_scene(seed)
+    ops = {ins.op for m in desc.materials for ins in m.program.instructions}
+    assert set(tables()["ops"]) - ops <= {"emission"}  # every instruction is used (constant emission folds)
+    settings = dict(width=32, height=24, samples=8, seed=seed, device="cpu")
+    first, stats = native.render(native.build(desc), native.settings_for(desc, threads=1, **settings))
+    second, _ = native.render(native.build(desc), native.settings_for(desc, threads=2, **settings))
+    assert np.all(np.isfinite(first)) and first[..., :3].mean() > 0.0
+    np.testing.assert_array_equal(first, second)
