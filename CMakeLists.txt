@@ -48,6 +48,7 @@ set(CUDAPT_CORE_SOURCES
   core/src/renderer.cpp
   core/src/scene.cpp
   core/src/shader_programs.cpp
+  core/src/world_program.cpp
   core/src/scene_lights.cpp
   core/src/cpu/cpu_backend.cpp
   core/src/cpu/thread_pool.cpp)

@@ -33,6 +33,9 @@ def set_camera(scene: _core.Scene, cam: Camera) -> None:
 
 
 def set_world(scene: _core.Scene, w: World) -> None:
+    if w.program is not None:
+        scene.set_world_program(encode(w.program), int(w.bake_size[0]), int(w.bake_size[1]))
+        return
     scene.set_world(w.color, w.strength, w.image, np.asarray(w.rotation, dtype=np.float64))
 
 

@@ -107,6 +107,10 @@ class World:
     strength: float = 1.0
     image: np.ndarray | None = None       # float32 (H, W, 3), row 0 at the top
     rotation: np.ndarray = field(default_factory=lambda: np.eye(3))  # map -> world
+    # The Background's node tree as a shader program, baked by the core into a map of bake_size (width,
+    # height) texels; when set, color, strength and image are not used.
+    program: ShaderProgram | None = None
+    bake_size: tuple = (1024, 512)
 
 
 @dataclass

@@ -52,6 +52,7 @@ MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION"
 TEXTURE_KEYS = {"TEXTURE": ("base_color", True), "ROUGHNESS_TEXTURE": ("roughness", False),
                 "METALLIC_TEXTURE": ("metallic", False), "NORMAL_TEXTURE": ("normal", False)}
 WRAPS = ("repeat", "extend", "clip", "mirror")
+IMAGE_OPS = ("image", "environment")  # the program instructions that sample a texture
 CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
                "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE",
                "ORTHO_HEIGHT"}
@@ -149,7 +150,7 @@ def _program(reader: _Reader, where: str, data: dict):
     # The program's images are linear (colour images are decoded when the scene is written).
     indices = [_texture(reader, f"{where}: PROGRAM_TEXTURES", f, w, False) for f, w in zip(files, wraps)]
     for k, ins in enumerate(program.instructions):
-        if ins.op == "image":
+        if ins.op in IMAGE_OPS:
             if not 0 <= ins.texture < len(indices):
                 raise SceneError(f"{reader.path}: {where}: PROGRAM instruction {k}: texture {ins.texture} is not "
                                  f"in PROGRAM_TEXTURES ({len(indices)} files)")
@@ -414,6 +415,12 @@ def load(path: str) -> SceneDescription:
     desc.world = World(color=tuple(world.get("color", (0.0, 0.0, 0.0))), strength=float(world.get("strength", 1.0)))
     if world.get("rotation") is not None:
         desc.world.rotation = np.asarray(world["rotation"], dtype=np.float64)
+    if "PROGRAM" in world:
+        desc.world.program = _program(reader, "world", world)
+        size = world.get("BAKE_SIZE", [1024, 512])
+        if not isinstance(size, list) or len(size) != 2 or not all(isinstance(v, int) and v > 0 for v in size):
+            raise SceneError(f"{path}: world: BAKE_SIZE must be [width, height] in texels")
+        desc.world.bake_size = tuple(size)
     if env is not None:
         if not isinstance(env, dict):
             raise SceneError(f"{path}: environment map: expected an object")
@@ -446,6 +453,25 @@ def write(desc: SceneDescription, path: str) -> None:
     unique = {}
     for i, n in enumerate(names):  # JSON keys must be unique
         unique[i] = n if names.count(n) == 1 and n not in unique.values() else f"{n}.{i}"
+    def texture_file(index):
+        texture = desc.textures[index]
+        file = f"{assets}/texture_{index}_{_safe(os.path.splitext(texture.name)[0])}.exr"
+        img = np.asarray(texture.image, np.float32)
+        rgba = img if img.shape[2] == 4 else np.concatenate([img, np.ones(img.shape[:2] + (1,), np.float32)], -1)
+        write_exr(os.path.join(folder, file), rgba)
+        return file
+
+    def program_keys(program):
+        """PROGRAM with its images as files: the image instructions index PROGRAM_TEXTURES."""
+        used = sorted({ins.texture for ins in program.instructions if ins.op in IMAGE_OPS})
+        local = {t: k for k, t in enumerate(used)}
+        instructions = program_to_json(program)
+        for d in instructions:
+            if d["op"] in IMAGE_OPS:
+                d["texture"] = local[d["texture"]]
+        return {"PROGRAM": instructions, "PROGRAM_TEXTURES": [texture_file(t) for t in used],
+                "PROGRAM_WRAPS": [desc.textures[t].wrap for t in used]}
+
     materials = {}
     for i, m in enumerate(desc.materials):
         materials[unique[i]] = {
@@ -453,28 +479,12 @@ def write(desc: SceneDescription, path: str) -> None:
             "IOR": m.ior, "EMITTANCE": 1.0, "EMISSION": list(m.emission), "ONESIDED": m.one_sided,
             "MULTISCATTER": m.multiscatter, "ROUGHNESS": m.roughness, "METALLIC": m.metallic, "TRANSMISSION": m.transmission,
         }
-        def texture_file(index):
-            texture = desc.textures[index]
-            file = f"{assets}/texture_{index}_{_safe(os.path.splitext(texture.name)[0])}.exr"
-            img = np.asarray(texture.image, np.float32)
-            rgba = img if img.shape[2] == 4 else np.concatenate([img, np.ones(img.shape[:2] + (1,), np.float32)], -1)
-            write_exr(os.path.join(folder, file), rgba)
-            return file
-
         for key, (slot, _) in TEXTURE_KEYS.items():
             if slot in m.textures:
                 materials[unique[i]][key] = texture_file(m.textures[slot])
                 materials[unique[i]]["TEXTURE_WRAP"] = desc.textures[m.textures[slot]].wrap
         if m.program is not None:
-            used = sorted({ins.texture for ins in m.program.instructions if ins.op == "image"})
-            local = {t: k for k, t in enumerate(used)}
-            program = program_to_json(m.program)
-            for d in program:
-                if d["op"] == "image":
-                    d["texture"] = local[d["texture"]]
-            materials[unique[i]]["PROGRAM"] = program
-            materials[unique[i]]["PROGRAM_TEXTURES"] = [texture_file(t) for t in used]
-            materials[unique[i]]["PROGRAM_WRAPS"] = [desc.textures[t].wrap for t in used]
+            materials[unique[i]].update(program_keys(m.program))
         if "normal" in m.textures:
             materials[unique[i]]["NORMAL_STRENGTH"] = m.normal_strength
     s = desc.settings
@@ -521,6 +531,8 @@ def write(desc: SceneDescription, path: str) -> None:
                   "rotation": np.asarray(desc.world.rotation).tolist()},
         "settings": {k: v for k, v in s.items() if k not in ("width", "height", "samples", "max_depth", "output")},
     }
+    if desc.world.program is not None:
+        marker["world"].update(program_keys(desc.world.program), BAKE_SIZE=list(desc.world.bake_size))
     data = {"Materials": materials, "Camera": camera, "Objects": objects, "cudapt": marker}
     if desc.lights:
         data["Lights"] = [{"NAME": light.name, "TYPE": light.kind, "TRANSFORM": np.asarray(light.to_world).tolist(),
@@ -530,7 +542,7 @@ def write(desc: SceneDescription, path: str) -> None:
                            "SIZE": list(light.size), "VISIBLE_CAMERA": light.visible_camera,
                            "CAST_SHADOW": light.cast_shadow}
                           for light in desc.lights]
-    if desc.world.image is not None:
+    if desc.world.image is not None and desc.world.program is None:
         file = f"{assets}/environment.exr"
         img = desc.world.image
         write_exr(os.path.join(folder, file), np.concatenate([img, np.ones(img.shape[:2] + (1,), np.float32)], axis=-1))

@@ -13,7 +13,7 @@ from .shader_program import Instruction, ShaderProgram, Table, encode, tables
 
 CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"}
 # Instructions whose result depends on the shading point: never folded.
-VARYING = {"image", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
+VARYING = {"image", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
            "attribute"} | CLOSURES
 
 

@@ -43,7 +43,7 @@ def tables() -> dict:
 
 MODE_TABLES = {"math": "math", "vector_math": "vector_math", "mix_color": "blend", "map_range": "map_range",
                "clamp": "clamp", "separate_color": "color", "combine_color": "color", "gradient": "gradient",
-               "mapping": "mapping", "normal_map": "normal_map"}
+               "mapping": "mapping", "normal_map": "normal_map", "environment": "projection"}
 
 
 def _constant4(value) -> tuple:

@@ -125,6 +125,13 @@ void bind_scene(py::module_& m) {
            py::arg("orthographic") = false,
            "window: (l, r, b, t) of the image at distance 1, or in scene units on the camera's plane when "
            "orthographic (parallel rays down the camera's -Z).")
+      .def("set_world_program", [](Scene& s, py::handle program, uint32_t width, uint32_t height) {
+             ShaderProgram p = to_program(program, "world: program");
+             py::gil_scoped_release release;
+             s.set_world_program(p, width, height);
+           },
+           py::arg("program"), py::arg("width"), py::arg("height"),
+           "The world as a shader program (code, constants) baked into a width x height equirectangular map.")
       .def("set_world", [](Scene& s, py::handle color, float strength, py::handle image, py::handle rotation) {
              WorldData w;
              w.color = to_vec3(color, "world: color");

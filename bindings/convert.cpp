@@ -207,6 +207,7 @@ py::dict shader_tables() {
   tables["gradient"] = modes({CUDAPT_GRADIENT_MODES(CUDAPT_MODE_NAME)});
   tables["mapping"] = modes({CUDAPT_MAPPING_MODES(CUDAPT_MODE_NAME)});
   tables["normal_map"] = modes({CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_NAME)});
+  tables["projection"] = modes({CUDAPT_PROJECTION_MODES(CUDAPT_MODE_NAME)});
 #undef CUDAPT_MODE_NAME
   py::dict flags;
   flags["clamp_factor"] = uint32_t(kFlagClampFactor);

@@ -5,6 +5,7 @@
 
 #include "alias_table.h"
 #include "errors.h"
+#include "world_program.h"
 
 namespace cudapt {
 namespace {
@@ -306,6 +307,23 @@ void Scene::set_world(const WorldData& world) {
     for (int c = 0; c < 4; ++c)
       if (!std::isfinite(p[c]) || p[c] < 0.0f) p[c] = 0.0f;
   environment_distribution_ = build_environment_distribution(world_.pixels, world_.width, world_.height);
+}
+
+void Scene::set_world_program(const ShaderProgram& program, uint32_t width, uint32_t height) {
+  check_not_rendering("change the world");
+  validate_program("world: program", program, textures_.size());
+  if (width == 0 || height == 0 || size_t(width) * height > (size_t(1) << 26))
+    throw SceneError("world: bake size " + std::to_string(width) + "x" + std::to_string(height) +
+                     " must be non-zero and at most 2^26 texels");
+  std::vector<TextureView> views;
+  // Images wrap around the world in longitude and stop at the poles.
+  for (const TextureData& t : textures_)
+    views.push_back(TextureView{t.pixels.data(), 0, t.width, t.height, TextureWrap::kRepeat, TextureWrap::kExtend});
+  WorldData w;
+  w.pixels = bake_world(program, views, width, height);
+  w.width = width;
+  w.height = height;
+  set_world(w);
 }
 
 void Scene::clear_lights() {

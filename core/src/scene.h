@@ -132,6 +132,9 @@ class Scene {
   void set_instance_transform(uint32_t instance, const Matrix4d& to_world);
   void set_camera(const CameraData& camera);
   void set_world(const WorldData& world);
+  // The world as its Background's shader program, baked into a width x height map (world_program.h);
+  // the program's images must be among the scene's textures already.
+  void set_world_program(const ShaderProgram& program, uint32_t width, uint32_t height);
   uint32_t add_light(const LightData& light);
   void clear_lights();
   uint32_t instance_count() const { return uint32_t(instances_.size()); }

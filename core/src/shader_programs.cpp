@@ -21,6 +21,7 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kGradient: return uint32_t(GradientMode::kCount);
     case ShaderOp::kMapping: return uint32_t(MappingMode::kCount);
     case ShaderOp::kNormalMap: return uint32_t(NormalMapMode::kCount);
+    case ShaderOp::kEnvironment: return uint32_t(ProjectionMode::kCount);
     default: return 1;
   }
 }
@@ -64,7 +65,7 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
                                           uint32_t n_out) {
     if (param_mode(param) >= mode_count(op))
       throw SceneError(at + ": mode " + std::to_string(param_mode(param)) + " out of range");
-    if (op == ShaderOp::kImage && param_table(param) >= texture_count)
+    if ((op == ShaderOp::kImage || op == ShaderOp::kEnvironment) && param_table(param) >= texture_count)
       throw SceneError(at + ": texture " + std::to_string(param_table(param)) + " out of range (" +
                        std::to_string(texture_count) + " textures)");
     for (uint32_t k = 0; k < n_in; ++k) {
@@ -98,7 +99,7 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
 std::vector<uint32_t> program_textures(const ShaderProgram& p) {
   std::vector<uint32_t> textures;
   for_each_instruction("program", p.code, [&](const std::string&, ShaderOp op, uint32_t param, size_t, uint32_t, uint32_t) {
-    if (op == ShaderOp::kImage) textures.push_back(param_table(param));
+    if (op == ShaderOp::kImage || op == ShaderOp::kEnvironment) textures.push_back(param_table(param));
   });
   return textures;
 }

@@ -452,3 +452,36 @@ def test_lit_node_scenes_match_cycles(tmp_path, build):
     print(f"cudapt / Cycles mean {ratio:.4f}; blocks within 10%: {close.mean():.2f}")
     assert abs(ratio - 1) < 0.02
     assert close.mean() >= 0.9
+
+
+def test_procedural_world_matches_cycles(tmp_path):
+    """A world whose Background colour is a Color Ramp over a Gradient of the direction, plus a checker
+    of the direction mixed in: baked by the core and importance-sampled, lighting the ball and floor."""
+    scene = blender_scenes.world_lit()
+    tree = scene.world.node_tree
+    background = tree.nodes["Background"]
+    coords, separate, ramp, checker, mix = (tree.nodes.new(t) for t in (
+        "ShaderNodeTexCoord", "ShaderNodeSeparateXYZ", "ShaderNodeValToRGB", "ShaderNodeTexChecker", "ShaderNodeMix"))
+    ramp.color_ramp.elements[0].color = (0.05, 0.04, 0.03, 1)
+    ramp.color_ramp.elements[1].color = (0.3, 0.5, 1.2, 1)
+    ramp.color_ramp.elements[0].position = 0.45
+    checker.inputs["Scale"].default_value = 3.0
+    mix.data_type, mix.blend_type = "RGBA", "MULTIPLY"
+    _by_id(mix.inputs, "Factor_Float").default_value = 0.5
+    tree.links.new(coords.outputs["Generated"], separate.inputs[0])
+    tree.links.new(separate.outputs["Z"], ramp.inputs["Fac"])  # Generated is the direction: z in [-1, 1]
+    tree.links.new(coords.outputs["Generated"], checker.inputs["Vector"])
+    tree.links.new(ramp.outputs["Color"], _by_id(mix.inputs, "A_Color"))
+    tree.links.new(checker.outputs["Color"], _by_id(mix.inputs, "B_Color"))
+    tree.links.new(_by_id(mix.outputs, "Result_Color"), background.inputs["Color"])
+    background.inputs["Strength"].default_value = 1.5
+    scene.render.resolution_x, scene.render.resolution_y = 48, 32
+    cycles_settings(scene, 128)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
+    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")[..., :3]
+    ratio = ours.mean() / reference.mean()
+    blocks = lambda a: a.reshape(4, 8, 6, 8, 3).mean(axis=(1, 3, 4))
+    close = np.abs(blocks(ours) / np.maximum(blocks(reference), 1e-4) - 1) < 0.1
+    print(f"cudapt / Cycles mean {ratio:.4f}; blocks within 10%: {close.mean():.2f}")
+    assert abs(ratio - 1) < 0.02 and close.mean() >= 0.9

@@ -8,7 +8,7 @@ import pytest
 from cudapt import SceneError, _core, native, scene_json
 from cudapt.scene import Material
 from cudapt.shader_build import ProgramBuilder, constant, plain_material, take_constant_emission
-from cudapt.shader_program import Instruction, ShaderProgram, Table, encode, from_json, tables, to_json
+from cudapt.shader_program import MODE_TABLES, Instruction, ShaderProgram, Table, encode, from_json, tables, to_json
 from tests.conftest import furnace_scene, render
 from tests.numerics.test_furnace import centre
 
@@ -214,16 +214,32 @@ def test_a_fully_transparent_object_is_not_seen():
     np.testing.assert_allclose(image[..., :3], 0.7, rtol=1e-6)
 
 
+def sky_program(texture):
+    """A world: a gradient of the direction's height times an environment image."""
+    return program(Instruction("tex_coord", [], [0] + [None] * 6),
+                   Instruction("separate_xyz", [0], [None, None, 1]),
+                   Instruction("environment", [0], [2], "EQUIRECTANGULAR", texture=texture),
+                   Instruction("mix_color", [(0.5,), 2, (0.2, 0.4, 1.0)], [3], "MULTIPLY"),
+                   Instruction("emission", [(1.0,), 3, 1], []))
+
+
 def test_programs_round_trip_through_json(tmp_path):
+    from cudapt.scene import Texture
     desc = scene_json.load("scenes/nodes.json")
     assert sum(m.program is not None for m in desc.materials) >= 4
+    desc.textures.append(Texture("sky", np.random.default_rng(2).uniform(0, 2, (8, 16, 4)).astype(np.float32)))
+    desc.world.program, desc.world.bake_size = sky_program(len(desc.textures) - 1), (64, 32)
     scene_json.write(desc, str(tmp_path / "again.json"))
     again = scene_json.load(str(tmp_path / "again.json"))
     for a, b in zip(desc.materials, again.materials):
-        assert a.program == b.program or [(i.op, i.inputs) for i in a.program.instructions] == \
-            [(i.op, i.inputs) for i in b.program.instructions]
+        assert (a.program is None) == (b.program is None)
+        if a.program is not None:  # the same program, its image indices renumbered by the reader
+            assert [(i.op, i.inputs, i.outputs, i.mode) for i in a.program.instructions] == \
+                [(i.op, i.inputs, i.outputs, i.mode) for i in b.program.instructions]
     for a, b in zip(desc.meshes, again.meshes):
         np.testing.assert_array_equal(a.texspace, b.texspace)
+    assert [i.op for i in again.world.program.instructions] == [i.op for i in desc.world.program.instructions]
+    assert again.world.bake_size == (64, 32)
     settings = dict(width=24, height=16, samples=2, device="cpu")
     first = native.render(native.build(desc), native.settings_for(desc, **settings))[0]
     second = native.render(native.build(again), native.settings_for(again, **settings))[0]
@@ -265,9 +281,6 @@ def random_program(rng, texture=0) -> ShaderProgram:
     results and random constants, ending in every closure with weights from those results: for the
     fuzz tests here and the CPU-vs-CUDA agreement test (tests/gpu)."""
     t = tables()
-    mode_of = {"math": "math", "vector_math": "vector_math", "mix_color": "blend", "map_range": "map_range",
-               "clamp": "clamp", "separate_color": "color", "combine_color": "color", "gradient": "gradient",
-               "mapping": "mapping", "normal_map": "normal_map"}
     closures = ["principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"]
     b = ProgramBuilder()
     values = list(b.emit("tex_coord", [], ["vector"] * 7)) + list(b.emit("geometry", [], ["vector"] * 5 + ["float"]))
@@ -284,9 +297,9 @@ def random_program(rng, texture=0) -> ShaderProgram:
                 inputs.append(values[rng.integers(len(values))])
             else:
                 inputs.append(constant(tuple(rng.uniform(-2, 2, 3)), "vector"))
-        mode = str(rng.choice(list(t[mode_of[op]]))) if op in mode_of else ""
+        mode = str(rng.choice(list(t[MODE_TABLES[op]]))) if op in MODE_TABLES else ""
         flags = tuple(str(f) for f in rng.choice(flag_names, size=int(rng.integers(0, 3)), replace=False))
-        outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op == "image" else -1,
+        outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op in ("image", "environment") else -1,
                       attribute="Col" if op == "attribute" else "")
         # Every result reaches the closures through a running sum, so no instruction is dead.
         total = outs[0] if total is None else b.emit("vector_math", [total, outs[0], None, None],
@@ -334,3 +347,23 @@ def test_random_programs_render_finite_and_deterministic(seed):
     second, _ = native.render(native.build(desc), native.settings_for(desc, threads=2, **settings))
     assert np.all(np.isfinite(first)) and first[..., :3].mean() > 0.0
     np.testing.assert_array_equal(first, second)
+
+
+def test_a_world_program_is_baked_into_the_map_it_describes():
+    """The baked world is the program's emission per direction: a uniform program bakes to its constant
+    (and lights a furnace ball like World(color)), a height gradient to its rows."""
+    ball = Material("grey", base_color=(0.5, 0.5, 0.5))
+    desc = furnace_scene(ball)
+    desc.world.program = program(Instruction("emission", [(1.0,), (0.6, 0.6, 0.6), (1.0,)], []))
+    desc.world.bake_size = (16, 8)
+    image, _ = render(desc, width=16, height=16, samples=256, max_depth=8)
+    reference, _ = render(furnace_scene(ball, radiance=0.6), width=16, height=16, samples=256, max_depth=8)
+    np.testing.assert_allclose(image[0, 0], reference[0, 0], rtol=1e-6)  # the world seen directly
+    assert centre(image).mean() == pytest.approx(centre(reference).mean(), rel=0.02)  # sampled as a map
+    scene = _core.Scene()
+    up = program(Instruction("tex_coord", [], [0] + [None] * 6), Instruction("separate_xyz", [0], [None, None, 1]),
+                 Instruction("math", [1, (0.5,), (0.5,)], [2], "MULTIPLY_ADD"),
+                 Instruction("emission", [(1.0,), 2, (1.0,)], []))
+    scene.set_world_program(encode(up), 8, 4)
+    with pytest.raises(SceneError, match="world: bake size"):
+        scene.set_world_program(encode(up), 0, 4)

@@ -105,5 +105,5 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
     if scene.render.use_motion_blur:
         warn("Motion Blur is not modelled: the frame is rendered at its own instant")
     desc.camera = camera.convert(scene, width, height, border, warn)
-    desc.world = world.convert(scene.world, warn)
+    desc.world = world.convert(scene.world, warn, texture_cache)
     return Export(desc, warn.messages, {k: v for k, v in mesh_index.items() if v is not None})

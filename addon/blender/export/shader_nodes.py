@@ -321,6 +321,16 @@ def _image(c, node, ctx):
     return {"Color": color, "Alpha": alpha}
 
 
+def _environment(c, node, ctx):
+    texture = c.load_image(node)
+    if texture is None:
+        return {}
+    if node.interpolation not in ("Linear",):
+        c.warn(f"{c.at(node)}: {node.interpolation} interpolation is drawn as linear")
+    return {"Color": c.builder.emit("environment", [c.vector(node, ctx, "Generated")], ["color"], node.projection,
+                                    texture=texture)[0]}
+
+
 def _tex_coord(c, node, ctx):
     if node.object is not None:
         c.warn(f"{c.at(node)}: coordinates of another object "
@@ -420,7 +430,7 @@ NODES = {
     "SEPARATE_COLOR": _separate_color, "COMBINE_COLOR": _combine_color, "SEPXYZ": _separate_xyz,
     "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
     "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
-    "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image,
+    "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
     "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,
@@ -513,7 +523,13 @@ def output_node(tree):
 
 
 def compile_surface(output, where, warn, load_image):
-    """The closures of output's Surface as a builder's program (ShaderProgram)."""
+    """The closures of output's Surface (a Material or World Output) as a program (ShaderProgram)."""
     c = TreeCompiler(where, warn, load_image)
     c.shader(output.inputs["Surface"], (), ONE)
     return c.builder.finish()
+
+
+def world_output_node(tree):
+    """The World Output Cycles renders: the active one among those targeting Cycles or All."""
+    outputs = [n for n in tree.nodes if n.type == "OUTPUT_WORLD" and n.target in ("CYCLES", "ALL")]
+    return next((n for n in outputs if n.is_active_output), None) or (outputs[0] if outputs else None)

@@ -22,7 +22,7 @@ class TextureCache:
         if image is None:
             warn(f"{where}: Image Texture '{node.name}' has no image; it gives black")
             return None
-        wrap = WRAPS.get(node.extension, "repeat")
+        wrap = WRAPS.get(getattr(node, "extension", "REPEAT"), "repeat")  # an Environment Texture has none
         key = (image.name, wrap)
         if key in self.index:
             return self.index[key]

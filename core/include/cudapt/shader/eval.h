@@ -209,6 +209,11 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         out1(1, c.w);
         break;
       }
+      case ShaderOp::kEnvironment: {
+        const TextureView& t = scene.textures[param_table(param)];
+        out3(0, vec3(sample_texture(t, environment_node_uv(ProjectionMode(mode), v(0)))));
+        break;
+      }
       case ShaderOp::kTexCoord: {
         vec3 r[7];
         tex_coord_node(g, r);

@@ -36,6 +36,7 @@ namespace cudapt {
   X(kChecker, "checker", 4, 2)                 \
   X(kGradient, "gradient", 1, 2)               \
   X(kImage, "image", 1, 2)                     \
+  X(kEnvironment, "environment", 1, 1)         \
   X(kTexCoord, "tex_coord", 0, 7)              \
   X(kGeometry, "geometry", 0, 6)               \
   X(kFresnel, "fresnel", 2, 1)                 \
@@ -93,6 +94,7 @@ enum class ShaderOp : uint32_t { CUDAPT_SHADER_OPS(CUDAPT_SHADER_ENUM) kCount };
   X(kSpherical, "SPHERICAL") X(kQuadraticSphere, "QUADRATIC_SPHERE") X(kRadial, "RADIAL")
 #define CUDAPT_MAPPING_MODES(X) X(kPoint, "POINT") X(kTexture, "TEXTURE") X(kVector, "VECTOR") X(kNormal, "NORMAL")
 #define CUDAPT_NORMAL_MAP_MODES(X) X(kTangent, "TANGENT") X(kObject, "OBJECT") X(kWorld, "WORLD")
+#define CUDAPT_PROJECTION_MODES(X) X(kEquirectangular, "EQUIRECTANGULAR") X(kMirrorBall, "MIRROR_BALL")
 
 #define CUDAPT_MODE_ENUM(e, name) e,
 enum class MathMode : uint32_t { CUDAPT_MATH_MODES(CUDAPT_MODE_ENUM) kCount };
@@ -104,6 +106,7 @@ enum class ColorMode : uint32_t { CUDAPT_COLOR_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class GradientMode : uint32_t { CUDAPT_GRADIENT_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class MappingMode : uint32_t { CUDAPT_MAPPING_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class NormalMapMode : uint32_t { CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_ENUM) kCount };
+enum class ProjectionMode : uint32_t { CUDAPT_PROJECTION_MODES(CUDAPT_MODE_ENUM) kCount };
 
 // Flags (the parameter word's second byte); which apply depends on the op.
 enum ShaderFlags : uint32_t {

@@ -2,7 +2,7 @@
 // Curves (the add-on evaluates Blender's own curve and ramp code into a table of evenly spaced
 // entries, so every interpolation mode Blender has is reproduced).
 #pragma once
-#include "../texture.h"
+#include "../environment.h"
 #include "program.h"
 
 namespace cudapt {
@@ -48,6 +48,18 @@ CUDAPT_HD inline vec4 sample_texture_closest(const TextureView& t, vec2 uv) {
   float fy = glm::clamp(glm::floor(uv.y * float(t.height)), -4.0e8f, 4.0e8f);
   int row = wrap_texel(int(fy), int(t.height), t.wrap_y);
   return texel(t, wrap_texel(int(fx), int(t.width), t.wrap_x), row < 0 ? -1 : int(t.height) - 1 - row);
+}
+
+// The Environment Texture's map coordinates of a direction: equirectangular (environment.h's, as the
+// world map uses) or a mirror ball seen from -y.
+CUDAPT_HD inline vec2 environment_node_uv(ProjectionMode mode, vec3 d) {
+  float length = glm::length(d);
+  d = length > 0.0f ? d / length : vec3(0.0f, 0.0f, 1.0f);
+  if (mode == ProjectionMode::kEquirectangular) return environment_uv(d);
+  d.y -= 1.0f;
+  float scale = 2.0f * glm::sqrt(glm::max(-0.5f * d.y, 0.0f));
+  if (scale > 0.0f) d /= scale;
+  return vec2(0.5f * (d.x + 1.0f), 0.5f * (d.z + 1.0f));
 }
 
 // A baked table of n entries over [0, 1]: linear between entries or constant steps; beyond [0, 1] it
