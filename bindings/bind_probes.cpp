@@ -30,8 +30,7 @@ py::dict eval_shader(py::handle program, const std::vector<float>& position, con
   ShaderProgram p = to_program(program, "program");
   validate_program("program", p, 0);
   SceneView scene{};
-  scene.programs = ShaderProgramsView{p.code.data(), p.constants.data(), uint32_t(p.code.size()),
-                                      uint32_t(p.constants.size())};
+  scene.programs = p.view();
   CameraView camera{};
   camera.origin = vec3(0.0f, 0.0f, 1.0f);
   camera.right = vec3(1.0f, 0.0f, 0.0f);

@@ -198,6 +198,44 @@ def _link(tree, a, b):
     tree.links.new(a, b)
 
 
+def _mix_shaders(tree, first, second, fac=None):
+    """A Mix Shader of two shader nodes into the material's output; fac: a socket, or None to set it."""
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    if fac is not None:
+        _link(tree, fac, mix.inputs["Fac"])
+    _link(tree, first.outputs[0], mix.inputs[1])
+    _link(tree, second.outputs[0], mix.inputs[2])
+    return mix
+
+
+def _bare_material(name):
+    """A node material with only its Material Output."""
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    for n in list(mat.node_tree.nodes):
+        if n.type != "OUTPUT_MATERIAL":
+            mat.node_tree.nodes.remove(n)
+    return mat, mat.node_tree
+
+
+def layered_material():
+    """A Mix Shader of blue Diffuse and rough Glossy by a Layer Weight, plus an orange Emission through an
+    Add Shader."""
+    mat, t = _bare_material("layered")
+    diffuse, glossy, weight, emission, add = (t.nodes.new(n) for n in (
+        "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy", "ShaderNodeLayerWeight", "ShaderNodeEmission",
+        "ShaderNodeAddShader"))
+    diffuse.inputs["Color"].default_value = (0.1, 0.3, 0.8, 1)
+    glossy.inputs["Roughness"].default_value = 0.25
+    weight.inputs["Blend"].default_value = 0.4
+    emission.inputs["Color"].default_value, emission.inputs["Strength"].default_value = (1.0, 0.4, 0.1, 1), 0.3
+    mix = _mix_shaders(t, diffuse, glossy, weight.outputs["Fresnel"])
+    _link(t, mix.outputs[0], add.inputs[0])
+    _link(t, emission.outputs[0], add.inputs[1])
+    _link(t, add.outputs[0], t.nodes["Material Output"].inputs["Surface"])
+    return mat
+
+
 def shader_nodes():
     """Node-graph materials of the kinds downloaded scenes use, lit by a lamp and the world: a checker
     floor mixing Diffuse and a Glossy whose roughness follows the checker through Math; a ball mixing Diffuse and rough Glossy by
@@ -211,43 +249,22 @@ def shader_nodes():
 
     # (Diffuse and Glossy rather than a Principled base: cudapt's Principled layering is 2% darker than
     # Cycles' on its own, issue 17's to fix, and would hide what the nodes do.)
-    floor = bpy.data.materials.new("checker floor")
-    floor.use_nodes = True
-    t = floor.node_tree
-    t.nodes.remove(t.nodes["Principled BSDF"])
-    checker, rough, diffuse, glossy, mix = (t.nodes.new(n) for n in (
-        "ShaderNodeTexChecker", "ShaderNodeMath", "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy",
-        "ShaderNodeMixShader"))
+    floor, t = _bare_material("checker floor")
+    checker, rough, diffuse, glossy = (t.nodes.new(n) for n in (
+        "ShaderNodeTexChecker", "ShaderNodeMath", "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy"))
     checker.inputs["Scale"].default_value = 8.0
     checker.inputs["Color1"].default_value, checker.inputs["Color2"].default_value = (0.8, 0.7, 0.6, 1), (0.1, 0.1, 0.15, 1)
     rough.operation = "MULTIPLY_ADD"
     rough.inputs[1].default_value, rough.inputs[2].default_value = 0.6, 0.2
-    mix.inputs["Fac"].default_value = 0.15
     _link(t, checker.outputs["Color"], diffuse.inputs["Color"])
     _link(t, checker.outputs["Fac"], rough.inputs[0])
     _link(t, rough.outputs[0], glossy.inputs["Roughness"])
-    _link(t, diffuse.outputs[0], mix.inputs[1])
-    _link(t, glossy.outputs[0], mix.inputs[2])
+    mix = _mix_shaders(t, diffuse, glossy)
+    mix.inputs["Fac"].default_value = 0.15
     _link(t, mix.outputs[0], t.nodes["Material Output"].inputs["Surface"])
     bpy.data.objects["Floor"].data.materials[0] = floor
 
-    ball = bpy.data.materials.new("layered")
-    ball.use_nodes = True
-    t = ball.node_tree
-    t.nodes.remove(t.nodes["Principled BSDF"])
-    diffuse, glossy, mix, weight, emission, add = (t.nodes.new(n) for n in (
-        "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy", "ShaderNodeMixShader", "ShaderNodeLayerWeight",
-        "ShaderNodeEmission", "ShaderNodeAddShader"))
-    diffuse.inputs["Color"].default_value = (0.1, 0.3, 0.8, 1)
-    glossy.inputs["Roughness"].default_value = 0.25
-    weight.inputs["Blend"].default_value = 0.4
-    emission.inputs["Color"].default_value, emission.inputs["Strength"].default_value = (1.0, 0.4, 0.1, 1), 0.3
-    _link(t, weight.outputs["Fresnel"], mix.inputs["Fac"])
-    _link(t, diffuse.outputs[0], mix.inputs[1])
-    _link(t, glossy.outputs[0], mix.inputs[2])
-    _link(t, mix.outputs[0], add.inputs[0])
-    _link(t, emission.outputs[0], add.inputs[1])
-    _link(t, add.outputs[0], t.nodes["Material Output"].inputs["Surface"])
+    ball = layered_material()
     bpy.data.objects["Ball"].data.materials[0] = ball
 
     card = bpy.data.materials.new("alpha card")
@@ -286,17 +303,12 @@ def shader_nodes():
     t.nodes["Principled BSDF"].inputs["Metallic"].default_value = 0.5
     _add("cube", "Box", boxed, size=1.0, location=(2.0, 0.8, 0.5), rotation=(0, 0, 0.5))
 
-    leaf = bpy.data.materials.new("leaf")
-    leaf.use_nodes = True
-    t = leaf.node_tree
-    t.nodes.remove(t.nodes["Principled BSDF"])
-    translucent, glass, mix = (t.nodes.new(n) for n in ("ShaderNodeBsdfTranslucent", "ShaderNodeBsdfGlass",
-                                                         "ShaderNodeMixShader"))
+    leaf, t = _bare_material("leaf")
+    translucent, glass = (t.nodes.new(n) for n in ("ShaderNodeBsdfTranslucent", "ShaderNodeBsdfGlass"))
     translucent.inputs["Color"].default_value = (0.3, 0.8, 0.2, 1)
     glass.inputs["Roughness"].default_value = 0.2
+    mix = _mix_shaders(t, translucent, glass)
     mix.inputs["Fac"].default_value = 0.3
-    _link(t, translucent.outputs[0], mix.inputs[1])
-    _link(t, glass.outputs[0], mix.inputs[2])
     _link(t, mix.outputs[0], t.nodes["Material Output"].inputs["Surface"])
     _add("uv_sphere", "Leaf", leaf, radius=0.5, location=(0.3, -1.8, 0.5), segments=24, ring_count=12)
     return scene

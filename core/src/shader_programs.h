@@ -14,6 +14,10 @@ struct ShaderProgram {
   std::vector<uint32_t> code;    // constant operands index `constants`
   std::vector<vec4> constants;
   bool empty() const { return code.empty(); }
+  // The program alone as the interpreter reads programs (host memory, for host-side evaluation).
+  ShaderProgramsView view() const {
+    return ShaderProgramsView{code.data(), constants.data(), uint32_t(code.size()), uint32_t(constants.size())};
+  }
 };
 
 // Throws SceneError (naming `where`) unless every instruction of p is well formed and in range.

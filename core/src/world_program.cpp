@@ -10,8 +10,7 @@ std::vector<vec4> bake_world(const ShaderProgram& program, const std::vector<Tex
   SceneView scene{};
   scene.textures = textures.data();
   scene.texture_count = uint32_t(textures.size());
-  scene.programs = ShaderProgramsView{program.code.data(), program.constants.data(), uint32_t(program.code.size()),
-                                      uint32_t(program.constants.size())};
+  scene.programs = program.view();
   // The world's shading point, as Cycles sets up a background: the position, Generated and Object
   // coordinates are the ray's direction, the normal and incoming direction point back along it.
   CameraView camera{};

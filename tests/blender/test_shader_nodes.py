@@ -379,27 +379,8 @@ def _mix_and_add(scene):
     """The ball: a Mix Shader of Diffuse and rough Glossy by a Layer Weight, plus an Emission through an
     Add Shader; both halves matter (the old export kept the heavier one)."""
     ball = bpy.data.objects["Ball"]
-    mat = bpy.data.materials.new("layered")
-    mat.use_nodes = True
-    tree = mat.node_tree
-    for n in list(tree.nodes):
-        if n.type != "OUTPUT_MATERIAL":
-            tree.nodes.remove(n)
-    diffuse, glossy, mix, weight, emission, add = (tree.nodes.new(t) for t in (
-        "ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy", "ShaderNodeMixShader", "ShaderNodeLayerWeight",
-        "ShaderNodeEmission", "ShaderNodeAddShader"))
-    diffuse.inputs["Color"].default_value = (0.1, 0.3, 0.8, 1)
-    glossy.inputs["Roughness"].default_value = 0.3
-    weight.inputs["Blend"].default_value = 0.4
-    emission.inputs["Color"].default_value, emission.inputs["Strength"].default_value = (1.0, 0.4, 0.1, 1), 0.5
-    tree.links.new(weight.outputs["Fresnel"], mix.inputs["Fac"])
-    tree.links.new(diffuse.outputs[0], mix.inputs[1])
-    tree.links.new(glossy.outputs[0], mix.inputs[2])
-    tree.links.new(mix.outputs[0], add.inputs[0])
-    tree.links.new(emission.outputs[0], add.inputs[1])
-    tree.links.new(add.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
     ball.data.materials.clear()
-    ball.data.materials.append(mat)
+    ball.data.materials.append(blender_scenes.layered_material())
     return scene
 
 
@@ -438,9 +419,12 @@ def _alpha_cards(scene):
                          ids=["checker_floor_three_lamps", "mix_and_add_shaders", "cycles_output_of_two",
                               "principled_alpha", "showcase"])
 def test_lit_node_scenes_match_cycles(tmp_path, build):
-    """Mean within 2% of Cycles' and 90% of the 8x8 blocks within 10%, as the issue asks. The showcase
-    is scenes/nodes.json's (blender_scenes.shader_nodes)."""
-    scene = build(blender_scenes.world_lit()) if build else blender_scenes.shader_nodes()
+    """The showcase is scenes/nodes.json's (blender_scenes.shader_nodes)."""
+    _assert_lit_matches_cycles(tmp_path, build(blender_scenes.world_lit()) if build else blender_scenes.shader_nodes())
+
+
+def _assert_lit_matches_cycles(tmp_path, scene):
+    """The issue's measure: mean within 2% of Cycles' and 90% of the 8x8 blocks within 10%."""
     scene.render.resolution_x, scene.render.resolution_y = 48, 32
     cycles_settings(scene, 128)
     reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
@@ -475,13 +459,4 @@ def test_procedural_world_matches_cycles(tmp_path):
     tree.links.new(checker.outputs["Color"], _by_id(mix.inputs, "B_Color"))
     tree.links.new(_by_id(mix.outputs, "Result_Color"), background.inputs["Color"])
     background.inputs["Strength"].default_value = 1.5
-    scene.render.resolution_x, scene.render.resolution_y = 48, 32
-    cycles_settings(scene, 128)
-    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
-    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
-    ours = render_to_array(tmp_path, scene, name="cudapt")[..., :3]
-    ratio = ours.mean() / reference.mean()
-    blocks = lambda a: a.reshape(4, 8, 6, 8, 3).mean(axis=(1, 3, 4))
-    close = np.abs(blocks(ours) / np.maximum(blocks(reference), 1e-4) - 1) < 0.1
-    print(f"cudapt / Cycles mean {ratio:.4f}; blocks within 10%: {close.mean():.2f}")
-    assert abs(ratio - 1) < 0.02 and close.mean() >= 0.9
+    _assert_lit_matches_cycles(tmp_path, scene)

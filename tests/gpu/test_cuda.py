@@ -21,6 +21,16 @@ def render(desc, device, **kw):
 SCENE_FILES = sorted(glob.glob(os.path.join(SCENES, "*.json")))
 
 
+def assert_backends_agree(desc, **kw):
+    """The same mean within 0.5% and 8x8 blocks within 3% (64 x 64 pictures) on both backends."""
+    gpu, _ = render(desc, "cuda", **kw)
+    cpu, _ = render(desc, "cpu", threads=16, **kw)
+    g, c = gpu[..., :3].astype(np.float64), cpu[..., :3].astype(np.float64)
+    assert np.all(np.isfinite(g)) and abs(g.mean() / c.mean() - 1) < 0.005, f"mean GPU/CPU {g.mean() / c.mean():.4f}"
+    blocks = lambda a: a.reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
+    np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
+
+
 @pytest.mark.parametrize("path", SCENE_FILES, ids=[os.path.basename(p) for p in SCENE_FILES])
 def test_cuda_agrees_with_cpu(path):
     desc = scene_json.load(path)
@@ -117,14 +127,7 @@ def test_cuda_agrees_with_cpu_on_random_programs(seed):
     """Shader programs using every instruction (tests/core/test_shader_program.py), the texture as a
     texture object and a mesh attribute: the one interpreter on both backends."""
     from tests.core.test_shader_program import random_program_scene
-    desc = random_program_scene(seed)
-    kw = dict(width=64, height=64, samples=256, seed=seed, max_depth=8)
-    gpu, _ = render(desc, "cuda", **kw)
-    cpu, _ = render(desc, "cpu", threads=16, **kw)
-    g, c = gpu[..., :3].astype(np.float64), cpu[..., :3].astype(np.float64)
-    assert np.all(np.isfinite(g)) and abs(g.mean() / c.mean() - 1) < 0.005
-    blocks = lambda a: a.reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
-    np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
+    assert_backends_agree(random_program_scene(seed), width=64, height=64, samples=256, seed=seed, max_depth=8)
 
 
 def test_cuda_agrees_with_cpu_on_textures():
@@ -144,13 +147,7 @@ def test_cuda_agrees_with_cpu_on_textures():
     desc.materials = [Material("paint", kind="principled", base_color=(0.5, 0.5, 0.5), roughness=0.5,
                                textures={"base_color": 0, "roughness": 1, "metallic": 2, "normal": 3})]
     desc.lights = [Light("panel", "rectangle", transforms.translate((0.3, 0.2, 2.0)), power=20.0, size=(1, 1))]
-    kw = dict(width=64, height=64, samples=256, seed=5)
-    gpu, _ = render(desc, "cuda", **kw)
-    cpu, _ = render(desc, "cpu", threads=16, **kw)
-    g, c = gpu[..., :3].astype(np.float64), cpu[..., :3].astype(np.float64)
-    assert np.all(np.isfinite(g)) and abs(g.mean() / c.mean() - 1) < 0.005
-    blocks = lambda a: a.reshape(8, 8, 8, 8, 3).mean(axis=(1, 3))
-    np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
+    assert_backends_agree(desc, width=64, height=64, samples=256, seed=5)
 
 
 @pytest.mark.parametrize("progressive", [False, True])
