@@ -52,18 +52,18 @@ class ProgramBuilder:
         self._next = 0
 
     def emit(self, op: str, inputs: list, kinds: list[str], mode: str = "", flags: tuple = (),
-             texture: int = -1, attribute: str = "") -> list[Value]:
+             texture: int = -1, attribute: str = "", variant: str = "") -> list[Value]:
         """Appends op over inputs (Values, None for a default, or Tables); returns its outputs as
         Values of the given kinds, folded to constants when every input is one and op is pure."""
         foldable = op not in VARYING and all(not isinstance(v, Value) or v.constant for v in inputs)
         if foldable:
-            return self._fold(op, inputs, kinds, mode, flags)
+            return self._fold(op, inputs, kinds, mode, flags, variant)
         outs = []
         for kind in kinds:
             outs.append(Value(kind, reg=self._next))
             self._next += 1
         self.instructions.append(Instruction(op, [_operand(v) for v in inputs], [("vreg", o.reg) for o in outs],
-                                             mode, tuple(flags), texture, attribute))
+                                             mode, tuple(flags), texture, attribute, variant))
         return outs
 
     def closure(self, op: str, weight: Value, inputs: list, flags: tuple = ()) -> None:
@@ -71,10 +71,10 @@ class ProgramBuilder:
             return  # a closure of no weight: dead branch
         self.emit(op, [weight] + inputs, [], flags=flags)
 
-    def _fold(self, op, inputs, kinds, mode, flags) -> list[Value]:
+    def _fold(self, op, inputs, kinds, mode, flags, variant) -> list[Value]:
         from . import _core
         ins = Instruction(op, [v.value if isinstance(v, Value) else v for v in inputs], list(range(len(kinds))),
-                          mode, tuple(flags))
+                          mode, tuple(flags), variant=variant)
         registers = _core.probes.eval_shader(encode(ShaderProgram([ins])))["registers"]
         return [Value(kind, tuple(float(x) for x in registers[k])) for k, kind in enumerate(kinds)]
 
@@ -112,7 +112,7 @@ class ProgramBuilder:
                 assigned[o] = free.pop()
                 outputs.append(assigned[o])
             program.instructions.append(Instruction(ins.op, inputs, outputs, ins.mode, ins.flags, ins.texture,
-                                                    ins.attribute))
+                                                    ins.attribute, ins.variant))
         return program
 
 

@@ -28,6 +28,7 @@ class Instruction:
     flags: tuple = ()       # names from shader_tables()["flags"]
     texture: int = -1       # image: index into SceneDescription.textures
     attribute: str = ""     # attribute: the mesh attribute's name ("" for Blender's default colour attribute)
+    variant: str = ""       # noise: the fractal type (VARIANT_TABLES)
 
 
 @dataclass
@@ -43,7 +44,9 @@ def tables() -> dict:
 
 MODE_TABLES = {"math": "math", "vector_math": "vector_math", "mix_color": "blend", "map_range": "map_range",
                "clamp": "clamp", "separate_color": "color", "combine_color": "color", "gradient": "gradient",
-               "mapping": "mapping", "normal_map": "normal_map", "environment": "projection"}
+               "mapping": "mapping", "normal_map": "normal_map", "environment": "projection",
+               "noise": "noise_dimensions", "white_noise": "noise_dimensions"}
+VARIANT_TABLES = {"noise": "noise_type"}  # a second mode, in the parameter word's upper half
 
 
 def _constant4(value) -> tuple:
@@ -96,6 +99,11 @@ def encode(program: ShaderProgram, attribute_ids: dict | None = None) -> tuple[n
                 raise ValueError(f"{where}: unknown flag {name!r}")
             flags |= flag_bits[name]
         table = max(ins.texture, 0)
+        if ins.op in VARIANT_TABLES:
+            variants = t[VARIANT_TABLES[ins.op]]
+            if ins.variant not in variants:
+                raise ValueError(f"{where}: unknown variant {ins.variant!r}")
+            table = variants[ins.variant]
         if ins.op == "attribute":
             ids = attribute_ids or {}
             if ins.attribute not in ids:
@@ -135,6 +143,8 @@ def to_json(program: ShaderProgram) -> list:
             d["texture"] = ins.texture
         if ins.op == "attribute":
             d["attribute"] = ins.attribute
+        if ins.variant:
+            d["variant"] = ins.variant
         out.append(d)
     return out
 
@@ -167,11 +177,11 @@ def from_json(data, where: str) -> ShaderProgram:
         texture = d.get("texture", -1)
         if not isinstance(texture, int) or isinstance(texture, bool):
             raise ValueError(f"{at}: 'texture' must be an integer")
-        mode, attribute = d.get("mode", ""), d.get("attribute", "")
-        if not isinstance(mode, str) or not isinstance(attribute, str):
-            raise ValueError(f"{at}: 'mode' and 'attribute' must be strings")
+        mode, attribute, variant = d.get("mode", ""), d.get("attribute", ""), d.get("variant", "")
+        if not all(isinstance(x, str) for x in (mode, attribute, variant)):
+            raise ValueError(f"{at}: 'mode', 'attribute' and 'variant' must be strings")
         program.instructions.append(Instruction(d["op"], [_input_from_json(v, at) for v in inputs], list(outputs),
-                                                mode, tuple(flags), texture, attribute))
+                                                mode, tuple(flags), texture, attribute, variant))
     return program
 
 

@@ -2,6 +2,7 @@
 #include "convert.h"
 
 #include <cudapt/closures.h>
+#include <cudapt/shader/noise.h>
 
 #include <algorithm>
 
@@ -208,6 +209,8 @@ py::dict shader_tables() {
   tables["mapping"] = modes({CUDAPT_MAPPING_MODES(CUDAPT_MODE_NAME)});
   tables["normal_map"] = modes({CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_NAME)});
   tables["projection"] = modes({CUDAPT_PROJECTION_MODES(CUDAPT_MODE_NAME)});
+  tables["noise_dimensions"] = modes({CUDAPT_NOISE_DIMENSIONS(CUDAPT_MODE_NAME)});
+  tables["noise_type"] = modes({CUDAPT_NOISE_TYPES(CUDAPT_MODE_NAME)});
 #undef CUDAPT_MODE_NAME
   py::dict flags;
   flags["clamp_factor"] = uint32_t(kFlagClampFactor);
@@ -217,6 +220,7 @@ py::dict shader_tables() {
   flags["interpolate"] = uint32_t(kFlagInterpolate);
   flags["multiscatter"] = uint32_t(kFlagMultiscatter);
   flags["extrapolate"] = uint32_t(kFlagExtrapolate);
+  flags["normalize"] = uint32_t(kFlagNormalize);
   tables["flags"] = flags;
   tables["registers"] = kShaderRegisters;
   tables["constant"] = kOperandConstant;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <cudapt/shader/noise.h>
+
 #include "errors.h"
 
 namespace cudapt {
@@ -22,6 +24,8 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kMapping: return uint32_t(MappingMode::kCount);
     case ShaderOp::kNormalMap: return uint32_t(NormalMapMode::kCount);
     case ShaderOp::kEnvironment: return uint32_t(ProjectionMode::kCount);
+    case ShaderOp::kNoise:
+    case ShaderOp::kWhiteNoise: return uint32_t(NoiseDimensions::kCount);
     default: return 1;
   }
 }
@@ -65,6 +69,8 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
                                           uint32_t n_out) {
     if (param_mode(param) >= mode_count(op))
       throw SceneError(at + ": mode " + std::to_string(param_mode(param)) + " out of range");
+    if (op == ShaderOp::kNoise && param_table(param) >= uint32_t(NoiseType::kCount))
+      throw SceneError(at + ": noise type " + std::to_string(param_table(param)) + " out of range");
     if ((op == ShaderOp::kImage || op == ShaderOp::kEnvironment) && param_table(param) >= texture_count)
       throw SceneError(at + ": texture " + std::to_string(param_table(param)) + " out of range (" +
                        std::to_string(texture_count) + " textures)");

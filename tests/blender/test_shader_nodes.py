@@ -460,3 +460,57 @@ def test_procedural_world_matches_cycles(tmp_path):
     tree.links.new(_by_id(mix.outputs, "Result_Color"), background.inputs["Color"])
     background.inputs["Strength"].default_value = 1.5
     _assert_lit_matches_cycles(tmp_path, scene)
+
+
+@pytest.mark.parametrize("dimensions, noise_type, normalize, distortion", [
+    ("3D", "FBM", True, 0.0), ("3D", "FBM", False, 1.5), ("2D", "FBM", True, 0.0), ("1D", "FBM", True, 0.3),
+    ("4D", "FBM", True, 0.0), ("3D", "MULTIFRACTAL", False, 0.0), ("3D", "RIDGED_MULTIFRACTAL", False, 0.0),
+    ("3D", "HYBRID_MULTIFRACTAL", False, 0.0), ("3D", "HETERO_TERRAIN", False, 0.0)])
+def test_noise_texture_matches_cycles(tmp_path, dimensions, noise_type, normalize, distortion):
+    """Blender's Perlin noise: the same hash and lattice, so the same pattern, for every dimension and
+    fractal type; the Color output's channels are offset noises."""
+    scene, tree, emission = _emission_plane()
+    node = tree.nodes.new("ShaderNodeTexNoise")
+    node.noise_dimensions, node.noise_type, node.normalize = dimensions, noise_type, normalize
+    node.inputs["Scale"].default_value, node.inputs["Detail"].default_value = 3.5, 3.7
+    node.inputs["Roughness"].default_value, node.inputs["Distortion"].default_value = 0.6, distortion
+    _by_id(node.inputs, "W").default_value = 0.37
+    if dimensions == "1D":  # W from the position, so that it varies
+        x, _ = _sweep(tree, 0.0, 3.0)
+        tree.links.new(x, _by_id(node.inputs, "W"))
+    # Signed fractal sums shown as 0.5 + 0.2 x: cudapt emits no negative light, Cycles does.
+    fac, colour = tree.nodes.new("ShaderNodeMath"), tree.nodes.new("ShaderNodeVectorMath")
+    fac.operation = colour.operation = "MULTIPLY_ADD"
+    fac.inputs[1].default_value, fac.inputs[2].default_value = 0.2, 0.5
+    colour.inputs[1].default_value, colour.inputs[2].default_value = (0.2, 0.2, 0.2), (0.5, 0.5, 0.5)
+    tree.links.new(node.outputs["Fac"], fac.inputs[0])
+    tree.links.new(node.outputs["Color"], colour.inputs[0])
+    mix = tree.nodes.new("ShaderNodeMix")
+    mix.data_type = "RGBA"
+    _by_id(mix.inputs, "Factor_Float").default_value = 0.5
+    tree.links.new(fac.outputs[0], _by_id(mix.inputs, "A_Color"))
+    tree.links.new(colour.outputs[0], _by_id(mix.inputs, "B_Color"))
+    tree.links.new(_by_id(mix.outputs, "Result_Color"), emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.01)
+
+
+@pytest.mark.parametrize("dimensions", ["1D", "2D", "3D", "4D"])
+def test_white_noise_matches_cycles(tmp_path, dimensions):
+    scene, tree, emission = _emission_plane()
+    coords, snap, node = (tree.nodes.new(t) for t in ("ShaderNodeTexCoord", "ShaderNodeVectorMath",
+                                                       "ShaderNodeTexWhiteNoise"))
+    snap.operation = "SNAP"  # cells of 1/6: the hash of one point per cell, as far from rounding as can be
+    snap.inputs[1].default_value = (1 / 6, 1 / 6, 0.3)  # Generated z is 0.5 on the plane: not a multiple
+    tree.links.new(coords.outputs["Generated"], snap.inputs[0])
+    node.noise_dimensions = dimensions
+    tree.links.new(snap.outputs[0], _by_id(node.inputs, "Vector"))
+    separate = tree.nodes.new("ShaderNodeSeparateXYZ")
+    tree.links.new(snap.outputs[0], separate.inputs[0])
+    tree.links.new(separate.outputs["X"], _by_id(node.inputs, "W"))
+    mix = tree.nodes.new("ShaderNodeMix")
+    mix.data_type = "RGBA"
+    _by_id(mix.inputs, "Factor_Float").default_value = 0.5
+    tree.links.new(node.outputs["Value"], _by_id(mix.inputs, "A_Color"))
+    tree.links.new(node.outputs["Color"], _by_id(mix.inputs, "B_Color"))
+    tree.links.new(_by_id(mix.outputs, "Result_Color"), emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.01)

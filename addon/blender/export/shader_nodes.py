@@ -166,9 +166,12 @@ class TreeCompiler:
         return outs[names.index(output)]
 
     def vector(self, node, ctx, default: str) -> Value:
-        """A texture's Vector input, or the coordinates Blender gives it when unconnected."""
+        """A texture's Vector input, or the coordinates Blender gives it when unconnected: a Texture
+        Coordinate output, or "Position" (the shading point in world space)."""
         if self.linked(node, "Vector", ctx):
             return self.input(node, "Vector", ctx, "vector")
+        if default == "Position":
+            return self.builder.emit("geometry", [], ["vector"] * 5 + ["float"])[0]
         return self.tex_coord(default)
 
     def table(self, evaluate, lo=0.0, hi=1.0) -> Table:
@@ -303,6 +306,21 @@ def _gradient(c, node, ctx):
     return {"Color": color, "Fac": fac}
 
 
+def _noise(c, node, ctx):
+    ins = [c.vector(node, ctx, "Generated")] + [c.input(node, k, ctx, "float") for k in (
+        "W", "Scale", "Detail", "Roughness", "Lacunarity", "Offset", "Gain", "Distortion")]
+    flags = ("normalize",) if node.normalize else ()
+    fac, color = c.builder.emit("noise", ins, ["float", "color"], node.noise_dimensions, flags,
+                                variant=node.noise_type)
+    return {"Fac": fac, "Color": color}
+
+
+def _white_noise(c, node, ctx):
+    ins = [c.vector(node, ctx, "Position"), c.input(node, "W", ctx, "float")]
+    value, color = c.builder.emit("white_noise", ins, ["float", "color"], node.noise_dimensions)
+    return {"Value": value, "Color": color}
+
+
 def _image(c, node, ctx):
     image = node.image
     if image is None:
@@ -327,7 +345,7 @@ def _environment(c, node, ctx):
         return {}
     if node.interpolation not in ("Linear",):
         c.warn(f"{c.at(node)}: {node.interpolation} interpolation is drawn as linear")
-    return {"Color": c.builder.emit("environment", [c.vector(node, ctx, "Generated")], ["color"], node.projection,
+    return {"Color": c.builder.emit("environment", [c.vector(node, ctx, "Position")], ["color"], node.projection,
                                     texture=texture)[0]}
 
 
@@ -431,6 +449,7 @@ NODES = {
     "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
     "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
+    "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise,
     "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,

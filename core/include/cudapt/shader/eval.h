@@ -5,6 +5,7 @@
 #include "../closures.h"
 #include "color.h"
 #include "input_nodes.h"
+#include "noise.h"
 #include "texture_nodes.h"
 
 namespace cudapt {
@@ -199,6 +200,25 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         float fac = gradient_node(GradientMode(mode), v(0));
         out1(0, fac);
         out1(1, fac);
+        break;
+      }
+      case ShaderOp::kNoise: {  // Vector, W, Scale, Detail, Roughness, Lacunarity, Offset, Gain, Distortion
+        int n = int(mode) + 1;
+        float scale = f(2), fac;
+        vec3 color;
+        noise_texture(NoiseType(param_table(param)), n, noise_point(v(0) * scale, f(1) * scale, n), f(3), f(4), f(5),
+                      f(6), f(7), f(8), flags & kFlagNormalize, fac, color);
+        out1(0, fac);
+        out3(1, color);
+        break;
+      }
+      case ShaderOp::kWhiteNoise: {
+        int n = int(mode) + 1;
+        float value;
+        vec3 color;
+        white_noise_texture(n, noise_point(v(0), f(1), n), value, color);
+        out1(0, value);
+        out3(1, color);
         break;
       }
       case ShaderOp::kImage: {

@@ -35,6 +35,8 @@ namespace cudapt {
   X(kCurves, "curves", 4, 1)                   \
   X(kChecker, "checker", 4, 2)                 \
   X(kGradient, "gradient", 1, 2)               \
+  X(kNoise, "noise", 9, 2)                     \
+  X(kWhiteNoise, "white_noise", 2, 2)          \
   X(kImage, "image", 1, 2)                     \
   X(kEnvironment, "environment", 1, 1)         \
   X(kTexCoord, "tex_coord", 0, 7)              \
@@ -117,6 +119,7 @@ enum ShaderFlags : uint32_t {
   kFlagInterpolate = 1u << 4,   // ramp, curves: linear between table entries (else constant steps)
   kFlagMultiscatter = 1u << 5,  // GGX closures: multiple-scattering compensation
   kFlagExtrapolate = 1u << 6,   // curves: extend the end slopes beyond [0, 1]
+  kFlagNormalize = 1u << 7,     // noise: fBm scaled to [0, 1]
 };
 
 constexpr uint32_t kOperandConstant = 0x80000000u;
@@ -141,7 +144,7 @@ CUDAPT_HD inline uint32_t instruction_words(uint32_t header) { return 2u + ((hea
 // The parameter word's fields.
 CUDAPT_HD inline uint32_t param_mode(uint32_t p) { return p & 0xffu; }
 CUDAPT_HD inline uint32_t param_flags(uint32_t p) { return (p >> 8) & 0xffu; }
-CUDAPT_HD inline uint32_t param_table(uint32_t p) { return p >> 16; }  // texture, attribute or table size
+CUDAPT_HD inline uint32_t param_table(uint32_t p) { return p >> 16; }  // texture, attribute, table size, variant
 
 // Every program of a scene, concatenated: materials and the world name their word range.
 struct ShaderProgramsView {
