@@ -12,9 +12,10 @@ from .scene import Material
 from .shader_program import Instruction, ShaderProgram, Table, encode, tables
 
 CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"}
+ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
 # Instructions whose result depends on the shading point: never folded.
 VARYING = {"image", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
-           "attribute"} | CLOSURES
+           "attribute", "bump", "bump_point"} | CLOSURES
 
 
 class ProgramTooLarge(Exception):
@@ -83,7 +84,7 @@ class ProgramBuilder:
         live: set = set()
         kept = []
         for ins in reversed(self.instructions):
-            if ins.op in CLOSURES or any(o in live for o in ins.outputs):
+            if ins.op in ROOTS or any(o in live for o in ins.outputs):
                 kept.append(ins)
                 live.update(v for v in ins.inputs if isinstance(v, tuple) and v and v[0] == "vreg")
         kept.reverse()

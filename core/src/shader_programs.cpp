@@ -24,6 +24,8 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kMapping: return uint32_t(MappingMode::kCount);
     case ShaderOp::kNormalMap: return uint32_t(NormalMapMode::kCount);
     case ShaderOp::kEnvironment: return uint32_t(ProjectionMode::kCount);
+    case ShaderOp::kBumpPoint: return uint32_t(BumpPoint::kCount);
+    case ShaderOp::kBump: return uint32_t(BumpMode::kCount);
     case ShaderOp::kNoise:
     case ShaderOp::kWhiteNoise: return uint32_t(NoiseDimensions::kCount);
     default: return 1;

@@ -423,8 +423,8 @@ def test_lit_node_scenes_match_cycles(tmp_path, build):
     _assert_lit_matches_cycles(tmp_path, build(blender_scenes.world_lit()) if build else blender_scenes.shader_nodes())
 
 
-def _assert_lit_matches_cycles(tmp_path, scene):
-    """The issue's measure: mean within 2% of Cycles' and 90% of the 8x8 blocks within 10%."""
+def _assert_lit_matches_cycles(tmp_path, scene, blocks_within=0.9):
+    """The issue's measure: mean within 2% of Cycles' and 90% (blocks_within) of the 8x8 blocks within 10%."""
     scene.render.resolution_x, scene.render.resolution_y = 48, 32
     cycles_settings(scene, 128)
     reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
@@ -435,7 +435,7 @@ def _assert_lit_matches_cycles(tmp_path, scene):
     close = np.abs(blocks(ours) / np.maximum(blocks(reference), 1e-4) - 1) < 0.1
     print(f"cudapt / Cycles mean {ratio:.4f}; blocks within 10%: {close.mean():.2f}")
     assert abs(ratio - 1) < 0.02
-    assert close.mean() >= 0.9
+    assert close.mean() >= blocks_within
 
 
 def test_procedural_world_matches_cycles(tmp_path):
@@ -514,3 +514,52 @@ def test_white_noise_matches_cycles(tmp_path, dimensions):
     tree.links.new(node.outputs["Color"], _by_id(mix.inputs, "B_Color"))
     tree.links.new(_by_id(mix.outputs, "Result_Color"), emission.inputs["Color"])
     _compare(tmp_path, scene, atol=0.01)
+
+
+@pytest.mark.parametrize("height, invert", [("noise", False), ("checker_ramp", True), ("image", False)])
+def test_bump_matches_cycles(tmp_path, height, invert):
+    """A glossy-and-diffuse sphere whose normal a Bump bends by a Noise Texture, a smoothed checker or an
+    image through Mapping: the height is evaluated at the point and two neighbours, as Cycles does."""
+    scene = blender_scenes.world_lit()
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.data.energy, lamp.location = 500.0, (2.0, -2.5, 3.5)
+    scene.collection.objects.link(lamp)
+    ball = bpy.data.objects["Ball"]
+    bpy.context.view_layer.objects.active = ball
+    bpy.ops.object.shade_smooth()
+    mat, tree = blender_scenes._bare_material("bumpy")
+    diffuse, glossy, bump = (tree.nodes.new(t) for t in ("ShaderNodeBsdfDiffuse", "ShaderNodeBsdfGlossy",
+                                                           "ShaderNodeBump"))
+    diffuse.inputs["Color"].default_value = (0.7, 0.3, 0.2, 1)
+    glossy.inputs["Roughness"].default_value = 0.2
+    bump.invert, bump.inputs["Strength"].default_value, bump.inputs["Distance"].default_value = invert, 0.8, 0.3
+    if height == "noise":
+        source = tree.nodes.new("ShaderNodeTexNoise")
+        source.inputs["Scale"].default_value = 4.0
+        out = source.outputs["Fac"]
+    elif height == "checker_ramp":
+        source, ramp = tree.nodes.new("ShaderNodeTexChecker"), tree.nodes.new("ShaderNodeTexGradient")
+        source.inputs["Scale"].default_value = 3.0
+        mix = tree.nodes.new("ShaderNodeMath")
+        tree.links.new(source.outputs["Fac"], mix.inputs[0])
+        tree.links.new(ramp.outputs["Fac"], mix.inputs[1])
+        out = mix.outputs[0]
+    else:
+        source, mapping, coords = (tree.nodes.new(t) for t in ("ShaderNodeTexImage", "ShaderNodeMapping",
+                                                                "ShaderNodeTexCoord"))
+        source.image = bpy.data.images.new("heights", 16, 16, float_buffer=True)
+        rows = np.sin(np.arange(16) / 2.5)[:, None] * np.cos(np.arange(16) / 1.7)[None, :]
+        source.image.pixels.foreach_set(np.repeat(0.5 + 0.5 * rows.ravel(), 4).astype(np.float32))
+        mapping.inputs["Scale"].default_value = (3.0, 2.0, 1.0)
+        tree.links.new(coords.outputs["UV"], mapping.inputs["Vector"])
+        tree.links.new(mapping.outputs["Vector"], source.inputs["Vector"])
+        out = source.outputs["Color"]
+    tree.links.new(out, bump.inputs["Height"])
+    for shader in (diffuse, glossy):
+        tree.links.new(bump.outputs["Normal"], shader.inputs["Normal"])
+    mix = blender_scenes._mix_shaders(tree, diffuse, glossy)
+    mix.inputs["Fac"].default_value = 0.3
+    tree.links.new(mix.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    ball.data.materials[0] = mat
+    # Every block: the ball without its bump is within 10% of Cycles' in all but two of them.
+    _assert_lit_matches_cycles(tmp_path, scene, blocks_within=1.0)

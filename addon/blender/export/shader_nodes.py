@@ -42,6 +42,8 @@ class TreeCompiler:
         self.builder = ProgramBuilder()
         self._outputs: dict = {}
         self._depth = 0
+        self.shift = "CENTRE"  # where the point-reading nodes read: a Bump's neighbours evaluate its height
+        self._point_nodes: dict = {}
 
     # --- following links -------------------------------------------------------------------------
     def source(self, socket, ctx):
@@ -111,7 +113,7 @@ class TreeCompiler:
         if isinstance(out, tuple):  # an output of a muted node without an internal link
             return constant(0.0, KINDS.get(out[1].type, "float"))
         node = out.node
-        key = (tuple(n.as_pointer() for n in ctx), node.as_pointer())
+        key = (tuple(n.as_pointer() for n in ctx), node.as_pointer(), self.shift)
         if key not in self._outputs:
             handler = NODES.get(node.type)
             if handler is None:
@@ -160,10 +162,17 @@ class TreeCompiler:
         return ("multiscatter",) if d == "MULTI_GGX" else ()
 
     # --- texture coordinates ---------------------------------------------------------------------
+    def point_node(self, op: str) -> list:
+        """The outputs of tex_coord or geometry, emitted once for each point a Bump reads."""
+        key = (op, self.shift)
+        if key not in self._point_nodes:
+            kinds = ["vector"] * 7 if op == "tex_coord" else ["vector"] * 5 + ["float"]
+            self._point_nodes[key] = self.builder.emit(op, [], kinds)
+        return self._point_nodes[key]
+
     def tex_coord(self, output: str) -> Value:
         names = ["Generated", "Normal", "UV", "Object", "Camera", "Window", "Reflection"]
-        outs = self.builder.emit("tex_coord", [], ["vector"] * 7)
-        return outs[names.index(output)]
+        return self.point_node("tex_coord")[names.index(output)]
 
     def vector(self, node, ctx, default: str) -> Value:
         """A texture's Vector input, or the coordinates Blender gives it when unconnected: a Texture
@@ -171,7 +180,7 @@ class TreeCompiler:
         if self.linked(node, "Vector", ctx):
             return self.input(node, "Vector", ctx, "vector")
         if default == "Position":
-            return self.builder.emit("geometry", [], ["vector"] * 5 + ["float"])[0]
+            return self.point_node("geometry")[0]
         return self.tex_coord(default)
 
     def table(self, evaluate, lo=0.0, hi=1.0) -> Table:
@@ -383,7 +392,7 @@ def _color_attribute(c, node, ctx):
 
 def _geometry(c, node, ctx):
     names = ["Position", "Normal", "Tangent", "True Normal", "Incoming", "Backfacing"]
-    outs = dict(zip(names, c.builder.emit("geometry", [], ["vector"] * 5 + ["float"])))
+    outs = dict(zip(names, c.point_node("geometry")))
     for missing in ("Parametric", "Pointiness", "Random Per Island"):
         if any(l for l in node.outputs[missing].links):
             c.warn(f"{c.at(node)}: output '{missing}' is not supported; gives 0")
@@ -430,9 +439,25 @@ def _light_path(c, node, ctx):
 
 
 def _bump(c, node, ctx):
-    c.warn(f"{c.at(node)}: Bump is not supported yet; its Normal input passes through")
-    return {"Normal": c.input(node, "Normal", ctx, "vector") if c.linked(node, "Normal", ctx) else c.builder.emit(
-        "geometry", [], ["vector"] * 5 + ["float"])[1]}
+    """The height at the point and at two neighbours a small step across the surface (bump_point moves
+    the point the nodes in between read), then the bent normal."""
+    normal = c.normal(node, "Normal", ctx)
+    passed = {"Normal": normal if normal is not None else c.point_node("geometry")[1]}
+    if not c.linked(node, "Height", ctx):
+        return passed
+    if c.shift != "CENTRE":  # a Bump inside a Bump's height: Cycles bends by the outer one alone too
+        return passed
+    width = c.input(node, "Filter Width", ctx, "float") if _socket(node.inputs, "Filter Width") else ONE
+    strength, distance = c.input(node, "Strength", ctx, "float"), c.input(node, "Distance", ctx, "float")
+    heights = [c.input(node, "Height", ctx, "float")]
+    for point in ("X", "Y"):
+        c.builder.emit("bump_point", [width], [], point)
+        c.shift = point
+        heights.append(c.input(node, "Height", ctx, "float"))
+        c.shift = "CENTRE"
+    c.builder.emit("bump_point", [width], [], "CENTRE")
+    mode = "INVERTED" if node.invert else "OUTWARD"
+    return {"Normal": c.builder.emit("bump", [strength, distance, width] + heights + [normal], ["vector"], mode)[0]}
 
 
 NODES = {

@@ -162,8 +162,8 @@ struct ProgramShader {
 };
 
 // What a program at this hit reads.
-CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const PathState& s, const Hit& hit,
-                                              const SurfaceInteraction& si) {
+CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const RenderSettings& settings,
+                                              const PathState& s, const Hit& hit, const SurfaceInteraction& si) {
   ShaderGlobals g;
   const InstanceView& inst = scene.instances[hit.instance];
   g.position = si.position;
@@ -175,9 +175,12 @@ CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const Path
   if (inst.shape == ShapeKind::kMesh) {
     const MeshView& mesh = scene.meshes[inst.mesh];
     g.generated = (si.object_position - mesh.texspace_low) * mesh.texspace_scale;
+    g.texspace_scale = mesh.texspace_scale;
   } else {
     g.generated = si.object_position + vec3(0.5f);  // the unit shapes span [-0.5, 0.5]
+    g.texspace_scale = vec3(1.0f);
   }
+  g.pixel_spread = (scene.camera.window[1] - scene.camera.window[0]) / float(settings.width);
   g.uv = si.uv;
   g.dpdu = si.dpdu;
   g.dpdv = si.dpdv;
@@ -277,7 +280,7 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
     if (has_program(base)) {
       ProgramShader shader;
       vec4 registers[kShaderRegisters];
-      eval_program(scene, base.program_begin, base.program_end, shader_globals(scene, s, hit, si), shader.set,
+      eval_program(scene, base.program_begin, base.program_end, shader_globals(scene, settings, s, hit, si), shader.set,
                    registers);
       shader.set.emission += base.emission;  // the constant part the compiler folded out (a light)
       return shade_surface<F>(scene, settings, s, hit, si, shader, shadow, passes);

@@ -56,6 +56,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
                                    ClosureSet& set, vec4* regs) {
   using namespace shader_detail;
   clear_closures(set);
+  ShaderGlobals at = g;  // the point the inputs read: moved by bump_point instructions
   const uint32_t* code = scene.programs.code;
   const vec4* constants = scene.programs.constants;
   for (uint32_t pc = begin; pc < end;) {
@@ -236,13 +237,13 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
       }
       case ShaderOp::kTexCoord: {
         vec3 r[7];
-        tex_coord_node(g, r);
+        tex_coord_node(at, r);
         for (uint32_t k = 0; k < 7; ++k) out3(k, r[k]);
         break;
       }
       case ShaderOp::kGeometry: {
         vec3 r[6];
-        geometry_node(g, r);
+        geometry_node(at, r);
         for (uint32_t k = 0; k < 6; ++k) out3(k, r[k]);
         break;
       }
@@ -256,6 +257,11 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
       }
       case ShaderOp::kMapping: out3(0, mapping_node(MappingMode(mode), v(0), v(1), v(2), v(3))); break;
       case ShaderOp::kNormalMap: out3(0, normal_map_node(g, NormalMapMode(mode), f(0), v(1))); break;
+      case ShaderOp::kBumpPoint: at = bump_neighbour(g, BumpPoint(mode), f(0)); break;
+      case ShaderOp::kBump:  // Strength, Distance, Filter Width, the three heights, Normal
+        out3(0, bump_node(g, f(0), f(1), f(2), f(3), f(4), f(5), normal_or_default(g, v(6)),
+                       BumpMode(mode) == BumpMode::kInverted));
+        break;
       case ShaderOp::kLightPath: {
         float r[6];
         light_path_node(g, r);
@@ -263,7 +269,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         break;
       }
       case ShaderOp::kAttribute: {  // Color (or Vector), Fac, Alpha
-        vec4 a = attribute_node(g, param_table(param));
+        vec4 a = attribute_node(at, param_table(param));
         out3(0, vec3(a));
         out1(1, (a.x + a.y + a.z) * (1.0f / 3.0f));
         out1(2, a.w);

@@ -24,6 +24,8 @@ struct ShaderGlobals {
   uint32_t ray_depth;     // bounces before this hit (0: a camera ray's)
   uint32_t diffuse_depth, glossy_depth, transmission_depth;
   float ray_length;
+  vec3 texspace_scale;    // Generated coordinates per object-space unit (1 for the unit shapes)
+  float pixel_spread;     // a pixel's width at unit distance (in scene units when orthographic)
 };
 
 }  // namespace cudapt

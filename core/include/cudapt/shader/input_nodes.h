@@ -140,6 +140,51 @@ CUDAPT_HD inline vec4 attribute_node(const ShaderGlobals& g, uint32_t id) {
   return vec4(0.0f);
 }
 
+// The Bump node's step across the surface: its Filter Width (in pixels) of the pixel's footprint here.
+CUDAPT_HD inline float bump_step(const ShaderGlobals& g, float filter_width) {
+  float footprint = g.camera && g.camera->orthographic ? g.pixel_spread : g.pixel_spread * g.ray_length;
+  return glm::max(glm::max(filter_width, 1e-3f) * footprint, 1e-6f * (1.0f + glm::length(g.position)));
+}
+
+// The shading point moved by a bump step along the surface (kAlongX: the first tangent of the shading
+// normal's frame, kAlongY: the second), with every coordinate that follows the point: what the Bump
+// node's height is evaluated at, as Cycles evaluates it at the ray differentials' neighbours.
+CUDAPT_HD inline ShaderGlobals bump_neighbour(const ShaderGlobals& g, BumpPoint point, float filter_width) {
+  if (point == BumpPoint::kCentre) return g;
+  Frame frame = Frame::from_normal(g.normal);
+  vec3 d = bump_step(g, filter_width) * (point == BumpPoint::kAlongX ? frame.s : frame.t);
+  ShaderGlobals moved = g;
+  moved.position += d;
+  vec3 object_d = g.instance ? g.instance->to_object.vector(d) : d;
+  moved.object_position += object_d;
+  moved.generated += object_d * g.texspace_scale;
+  // The UV step: d in the basis of the UV tangents (least squares; no UVs, no step).
+  float a = glm::dot(g.dpdu, g.dpdu), b = glm::dot(g.dpdu, g.dpdv), c = glm::dot(g.dpdv, g.dpdv);
+  float det = a * c - b * b;
+  if (det > 0.0f) {
+    float pu = glm::dot(d, g.dpdu), pv = glm::dot(d, g.dpdv);
+    moved.uv += vec2(c * pu - b * pv, a * pv - b * pu) / det;
+  }
+  return moved;
+}
+
+// The Bump node: the normal bent by the height's gradient over the surface (h at the point and at its
+// two bump neighbours), scaled by distance and blended with the input normal by strength.
+CUDAPT_HD inline vec3 bump_node(const ShaderGlobals& g, float strength, float distance, float filter_width, float h,
+                                float h_x, float h_y, vec3 normal, bool invert) {
+  Frame frame = Frame::from_normal(g.normal);
+  float step = bump_step(g, filter_width);
+  vec3 dx = step * frame.s, dy = step * frame.t;
+  vec3 rx = glm::cross(dy, normal), ry = glm::cross(normal, dx);
+  float det = glm::dot(dx, rx);
+  vec3 gradient = (h_x - h) * rx + (h_y - h) * ry;
+  if (invert) distance = -distance;
+  vec3 bent = safe_normalize(glm::abs(det) * normal - distance * sign_of(det) * gradient);
+  strength = glm::max(strength, 0.0f);
+  vec3 n = safe_normalize(strength * bent + (1.0f - strength) * normal);
+  return glm::dot(n, n) > 0.0f && is_finite(n) ? n : normal;
+}
+
 // Is Camera Ray, Ray Length, Ray Depth, Diffuse Depth, Glossy Depth, Transmission Depth.
 CUDAPT_HD inline void light_path_node(const ShaderGlobals& g, float out[6]) {
   out[0] = g.ray_depth == 0 ? 1.0f : 0.0f;

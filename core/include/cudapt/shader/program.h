@@ -45,6 +45,8 @@ namespace cudapt {
   X(kLayerWeight, "layer_weight", 2, 2)        \
   X(kMapping, "mapping", 4, 1)                 \
   X(kNormalMap, "normal_map", 2, 1)            \
+  X(kBumpPoint, "bump_point", 1, 0)            \
+  X(kBump, "bump", 7, 1)                       \
   X(kLightPath, "light_path", 0, 6)            \
   X(kAttribute, "attribute", 0, 3)             \
   X(kPrincipled, "principled", 7, 0)           \
@@ -96,6 +98,8 @@ enum class ShaderOp : uint32_t { CUDAPT_SHADER_OPS(CUDAPT_SHADER_ENUM) kCount };
   X(kSpherical, "SPHERICAL") X(kQuadraticSphere, "QUADRATIC_SPHERE") X(kRadial, "RADIAL")
 #define CUDAPT_MAPPING_MODES(X) X(kPoint, "POINT") X(kTexture, "TEXTURE") X(kVector, "VECTOR") X(kNormal, "NORMAL")
 #define CUDAPT_NORMAL_MAP_MODES(X) X(kTangent, "TANGENT") X(kObject, "OBJECT") X(kWorld, "WORLD")
+#define CUDAPT_BUMP_POINTS(X) X(kCentre, "CENTRE") X(kAlongX, "X") X(kAlongY, "Y")
+#define CUDAPT_BUMP_MODES(X) X(kOutward, "OUTWARD") X(kInverted, "INVERTED")
 #define CUDAPT_PROJECTION_MODES(X) X(kEquirectangular, "EQUIRECTANGULAR") X(kMirrorBall, "MIRROR_BALL")
 
 #define CUDAPT_MODE_ENUM(e, name) e,
@@ -108,6 +112,8 @@ enum class ColorMode : uint32_t { CUDAPT_COLOR_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class GradientMode : uint32_t { CUDAPT_GRADIENT_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class MappingMode : uint32_t { CUDAPT_MAPPING_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class NormalMapMode : uint32_t { CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_ENUM) kCount };
+enum class BumpPoint : uint32_t { CUDAPT_BUMP_POINTS(CUDAPT_MODE_ENUM) kCount };
+enum class BumpMode : uint32_t { CUDAPT_BUMP_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class ProjectionMode : uint32_t { CUDAPT_PROJECTION_MODES(CUDAPT_MODE_ENUM) kCount };
 
 // Flags (the parameter word's second byte); which apply depends on the op.
