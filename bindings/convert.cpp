@@ -209,6 +209,8 @@ py::dict shader_tables() {
   tables["mapping"] = modes({CUDAPT_MAPPING_MODES(CUDAPT_MODE_NAME)});
   tables["normal_map"] = modes({CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_NAME)});
   tables["projection"] = modes({CUDAPT_PROJECTION_MODES(CUDAPT_MODE_NAME)});
+  tables["vector_rotate"] = modes({CUDAPT_ROTATE_MODES(CUDAPT_MODE_NAME)});
+  tables["rotate_direction"] = modes({CUDAPT_ROTATE_DIRECTIONS(CUDAPT_MODE_NAME)});
   tables["bump_point"] = modes({CUDAPT_BUMP_POINTS(CUDAPT_MODE_NAME)});
   tables["bump"] = modes({CUDAPT_BUMP_MODES(CUDAPT_MODE_NAME)});
   tables["noise_dimensions"] = modes({CUDAPT_NOISE_DIMENSIONS(CUDAPT_MODE_NAME)});

@@ -26,6 +26,7 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kEnvironment: return uint32_t(ProjectionMode::kCount);
     case ShaderOp::kBumpPoint: return uint32_t(BumpPoint::kCount);
     case ShaderOp::kBump: return uint32_t(BumpMode::kCount);
+    case ShaderOp::kVectorRotate: return uint32_t(RotateMode::kCount);
     case ShaderOp::kNoise:
     case ShaderOp::kWhiteNoise: return uint32_t(NoiseDimensions::kCount);
     default: return 1;
@@ -71,8 +72,9 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
                                           uint32_t n_out) {
     if (param_mode(param) >= mode_count(op))
       throw SceneError(at + ": mode " + std::to_string(param_mode(param)) + " out of range");
-    if (op == ShaderOp::kNoise && param_table(param) >= uint32_t(NoiseType::kCount))
-      throw SceneError(at + ": noise type " + std::to_string(param_table(param)) + " out of range");
+    if ((op == ShaderOp::kNoise && param_table(param) >= uint32_t(NoiseType::kCount)) ||
+        (op == ShaderOp::kVectorRotate && param_table(param) >= uint32_t(RotateDirection::kCount)))
+      throw SceneError(at + ": variant " + std::to_string(param_table(param)) + " out of range");
     if ((op == ShaderOp::kImage || op == ShaderOp::kEnvironment) && param_table(param) >= texture_count)
       throw SceneError(at + ": texture " + std::to_string(param_table(param)) + " out of range (" +
                        std::to_string(texture_count) + " textures)");

@@ -563,3 +563,22 @@ def test_bump_matches_cycles(tmp_path, height, invert):
     ball.data.materials[0] = mat
     # Every block: the ball without its bump is within 10% of Cycles' in all but two of them.
     _assert_lit_matches_cycles(tmp_path, scene, blocks_within=1.0)
+
+
+@pytest.mark.parametrize("rotation_type, invert", [("AXIS_ANGLE", False), ("X_AXIS", True), ("Z_AXIS", False),
+                                                   ("EULER_XYZ", True)])
+def test_vector_rotate_matches_cycles(tmp_path, rotation_type, invert):
+    scene, tree, emission = _emission_plane()
+    coords, node = tree.nodes.new("ShaderNodeTexCoord"), tree.nodes.new("ShaderNodeVectorRotate")
+    node.rotation_type, node.invert = rotation_type, invert
+    node.inputs["Center"].default_value = (0.5, 0.4, 0.2)
+    _by_id(node.inputs, "Axis").default_value = (0.3, -0.6, 0.8)
+    _by_id(node.inputs, "Angle").default_value = 0.9
+    _by_id(node.inputs, "Rotation").default_value = (0.4, -0.3, 0.7)
+    tree.links.new(coords.outputs["Generated"], node.inputs["Vector"])
+    shift = tree.nodes.new("ShaderNodeVectorMath")
+    shift.operation = "MULTIPLY_ADD"  # signed results stay visible
+    tree.links.new(node.outputs[0], shift.inputs[0])
+    shift.inputs[1].default_value, shift.inputs[2].default_value = (0.3, 0.3, 0.3), (0.5, 0.5, 0.5)
+    tree.links.new(shift.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene)

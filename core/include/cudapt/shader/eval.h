@@ -256,6 +256,10 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         break;
       }
       case ShaderOp::kMapping: out3(0, mapping_node(MappingMode(mode), v(0), v(1), v(2), v(3))); break;
+      case ShaderOp::kVectorRotate:  // Vector, Center, Axis, Angle, Rotation
+        out3(0, vector_rotate_node(RotateMode(mode), RotateDirection(param_table(param)) == RotateDirection::kInverse,
+                                   v(0), v(1), v(2), f(3), v(4)));
+        break;
       case ShaderOp::kNormalMap: out3(0, normal_map_node(g, NormalMapMode(mode), f(0), v(1))); break;
       case ShaderOp::kBumpPoint: at = bump_neighbour(g, BumpPoint(mode), f(0)); break;
       case ShaderOp::kBump:  // Strength, Distance, Filter Width, the three heights, Normal

@@ -62,6 +62,23 @@ CUDAPT_HD inline vec3 mapping_node(MappingMode mode, vec3 v, vec3 location, vec3
   }
 }
 
+// The Vector Rotate node: v turned about centre by an axis and angle (or one of the axes, or Euler XYZ
+// angles), or back when inverse.
+CUDAPT_HD inline vec3 vector_rotate_node(RotateMode mode, bool inverse, vec3 v, vec3 centre, vec3 axis, float angle,
+                                         vec3 euler) {
+  vec3 p = v - centre;
+  if (mode == RotateMode::kEulerXyz) return euler_rotate(euler, p, inverse) + centre;
+  if (mode == RotateMode::kAxisX) axis = vec3(1.0f, 0.0f, 0.0f);
+  if (mode == RotateMode::kAxisY) axis = vec3(0.0f, 1.0f, 0.0f);
+  if (mode == RotateMode::kAxisZ) axis = vec3(0.0f, 0.0f, 1.0f);
+  float length = glm::length(axis);
+  if (!(length > 0.0f)) return v;
+  axis /= length;
+  if (inverse) angle = -angle;
+  float c = glm::cos(angle), s = glm::sin(angle);
+  return p * c + glm::cross(axis, p) * s + axis * (glm::dot(axis, p) * (1.0f - c)) + centre;  // Rodrigues
+}
+
 // The outputs in Blender's order: Generated, Normal, UV, Object, Camera, Window, Reflection.
 CUDAPT_HD inline void tex_coord_node(const ShaderGlobals& g, vec3 out[7]) {
   out[0] = g.generated;
