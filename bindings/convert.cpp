@@ -3,6 +3,7 @@
 
 #include <cudapt/closures.h>
 #include <cudapt/shader/noise.h>
+#include <cudapt/shader/voronoi.h>
 
 #include <algorithm>
 
@@ -215,6 +216,15 @@ py::dict shader_tables() {
   tables["bump"] = modes({CUDAPT_BUMP_MODES(CUDAPT_MODE_NAME)});
   tables["noise_dimensions"] = modes({CUDAPT_NOISE_DIMENSIONS(CUDAPT_MODE_NAME)});
   tables["noise_type"] = modes({CUDAPT_NOISE_TYPES(CUDAPT_MODE_NAME)});
+  py::dict voronoi;  // "FEATURE/METRIC" -> the variant word
+  uint32_t feature = 0;
+  for (const char* f : {CUDAPT_VORONOI_FEATURES(CUDAPT_MODE_NAME)}) {
+    uint32_t metric = 0;
+    for (const char* m : {CUDAPT_VORONOI_METRICS(CUDAPT_MODE_NAME)})
+      voronoi[py::str(std::string(f) + "/" + m)] = voronoi_variant(VoronoiFeature(feature), VoronoiMetric(metric++));
+    ++feature;
+  }
+  tables["voronoi"] = voronoi;
 #undef CUDAPT_MODE_NAME
   py::dict flags;
   flags["clamp_factor"] = uint32_t(kFlagClampFactor);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <cudapt/shader/noise.h>
+#include <cudapt/shader/voronoi.h>
 
 #include "errors.h"
 
@@ -29,6 +30,7 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kVectorRotate: return uint32_t(RotateMode::kCount);
     case ShaderOp::kNoise:
     case ShaderOp::kWhiteNoise: return uint32_t(NoiseDimensions::kCount);
+    case ShaderOp::kVoronoi: return 3;  // 2D and 3D (modes 1 and 2 of the dimensions; 1D is refused below)
     default: return 1;
   }
 }
@@ -72,8 +74,11 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
                                           uint32_t n_out) {
     if (param_mode(param) >= mode_count(op))
       throw SceneError(at + ": mode " + std::to_string(param_mode(param)) + " out of range");
+    if (op == ShaderOp::kVoronoi && param_mode(param) == 0) throw SceneError(at + ": 1D voronoi is not modelled");
     if ((op == ShaderOp::kNoise && param_table(param) >= uint32_t(NoiseType::kCount)) ||
-        (op == ShaderOp::kVectorRotate && param_table(param) >= uint32_t(RotateDirection::kCount)))
+        (op == ShaderOp::kVectorRotate && param_table(param) >= uint32_t(RotateDirection::kCount)) ||
+        (op == ShaderOp::kVoronoi &&
+         param_table(param) >= uint32_t(VoronoiFeature::kCount) * uint32_t(VoronoiMetric::kCount)))
       throw SceneError(at + ": variant " + std::to_string(param_table(param)) + " out of range");
     if ((op == ShaderOp::kImage || op == ShaderOp::kEnvironment) && param_table(param) >= texture_count)
       throw SceneError(at + ": texture " + std::to_string(param_table(param)) + " out of range (" +

@@ -582,3 +582,37 @@ def test_vector_rotate_matches_cycles(tmp_path, rotation_type, invert):
     shift.inputs[1].default_value, shift.inputs[2].default_value = (0.3, 0.3, 0.3), (0.5, 0.5, 0.5)
     tree.links.new(shift.outputs[0], emission.inputs["Color"])
     _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("dimensions, feature, metric, detail", [
+    ("3D", "F1", "EUCLIDEAN", 0.0), ("3D", "F2", "MANHATTAN", 0.0), ("3D", "SMOOTH_F1", "EUCLIDEAN", 0.0),
+    ("3D", "DISTANCE_TO_EDGE", "EUCLIDEAN", 0.0), ("3D", "N_SPHERE_RADIUS", "EUCLIDEAN", 0.0),
+    ("3D", "F1", "CHEBYCHEV", 2.5), ("3D", "F1", "MINKOWSKI", 0.0), ("2D", "F1", "EUCLIDEAN", 1.5),
+    ("2D", "DISTANCE_TO_EDGE", "EUCLIDEAN", 2.0), ("2D", "F2", "EUCLIDEAN", 0.0)])
+def test_voronoi_matches_cycles(tmp_path, dimensions, feature, metric, detail):
+    """The same cells as Cycles (Blender's PCG hash of the cell), every feature, metric and octaves:
+    Distance (or Radius) in red, the cell Colour's green and the Position's blue."""
+    scene, tree, emission = _emission_plane()
+    node = tree.nodes.new("ShaderNodeTexVoronoi")
+    node.voronoi_dimensions, node.feature, node.distance, node.normalize = dimensions, feature, metric, detail > 0
+    for name, value in (("Scale", 4.0), ("Detail", detail), ("Smoothness", 0.6), ("Exponent", 1.5),
+                        ("Randomness", 0.9)):
+        _by_id(node.inputs, name).default_value = value  # sockets the mode hides too
+    combine, separate_color, separate_position = (tree.nodes.new(t) for t in (
+        "ShaderNodeCombineXYZ", "ShaderNodeSeparateColor", "ShaderNodeSeparateXYZ"))
+    distance = node.outputs["Radius" if feature == "N_SPHERE_RADIUS" else "Distance"]
+    tree.links.new(distance, combine.inputs["X"])
+    if feature not in ("DISTANCE_TO_EDGE", "N_SPHERE_RADIUS"):
+        tree.links.new(node.outputs["Color"], separate_color.inputs[0])
+        tree.links.new(separate_color.outputs["Green"], combine.inputs["Y"])
+        fraction = tree.nodes.new("ShaderNodeMath")
+        fraction.operation = "FRACT"
+        tree.links.new(node.outputs["Position"], separate_position.inputs[0])
+        tree.links.new(separate_position.outputs["X"], fraction.inputs[0])
+        tree.links.new(fraction.outputs[0], combine.inputs["Z"])
+    tree.links.new(combine.outputs[0], emission.inputs["Color"])
+    ours, reference = _render_pair(tmp_path, scene)
+    assert np.ptp(reference) > 0.05
+    # Pixels on a cell border may fall on either side in float arithmetic: all but a few agree.
+    wrong = np.abs(ours - reference).max(axis=-1) > 0.01
+    assert wrong.mean() < 0.02, f"{wrong.mean():.3f} of the pixels differ"

@@ -324,6 +324,19 @@ def _noise(c, node, ctx):
     return {"Fac": fac, "Color": color}
 
 
+def _voronoi(c, node, ctx):
+    if node.voronoi_dimensions not in ("2D", "3D"):
+        c.warn(f"{c.at(node)}: {node.voronoi_dimensions} Voronoi is drawn as 3D")
+    dimensions = node.voronoi_dimensions if node.voronoi_dimensions in ("2D", "3D") else "3D"
+    ins = [c.vector(node, ctx, "Generated")] + [c.input(node, k, ctx, "float") for k in (
+        "W", "Scale", "Detail", "Roughness", "Lacunarity", "Smoothness", "Exponent", "Randomness")]
+    flags = ("normalize",) if node.normalize else ()
+    distance, color, position, radius = c.builder.emit(
+        "voronoi", ins, ["float", "color", "vector", "float"], dimensions, flags,
+        variant=f"{node.feature}/{node.distance}")
+    return {"Distance": distance, "Color": color, "Position": position, "Radius": radius, "W": ZERO}
+
+
 def _white_noise(c, node, ctx):
     ins = [c.vector(node, ctx, "Position"), c.input(node, "W", ctx, "float")]
     value, color = c.builder.emit("white_noise", ins, ["float", "color"], node.noise_dimensions)
@@ -481,7 +494,7 @@ NODES = {
     "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
     "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
-    "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise,
+    "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi,
     "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "VECTOR_ROTATE": _vector_rotate, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,

@@ -6,6 +6,7 @@
 #include "color.h"
 #include "input_nodes.h"
 #include "noise.h"
+#include "voronoi.h"
 #include "texture_nodes.h"
 
 namespace cudapt {
@@ -211,6 +212,23 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
                       f(6), f(7), f(8), flags & kFlagNormalize, fac, color);
         out1(0, fac);
         out3(1, color);
+        break;
+      }
+      case ShaderOp::kVoronoi: {  // Vector, W, Scale, Detail, Roughness, Lacunarity, Smoothness, Exponent, Randomness
+        uint32_t variant = param_table(param);
+        VoronoiParams vp{};
+        vp.dims = int(mode) + 1;
+        vp.detail = f(3), vp.roughness = f(4), vp.lacunarity = f(5), vp.smoothness = f(6), vp.exponent = f(7);
+        vp.randomness = f(8);
+        vp.normalize = flags & kFlagNormalize;
+        vp.feature = VoronoiFeature(variant / uint32_t(VoronoiMetric::kCount));
+        vp.metric = VoronoiMetric(variant % uint32_t(VoronoiMetric::kCount));
+        float scale = f(2), radius;
+        VoronoiResult r = voronoi_texture(vp, v(0) * scale, scale, radius);
+        out1(0, r.distance);
+        out3(1, r.color);
+        out3(2, r.position);
+        out1(3, radius);
         break;
       }
       case ShaderOp::kWhiteNoise: {

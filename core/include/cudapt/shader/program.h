@@ -37,6 +37,7 @@ namespace cudapt {
   X(kGradient, "gradient", 1, 2)               \
   X(kNoise, "noise", 9, 2)                     \
   X(kWhiteNoise, "white_noise", 2, 2)          \
+  X(kVoronoi, "voronoi", 9, 4)                 \
   X(kImage, "image", 1, 2)                     \
   X(kEnvironment, "environment", 1, 1)         \
   X(kTexCoord, "tex_coord", 0, 7)              \
