@@ -133,7 +133,7 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
     s = scatter<F>(c.material, c.sp, ng, front_face, u, settings);
   }
   if (!s.valid) return s;
-  if (s.delta) {  // only this closure makes the direction: its share of the mixture
+  if (s.delta || set.count == 1) {  // only this closure makes (or could make) the direction: its share
     s.weight *= c.weight / c.pick;
     s.pdf *= c.pick;
     return s;

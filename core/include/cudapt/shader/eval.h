@@ -253,18 +253,14 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         out3(0, vec3(sample_texture(t, environment_node_uv(ProjectionMode(mode), v(0)))));
         break;
       }
-      case ShaderOp::kTexCoord: {
-        vec3 r[7];
-        tex_coord_node(at, r);
-        for (uint32_t k = 0; k < 7; ++k) out3(k, r[k]);
+      case ShaderOp::kTexCoord:
+        for (uint32_t k = 0; k < 7; ++k)
+          if (outs[k] != kOperandNone) out3(k, tex_coord_node(at, k));
         break;
-      }
-      case ShaderOp::kGeometry: {
-        vec3 r[6];
-        geometry_node(at, r);
-        for (uint32_t k = 0; k < 6; ++k) out3(k, r[k]);
+      case ShaderOp::kGeometry:
+        for (uint32_t k = 0; k < 6; ++k)
+          if (outs[k] != kOperandNone) out3(k, geometry_node(at, k));
         break;
-      }
       case ShaderOp::kFresnel: out1(0, fresnel_node(g, f(0), normal_or_default(g, v(1)))); break;
       case ShaderOp::kLayerWeight: {
         float fresnel, facing;

@@ -79,38 +79,41 @@ CUDAPT_HD inline vec3 vector_rotate_node(RotateMode mode, bool inverse, vec3 v, 
   return p * c + glm::cross(axis, p) * s + axis * (glm::dot(axis, p) * (1.0f - c)) + centre;  // Rodrigues
 }
 
-// The outputs in Blender's order: Generated, Normal, UV, Object, Camera, Window, Reflection.
-CUDAPT_HD inline void tex_coord_node(const ShaderGlobals& g, vec3 out[7]) {
-  out[0] = g.generated;
-  vec3 n = g.normal;
-  if (g.instance) n = safe_normalize(g.instance->to_render.transpose_vector(n));  // object-space normal
-  out[1] = n;
-  out[2] = vec3(g.uv, 0.0f);
-  out[3] = g.object_position;
+// Output k of Texture Coordinate, in Blender's order: Generated, Normal, UV, Object, Camera, Window,
+// Reflection (each computed only when read).
+CUDAPT_HD inline vec3 tex_coord_node(const ShaderGlobals& g, uint32_t k) {
+  switch (k) {
+    case 0: return g.generated;
+    case 1: return g.instance ? safe_normalize(g.instance->to_render.transpose_vector(g.normal)) : g.normal;  // object space
+    case 2: return vec3(g.uv, 0.0f);
+    case 3: return g.object_position;
+    case 6: return 2.0f * glm::dot(g.normal, g.incoming) * g.normal - g.incoming;
+    default: break;
+  }
   const CameraView& cam = *g.camera;
   vec3 d = g.position - cam.origin;
   vec3 camera_space(glm::dot(d, cam.right), glm::dot(d, cam.up), -glm::dot(d, cam.back));  // +z ahead, as Cycles
-  out[4] = camera_space;
+  if (k == 4) return camera_space;
   vec2 window(0.0f);
   if (cam.orthographic) {
     window = vec2(camera_space.x, camera_space.y);
   } else if (camera_space.z != 0.0f) {
     window = vec2(camera_space.x, camera_space.y) / camera_space.z;
   }
-  out[5] = vec3((window.x - cam.window[0]) / (cam.window[1] - cam.window[0]),
-                (window.y - cam.window[2]) / (cam.window[3] - cam.window[2]), 0.0f);
-  out[6] = 2.0f * glm::dot(g.normal, g.incoming) * g.normal - g.incoming;
+  return vec3((window.x - cam.window[0]) / (cam.window[1] - cam.window[0]),
+              (window.y - cam.window[2]) / (cam.window[3] - cam.window[2]), 0.0f);
 }
 
-// Position, Normal, Tangent, True Normal, Incoming, Backfacing.
-CUDAPT_HD inline void geometry_node(const ShaderGlobals& g, vec3 out[6]) {
-  out[0] = g.position + g.world_offset;
-  out[1] = g.normal;
-  vec3 t = g.dpdu - g.normal * glm::dot(g.normal, g.dpdu);
-  out[2] = safe_normalize(t);
-  out[3] = g.true_normal;
-  out[4] = g.incoming;
-  out[5] = vec3(g.backfacing ? 1.0f : 0.0f);
+// Output k of Geometry: Position, Normal, Tangent, True Normal, Incoming, Backfacing.
+CUDAPT_HD inline vec3 geometry_node(const ShaderGlobals& g, uint32_t k) {
+  switch (k) {
+    case 0: return g.position + g.world_offset;
+    case 1: return g.normal;
+    case 2: return safe_normalize(g.dpdu - g.normal * glm::dot(g.normal, g.dpdu));
+    case 3: return g.true_normal;
+    case 4: return g.incoming;
+    default: return vec3(g.backfacing ? 1.0f : 0.0f);
+  }
 }
 
 // The Normal Map node: a colour-coded normal in tangent, object or world space; strength scales the
