@@ -8,7 +8,7 @@ import pytest
 from cudapt import SceneError, _core, native, scene_json
 from cudapt.scene import Material
 from cudapt.shader_build import ProgramBuilder, constant, plain_material, take_constant_emission
-from cudapt.shader_program import MODE_TABLES, Instruction, ShaderProgram, Table, encode, from_json, tables, to_json
+from cudapt.shader_program import MODE_TABLES, VARIANT_TABLES, Instruction, ShaderProgram, Table, encode, from_json, tables, to_json
 from tests.conftest import furnace_scene, render
 from tests.numerics.test_furnace import centre
 
@@ -128,6 +128,7 @@ def test_closures_take_their_weights_and_clamp_their_inputs():
     assert [c["model"] for c in out["closures"]] == ["diffuse", "mirror"]
     assert out["closures"][0]["weight"] == pytest.approx((0.25,) * 3)
     assert out["closures"][0]["base_color"] == pytest.approx((2.0, 0.0, 0.5))  # negative colours clamp to 0
+    assert out["closures"][1]["specular_color"] == pytest.approx((0.5, 0.5, 0.5))
     assert out["closures"][1]["roughness"] == 1.0 and out["closures"][1]["multiscatter"]
     assert out["emission"] == pytest.approx((2.0, 4.0, 6.0))
 
@@ -294,13 +295,19 @@ def random_program(rng, texture=0) -> ShaderProgram:
             if (op, k) in (("ramp", 1), ("curves", 3)):
                 inputs.append(Table(tuple(tuple(rng.uniform(0, 1, 4)) for _ in range(int(rng.integers(2, 9))))))
             elif k == 0 or rng.random() < 0.7:  # the first from the shading point: nothing folds away
-                inputs.append(values[rng.integers(len(values))])
+                recent = values[-12:]  # (recent results only: the live values fit the registers)
+                inputs.append(recent[rng.integers(len(recent))])
             else:
                 inputs.append(constant(tuple(rng.uniform(-2, 2, 3)), "vector"))
         mode = str(rng.choice(list(t[MODE_TABLES[op]]))) if op in MODE_TABLES else ""
+        if op == "voronoi":
+            mode = str(rng.choice(["2D", "3D"]))  # the dimensions it models
+        variant = str(rng.choice(list(t[VARIANT_TABLES[op]]))) if op in VARIANT_TABLES else ""
         flags = tuple(str(f) for f in rng.choice(flag_names, size=int(rng.integers(0, 3)), replace=False))
         outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op in ("image", "environment") else -1,
-                      attribute="Col" if op == "attribute" else "")
+                      attribute="Col" if op == "attribute" else "", variant=variant)
+        if not outs:  # bump_point moves the point the next instructions read
+            continue
         # Every result reaches the closures through a running sum, so no instruction is dead.
         total = outs[0] if total is None else b.emit("vector_math", [total, outs[0], None, None],
                                                      ["vector", "float"], "ADD")[0]
@@ -309,7 +316,7 @@ def random_program(rng, texture=0) -> ShaderProgram:
         _, n_in, _ = t["ops"][op]
         (weight,) = b.emit("math", [total, constant(0.3, "float"), None], ["float"], "MULTIPLY")
         (weight,) = b.emit("clamp", [weight, constant(0.0, "float"), constant(0.4, "float")], ["float"], "MINMAX")
-        b.closure(op, weight, [total] + [values[rng.integers(len(values))] for _ in range(n_in - 2)],
+        b.closure(op, weight, [total] + [values[-1 - int(rng.integers(12))] for _ in range(n_in - 2)],
                   ("multiscatter",))
     return b.finish()
 
@@ -345,7 +352,7 @@ def test_random_programs_render_finite_and_deterministic(seed):
     settings = dict(width=32, height=24, samples=8, seed=seed, device="cpu")
     first, stats = native.render(native.build(desc), native.settings_for(desc, threads=1, **settings))
     second, _ = native.render(native.build(desc), native.settings_for(desc, threads=2, **settings))
-    assert np.all(np.isfinite(first)) and first[..., :3].mean() > 0.0
+    assert np.all(np.isfinite(first)) and first[..., :3].min() >= 0.0 and first[..., :3].mean() > 0.0
     np.testing.assert_array_equal(first, second)
 
 

@@ -158,6 +158,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
     if (e_avg < 1.0f) {
       vec3 f0 = metal_reflectance(m, 1.0f);
       vec3 f_avg = m.kind == MaterialKind::kPrincipled ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) : f0;
+      f_avg = glm::clamp(f_avg, vec3(0.0f), vec3(1.0f));  // a tint above 1 must not turn the term negative
       vec3 f_ms = f_avg * f_avg * e_avg / (vec3(1.0f) - f_avg * (1.0f - e_avg));
       f += l.metal * f_ms * ((1.0f - e_o) * (1.0f - e_i) / (kPi * (1.0f - e_avg)) * wi.z);
     }

@@ -28,6 +28,9 @@ CUDAPT_HD inline Material closure_material(MaterialKind kind, uint32_t param) {
 }
 
 CUDAPT_HD inline vec3 clamp_color(vec3 c) { return glm::max(c, vec3(0.0f)); }
+// A colour that acts as a reflectance at normal incidence (a metal's, a glossy lobe's): in [0, 1], where
+// the multiple-scattering terms stay positive.
+CUDAPT_HD inline vec3 reflectance(vec3 c) { return glm::clamp(c, vec3(0.0f), vec3(1.0f)); }
 
 // A bent normal (a normal map) can mirror the viewing direction below the surface, where a glossy lobe
 // would reflect nothing. As Cycles does (its bump map correction, on by default), such a normal is
@@ -309,7 +312,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         switch (ShaderOp(header & 0xffffu)) {
           case ShaderOp::kPrincipled:
             c->material = closure_material(MaterialKind::kPrincipled, param);
-            c->material.base_color = clamp_color(v(1));
+            c->material.base_color = reflectance(v(1));
             c->material.metallic = unit(f(2));
             c->material.roughness = unit(f(3));
             c->material.ior = glm::max(f(4), 1.0001f);
@@ -323,7 +326,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             break;
           case ShaderOp::kGlossy:
             c->material = closure_material(MaterialKind::kMirror, param);
-            c->material.specular_color = c->material.base_color = clamp_color(v(1));
+            c->material.specular_color = c->material.base_color = reflectance(v(1));
             c->material.roughness = unit(f(2));
             normal_input = 3;
             break;
