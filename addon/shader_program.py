@@ -46,8 +46,10 @@ MODE_TABLES = {"math": "math", "vector_math": "vector_math", "mix_color": "blend
                "clamp": "clamp", "separate_color": "color", "combine_color": "color", "gradient": "gradient",
                "mapping": "mapping", "normal_map": "normal_map", "environment": "projection",
                "noise": "noise_dimensions", "white_noise": "noise_dimensions", "bump_point": "bump_point",
-               "bump": "bump", "vector_rotate": "vector_rotate", "voronoi": "noise_dimensions"}
-VARIANT_TABLES = {"noise": "noise_type", "vector_rotate": "rotate_direction", "voronoi": "voronoi"}  # a second mode, in the parameter word's upper half
+               "bump": "bump", "vector_rotate": "vector_rotate", "voronoi": "noise_dimensions",
+               "vector_transform": "vector_transform"}
+VARIANT_TABLES = {"noise": "noise_type", "vector_rotate": "rotate_direction", "voronoi": "voronoi",
+                  "vector_transform": "transform_spaces"}  # a second mode, in the parameter word's upper half
 
 
 def _constant4(value) -> tuple:

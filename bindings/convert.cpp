@@ -213,6 +213,16 @@ py::dict shader_tables() {
   tables["vector_rotate"] = modes({CUDAPT_ROTATE_MODES(CUDAPT_MODE_NAME)});
   tables["rotate_direction"] = modes({CUDAPT_ROTATE_DIRECTIONS(CUDAPT_MODE_NAME)});
   tables["bump_point"] = modes({CUDAPT_BUMP_POINTS(CUDAPT_MODE_NAME)});
+  tables["vector_transform"] = modes({CUDAPT_TRANSFORM_TYPES(CUDAPT_MODE_NAME)});
+  py::dict spaces;  // "FROM/TO" -> the variant word
+  uint32_t from = 0;
+  for (const char* a : {CUDAPT_TRANSFORM_SPACES(CUDAPT_MODE_NAME)}) {
+    uint32_t to = 0;
+    for (const char* b : {CUDAPT_TRANSFORM_SPACES(CUDAPT_MODE_NAME)})
+      spaces[py::str(std::string(a) + "/" + b)] = from * uint32_t(TransformSpace::kCount) + to++;
+    ++from;
+  }
+  tables["transform_spaces"] = spaces;
   tables["bump"] = modes({CUDAPT_BUMP_MODES(CUDAPT_MODE_NAME)});
   tables["noise_dimensions"] = modes({CUDAPT_NOISE_DIMENSIONS(CUDAPT_MODE_NAME)});
   tables["noise_type"] = modes({CUDAPT_NOISE_TYPES(CUDAPT_MODE_NAME)});

@@ -28,6 +28,7 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kBumpPoint: return uint32_t(BumpPoint::kCount);
     case ShaderOp::kBump: return uint32_t(BumpMode::kCount);
     case ShaderOp::kVectorRotate: return uint32_t(RotateMode::kCount);
+    case ShaderOp::kVectorTransform: return uint32_t(TransformType::kCount);
     case ShaderOp::kNoise:
     case ShaderOp::kWhiteNoise: return uint32_t(NoiseDimensions::kCount);
     case ShaderOp::kVoronoi: return 3;  // 2D and 3D (modes 1 and 2 of the dimensions; 1D is refused below)
@@ -77,6 +78,8 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
     if (op == ShaderOp::kVoronoi && param_mode(param) == 0) throw SceneError(at + ": 1D voronoi is not modelled");
     if ((op == ShaderOp::kNoise && param_table(param) >= uint32_t(NoiseType::kCount)) ||
         (op == ShaderOp::kVectorRotate && param_table(param) >= uint32_t(RotateDirection::kCount)) ||
+        (op == ShaderOp::kVectorTransform &&
+         param_table(param) >= uint32_t(TransformSpace::kCount) * uint32_t(TransformSpace::kCount)) ||
         (op == ShaderOp::kVoronoi &&
          param_table(param) >= uint32_t(VoronoiFeature::kCount) * uint32_t(VoronoiMetric::kCount)))
       throw SceneError(at + ": variant " + std::to_string(param_table(param)) + " out of range");

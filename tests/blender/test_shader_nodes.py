@@ -616,3 +616,20 @@ def test_voronoi_matches_cycles(tmp_path, dimensions, feature, metric, detail):
     # Pixels on a cell border may fall on either side in float arithmetic: all but a few agree.
     wrong = np.abs(ours - reference).max(axis=-1) > 0.01
     assert wrong.mean() < 0.02, f"{wrong.mean():.3f} of the pixels differ"
+
+
+@pytest.mark.parametrize("vector_type", ["POINT", "VECTOR", "NORMAL"])
+@pytest.mark.parametrize("spaces", [("WORLD", "OBJECT"), ("OBJECT", "CAMERA"), ("CAMERA", "WORLD")])
+def test_vector_transform_matches_cycles(tmp_path, vector_type, spaces):
+    scene, tree, emission = _emission_plane()
+    plane = bpy.data.objects["Plane"]
+    plane.location, plane.rotation_euler, plane.scale = (0.1, -0.2, 0.3), (0.2, -0.1, 0.4), (1.2, 0.8, 1.0)
+    coords, node, shift = (tree.nodes.new(t) for t in ("ShaderNodeTexCoord", "ShaderNodeVectorTransform",
+                                                        "ShaderNodeVectorMath"))
+    node.vector_type, (node.convert_from, node.convert_to) = vector_type, spaces
+    tree.links.new(coords.outputs["Object"], node.inputs[0])
+    shift.operation = "MULTIPLY_ADD"
+    tree.links.new(node.outputs[0], shift.inputs[0])
+    shift.inputs[1].default_value, shift.inputs[2].default_value = (0.2, 0.2, 0.2), (0.5, 0.5, 0.5)
+    tree.links.new(shift.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.015, min_spread=0.0)

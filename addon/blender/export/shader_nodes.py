@@ -435,6 +435,12 @@ def _vector_rotate(c, node, ctx):
     return {"Vector": c.builder.emit("vector_rotate", ins, ["vector"], node.rotation_type, variant=direction)[0]}
 
 
+def _vector_transform(c, node, ctx):
+    spaces = f"{node.convert_from}/{node.convert_to}"
+    return {"Vector": c.builder.emit("vector_transform", [c.input(node, "Vector", ctx, "vector")], ["vector"],
+                                     node.vector_type, variant=spaces)[0]}
+
+
 def _normal_map(c, node, ctx):
     space = {"BLENDER_OBJECT": "OBJECT", "BLENDER_WORLD": "WORLD"}.get(node.space, node.space)
     color = c.input(node, "Color", ctx, "color")
@@ -496,7 +502,7 @@ NODES = {
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
     "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi,
     "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
-    "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "VECTOR_ROTATE": _vector_rotate, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
+    "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "VECTOR_ROTATE": _vector_rotate, "VECT_TRANSFORM": _vector_transform, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,
 }
 

@@ -273,6 +273,12 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         break;
       }
       case ShaderOp::kMapping: out3(0, mapping_node(MappingMode(mode), v(0), v(1), v(2), v(3))); break;
+      case ShaderOp::kVectorTransform: {
+        uint32_t spaces = param_table(param), n = uint32_t(TransformSpace::kCount);
+        out3(0, vector_transform_node(at, TransformType(mode), TransformSpace(spaces / n), TransformSpace(spaces % n),
+                                      v(0)));
+        break;
+      }
       case ShaderOp::kVectorRotate:  // Vector, Center, Axis, Angle, Rotation
         out3(0, vector_rotate_node(RotateMode(mode), RotateDirection(param_table(param)) == RotateDirection::kInverse,
                                    v(0), v(1), v(2), f(3), v(4)));

@@ -79,6 +79,41 @@ CUDAPT_HD inline vec3 vector_rotate_node(RotateMode mode, bool inverse, vec3 v, 
   return p * c + glm::cross(axis, p) * s + axis * (glm::dot(axis, p) * (1.0f - c)) + centre;  // Rodrigues
 }
 
+// The Vector Transform node: v (a point, direction or normal) from one of world, object and camera
+// space into another, through render space. Camera space has +z ahead, as Cycles'; without an object
+// (the world) object space is world space. Normals come out unit length.
+CUDAPT_HD inline vec3 vector_transform_node(const ShaderGlobals& g, TransformType type, TransformSpace from,
+                                            TransformSpace to, vec3 v) {
+  bool point = type == TransformType::kPoint, normal = type == TransformType::kNormal;
+  const CameraView& cam = *g.camera;
+  vec3 r = v;  // into render space
+  if (from == TransformSpace::kWorld) {
+    if (point) r = v - g.world_offset;
+  } else if (from == TransformSpace::kObject) {
+    if (g.instance)
+      r = normal ? g.instance->to_object.transpose_vector(v)
+                 : point ? g.instance->to_render.point(v) : g.instance->to_render.vector(v);
+    else if (point)
+      r = v - g.world_offset;
+  } else {
+    r = v.x * cam.right + v.y * cam.up - v.z * cam.back + (point ? cam.origin : vec3(0.0f));
+  }
+  vec3 out = r;  // out of render space
+  if (to == TransformSpace::kWorld) {
+    if (point) out = r + g.world_offset;
+  } else if (to == TransformSpace::kObject) {
+    if (g.instance)
+      out = normal ? g.instance->to_render.transpose_vector(r)
+                   : point ? g.instance->to_object.point(r) : g.instance->to_object.vector(r);
+    else if (point)
+      out = r + g.world_offset;
+  } else {
+    vec3 d = point ? r - cam.origin : r;
+    out = vec3(glm::dot(d, cam.right), glm::dot(d, cam.up), -glm::dot(d, cam.back));
+  }
+  return normal ? safe_normalize(out) : out;
+}
+
 // Output k of Texture Coordinate, in Blender's order: Generated, Normal, UV, Object, Camera, Window,
 // Reflection (each computed only when read).
 CUDAPT_HD inline vec3 tex_coord_node(const ShaderGlobals& g, uint32_t k) {

@@ -46,6 +46,7 @@ namespace cudapt {
   X(kLayerWeight, "layer_weight", 2, 2)        \
   X(kMapping, "mapping", 4, 1)                 \
   X(kVectorRotate, "vector_rotate", 5, 1)      \
+  X(kVectorTransform, "vector_transform", 1, 1) \
   X(kNormalMap, "normal_map", 2, 1)            \
   X(kBumpPoint, "bump_point", 1, 0)            \
   X(kBump, "bump", 7, 1)                       \
@@ -103,6 +104,8 @@ enum class ShaderOp : uint32_t { CUDAPT_SHADER_OPS(CUDAPT_SHADER_ENUM) kCount };
 #define CUDAPT_ROTATE_MODES(X) \
   X(kAxisAngle, "AXIS_ANGLE") X(kAxisX, "X_AXIS") X(kAxisY, "Y_AXIS") X(kAxisZ, "Z_AXIS") X(kEulerXyz, "EULER_XYZ")
 #define CUDAPT_ROTATE_DIRECTIONS(X) X(kForward, "FORWARD") X(kInverse, "INVERSE")
+#define CUDAPT_TRANSFORM_TYPES(X) X(kPoint, "POINT") X(kVector, "VECTOR") X(kNormal, "NORMAL")
+#define CUDAPT_TRANSFORM_SPACES(X) X(kWorld, "WORLD") X(kObject, "OBJECT") X(kCamera, "CAMERA")
 #define CUDAPT_BUMP_POINTS(X) X(kCentre, "CENTRE") X(kAlongX, "X") X(kAlongY, "Y")
 #define CUDAPT_BUMP_MODES(X) X(kOutward, "OUTWARD") X(kInverted, "INVERTED")
 #define CUDAPT_PROJECTION_MODES(X) X(kEquirectangular, "EQUIRECTANGULAR") X(kMirrorBall, "MIRROR_BALL")
@@ -119,6 +122,8 @@ enum class MappingMode : uint32_t { CUDAPT_MAPPING_MODES(CUDAPT_MODE_ENUM) kCoun
 enum class NormalMapMode : uint32_t { CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class RotateMode : uint32_t { CUDAPT_ROTATE_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class RotateDirection : uint32_t { CUDAPT_ROTATE_DIRECTIONS(CUDAPT_MODE_ENUM) kCount };
+enum class TransformType : uint32_t { CUDAPT_TRANSFORM_TYPES(CUDAPT_MODE_ENUM) kCount };
+enum class TransformSpace : uint32_t { CUDAPT_TRANSFORM_SPACES(CUDAPT_MODE_ENUM) kCount };
 enum class BumpPoint : uint32_t { CUDAPT_BUMP_POINTS(CUDAPT_MODE_ENUM) kCount };
 enum class BumpMode : uint32_t { CUDAPT_BUMP_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class ProjectionMode : uint32_t { CUDAPT_PROJECTION_MODES(CUDAPT_MODE_ENUM) kCount };

@@ -89,7 +89,7 @@ CUDAPT_HD inline void for_each_cell(const VoronoiParams& p, const vec3& cell, in
       }
 }
 
-CUDAPT_HD inline vec3 voronoi_cell_color(const VoronoiParams& p, vec3 cell) {
+CUDAPT_HD inline vec3 voronoi_cell_color(vec3 cell) {
   return pcg_hash_unit(int(cell.x), int(cell.y), int(cell.z), 3);  // 2D cells hash with z = 0
 }
 
@@ -106,7 +106,7 @@ CUDAPT_HD inline VoronoiResult voronoi_octave(const VoronoiParams& p, vec3 coord
       float correction = p.smoothness * h * (1.0f - h);
       distance = glm::mix(distance, d, h) - correction;
       correction /= 1.0f + 3.0f * p.smoothness;
-      color = glm::mix(color, voronoi_cell_color(p, cell + offset), h) - vec3(correction);
+      color = glm::mix(color, voronoi_cell_color(cell + offset), h) - vec3(correction);
       position = glm::mix(position, point, h) - vec3(correction);
     });
     r.distance = distance;
@@ -128,11 +128,11 @@ CUDAPT_HD inline VoronoiResult voronoi_octave(const VoronoiParams& p, vec3 coord
   });
   if (second) {
     r.distance = d2;
-    r.color = voronoi_cell_color(p, cell + o2);
+    r.color = voronoi_cell_color(cell + o2);
     r.position = p2 + cell;
   } else {
     r.distance = voronoi_metric_distance(p1, local, p, false);
-    r.color = voronoi_cell_color(p, cell + o1);
+    r.color = voronoi_cell_color(cell + o1);
     r.position = p1 + cell;
   }
   return r;
