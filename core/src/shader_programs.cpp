@@ -17,7 +17,8 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kMath: return uint32_t(MathMode::kCount);
     case ShaderOp::kVectorMath: return uint32_t(VectorMathMode::kCount);
     case ShaderOp::kMixColor: return uint32_t(BlendMode::kCount);
-    case ShaderOp::kMapRange: return uint32_t(MapRangeMode::kCount);
+    case ShaderOp::kMapRange:
+    case ShaderOp::kMapRangeVector: return uint32_t(MapRangeMode::kCount);
     case ShaderOp::kClamp: return uint32_t(ClampMode::kCount);
     case ShaderOp::kSeparateColor:
     case ShaderOp::kCombineColor: return uint32_t(ColorMode::kCount);

@@ -633,3 +633,17 @@ def test_vector_transform_matches_cycles(tmp_path, vector_type, spaces):
     shift.inputs[1].default_value, shift.inputs[2].default_value = (0.2, 0.2, 0.2), (0.5, 0.5, 0.5)
     tree.links.new(shift.outputs[0], emission.inputs["Color"])
     _compare(tmp_path, scene, atol=0.015, min_spread=0.0)
+
+
+@pytest.mark.parametrize("interpolation", ["LINEAR", "STEPPED", "SMOOTHERSTEP"])
+def test_map_range_on_vectors_matches_cycles(tmp_path, interpolation):
+    scene, tree, emission = _emission_plane()
+    coords, node = tree.nodes.new("ShaderNodeTexCoord"), tree.nodes.new("ShaderNodeMapRange")
+    node.data_type, node.interpolation_type, node.clamp = "FLOAT_VECTOR", interpolation, True
+    for name, value in (("From_Min_FLOAT3", (0.2, 0.1, 0.0)), ("From_Max_FLOAT3", (0.9, 0.7, 1.0)),
+                        ("To_Min_FLOAT3", (0.1, 0.9, 0.3)), ("To_Max_FLOAT3", (0.8, 0.2, 0.6)),
+                        ("Steps_FLOAT3", (3.0, 5.0, 2.0))):
+        _by_id(node.inputs, name).default_value = value
+    tree.links.new(coords.outputs["Generated"], _by_id(node.inputs, "Vector"))
+    tree.links.new(_by_id(node.outputs, "Vector"), emission.inputs["Color"])
+    _compare(tmp_path, scene)

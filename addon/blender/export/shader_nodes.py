@@ -241,11 +241,12 @@ def _mix_rgb(c, node, ctx):
 
 
 def _map_range(c, node, ctx):
-    if node.data_type != "FLOAT":
-        c.warn(f"{c.at(node)}: Map Range on vectors is not supported; its vector passes unchanged")
-        return {"Vector": c.input(node, "Vector", ctx, "vector")}
-    ins = [c.input(node, k, ctx, "float") for k in ("Value", "From Min", "From Max", "To Min", "To Max", "Steps")]
     flags = ("clamp_result",) if node.clamp else ()
+    if node.data_type == "FLOAT_VECTOR":
+        ins = [c.input(node, k, ctx, "vector") for k in ("Vector", "From_Min_FLOAT3", "From_Max_FLOAT3",
+                                                          "To_Min_FLOAT3", "To_Max_FLOAT3", "Steps_FLOAT3")]
+        return {"Vector": c.builder.emit("map_range_vector", ins, ["vector"], node.interpolation_type, flags)[0]}
+    ins = [c.input(node, k, ctx, "float") for k in ("Value", "From Min", "From Max", "To Min", "To Max", "Steps")]
     return {"Result": c.builder.emit("map_range", ins, ["float"], node.interpolation_type, flags)[0]}
 
 

@@ -117,6 +117,14 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
       case ShaderOp::kMapRange:
         out1(0, map_range_node(MapRangeMode(mode), flags & kFlagClampResult, f(0), f(1), f(2), f(3), f(4), f(5)));
         break;
+      case ShaderOp::kMapRangeVector: {  // each component as Map Range maps a float
+        vec3 r;
+        for (int c = 0; c < 3; ++c)
+          r[c] = map_range_node(MapRangeMode(mode), flags & kFlagClampResult, v(0)[c], v(1)[c], v(2)[c], v(3)[c], v(4)[c],
+                                v(5)[c]);
+        out3(0, r);
+        break;
+      }
       case ShaderOp::kClamp: out1(0, clamp_node(ClampMode(mode), f(0), f(1), f(2))); break;
       case ShaderOp::kInvert: {
         vec3 c = v(1);

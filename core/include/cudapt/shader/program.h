@@ -21,6 +21,7 @@ namespace cudapt {
   X(kMixVector, "mix_vector", 3, 1)            \
   X(kMixColor, "mix_color", 3, 1)              \
   X(kMapRange, "map_range", 6, 1)              \
+  X(kMapRangeVector, "map_range_vector", 6, 1) \
   X(kClamp, "clamp", 3, 1)                     \
   X(kInvert, "invert", 2, 1)                   \
   X(kGamma, "gamma", 2, 1)                     \
