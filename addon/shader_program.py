@@ -48,9 +48,10 @@ MODE_TABLES = {"math": "math", "vector_math": "vector_math", "mix_color": "blend
                "mapping": "mapping", "normal_map": "normal_map", "environment": "projection",
                "noise": "noise_dimensions", "white_noise": "noise_dimensions", "bump_point": "bump_point",
                "bump": "bump", "vector_rotate": "vector_rotate", "voronoi": "noise_dimensions",
-               "vector_transform": "vector_transform"}
+               "vector_transform": "vector_transform", "wave": "wave_profile",
+               "magic": "magic_depth"}
 VARIANT_TABLES = {"noise": "noise_type", "vector_rotate": "rotate_direction", "voronoi": "voronoi",
-                  "vector_transform": "transform_spaces"}  # a second mode, in the parameter word's upper half
+                  "vector_transform": "transform_spaces", "wave": "wave"}  # a second mode, in the parameter word's upper half
 
 
 def _constant4(value) -> tuple:

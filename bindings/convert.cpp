@@ -3,6 +3,7 @@
 
 #include <cudapt/closures.h>
 #include <cudapt/shader/noise.h>
+#include <cudapt/shader/pattern_nodes.h>
 #include <cudapt/shader/voronoi.h>
 
 #include <algorithm>
@@ -226,6 +227,11 @@ py::dict shader_tables() {
   tables["bump"] = modes({CUDAPT_BUMP_MODES(CUDAPT_MODE_NAME)});
   tables["noise_dimensions"] = modes({CUDAPT_NOISE_DIMENSIONS(CUDAPT_MODE_NAME)});
   tables["noise_type"] = modes({CUDAPT_NOISE_TYPES(CUDAPT_MODE_NAME)});
+  tables["wave"] = modes({CUDAPT_WAVE_TYPES(CUDAPT_MODE_NAME)});
+  tables["wave_profile"] = modes({CUDAPT_WAVE_PROFILES(CUDAPT_MODE_NAME)});
+  py::dict depths;  // the Magic texture's turbulence depth, by its number
+  for (uint32_t d = 0; d <= kMagicMaxDepth; ++d) depths[py::str(std::to_string(d))] = d;
+  tables["magic_depth"] = depths;
   py::dict voronoi;  // "FEATURE/METRIC" -> the variant word
   uint32_t feature = 0;
   for (const char* f : {CUDAPT_VORONOI_FEATURES(CUDAPT_MODE_NAME)}) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <cudapt/shader/noise.h>
+#include <cudapt/shader/pattern_nodes.h>
 #include <cudapt/shader/voronoi.h>
 
 #include "errors.h"
@@ -32,6 +33,8 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kVectorTransform: return uint32_t(TransformType::kCount);
     case ShaderOp::kNoise:
     case ShaderOp::kWhiteNoise: return uint32_t(NoiseDimensions::kCount);
+    case ShaderOp::kWave: return uint32_t(WaveProfile::kCount);
+    case ShaderOp::kMagic: return kMagicMaxDepth + 1;
     case ShaderOp::kVoronoi: return 3;  // 2D and 3D (modes 1 and 2 of the dimensions; 1D is refused below)
     default: return 1;
   }
@@ -79,6 +82,7 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
     if (op == ShaderOp::kVoronoi && param_mode(param) == 0) throw SceneError(at + ": 1D voronoi is not modelled");
     if ((op == ShaderOp::kNoise && param_table(param) >= uint32_t(NoiseType::kCount)) ||
         (op == ShaderOp::kVectorRotate && param_table(param) >= uint32_t(RotateDirection::kCount)) ||
+        (op == ShaderOp::kWave && param_table(param) >= uint32_t(WaveType::kCount)) ||
         (op == ShaderOp::kVectorTransform &&
          param_table(param) >= uint32_t(TransformSpace::kCount) * uint32_t(TransformSpace::kCount)) ||
         (op == ShaderOp::kVoronoi &&

@@ -647,3 +647,30 @@ def test_map_range_on_vectors_matches_cycles(tmp_path, interpolation):
     tree.links.new(coords.outputs["Generated"], _by_id(node.inputs, "Vector"))
     tree.links.new(_by_id(node.outputs, "Vector"), emission.inputs["Color"])
     _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("wave_type, direction, profile, distortion", [
+    ("BANDS", "X", "SIN", 0.0), ("BANDS", "DIAGONAL", "SAW", 2.0), ("RINGS", "SPHERICAL", "TRI", 0.0),
+    ("RINGS", "Z", "SIN", 1.5)])
+def test_wave_texture_matches_cycles(tmp_path, wave_type, direction, profile, distortion):
+    scene, tree, emission = _emission_plane()
+    node = tree.nodes.new("ShaderNodeTexWave")
+    node.wave_type, node.wave_profile = wave_type, profile
+    if wave_type == "BANDS":
+        node.bands_direction = direction
+    else:
+        node.rings_direction = direction
+    node.inputs["Scale"].default_value, node.inputs["Distortion"].default_value = 0.7, distortion
+    node.inputs["Detail"].default_value, node.inputs["Phase Offset"].default_value = 2.5, 0.4
+    tree.links.new(node.outputs["Color"], emission.inputs["Color"])
+    _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("depth", [0, 2, 5, 10])
+def test_magic_texture_matches_cycles(tmp_path, depth):
+    scene, tree, emission = _emission_plane()
+    node = tree.nodes.new("ShaderNodeTexMagic")
+    node.turbulence_depth = depth
+    node.inputs["Scale"].default_value, node.inputs["Distortion"].default_value = 1.3, 1.7
+    tree.links.new(node.outputs["Color"], emission.inputs["Color"])
+    _compare(tmp_path, scene)

@@ -338,6 +338,22 @@ def _voronoi(c, node, ctx):
     return {"Distance": distance, "Color": color, "Position": position, "Radius": radius, "W": ZERO}
 
 
+def _wave(c, node, ctx):
+    direction = node.bands_direction if node.wave_type == "BANDS" else node.rings_direction
+    ins = [c.vector(node, ctx, "Generated")] + [c.input(node, k, ctx, "float") for k in (
+        "Scale", "Distortion", "Detail", "Detail Scale", "Detail Roughness", "Phase Offset")]
+    color, fac = c.builder.emit("wave", ins, ["color", "float"], node.wave_profile,
+                                variant=f"{node.wave_type}/{direction}")
+    return {"Color": color, "Fac": fac}
+
+
+def _magic(c, node, ctx):
+    ins = [c.vector(node, ctx, "Generated"), c.input(node, "Scale", ctx, "float"),
+           c.input(node, "Distortion", ctx, "float")]
+    color, fac = c.builder.emit("magic", ins, ["color", "float"], str(min(max(node.turbulence_depth, 0), 10)))
+    return {"Color": color, "Fac": fac}
+
+
 def _white_noise(c, node, ctx):
     ins = [c.vector(node, ctx, "Position"), c.input(node, "W", ctx, "float")]
     value, color = c.builder.emit("white_noise", ins, ["float", "color"], node.noise_dimensions)
@@ -501,7 +517,8 @@ NODES = {
     "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
     "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
-    "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi,
+    "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi, "TEX_WAVE": _wave,
+    "TEX_MAGIC": _magic,
     "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "VECTOR_ROTATE": _vector_rotate, "VECT_TRANSFORM": _vector_transform, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,

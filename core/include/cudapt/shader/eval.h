@@ -6,6 +6,7 @@
 #include "color.h"
 #include "input_nodes.h"
 #include "noise.h"
+#include "pattern_nodes.h"
 #include "voronoi.h"
 #include "texture_nodes.h"
 
@@ -240,6 +241,19 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         out3(1, r.color);
         out3(2, r.position);
         out1(3, radius);
+        break;
+      }
+      case ShaderOp::kWave: {  // Vector, Scale, Distortion, Detail, Detail Scale, Detail Roughness, Phase Offset
+        float fac = wave_texture(WaveType(param_table(param)), WaveProfile(mode), v(0) * f(1), f(2), f(3), f(4), f(5),
+                                 f(6));
+        out3(0, vec3(fac));
+        out1(1, fac);
+        break;
+      }
+      case ShaderOp::kMagic: {  // Vector, Scale, Distortion; the mode is the turbulence depth
+        vec3 c = magic_texture(v(0), f(1), mode, f(2));
+        out3(0, c);
+        out1(1, (c.x + c.y + c.z) * (1.0f / 3.0f));
         break;
       }
       case ShaderOp::kWhiteNoise: {

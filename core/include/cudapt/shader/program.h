@@ -39,6 +39,8 @@ namespace cudapt {
   X(kNoise, "noise", 9, 2)                     \
   X(kWhiteNoise, "white_noise", 2, 2)          \
   X(kVoronoi, "voronoi", 9, 4)                 \
+  X(kWave, "wave", 7, 2)                       \
+  X(kMagic, "magic", 3, 2)                     \
   X(kImage, "image", 1, 2)                     \
   X(kEnvironment, "environment", 1, 1)         \
   X(kTexCoord, "tex_coord", 0, 7)              \
