@@ -674,3 +674,18 @@ def test_magic_texture_matches_cycles(tmp_path, depth):
     node.inputs["Scale"].default_value, node.inputs["Distortion"].default_value = 1.3, 1.7
     tree.links.new(node.outputs["Color"], emission.inputs["Color"])
     _compare(tmp_path, scene)
+
+
+@pytest.mark.parametrize("mortar_smooth, squash", [(0.0, 1.0), (0.4, 1.0), (0.0, 0.6)])
+def test_brick_texture_matches_cycles(tmp_path, mortar_smooth, squash):
+    scene, tree, emission = _emission_plane()
+    node = tree.nodes.new("ShaderNodeTexBrick")
+    node.offset, node.offset_frequency, node.squash, node.squash_frequency = 0.4, 2, squash, 3
+    node.inputs["Scale"].default_value, node.inputs["Mortar Smooth"].default_value = 3.0, mortar_smooth
+    node.inputs["Bias"].default_value = 0.2
+    node.inputs["Color1"].default_value, node.inputs["Color2"].default_value = (0.8, 0.3, 0.1, 1), (0.2, 0.5, 0.9, 1)
+    tree.links.new(node.outputs["Color"], emission.inputs["Color"])
+    ours, reference = _render_pair(tmp_path, scene)
+    assert np.ptp(reference) > 0.05
+    wrong = np.abs(ours - reference).max(axis=-1) > 0.01  # a brick edge may fall either side of a pixel centre
+    assert wrong.mean() < 0.02, f"{wrong.mean():.3f} of the pixels differ"

@@ -347,6 +347,15 @@ def _wave(c, node, ctx):
     return {"Color": color, "Fac": fac}
 
 
+def _brick(c, node, ctx):
+    ins = [c.vector(node, ctx, "Generated")] + [c.input(node, k, ctx, "color") for k in ("Color1", "Color2", "Mortar")]
+    ins += [c.input(node, k, ctx, "float") for k in ("Scale", "Mortar Size", "Mortar Smooth", "Bias", "Brick Width",
+                                                      "Row Height")]
+    ins += [constant(v, "float") for v in (node.offset, node.offset_frequency, node.squash, node.squash_frequency)]
+    color, fac = c.builder.emit("brick", ins, ["color", "float"])
+    return {"Color": color, "Fac": fac}
+
+
 def _magic(c, node, ctx):
     ins = [c.vector(node, ctx, "Generated"), c.input(node, "Scale", ctx, "float"),
            c.input(node, "Distortion", ctx, "float")]
@@ -518,7 +527,7 @@ NODES = {
     "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
     "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi, "TEX_WAVE": _wave,
-    "TEX_MAGIC": _magic,
+    "TEX_MAGIC": _magic, "TEX_BRICK": _brick,
     "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "VECTOR_ROTATE": _vector_rotate, "VECT_TRANSFORM": _vector_transform, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,

@@ -1,5 +1,5 @@
-// The Wave and Magic textures: Blender's bands and rings (distorted by its fBm noise) and its
-// turbulence of nested sines, as Cycles draws them.
+// The Wave, Magic and Brick textures: Blender's bands and rings (distorted by its fBm noise), its
+// turbulence of nested sines and its rows of bricks, as Cycles draws them.
 #pragma once
 #include "math_nodes.h"
 #include "noise.h"
@@ -79,6 +79,40 @@ CUDAPT_HD inline vec3 magic_texture(vec3 p, float scale, uint32_t depth, float d
     z /= d;
   }
   return vec3(0.5f - x, 0.5f - y, 0.5f - z);
+}
+
+// Blender's integer noise of a brick's number: a tint in [0, 1).
+CUDAPT_HD inline float brick_noise(uint32_t n) {
+  n = (n + 1013u) & 0x7fffffffu;
+  n = (n >> 13) ^ n;
+  uint32_t nn = (n * (n * n * 60493u + 19990303u) + 1376312589u) & 0x7fffffffu;
+  return 0.5f * (float(nn) / 1073741824.0f);
+}
+
+// The Brick texture at the scaled p: each brick's tint (in [0, 1]) and how much mortar covers the point.
+CUDAPT_HD inline vec2 brick_texture(vec3 p, float mortar_size, float mortar_smooth, float bias, float brick_width,
+                                    float row_height, float offset_amount, int offset_frequency, float squash_amount,
+                                    int squash_frequency) {
+  int row = int(glm::floor(p.y / row_height));
+  float offset = 0.0f;
+  if (offset_frequency && squash_frequency) {
+    brick_width *= (row % squash_frequency) ? 1.0f : squash_amount;
+    offset = (row % offset_frequency) ? 0.0f : brick_width * offset_amount;
+  }
+  int brick = int(glm::floor((p.x + offset) / brick_width));
+  float x = (p.x + offset) - brick_width * float(brick), y = p.y - row_height * float(row);
+  float tint = glm::clamp(brick_noise(uint32_t((row << 16) + (brick & 0xffff))) + bias, 0.0f, 1.0f);
+  float edge = glm::min(glm::min(x, y), glm::min(brick_width - x, row_height - y));
+  float mortar;
+  if (edge >= mortar_size) {
+    mortar = 0.0f;
+  } else if (mortar_smooth == 0.0f) {
+    mortar = 1.0f;
+  } else {
+    float t = glm::clamp((1.0f - edge / mortar_size) / mortar_smooth, 0.0f, 1.0f);
+    mortar = t * t * (3.0f - 2.0f * t);
+  }
+  return vec2(tint, mortar);
 }
 
 }  // namespace cudapt

@@ -41,6 +41,7 @@ namespace cudapt {
   X(kVoronoi, "voronoi", 9, 4)                 \
   X(kWave, "wave", 7, 2)                       \
   X(kMagic, "magic", 3, 2)                     \
+  X(kBrick, "brick", 14, 2)                    \
   X(kImage, "image", 1, 2)                     \
   X(kEnvironment, "environment", 1, 1)         \
   X(kTexCoord, "tex_coord", 0, 7)              \
