@@ -689,3 +689,24 @@ def test_brick_texture_matches_cycles(tmp_path, mortar_smooth, squash):
     assert np.ptp(reference) > 0.05
     wrong = np.abs(ours - reference).max(axis=-1) > 0.01  # a brick edge may fall either side of a pixel centre
     assert wrong.mean() < 0.02, f"{wrong.mean():.3f} of the pixels differ"
+
+
+@pytest.mark.parametrize("output", ["Is Camera Ray", "Is Glossy Ray", "Is Singular Ray", "Is Transmission Ray",
+                                    "Ray Depth"])
+def test_light_path_outputs_match_cycles(tmp_path, output):
+    """The ball emits only to the rays the output picks (Mix of black and orange Emission by it), seen
+    directly, in a mirror and through glass: each ray kind Cycles tells apart lights what it lights
+    there. (Is Diffuse / Reflection Ray measure 1.11: Cycles' light sampling evaluates such an emitter
+    with the flags of the vertex that samples it, cudapt's BSDF rays alone find it; not modelled.)
+    The scene is dark and noisy at this sample count: 70% of the blocks within 10%."""
+    scene = blender_scenes.emitter_glass_mirror()
+    bpy.data.objects["Mirror"].active_material.node_tree.nodes["Glossy BSDF"].inputs["Roughness"].default_value = 0.0
+    mat, tree = blender_scenes._bare_material("picky")
+    path, emission, black = (tree.nodes.new(t) for t in ("ShaderNodeLightPath", "ShaderNodeEmission",
+                                                          "ShaderNodeEmission"))
+    emission.inputs["Color"].default_value, emission.inputs["Strength"].default_value = (1.0, 0.5, 0.2, 1), 4.0
+    black.inputs["Strength"].default_value = 0.0
+    mix = blender_scenes._mix_shaders(tree, black, emission, path.outputs[output])
+    tree.links.new(mix.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    blender_scenes._add("uv_sphere", "Picky", mat, radius=0.4, location=(0.2, -1.2, 0.4))
+    _assert_lit_matches_cycles(tmp_path, scene, blocks_within=0.7)

@@ -480,11 +480,12 @@ def _normal_map(c, node, ctx):
 
 
 def _light_path(c, node, ctx):
-    names = ["Is Camera Ray", "Ray Length", "Ray Depth", "Diffuse Depth", "Glossy Depth", "Transmission Depth"]
-    outs = dict(zip(names, c.builder.emit("light_path", [], ["float"] * 6)))
+    names = ["Is Camera Ray", "Is Diffuse Ray", "Is Glossy Ray", "Is Singular Ray", "Is Reflection Ray",
+             "Is Transmission Ray", "Ray Length", "Ray Depth", "Diffuse Depth", "Glossy Depth", "Transmission Depth"]
+    outs = dict(zip(names, c.builder.emit("light_path", [], ["float"] * 11)))
     outs["Is Shadow Ray"] = ZERO  # shadow rays never evaluate shaders in cudapt
-    for missing in ("Is Diffuse Ray", "Is Glossy Ray", "Is Singular Ray", "Is Reflection Ray",
-                    "Is Transmission Ray", "Is Volume Scatter Ray", "Transparent Depth", "Portal Depth"):
+    outs["Is Volume Scatter Ray"] = ZERO  # no volumes
+    for missing in ("Transparent Depth", "Portal Depth"):
         if any(l for l in node.outputs[missing].links):
             c.warn(f"{c.at(node)}: output '{missing}' is not supported; gives 0")
     return outs

@@ -22,6 +22,7 @@ struct BsdfSample {
   bool transmitted;  // crossed the surface: spawn on the far side
   bool delta;        // a specular lobe: light sampling cannot produce this direction
   bool diffuse;      // the diffuse lobe (bounce limits count it apart)
+  bool transparent;  // straight through (a Transparent closure): no bounce is counted, the ray keeps its kind
 };
 
 // Below this roughness a GGX lobe is a delta lobe (alpha = 1e-6 is numerically a mirror anyway).
@@ -239,6 +240,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
   s.transmitted = false;
   s.delta = false;
   s.diffuse = false;
+  s.transparent = false;
   s.pdf = 0.0f;
   s.weight = vec3(0.0f);
   const Frame& frame = p.frame;

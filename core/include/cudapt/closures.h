@@ -107,7 +107,7 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
                                             const RenderSettings& settings) {
   BsdfSample s;
   s.valid = false;
-  s.transmitted = s.delta = s.diffuse = false;
+  s.transmitted = s.delta = s.diffuse = s.transparent = false;
   s.pdf = 0.0f;
   s.weight = vec3(0.0f);
   if (set.count == 0) return s;

@@ -22,6 +22,7 @@ CUDAPT_HD inline BsdfSample translucent_sample(const Frame& frame, vec3 ng, vec2
   s.transmitted = true;
   s.delta = false;
   s.diffuse = true;
+  s.transparent = false;
   s.valid = s.pdf > 0.0f && glm::dot(s.direction, ng) < 0.0f;
   return s;
 }

@@ -13,6 +13,7 @@ CUDAPT_HD inline BsdfSample transparent_sample(vec3 wo) {
   s.transmitted = true;
   s.delta = true;
   s.diffuse = false;
+  s.transparent = true;
   s.valid = true;
   return s;
 }

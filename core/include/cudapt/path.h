@@ -20,7 +20,7 @@ struct PathState {
   PathRng rng;
   float mis_pdf;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
   uint16_t diffuse_bounces, glossy_bounces, transmission_bounces;
-  uint16_t emission_only;  // a lobe's bounce limit is spent: the next hit adds its emission, then the path ends
+  uint16_t flags;  // PathFlags (shader/globals.h)
 };
 
 // Next-event estimation's shadow ray: when the ray reaches its end unoccluded, `contribution` is added
@@ -46,7 +46,7 @@ CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettin
   s.depth = 0;
   s.mis_pdf = 0.0f;
   s.diffuse_bounces = s.glossy_bounces = s.transmission_bounces = 0;
-  s.emission_only = 0;
+  s.flags = 0;
   return s;
 }
 
@@ -56,8 +56,12 @@ CUDAPT_HD inline bool path_wants_segment(const PathState& s, const RenderSetting
 }
 
 // Counts the bounce by lobe, as Cycles does, and marks the path to end after the next hit's emission
-// once a count passes its limit. Counts saturate, so a limit of 65535 or more never ends a path.
+// once a count passes its limit. Counts saturate, so a limit of 65535 or more never ends a path. The
+// ray's kind is kept for the Light Path node; passing through a transparent surface changes neither.
 CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings, const BsdfSample& bs) {
+  if (bs.transparent) return;
+  s.flags = uint16_t((s.flags & kPathEmissionOnly) | kPathBounced | (bs.diffuse ? kPathDiffuseRay : kPathGlossyRay) |
+                     (bs.delta ? kPathSingularRay : 0) | (bs.transmitted ? kPathTransmissionRay : 0));
   uint16_t* count;
   uint32_t limit;
   if (bs.transmitted) {
@@ -71,7 +75,7 @@ CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings,
     limit = settings.max_glossy_bounces;
   }
   if (*count < 0xffffu) ++*count;
-  if (*count > limit) s.emission_only = 1;
+  if (*count > limit) s.flags |= kPathEmissionOnly;
 }
 
 // Whether light that the BSDF sample making s.ray finds is MIS-weighted against light sampling (not for
@@ -196,6 +200,7 @@ CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const Rend
   g.diffuse_depth = s.diffuse_bounces;
   g.glossy_depth = s.glossy_bounces;
   g.transmission_depth = s.transmission_bounces;
+  g.ray_flags = s.flags;
   g.ray_length = hit.t * length;
   return g;
 }
@@ -237,7 +242,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
     float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, hit, base)) : 1.0f;
     s.radiance += s.throughput * emitted * w;
   }
-  if (shader.absorbs() || s.depth >= settings.max_depth || s.emission_only) return false;
+  if (shader.absorbs() || s.depth >= settings.max_depth || (s.flags & kPathEmissionOnly)) return false;
 
   uint32_t bounce = s.depth;
   vec3 wo = -s.ray.direction;

@@ -320,9 +320,9 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
                        BumpMode(mode) == BumpMode::kInverted));
         break;
       case ShaderOp::kLightPath: {
-        float r[6];
+        float r[11];
         light_path_node(g, r);
-        for (uint32_t k = 0; k < 6; ++k) out1(k, r[k]);
+        for (uint32_t k = 0; k < 11; ++k) out1(k, r[k]);
         break;
       }
       case ShaderOp::kAttribute: {  // Color (or Vector), Fac, Alpha

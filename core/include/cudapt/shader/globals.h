@@ -5,6 +5,18 @@
 
 namespace cudapt {
 
+// A path's state bits (PathState::flags), which the Light Path node reads.
+enum PathFlags : uint16_t {
+  kPathEmissionOnly = 1u << 0,  // a lobe's bounce limit is spent: the next hit adds its emission, then the path ends
+  // The kind of the bounce that made the ray (Blender's Light Path outputs); none: a camera ray, also
+  // after passing through transparent surfaces.
+  kPathBounced = 1u << 1,
+  kPathDiffuseRay = 1u << 2,
+  kPathGlossyRay = 1u << 3,    // rough reflection or refraction, and singular ones
+  kPathSingularRay = 1u << 4,  // a perfect mirror or smooth glass
+  kPathTransmissionRay = 1u << 5,
+};
+
 struct ShaderGlobals {
   vec3 position;          // render space
   vec3 normal;            // shading normal, on the incoming side
@@ -23,6 +35,7 @@ struct ShaderGlobals {
   bool backfacing;
   uint32_t ray_depth;     // bounces before this hit (0: a camera ray's)
   uint32_t diffuse_depth, glossy_depth, transmission_depth;
+  uint32_t ray_flags;     // the kind of the ray that arrived (path.h's PathFlags)
   float ray_length;
   vec3 texspace_scale;    // Generated coordinates per object-space unit (1 for the unit shapes)
   float pixel_spread;     // a pixel's width at unit distance (in scene units when orthographic)

@@ -240,14 +240,22 @@ CUDAPT_HD inline vec3 bump_node(const ShaderGlobals& g, float strength, float di
   return glm::dot(n, n) > 0.0f && is_finite(n) ? n : normal;
 }
 
-// Is Camera Ray, Ray Length, Ray Depth, Diffuse Depth, Glossy Depth, Transmission Depth.
-CUDAPT_HD inline void light_path_node(const ShaderGlobals& g, float out[6]) {
-  out[0] = g.ray_depth == 0 ? 1.0f : 0.0f;
-  out[1] = g.ray_length;
-  out[2] = float(g.ray_depth);
-  out[3] = float(g.diffuse_depth);
-  out[4] = float(g.glossy_depth);
-  out[5] = float(g.transmission_depth);
+// Is Camera / Diffuse / Glossy / Singular / Reflection / Transmission Ray, Ray Length, Ray Depth,
+// Diffuse, Glossy and Transmission Depth.
+CUDAPT_HD inline void light_path_node(const ShaderGlobals& g, float out[11]) {
+  uint32_t f = g.ray_flags;
+  auto is = [f](uint32_t bit) { return (f & bit) ? 1.0f : 0.0f; };
+  out[0] = 1.0f - is(kPathBounced);
+  out[1] = is(kPathDiffuseRay);
+  out[2] = is(kPathGlossyRay);
+  out[3] = is(kPathSingularRay);
+  out[4] = is(kPathBounced) * (1.0f - is(kPathTransmissionRay));
+  out[5] = is(kPathTransmissionRay);
+  out[6] = g.ray_length;
+  out[7] = float(g.ray_depth);
+  out[8] = float(g.diffuse_depth);
+  out[9] = float(g.glossy_depth);
+  out[10] = float(g.transmission_depth);
 }
 
 }  // namespace cudapt

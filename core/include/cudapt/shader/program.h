@@ -54,7 +54,7 @@ namespace cudapt {
   X(kNormalMap, "normal_map", 2, 1)            \
   X(kBumpPoint, "bump_point", 1, 0)            \
   X(kBump, "bump", 7, 1)                       \
-  X(kLightPath, "light_path", 0, 6)            \
+  X(kLightPath, "light_path", 0, 11)           \
   X(kAttribute, "attribute", 0, 3)             \
   X(kPrincipled, "principled", 7, 0)           \
   X(kDiffuse, "diffuse", 3, 0)                 \
