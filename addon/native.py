@@ -65,7 +65,8 @@ def build(desc: SceneDescription) -> _core.Scene:
                 scene.add_mesh_attribute(index, ids[name], np.ascontiguousarray(corners, np.float32))
     for inst in desc.instances:
         visibility = dict(visible_camera=inst.visible_camera, visible_shadow=inst.visible_shadow,
-                          visible_indirect=inst.visible_indirect)
+                          visible_indirect=inst.visible_indirect, color=list(inst.color), random=inst.random,
+                          pass_index=float(inst.pass_index))
         if isinstance(inst.shape, str):
             scene.add_instance(inst.name, inst.shape, np.asarray(inst.to_world), list(inst.materials), **visibility)
         else:

@@ -68,6 +68,10 @@ class Instance:
     visible_camera: bool = True
     visible_shadow: bool = True
     visible_indirect: bool = True
+    # What Blender's Object Info node reads: the object's colour (RGBA), random number in [0, 1], pass index.
+    color: tuple = (1.0, 1.0, 1.0, 1.0)
+    random: float = 0.0
+    pass_index: int = 0
 
 
 @dataclass

@@ -9,7 +9,8 @@ VISIBLE_CAMERA / VISIBLE_SHADOW / VISIBLE_INDIRECT (ray visibility, default true
 top-level "Lights" list of lamps in Cycles' units: TYPE point | spot | sun | rectangle | ellipse, NAME,
 COLOR, POWER (watts; a sun's irradiance in W/m^2), TRANSFORM (the lamp shines down its -Z) or POSITION
 and DIRECTION, RADIUS, SOFT_FALLOFF, SPOT_ANGLE and ANGLE (degrees, full), SPOT_BLEND, SIZE [x, y],
-VISIBLE_CAMERA, CAST_SHADOW. A material's node tree as a shader program: PROGRAM (shader_program.to_json's
+VISIBLE_CAMERA, CAST_SHADOW; an object's COLOR (RGBA), RANDOM and PASS_INDEX (what the Object Info node
+reads). A material's node tree as a shader program: PROGRAM (shader_program.to_json's
 list of instructions) with PROGRAM_TEXTURES, the image files its image instructions index, and
 PROGRAM_WRAPS, their extension modes; an object's TEXSPACE ([lowest corner, extent], Blender's texture
 space of its mesh, for Generated coordinates).
@@ -60,7 +61,7 @@ CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "U
 VISIBILITY_KEYS = {"VISIBLE_CAMERA": "visible_camera", "VISIBLE_SHADOW": "visible_shadow",
                    "VISIBLE_INDIRECT": "visible_indirect"}
 OBJECT_KEYS = {"TYPE", "MATERIAL", "MATERIALS", "TRANS", "ROTAT", "SCALE", "FILE", "NAME", "name",
-               "TRANSFORM", "TEXSPACE"} | set(VISIBILITY_KEYS)
+               "TRANSFORM", "TEXSPACE", "COLOR", "RANDOM", "PASS_INDEX"} | set(VISIBILITY_KEYS)
 ENV_KEYS = {"TEXTURE", "FILE", "Path", "PATH", "STRENGTH", "ROTAT"}
 LIGHT_KEYS = {"TYPE", "NAME", "COLOR", "POWER", "TRANSFORM", "POSITION", "DIRECTION", "RADIUS", "SOFT_FALLOFF",
               "SPOT_ANGLE", "SPOT_BLEND", "ANGLE", "SIZE", "VISIBLE_CAMERA", "CAST_SHADOW"}
@@ -400,6 +401,12 @@ def load(path: str) -> SceneDescription:
             shape_ref = shape
         visibility = {field: _flag(f"{path}: {where}: {key}", obj[key]) for key, field in VISIBILITY_KEYS.items()
                       if key in obj}
+        if "COLOR" in obj:  # Object Info's inputs
+            visibility["color"] = _vec(f"{path}: {where}: COLOR", obj["COLOR"], 4)
+        if "RANDOM" in obj:
+            visibility["random"] = _number(f"{path}: {where}: RANDOM", obj["RANDOM"])
+        if "PASS_INDEX" in obj:
+            visibility["pass_index"] = int(_number(f"{path}: {where}: PASS_INDEX", obj["PASS_INDEX"]))
         desc.instances.append(Instance(name=name, shape=shape_ref, to_world=to_world,
                                        materials=[index[n] for n in names], **visibility))
 
@@ -521,6 +528,12 @@ def write(desc: SceneDescription, path: str) -> None:
             if desc.meshes[inst.shape].texspace is not None:
                 o["TEXSPACE"] = np.asarray(desc.meshes[inst.shape].texspace, np.float64).tolist()
         o.update({key: False for key, field in VISIBILITY_KEYS.items() if not getattr(inst, field)})
+        if tuple(inst.color) != (1.0, 1.0, 1.0, 1.0):
+            o["COLOR"] = list(inst.color)
+        if inst.random:
+            o["RANDOM"] = inst.random
+        if inst.pass_index:
+            o["PASS_INDEX"] = inst.pass_index
         objects.append(o)
     marker = {
         "version": 1, "up": "Z",

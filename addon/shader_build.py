@@ -15,7 +15,7 @@ CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "transluc
 ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
 # Instructions whose result depends on the shading point: never folded.
 VARYING = {"image", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
-           "attribute", "bump", "bump_point", "vector_transform"} | CLOSURES
+           "attribute", "bump", "bump_point", "vector_transform", "object_info"} | CLOSURES
 
 
 class ProgramTooLarge(Exception):

@@ -2,6 +2,7 @@
 // (statistics, features, batch ray tracing).
 #include "bind.h"
 
+#include <cudapt/shader/noise.h>
 #include <cudapt/traversal.h>
 
 #include "convert.h"
@@ -33,6 +34,11 @@ py::dict bvh_dict(const BvhStatistics& s) {
 }  // namespace
 
 void bind_scene(py::module_& m) {
+  m.def("hash_words", [](const std::vector<uint32_t>& words) {
+          if (words.empty() || words.size() > 4) throw SceneError("hash_words: 1 to 4 words");
+          return hash_words(words.data(), int(words.size()));
+        },
+        "Blender's lookup3 hash of 1 to 4 32-bit words (shader/noise.h), for what the exporter hashes as Cycles does.");
   m.def("shader_tables", &shader_tables,
         "The shader instructions (name -> (op, inputs, outputs)), mode names, flags and limits of shader programs.");
   py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")
@@ -86,14 +92,21 @@ void bind_scene(py::module_& m) {
            py::arg("index"), MATERIAL_ARGS, "Replaces material `index` (geometry and BVHs are untouched).")
       .def("add_instance", [](Scene& s, const std::string& name, const std::string& shape, py::handle to_world,
                               const std::vector<uint32_t>& materials, uint32_t mesh, bool visible_camera,
-                              bool visible_shadow, bool visible_indirect) {
+                              bool visible_shadow, bool visible_indirect, const std::vector<float>& color,
+                              float random, float pass_index) {
              Matrix4d m = to_matrix(to_world, "instance '" + name + "': to_world");
              uint32_t visibility = (visible_camera ? kRayCamera : 0u) | (visible_shadow ? kRayShadow : 0u) |
                                    (visible_indirect ? kRayIndirect : 0u);
-             return s.add_instance(name, shape_from(shape), mesh, m, materials, visibility);
+             if (color.size() != 4) throw SceneError("instance '" + name + "': color must be 4 numbers (RGBA)");
+             InstanceInfo info;
+             info.color = vec4(color[0], color[1], color[2], color[3]);
+             info.random = random;
+             info.pass_index = pass_index;
+             return s.add_instance(name, shape_from(shape), mesh, m, materials, visibility, info);
            },
            py::arg("name"), py::arg("shape"), py::arg("to_world"), py::arg("materials"), py::arg("mesh") = 0,
            py::arg("visible_camera") = true, py::arg("visible_shadow") = true, py::arg("visible_indirect") = true,
+           py::arg("color") = std::vector<float>{1, 1, 1, 1}, py::arg("random") = 0.0f, py::arg("pass_index") = 0.0f,
            "Places a shape. visible_*: whether camera rays, shadow rays and the rays a surface scatters "
            "(Blender's diffuse, glossy and transmission rays) see it; hidden ones pass through it.")
       .def("add_mesh_attribute", [](Scene& s, uint32_t mesh, uint32_t id, py::handle corners) {

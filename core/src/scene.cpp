@@ -242,7 +242,7 @@ void Scene::validate_material(const std::string& name, const Material& m) const 
 }
 
 uint32_t Scene::add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
-                             const std::vector<uint32_t>& materials, uint32_t visibility) {
+                             const std::vector<uint32_t>& materials, uint32_t visibility, const InstanceInfo& info) {
   check_not_rendering("add an instance");
   if (uint32_t(shape) >= kShapeKindCount) throw SceneError("instance '" + name + "': unknown shape");
   if (shape == ShapeKind::kMesh && mesh >= meshes_.size())
@@ -259,7 +259,11 @@ uint32_t Scene::add_instance(const std::string& name, ShapeKind shape, uint32_t 
                      std::to_string(materials.size()) + " materials were given");
   check_transform(name, to_world);
   if (visibility & ~kVisibleToAll) throw SceneError("instance '" + name + "': unknown ray kinds in its visibility");
-  instances_.push_back(InstanceData{name, shape, shape == ShapeKind::kMesh ? mesh : 0, to_world, materials, visibility});
+  if (!is_finite(vec3(info.color)) || !std::isfinite(info.color.w) || !std::isfinite(info.random) ||
+      !std::isfinite(info.pass_index))
+    throw SceneError("instance '" + name + "': colour, random and pass index must be finite");
+  instances_.push_back(
+      InstanceData{name, shape, shape == ShapeKind::kMesh ? mesh : 0, to_world, materials, visibility, info});
   top_level_dirty_ = true;
   return uint32_t(instances_.size() - 1);
 }
@@ -388,6 +392,7 @@ const SceneView& Scene::prepare() {
       }
     }
     instance_views_.clear();
+    instance_info_.clear();
     slot_table_.clear();
     tlas_nodes_.clear();
     instance_order_.clear();
@@ -401,6 +406,7 @@ const SceneView& Scene::prepare() {
         v.material_base = uint32_t(slot_table_.size());
         slot_table_.insert(slot_table_.end(), instances_[i].materials.begin(), instances_[i].materials.end());
         instance_views_.push_back(v);
+        instance_info_.push_back(instances_[i].info);
       }
     } else {
       tlas_stats_ = BvhStatistics();
@@ -438,6 +444,7 @@ const SceneView& Scene::prepare() {
   v.tlas_nodes = tlas_nodes_.data();
   v.instances = instance_views_.data();
   v.instance_count = uint32_t(instance_views_.size());
+  v.instance_info = instance_info_.data();
   v.mesh_count = uint32_t(mesh_views_.size());
   v.meshes = mesh_views_.data();
   v.materials = materials_.data();

@@ -43,6 +43,7 @@ struct InstanceData {
   Matrix4d to_world;
   std::vector<uint32_t> materials;
   uint32_t visibility = kVisibleToAll;  // the RayKinds that see it
+  InstanceInfo info;
 };
 
 struct CameraData {
@@ -128,7 +129,8 @@ class Scene {
   void set_material(uint32_t index, const Material& m, ShaderProgram program = {});
   // visibility: the RayKinds (ray.h) that see the instance.
   uint32_t add_instance(const std::string& name, ShapeKind shape, uint32_t mesh, const Matrix4d& to_world,
-                        const std::vector<uint32_t>& materials, uint32_t visibility = kVisibleToAll);
+                        const std::vector<uint32_t>& materials, uint32_t visibility = kVisibleToAll,
+                        const InstanceInfo& info = {});
   void set_instance_transform(uint32_t instance, const Matrix4d& to_world);
   void set_camera(const CameraData& camera);
   void set_world(const WorldData& world);
@@ -192,6 +194,7 @@ class Scene {
   glm::dvec3 origin_ = glm::dvec3(0.0);
   std::vector<BvhNode> tlas_nodes_;
   std::vector<InstanceView> instance_views_;
+  std::vector<InstanceInfo> instance_info_;
   std::vector<uint32_t> instance_order_;
   std::vector<uint32_t> slot_table_;
   std::vector<MeshView> mesh_views_;

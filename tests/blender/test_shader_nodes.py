@@ -710,3 +710,33 @@ def test_light_path_outputs_match_cycles(tmp_path, output):
     tree.links.new(mix.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
     blender_scenes._add("uv_sphere", "Picky", mat, radius=0.4, location=(0.2, -1.2, 0.4))
     _assert_lit_matches_cycles(tmp_path, scene, blocks_within=0.7)
+
+
+def test_object_info_matches_cycles(tmp_path):
+    """Three copies of a plane with their own viewport colour, pass index and place: the emission shows
+    Object Info's Color, Random, Object Index and Location, as Cycles reads them."""
+    scene, tree, emission = _emission_plane()
+    plane = bpy.data.objects["Plane"]
+    plane.scale = (0.2, 0.2, 1.0)  # 0.4 wide, 0.5 apart: no two overlap
+    info, combine, mix = (tree.nodes.new(t) for t in ("ShaderNodeObjectInfo", "ShaderNodeCombineXYZ", "ShaderNodeMix"))
+    index = tree.nodes.new("ShaderNodeMath")
+    index.operation, index.inputs[1].default_value = "MULTIPLY", 0.1
+    tree.links.new(info.outputs["Object Index"], index.inputs[0])
+    tree.links.new(info.outputs["Random"], combine.inputs["X"])
+    tree.links.new(index.outputs[0], combine.inputs["Y"])
+    separate, shift = tree.nodes.new("ShaderNodeSeparateXYZ"), tree.nodes.new("ShaderNodeMath")
+    tree.links.new(info.outputs["Location"], separate.inputs[0])
+    shift.inputs[1].default_value = 0.6  # locations from -0.5: no negative light
+    tree.links.new(separate.outputs["X"], shift.inputs[0])
+    tree.links.new(shift.outputs[0], combine.inputs["Z"])
+    mix.data_type = "RGBA"
+    _by_id(mix.inputs, "Factor_Float").default_value = 0.5
+    tree.links.new(info.outputs["Color"], _by_id(mix.inputs, "A_Color"))
+    tree.links.new(combine.outputs[0], _by_id(mix.inputs, "B_Color"))
+    tree.links.new(_by_id(mix.outputs, "Result_Color"), emission.inputs["Color"])
+    for k, (x, color) in enumerate([(-0.5, (0.9, 0.2, 0.1, 1)), (0.0, (0.1, 0.8, 0.3, 1)), (0.5, (0.2, 0.3, 0.9, 1))]):
+        copy = plane.copy() if k else plane
+        if k:
+            scene.collection.objects.link(copy)
+        copy.location, copy.color, copy.pass_index = (x, 0.0, 0.0), color, k + 2
+    _compare(tmp_path, scene, atol=0.01)

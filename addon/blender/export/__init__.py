@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ... import _core
 from ...scene import Instance, SceneDescription
 from ...shader_program import attribute_names
 from . import camera, lights, materials, meshes, textures, world
@@ -34,6 +35,19 @@ class Warnings:
         if message not in self._seen:
             self._seen.add(message)
             self.messages.append(message)
+
+
+def object_random(inst) -> float:
+    """Object Info's Random, as Cycles makes it: an instance's own random id, else a hash of the object's
+    name (Blender's string hash, then lookup3), as a fraction of 2^32 - 1."""
+    if inst.is_instance:
+        word = inst.random_id & 0xFFFFFFFF
+    else:
+        name_hash = 0
+        for byte in inst.object.name.encode():
+            name_hash = (name_hash * 37 + byte) & 0xFFFFFFFF
+        word = _core.hash_words([name_hash, 0])
+    return word / 0xFFFFFFFF
 
 
 def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export | None = None) -> Export:
@@ -101,7 +115,9 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
         mesh = desc.meshes[m]
         if mesh.material_ids is not None and mesh.material_ids.max() >= len(slots):
             mesh.material_ids = np.minimum(mesh.material_ids, len(slots) - 1)
-        desc.instances.append(Instance(name=obj.name, shape=m, to_world=matrix, materials=slots, **visibility))
+        desc.instances.append(Instance(name=obj.name, shape=m, to_world=matrix, materials=slots, **visibility,
+                                       color=tuple(float(c) for c in obj.color), pass_index=int(obj.pass_index),
+                                       random=object_random(inst)))
     if scene.render.use_motion_blur:
         warn("Motion Blur is not modelled: the frame is rendered at its own instant")
     desc.camera = camera.convert(scene, width, height, border, warn)

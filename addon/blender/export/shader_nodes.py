@@ -438,6 +438,13 @@ def _geometry(c, node, ctx):
     return outs
 
 
+def _object_info(c, node, ctx):
+    location, color, alpha, index, random = c.builder.emit("object_info", [], ["vector", "color", "float", "float",
+                                                                             "float"])
+    return {"Location": location, "Color": color, "Alpha": alpha, "Object Index": index, "Random": random,
+            "Material Index": ZERO}
+
+
 def _fresnel(c, node, ctx):
     ins = [c.input(node, "IOR", ctx, "float"), c.normal(node, "Normal", ctx)]
     return {"Fac": c.builder.emit("fresnel", ins, ["float"])[0]}
@@ -529,7 +536,8 @@ NODES = {
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
     "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi, "TEX_WAVE": _wave,
     "TEX_MAGIC": _magic, "TEX_BRICK": _brick,
-    "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute, "NEW_GEOMETRY": _geometry, "FRESNEL": _fresnel,
+    "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute,
+    "NEW_GEOMETRY": _geometry, "OBJECT_INFO": _object_info, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "VECTOR_ROTATE": _vector_rotate, "VECT_TRANSFORM": _vector_transform, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,
 }

@@ -190,6 +190,7 @@ CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const Rend
   g.dpdv = si.dpdv;
   g.world_offset = scene.render_origin;
   g.instance = &inst;
+  g.info = &scene.instance_info[hit.instance];
   g.mesh = inst.shape == ShapeKind::kMesh ? &scene.meshes[inst.mesh] : nullptr;
   g.primitive = hit.primitive;
   g.b1 = hit.b1;

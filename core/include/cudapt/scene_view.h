@@ -48,6 +48,14 @@ struct InstanceView {
   uint32_t light;          // an emissive sphere, box or quad: its entry in LightsView (else kNoLight)
 };
 
+// What Blender's Object Info node reads of an object: its colour and alpha (Object > Viewport Display),
+// its random number in [0, 1] and its pass index. Beside InstanceView, in the same order.
+struct InstanceInfo {
+  vec4 color = vec4(1.0f);
+  float random = 0.0f;
+  float pass_index = 0.0f;
+};
+
 struct EnvironmentView {
   vec3 color;  // constant background radiance when there is no image (already times strength)
   float strength;
@@ -72,6 +80,7 @@ struct CameraView {
 struct SceneView {
   const BvhNode* tlas_nodes;
   const InstanceView* instances;  // in top-level leaf order
+  const InstanceInfo* instance_info;  // in the same order
   uint32_t instance_count;
   uint32_t mesh_count;
   const MeshView* meshes;

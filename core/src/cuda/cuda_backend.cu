@@ -58,6 +58,7 @@ class CudaBackend : public Backend {
     features_ = feature_mask(scene.features());
     tlas_.upload(scene.top_level_nodes());
     instances_.upload(host.instances, host.instance_count);
+    instance_info_.upload(host.instance_info, host.instance_count);
     std::vector<MeshView> meshes(host.mesh_count);
     mesh_nodes_.resize(host.mesh_count);
     mesh_vertices_.resize(host.mesh_count);
@@ -98,6 +99,7 @@ class CudaBackend : public Backend {
     view_.programs.constants = program_constants_.data();
     view_.tlas_nodes = tlas_.data();
     view_.instances = instances_.data();
+    view_.instance_info = instance_info_.data();
     view_.meshes = meshes_.data();
     view_.materials = materials_.data();
     view_.material_slots = slots_.data();
@@ -484,6 +486,7 @@ class CudaBackend : public Backend {
   SceneView view_{};
   DeviceBuffer<BvhNode> tlas_;
   DeviceBuffer<InstanceView> instances_;
+  DeviceBuffer<InstanceInfo> instance_info_;
   std::vector<DeviceBuffer<BvhNode>> mesh_nodes_;
   std::vector<DeviceBuffer<vec3>> mesh_vertices_, mesh_normals_;
   std::vector<DeviceBuffer<uint32_t>> mesh_slots_;

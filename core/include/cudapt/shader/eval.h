@@ -325,6 +325,18 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         for (uint32_t k = 0; k < 11; ++k) out1(k, r[k]);
         break;
       }
+      case ShaderOp::kObjectInfo: {  // Location, Color, Alpha, Object Index, Random
+        InstanceInfo info = g.info ? *g.info : InstanceInfo{};
+        vec3 location = g.instance ? vec3(g.instance->to_render.rows[0].w, g.instance->to_render.rows[1].w,
+                                          g.instance->to_render.rows[2].w) + g.world_offset
+                                   : vec3(0.0f);
+        out3(0, location);
+        out3(1, vec3(info.color));
+        out1(2, info.color.w);
+        out1(3, info.pass_index);
+        out1(4, info.random);
+        break;
+      }
       case ShaderOp::kAttribute: {  // Color (or Vector), Fac, Alpha
         vec4 a = attribute_node(at, param_table(param));
         out3(0, vec3(a));

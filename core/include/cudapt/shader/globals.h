@@ -28,6 +28,7 @@ struct ShaderGlobals {
   vec3 dpdu, dpdv;        // render-space tangents along the UVs (zero without UVs)
   vec3 world_offset;      // render space + world_offset = world space (the render origin)
   const InstanceView* instance;  // null for the world
+  const InstanceInfo* info;      // the object's Object Info, or null
   const MeshView* mesh;          // the mesh hit, or null (attributes are read from it)
   uint32_t primitive;            // the triangle, and its barycentrics
   float b1, b2;

@@ -56,6 +56,7 @@ namespace cudapt {
   X(kBump, "bump", 7, 1)                       \
   X(kLightPath, "light_path", 0, 11)           \
   X(kAttribute, "attribute", 0, 3)             \
+  X(kObjectInfo, "object_info", 0, 5)          \
   X(kPrincipled, "principled", 7, 0)           \
   X(kDiffuse, "diffuse", 3, 0)                 \
   X(kGlossy, "glossy", 4, 0)                   \
