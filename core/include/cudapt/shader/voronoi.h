@@ -180,6 +180,9 @@ CUDAPT_HD inline VoronoiResult voronoi_texture(VoronoiParams p, vec3 coord, floa
   p.randomness = glm::clamp(p.randomness, 0.0f, 1.0f);
   p.smoothness = glm::clamp(p.smoothness * 0.5f, 0.0f, 0.5f);
   if (p.dims == 2) coord.z = 0.0f;
+  // Cells numbered in int range however far the point (octaves scale it by the lacunarity too).
+  coord = glm::clamp(coord, vec3(-1.0e6f), vec3(1.0e6f));
+  p.lacunarity = glm::clamp(p.lacunarity, -64.0f, 64.0f);
   radius = 0.0f;
   VoronoiResult out{};
   bool single = p.detail == 0.0f || p.roughness == 0.0f;
