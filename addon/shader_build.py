@@ -6,10 +6,10 @@ registers allocated, and a program of constants alone turned back into a plain m
 bpy-free: the Blender side (blender/export/shader_nodes.py) walks the node tree and calls emit()."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .scene import Material
-from .shader_program import Instruction, ShaderProgram, Table, encode, tables
+from .shader_program import Instruction, ShaderProgram, constant4, encode, tables
 
 CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"}
 ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
@@ -35,16 +35,18 @@ class Value:
 
 
 def constant(value, kind: str) -> Value:
-    v = tuple(float(x) for x in value) if hasattr(value, "__len__") else (float(value),)
-    if len(v) == 1:
-        v = (v[0], v[0], v[0], 0.0)
-    return Value(kind, (v + (0.0,) * 4)[:4])
+    return Value(kind, constant4(value if hasattr(value, "__len__") else (value,)))
 
 
 def _operand(v):
     if isinstance(v, Value):
         return v.value if v.constant else ("vreg", v.reg)
     return v  # None or a Table
+
+
+def _is_vreg(v) -> bool:
+    """Whether an operand of the builder's instructions is a virtual register (not a constant tuple)."""
+    return isinstance(v, tuple) and bool(v) and v[0] == "vreg"
 
 
 class ProgramBuilder:
@@ -86,20 +88,20 @@ class ProgramBuilder:
         for ins in reversed(self.instructions):
             if ins.op in ROOTS or any(o in live for o in ins.outputs):
                 kept.append(ins)
-                live.update(v for v in ins.inputs if isinstance(v, tuple) and v and v[0] == "vreg")
+                live.update(v for v in ins.inputs if _is_vreg(v))
         kept.reverse()
         last_use: dict = {}
         for k, ins in enumerate(kept):
             for v in ins.inputs:
-                if isinstance(v, tuple) and v and v[0] == "vreg":
+                if _is_vreg(v):
                     last_use[v] = k
         limit = tables()["registers"]
         free = list(range(limit))
         assigned: dict = {}
         program = ShaderProgram()
         for k, ins in enumerate(kept):
-            inputs = [assigned[v] if isinstance(v, tuple) and v and v[0] == "vreg" else v for v in ins.inputs]
-            for v in set(v for v in ins.inputs if isinstance(v, tuple) and v and v[0] == "vreg"):
+            inputs = [assigned[v] if _is_vreg(v) else v for v in ins.inputs]
+            for v in set(v for v in ins.inputs if _is_vreg(v)):
                 if last_use[v] == k:
                     free.append(assigned[v])  # read before the outputs are written: reusable by them
             free.sort(reverse=True)
@@ -112,8 +114,7 @@ class ProgramBuilder:
                     raise ProgramTooLarge(f"needs more than {limit} registers")
                 assigned[o] = free.pop()
                 outputs.append(assigned[o])
-            program.instructions.append(Instruction(ins.op, inputs, outputs, ins.mode, ins.flags, ins.texture,
-                                                    ins.attribute, ins.variant))
+            program.instructions.append(replace(ins, inputs=inputs, outputs=outputs))
         return program
 
 

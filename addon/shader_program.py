@@ -54,7 +54,8 @@ VARIANT_TABLES = {"noise": "noise_type", "vector_rotate": "rotate_direction", "v
                   "vector_transform": "transform_spaces", "wave": "wave"}  # a second mode, in the parameter word's upper half
 
 
-def _constant4(value) -> tuple:
+def constant4(value) -> tuple:
+    """A constant as the core keeps it: 4 floats, a single float repeated in x, y and z."""
     v = tuple(float(x) for x in value)
     if len(v) == 1:
         return (v[0], v[0], v[0], 0.0)  # a float is kept in every component, as registers hold it
@@ -78,7 +79,7 @@ def encode(program: ShaderProgram, attribute_ids: dict | None = None) -> tuple[n
     index: dict = {}
 
     def constant(value) -> int:
-        key = _constant4(value)
+        key = constant4(value)
         if key not in index:
             index[key] = len(constants)
             constants.append(key)
@@ -121,7 +122,7 @@ def encode(program: ShaderProgram, attribute_ids: dict | None = None) -> tuple[n
             elif isinstance(value, Table):
                 table = len(value.values)
                 words.append(constant_bit | len(constants))
-                constants.extend(_constant4(v) for v in value.values)  # contiguous, never shared
+                constants.extend(constant4(v) for v in value.values)  # contiguous, never shared
             elif isinstance(value, (int, np.integer)) and not isinstance(value, bool):
                 words.append(int(value))
             else:

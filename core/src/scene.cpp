@@ -200,15 +200,22 @@ uint32_t Scene::add_texture(TextureData texture) {
   return uint32_t(textures_.size() - 1);
 }
 
-std::vector<bool> Scene::used_textures() const {
-  std::vector<bool> used(textures_.size(), false);
+std::vector<bool> Scene::used_materials() const {
+  std::vector<bool> used(materials_.size(), false);
   for (const InstanceData& inst : instances_)
-    for (uint32_t i : inst.materials) {
-      for (int32_t t : {materials_[i].base_color_texture, materials_[i].roughness_texture, materials_[i].metallic_texture,
-                        materials_[i].normal_texture})
-        if (t >= 0) used[size_t(t)] = true;
-      for (uint32_t t : program_textures(programs_[i])) used[t] = true;
-    }
+    for (uint32_t i : inst.materials) used[i] = true;
+  return used;
+}
+
+std::vector<bool> Scene::used_textures() const {
+  std::vector<bool> material_used = used_materials(), used(textures_.size(), false);
+  for (size_t i = 0; i < materials_.size(); ++i) {
+    if (!material_used[i]) continue;  // each used material's textures once, however many instances share it
+    for (int32_t t : {materials_[i].base_color_texture, materials_[i].roughness_texture, materials_[i].metallic_texture,
+                      materials_[i].normal_texture})
+      if (t >= 0) used[size_t(t)] = true;
+    for (uint32_t t : program_textures(programs_[i])) used[t] = true;
+  }
   return used;
 }
 
@@ -502,7 +509,6 @@ uint32_t feature_mask(const SceneFeatures& f) {
 
 SceneFeatures Scene::features() const {
   SceneFeatures f;
-  std::vector<bool> used(materials_.size(), false);
   for (const InstanceData& inst : instances_) {
     switch (inst.shape) {
       case ShapeKind::kMesh:
@@ -513,8 +519,8 @@ SceneFeatures Scene::features() const {
       case ShapeKind::kBox: f.boxes = true; break;
       case ShapeKind::kQuad: f.quads = true; break;
     }
-    for (uint32_t m : inst.materials) used[m] = true;
   }
+  std::vector<bool> used = used_materials();
   for (size_t i = 0; i < materials_.size(); ++i) {
     if (!used[i]) continue;
     const Material& m = materials_[i];

@@ -123,6 +123,8 @@ class Scene {
   const std::vector<TextureData>& textures() const { return textures_; }
   // Which textures a material of some instance refers to: only those are uploaded to a device.
   std::vector<bool> used_textures() const;
+  // Which materials some instance refers to (the others are neither uploaded for nor compiled for).
+  std::vector<bool> used_materials() const;
   // program: the material's shader program (empty: the fixed models of m alone).
   uint32_t add_material(const std::string& name, const Material& m, ShaderProgram program = {});
   // Replaces material i: a material edit never touches geometry or BVHs.

@@ -622,9 +622,10 @@ SHADERS = {"BSDF_PRINCIPLED": _principled, "BSDF_DIFFUSE": _diffuse, "BSDF_GLOSS
            "BACKGROUND": _emission, "MIX_SHADER": _mix_shader, "ADD_SHADER": _add_shader}
 
 
-def output_node(tree):
-    """The Material Output Cycles renders: the active one among those targeting Cycles or All."""
-    outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL" and n.target in ("CYCLES", "ALL")]
+def output_node(tree, node_type="OUTPUT_MATERIAL"):
+    """The output node (Material Output, or World Output by node_type) Cycles renders: the active one
+    among those targeting Cycles or All."""
+    outputs = [n for n in tree.nodes if n.type == node_type and n.target in ("CYCLES", "ALL")]
     return next((n for n in outputs if n.is_active_output), None) or (outputs[0] if outputs else None)
 
 
@@ -634,8 +635,3 @@ def compile_surface(output, where, warn, load_image):
     c.shader(output.inputs["Surface"], (), ONE)
     return c.builder.finish()
 
-
-def world_output_node(tree):
-    """The World Output Cycles renders: the active one among those targeting Cycles or All."""
-    outputs = [n for n in tree.nodes if n.type == "OUTPUT_WORLD" and n.target in ("CYCLES", "ALL")]
-    return next((n for n in outputs if n.is_active_output), None) or (outputs[0] if outputs else None)

@@ -21,7 +21,7 @@ def convert(world, warn, textures) -> World:
     if not world.use_nodes or world.node_tree is None:
         return result
     where = f"world '{world.name}'"
-    output = shader_nodes.world_output_node(world.node_tree)
+    output = shader_nodes.output_node(world.node_tree, "OUTPUT_WORLD")
     if output is None or not output.inputs["Surface"].is_linked:
         result.color = (0.0, 0.0, 0.0)
         return result

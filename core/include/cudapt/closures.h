@@ -125,7 +125,7 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
   if (!(c.pick > 0.0f)) return s;
   u.x = glm::clamp(pick / c.pick, 0.0f, 0.99999994f);
   if (c.kind == ClosureKind::kTransparent) {
-    s = transparent_sample(wo);
+    s = transparent_sample(glm::normalize(wo));
   } else if (c.kind == ClosureKind::kTranslucent) {
     if (!(c.sp.wo_local.z > 0.0f)) return s;
     s = translucent_sample(c.sp.frame, ng, vec2(u.y, u.z));

@@ -253,7 +253,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
     sample_direct_light<F>(scene, settings, s, si, shader, shadow);
   vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),
          s.rng.uniform(bounce, kDimBsdfV));
-  BsdfSample bs = shader.template sample<F>(glm::normalize(wo), si, u, settings);
+  BsdfSample bs = shader.template sample<F>(wo, si, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
   s.mis_pdf = bs.delta ? 0.0f : bs.pdf;

@@ -14,17 +14,13 @@ namespace cudapt {
 
 namespace shader_detail {
 
+// A closure's model with white colours; the rest zero or Material's own defaults (no textures).
 CUDAPT_HD inline Material closure_material(MaterialKind kind, uint32_t param) {
   Material m{};
   m.kind = kind;
-  m.base_color = vec3(1.0f);
-  m.specular_color = vec3(1.0f);
-  m.emission = vec3(0.0f);
+  m.base_color = m.specular_color = vec3(1.0f);
   m.ior = 1.5f;
   m.flags = (param_flags(param) & kFlagMultiscatter) ? 0u : uint32_t(kMaterialSingleScatter);
-  m.roughness = m.metallic = m.transmission = 0.0f;
-  m.base_color_texture = m.roughness_texture = m.metallic_texture = m.normal_texture = kNoTexture;
-  m.normal_strength = 1.0f;
   return m;
 }
 
