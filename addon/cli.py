@@ -5,10 +5,10 @@ import argparse
 import os
 import signal
 import sys
-import time
 import warnings
 
-from . import _core
+from . import __version__, _core
+from .progress import Progress
 from .settings import SETTINGS
 
 
@@ -31,6 +31,7 @@ def _resolution(text: str) -> tuple[int, int]:
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m cudapt", description="cudapt path tracer")
+    p.add_argument("--version", action="version", version=f"cudapt {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("render", help="render a scene file")
     r.add_argument("scene", help="scene .json (the seed's format or cudapt's), or a .blend (needs bpy)")
@@ -51,19 +52,6 @@ def _parser() -> argparse.ArgumentParser:
         r.add_argument(s.flag, **kwargs)
     sub.add_parser("info", help="backends compiled in and devices found")
     return p
-
-
-def _progress(start: float, quiet: bool):
-    def update(stats: dict) -> None:
-        if quiet:
-            return
-        frac = stats["progress"]
-        elapsed = time.perf_counter() - start
-        eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
-        bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r[{bar:<30}] {100 * frac:5.1f}%  {elapsed:6.1f}s  ETA {eta:6.1f}s ")
-        sys.stderr.flush()
-    return update
 
 
 def _overrides(args) -> dict:
@@ -99,16 +87,17 @@ def _render_blend(args) -> int:
     if len(frames) > 1 and "#" not in pattern:
         raise _core.SceneError(f"output {pattern}: several frames need '#' in the name for the frame number")
     for frame in frames:
-        desc, messages, values = headless.export_frame(scene, frame)
-        for m in messages:
+        prepared = headless.export_frame(scene, frame)
+        for m in prepared.warnings:
             sys.stderr.write(f"warning: {m}\n")
-        pass_names = headless.wanted_pass_names(scene)
-        values["render_passes"] = bool(pass_names)
+        pass_names = [p[0] for p in prepared.passes]
+        values = dict(prepared.values)
         values.update({k: v for k, v in _overrides(args).items() if v is not None})
         settings = make_settings(values)
         output = headless.frame_path(pattern, frame)
         _check_output(output)
-        _render_one(args, native.build(desc), settings, output, pass_names or None)
+        _render_one(args, native.build(prepared.description), settings, output, pass_names or None,
+                    lambda path, image: headless.write_preview(scene, path, image))
     return 0
 
 
@@ -121,23 +110,24 @@ def _check_output(output: str) -> None:
         raise _core.SceneError(f"output {output}: folder does not exist")
 
 
-def _render_one(args, native_scene, settings, output, pass_names=None) -> None:
+def _render_one(args, native_scene, settings, output, pass_names=None, write_preview=None) -> None:
     """Renders and writes output; with render passes, an .exr gets them as layers (pass_names: which;
-    None: all)."""
+    None: all). An .exr gets a .png preview beside it, by write_preview(path, image) (a .blend's colour
+    management) or else in sRGB."""
     from . import image_io, native
-    start = time.perf_counter()
-    image, stats = native.render(native_scene, settings, _progress(start, args.quiet))
-    if not args.quiet:
-        sys.stderr.write("\n")
+    progress = Progress(sys.stderr, args.quiet)
+    try:
+        image, stats = native.render(native_scene, settings, progress)
+    finally:
+        progress.finish()
     if stats["message"]:
         sys.stderr.write(stats["message"] + "\n")
     passes = {n: a for n, a in stats.get("passes", {}).items() if pass_names is None or n in pass_names}
-    image_io.write_image(output, image, passes)
+    image_io.write_image(output, image, passes, write_preview)
     written = [output]
     if output.lower().endswith(".exr"):
-        preview = os.path.splitext(output)[0] + ".png"
-        image_io.write_png(preview, image)
-        written.append(preview)
+        written.append(os.path.splitext(output)[0] + ".png")
+        (write_preview or image_io.write_png)(written[-1], image)
     rate = stats["samples_per_second"] / 1e6
     print(f"{settings.width}x{settings.height}, {settings.samples} spp, depth {settings.max_depth} on "
           f"{stats['device']}: {stats['elapsed']:.2f} s, {rate:.2f} Msamples/s, "
@@ -156,6 +146,8 @@ def _render(args) -> int:
 
     if args.scene.lower().endswith(".blend"):
         return _render_blend(args)
+    if args.frames:
+        raise _core.SceneError(f"--frames: {args.scene} is a JSON scene, which has one frame (--frames is for .blend files)")
     desc = scene_json.load(args.scene)
     overrides = _overrides(args)
     if overrides.get("device") is None:

@@ -106,14 +106,15 @@ def write_png(path: str, rgba: np.ndarray) -> None:
     _replace_atomically(path, lambda p: image.save(p, format="PNG"))
 
 
-def write_image(path: str, rgba: np.ndarray, passes: dict | None = None) -> None:
-    """The image (and, for .exr, the render passes) to path; a .png cannot hold passes: a warning."""
+def write_image(path: str, rgba: np.ndarray, passes: dict | None = None, png_writer=None) -> None:
+    """The image (and, for .exr, the render passes) to path; a .png cannot hold passes: a warning.
+    png_writer(path, rgba): how a .png is written (default write_png, sRGB)."""
     ext = os.path.splitext(path)[1].lower()
     if passes and ext != ".exr":
         warn(f"output {path}: only an .exr output holds the render passes; they are not written")
     if ext == ".exr":
         write_exr(path, rgba, passes)
     elif ext == ".png":
-        write_png(path, rgba)
+        (png_writer or write_png)(path, rgba)
     else:
         raise SceneError(f"output {path}: unsupported extension '{ext}' (use .exr or .png)")

@@ -13,7 +13,7 @@ import cudapt
 
 sys.path.insert(0, __import__("os").path.join(__import__("os").path.dirname(__file__), "..", "scenes"))
 import blender_scenes  # noqa: E402
-from cudapt.blender.engine import ViewportSync  # noqa: E402
+from cudapt.blender.viewport_sync import ViewportSync  # noqa: E402
 
 
 def first_pass(view, start):

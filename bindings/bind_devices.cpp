@@ -24,6 +24,8 @@ void bind_devices(py::module_& m) {
     }
     return out;
   });
+  m.def("cuda_bytes_held", &cuda_bytes_held,
+        "Bytes of device memory cudapt's buffers and textures hold now, over every device (0 without CUDA).");
   m.def("cuda_status", [] {
     std::string why;
     bool ok = cuda_available(why);

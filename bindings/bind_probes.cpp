@@ -18,7 +18,7 @@ namespace {
 // The settings the BSDF probes evaluate under.
 RenderSettings probe_settings(const std::string& fresnel, bool multiscatter) {
   RenderSettings settings;
-  settings.fresnel = fresnel_from(fresnel);
+  settings.fresnel = choice_from<FresnelModel>("fresnel", fresnel);
   settings.multiscatter_ggx = multiscatter;
   return settings;
 }
@@ -102,7 +102,7 @@ void bind_probes(py::module_& m) {
     return py::make_tuple(h.t, h.b0, h.b1, h.b2);
   });
   probes.def("fresnel", [](float cos_i, float eta, const std::string& model) {
-    return fresnel_dielectric(cos_i, eta, fresnel_from(model));
+    return fresnel_dielectric(cos_i, eta, choice_from<FresnelModel>("fresnel", model));
   });
   probes.def("scatter", [](const std::string& kind, std::vector<float> base, std::vector<float> spec, float ior,
                            std::vector<float> wo, std::vector<float> n, bool front_face, std::vector<float> u,
@@ -113,7 +113,7 @@ void bind_probes(py::module_& m) {
     mat.specular_color = vec3(spec[0], spec[1], spec[2]);
     mat.ior = ior;
     RenderSettings settings;
-    settings.fresnel = fresnel_from(fresnel);
+    settings.fresnel = choice_from<FresnelModel>("fresnel", fresnel);
     vec3 nn(n[0], n[1], n[2]);
     BsdfSample s = scatter(mat, vec3(wo[0], wo[1], wo[2]), nn, nn, front_face, vec3(u[0], u[1], u[2]), settings);
     if (!s.valid) return py::none();
@@ -201,7 +201,7 @@ void bind_probes(py::module_& m) {
   }, "World-space (origin, direction) of camera rays through pixel (x, y) for samples 0..n-1.");
   probes.def("rng_uniform", [](uint32_t x, uint32_t y, uint32_t sample, uint32_t seed, uint32_t bounce,
                                uint32_t dim, const std::string& sampler, uint32_t width) {
-    return PathRng::make(x, y, sample, seed, sampler_from(sampler), width).uniform(bounce, dim);
+    return PathRng::make(x, y, sample, seed, choice_from<Sampler>("sampler", sampler), width).uniform(bounce, dim);
   }, py::arg("x"), py::arg("y"), py::arg("sample"), py::arg("seed"), py::arg("bounce"), py::arg("dim"),
      py::arg("sampler") = "independent", py::arg("width") = 0);
 }

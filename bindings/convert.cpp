@@ -51,27 +51,6 @@ MaterialKind material_kind_from(const std::string& s) {
   throw SceneError("unknown material kind '" + s + "' (expected diffuse, mirror, dielectric, principled or emission)");
 }
 
-const char* fresnel_name(FresnelModel f) { return f == FresnelModel::kSchlick ? "schlick" : "exact"; }
-FresnelModel fresnel_from(const std::string& s) {
-  if (s == "exact") return FresnelModel::kExact;
-  if (s == "schlick") return FresnelModel::kSchlick;
-  throw SceneError("settings: fresnel must be 'exact' or 'schlick', got '" + s + "'");
-}
-const char* sampler_name(Sampler s) {
-  switch (s) {
-    case Sampler::kSobol: return "sobol";
-    case Sampler::kCis565: return "cis565";
-    case Sampler::kCis565FastHash: return "cis565_fasthash";
-    default: return "independent";
-  }
-}
-Sampler sampler_from(const std::string& s) {
-  if (s == "independent") return Sampler::kIndependent;
-  if (s == "sobol") return Sampler::kSobol;
-  if (s == "cis565") return Sampler::kCis565;
-  if (s == "cis565_fasthash") return Sampler::kCis565FastHash;
-  throw SceneError("settings: sampler must be 'independent', 'sobol', 'cis565' or 'cis565_fasthash', got '" + s + "'");
-}
 std::string device_name(const RenderSettings& s) {
   if (s.device == DeviceKind::kCpu) return "cpu";
   if (s.device == DeviceKind::kAuto) return "auto";

@@ -44,10 +44,24 @@ vec3 to_vec3(const py::handle& obj, const std::string& what);
 ShapeKind shape_from(const std::string& s);
 LightKind light_kind_from(const std::string& name, const std::string& s);
 MaterialKind material_kind_from(const std::string& s);
-const char* fresnel_name(FresnelModel f);
-FresnelModel fresnel_from(const std::string& s);
-const char* sampler_name(Sampler s);
-Sampler sampler_from(const std::string& s);
+// An enum setting's value by its name in settings.h's choices, and back (a bad name is a SceneError that
+// lists the choices).
+template <typename E>
+const char* choice_name(E value) {
+  SettingChoices c = setting_choices(E{});
+  uint32_t i = uint32_t(value);
+  return c.items[i < c.count ? i : 0].name;
+}
+template <typename E>
+E choice_from(const char* setting, const std::string& name) {
+  SettingChoices c = setting_choices(E{});
+  std::string listed;
+  for (uint32_t i = 0; i < c.count; ++i) {
+    if (name == c.items[i].name) return E(i);
+    listed += std::string(i == 0 ? "" : i + 1 == c.count ? " or " : ", ") + "'" + c.items[i].name + "'";
+  }
+  throw SceneError(std::string("settings: ") + setting + " must be " + listed + ", got '" + name + "'");
+}
 // "auto", "cpu", "cuda" (every visible device) or "cuda:0,2" (those, in that order).
 std::string device_name(const RenderSettings& s);
 void set_device(RenderSettings& s, const std::string& v);

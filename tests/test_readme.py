@@ -1,16 +1,17 @@
-"""The README's settings table lists every setting under its one name and flag."""
+"""The README's settings table is the one scripts/settings_table.py makes from the code, and the README
+keeps the test command CI runs."""
 import os
+import sys
 
-from cudapt.settings import SETTINGS
 from tests.conftest import ROOT
+
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import settings_table  # noqa: E402
 
 
 def test_settings_table_matches_the_code():
     readme = open(os.path.join(ROOT, "README.md")).read()
-    rows = {line.split("|")[1].strip(): line for line in readme.splitlines() if line.startswith("| `")}
-    for s in SETTINGS:
-        assert f"| `{s.name}` | `{s.flag}` |" in readme, s.name
-        assert rows[f"`{s.name}`"].rstrip().endswith(f"| {s.help} |"), s.name
+    assert settings_table.table() in readme, "README's settings table: regenerate with scripts/settings_table.py"
     command = "bash scripts/setup.sh && bash scripts/sanitize.sh && python3 -m pytest"
     assert command in readme
     assert open(os.path.join(ROOT, ".ci", "run")).read().strip().endswith(command)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import re
 
 import bpy
+import numpy as np
 
-from . import export, properties
-from .engine import border_rect, render_size, wanted_passes
+from .frame import prepare_frame
 
 
 def frame_path(pattern: str, frame: int) -> str:
@@ -20,25 +20,34 @@ def frame_path(pattern: str, frame: int) -> str:
 
 
 def open_blend(path: str):
-    bpy.ops.wm.open_mainfile(filepath=path)
+    """Opens path with the engine registered first, so a file set to cudapt finds its engine on load."""
     if not hasattr(bpy.types.Scene, "cudapt"):
         import cudapt
         cudapt.register()
+    bpy.ops.wm.open_mainfile(filepath=path)
     return bpy.context.scene
 
 
 def export_frame(scene, frame: int):
-    """(SceneDescription, warnings, settings values) of the scene at frame."""
+    """The scene at frame (frame.Frame: description, warnings, settings values, passes)."""
     scene.frame_set(frame)
-    depsgraph = bpy.context.evaluated_depsgraph_get()
-    width, height = render_size(scene)
-    (_, _, w, h), border = border_rect(scene, width, height)
-    exported = export.export_scene(depsgraph, width, height, border)
-    values = properties.settings_values(scene)
-    values["width"], values["height"] = w, h
-    return exported.description, exported.warnings, values
+    return prepare_frame(bpy.context.evaluated_depsgraph_get(), bpy.context.view_layer or scene.view_layers[0])
 
 
-def wanted_pass_names(scene) -> list:
-    """The render passes the scene's active view layer asks for (Depth, Normal, Denoising ...)."""
-    return [p[0] for p in wanted_passes(bpy.context.view_layer or scene.view_layers[0])]
+def write_preview(scene, path: str, rgba: np.ndarray) -> None:
+    """An 8-bit PNG of the render as Blender would save it: through the scene's colour management (view
+    transform, look, exposure, display), by Blender's own writer. The scene's output format is restored."""
+    height, width = rgba.shape[:2]
+    image = bpy.data.images.new("cudapt preview", width, height, alpha=True, float_buffer=True)
+    settings = scene.render.image_settings
+    saved = settings.file_format, settings.color_mode, settings.color_depth
+    try:
+        image.pixels.foreach_set(np.ascontiguousarray(rgba[::-1], dtype=np.float32).ravel())
+        settings.file_format = "PNG"
+        settings.color_mode = "RGBA" if scene.render.film_transparent else "RGB"
+        settings.color_depth = "8"
+        image.save_render(path, scene=scene)
+    finally:
+        settings.file_format = saved[0]
+        settings.color_mode, settings.color_depth = saved[1], saved[2]
+        bpy.data.images.remove(image)

@@ -4,8 +4,7 @@ import bpy
 from bpy_extras.io_utils import ExportHelper
 
 from .. import scene_json
-from . import export, properties
-from .engine import border_rect, render_size
+from .frame import prepare_frame
 
 
 class CUDAPT_OT_export_scene(bpy.types.Operator, ExportHelper):
@@ -16,16 +15,11 @@ class CUDAPT_OT_export_scene(bpy.types.Operator, ExportHelper):
     filter_glob: bpy.props.StringProperty(default="*.json", options={"HIDDEN"})
 
     def execute(self, context):
-        depsgraph = context.evaluated_depsgraph_get()
-        scene = depsgraph.scene
-        width, height = render_size(scene)
-        exported = export.export_scene(depsgraph, width, height, border_rect(scene, width, height)[1])
-        for message in exported.warnings:
+        frame = prepare_frame(context.evaluated_depsgraph_get())
+        for message in frame.warnings:
             self.report({"WARNING"}, message)
-        desc = exported.description
-        values = properties.settings_values(scene)
-        desc.settings = {"width": width, "height": height, "samples": values["samples"],
-                         "max_depth": values["max_depth"], "seed": values["seed"]}
+        desc = frame.description
+        desc.settings = {name: frame.values[name] for name in ("width", "height", "samples", "max_depth", "seed")}
         scene_json.write(desc, self.filepath)
         return {"FINISHED"}
 

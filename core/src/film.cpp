@@ -4,9 +4,10 @@
 
 namespace cudapt {
 
-Film::Film(uint32_t width, uint32_t height, bool passes, bool transparent)
+Film::Film(uint32_t width, uint32_t height, bool passes, bool transparent, float exposure)
     : width_(width), height_(height), sum_(size_t(width) * height * 3, 0.0), count_(size_t(width) * height, 0),
-      pass_sum_(passes ? size_t(width) * height * kPassFloats : 0, 0.0), transparent_(transparent && passes) {}
+      pass_sum_(passes ? size_t(width) * height * kPassFloats : 0, 0.0), transparent_(transparent && passes),
+      exposure_(exposure) {}
 
 void Film::read_passes(const TileRect& rect, float* out) const {
   for (uint32_t j = 0; j < rect.h; ++j)
@@ -48,7 +49,7 @@ void Film::read(const TileRect& rect, float* out) const {
     for (uint32_t i = 0; i < rect.w; ++i) {
       size_t p = size_t(rect.y + j) * width_ + rect.x + i;
       const double* passes = transparent_ ? &pass_sum_[kPassFloats * p] : nullptr;
-      pixel_mean(&sum_[3 * p], count_[p], passes, out + 4 * (size_t(j) * rect.w + i));
+      pixel_mean(&sum_[3 * p], count_[p], passes, exposure_, out + 4 * (size_t(j) * rect.w + i));
     }
 }
 

@@ -19,8 +19,8 @@ struct TileRect {
 class Film {
  public:
   // passes: also keep the render passes of passes.h (kPassFloats sums per pixel); transparent: the
-  // image's alpha is the Alpha pass (needs passes).
-  Film(uint32_t width, uint32_t height, bool passes = false, bool transparent = false);
+  // image's alpha is the Alpha pass (needs passes); exposure scales the image read (not the passes).
+  Film(uint32_t width, uint32_t height, bool passes = false, bool transparent = false, float exposure = 1.0f);
 
   // Not thread-safe per pixel: callers give each pixel to one thread at a time (tiles are disjoint).
   // passes: the sample's render passes, for a film that keeps them; they count with the radiance (a
@@ -50,6 +50,7 @@ class Film {
   void read_passes(const TileRect& rect, float* out) const;
   bool has_passes() const { return !pass_sum_.empty(); }
   bool transparent() const { return transparent_; }
+  float exposure() const { return exposure_; }
 
   // The whole film's storage, for a device backend to copy its own accumulation straight in (no
   // temporary copy per pass): sums (3 a pixel), counts, pass sums (kPassFloats a pixel; null without).
@@ -76,6 +77,7 @@ class Film {
   std::vector<uint32_t> count_;
   std::vector<double> pass_sum_;
   bool transparent_;
+  float exposure_;
   std::atomic<uint64_t> dropped_{0};
 };
 

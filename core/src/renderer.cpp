@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <type_traits>
 
 #include "cpu/cpu_backend.h"
 #include "cuda/cuda_backend.h"
@@ -27,6 +29,28 @@ std::vector<TileRect> make_tiles(uint32_t width, uint32_t height, uint32_t size)
 // Film memory is 32 bytes a pixel; refuse requests that cannot be held before allocating anything.
 constexpr uint64_t kMaxFilmPixels = uint64_t(1) << 30;
 
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// A numeric setting within its declared range (settings.h), a float finite; bool and enum settings pass.
+template <typename T>
+void check_range(const char* name, T value, double lo, double hi) {
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    double v = double(value);
+    if (!std::isfinite(v))
+      throw SceneError(std::string("settings: ") + name + " must be a finite number, got " + number_text(v));
+    if (v < lo)
+      throw SceneError(std::string("settings: ") + name + " must be at least " + number_text(lo) + ", got " +
+                       number_text(v));
+    if (v > hi)
+      throw SceneError(std::string("settings: ") + name + " must be at most " + number_text(hi) + ", got " +
+                       number_text(v));
+  }
+}
+
 }  // namespace
 
 void validate_settings(const RenderSettings& s) {
@@ -36,16 +60,11 @@ void validate_settings(const RenderSettings& s) {
   if (uint64_t(s.width) * s.height > kMaxFilmPixels)
     throw SceneError("settings: resolution " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                      " exceeds the limit of " + std::to_string(kMaxFilmPixels) + " pixels");
-  if (s.samples == 0) throw SceneError("settings: samples must be at least 1, got 0");
-  if (s.tile_size == 0) throw SceneError("settings: tile_size must be at least 1, got 0");
-  if (!(s.sample_clamp >= 0.0f) || !std::isfinite(s.sample_clamp))
-    throw SceneError("settings: sample_clamp must be >= 0 (0 = off), got " + std::to_string(s.sample_clamp));
-  if (!(s.compaction_threshold >= 0.0f && s.compaction_threshold <= 1.0f))
-    throw SceneError("settings: compaction_threshold must be in [0, 1], got " + std::to_string(s.compaction_threshold));
+#define CUDAPT_CHECK_SETTING(type, name, value, lo, hi, label, help) check_range(#name, s.name, lo, hi);
+  CUDAPT_RENDER_SETTINGS(CUDAPT_CHECK_SETTING)
+#undef CUDAPT_CHECK_SETTING
   if (s.cuda_device_count > RenderSettings::kMaxDevices)
     throw SceneError("settings: at most " + std::to_string(RenderSettings::kMaxDevices) + " CUDA devices");
-  if (!(s.rr_survival > 0.0f && s.rr_survival <= 1.0f))
-    throw SceneError("settings: rr_survival must be in (0, 1], got " + std::to_string(s.rr_survival));
 }
 
 std::unique_ptr<Backend> make_backend(const RenderSettings& settings, std::string& message) {
@@ -107,7 +126,8 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   settings_ = settings;
   message_ = message;
   backend_ = std::move(backend);
-  film_ = std::make_unique<Film>(settings.width, settings.height, records_passes(settings), settings.film_transparent);
+  film_ = std::make_unique<Film>(settings.width, settings.height, records_passes(settings), settings.film_transparent,
+                                 settings.exposure);
   counters_.samples = 0;
   counters_.segments = 0;
   for (auto& ns : counters_.stage_ns) ns = 0;

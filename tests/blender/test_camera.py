@@ -8,7 +8,7 @@ from mathutils import Matrix
 
 import blender_scenes
 from cudapt.blender import export
-from cudapt.blender.engine import view_camera
+from cudapt.blender.viewport_sync import view_camera
 from tests.blender.conftest import render_to_array
 
 

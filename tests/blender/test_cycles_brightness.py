@@ -131,3 +131,53 @@ def test_lamp_without_shadows_matches_cycles(tmp_path):
     lamp.data.energy, lamp.data.use_shadow, lamp.location = 300.0, False, (1.5, -1.0, 4.0)
     scene.collection.objects.link(lamp)
     assert_brightness_matches_cycles(tmp_path, scene, 0.02)
+
+
+def test_blend_made_in_cycles_renders_the_same_and_shows_its_settings(tmp_path):
+    """A .blend made with Cycles (a spot lamp, a camera with depth of field, Film Exposure 2 = +1 stop and
+    Transparent, a ball with two material slots) opened and rendered with cudapt: Cycles' image and
+    alpha, and each of those settings on cudapt's panels."""
+    import bpy
+    import OpenEXR
+    from tests.blender.test_panels import context_for, names, panels, shown
+    scene = blender_scenes.world_lit()
+    ball = bpy.data.objects["Ball"]
+    ball.data.materials.append(blender_scenes._material("paint", "BSDF_DIFFUSE", {"Color": (0.1, 0.3, 0.8, 1)}))
+    for face in ball.data.polygons:
+        face.material_index = int(face.center.z > 0)  # the upper half in the second slot
+    lamp = bpy.data.objects.new("Spot", bpy.data.lights.new("Spot", "SPOT"))
+    lamp.data.energy, lamp.data.spot_size, lamp.location = 400.0, 0.8, (0.0, -2.0, 5.0)
+    lamp.rotation_euler = (0.4, 0.0, 0.0)
+    scene.collection.objects.link(lamp)
+    dof = scene.camera.data.dof
+    dof.use_dof, dof.focus_object, dof.aperture_fstop = True, ball, 0.5
+    scene.cycles.film_exposure, scene.render.film_transparent = 2.0, True
+    scene.render.image_settings.color_mode = "RGBA"
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 128)
+    scene.render.engine = "CYCLES"
+    path = str(tmp_path / "made_in_cycles.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    scene = bpy.context.scene
+    render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
+    render_to_array(tmp_path, scene, name="cudapt")
+    cycles, ours = (OpenEXR.File(str(tmp_path / f"{n}.exr")).channels()["RGBA"].pixels for n in ("cycles", "cudapt"))
+    assert 0.2 < cycles[..., 3].mean() < 0.9
+    assert ours[..., 3].mean() == pytest.approx(cycles[..., 3].mean(), abs=0.01)
+    ratio = ours[..., :3].mean() / cycles[..., :3].mean()
+    assert abs(ratio - 1) < 0.03, f"cudapt / Cycles mean brightness {ratio:.4f}"
+    # What the panels show is what rendered.
+    ball = bpy.data.objects["Ball"]
+    assert scene.cudapt.exposure == 2.0
+    render = [e for c in panels("render") for e in shown(c, context_for(scene, ball))]
+    assert "exposure" in names(render, scene.cudapt) and "film_transparent" in names(render, scene.render)
+    camera = [e for c in panels("data") if c.poll(context_for(scene, scene.camera))
+              for e in shown(c, context_for(scene, scene.camera))]
+    assert {"use_dof", "focus_object", "aperture_fstop"} <= names(camera, scene.camera.data.dof)
+    light = bpy.data.objects["Spot"]
+    lamp = [e for c in panels("data") if c.poll(context_for(scene, light)) for e in shown(c, context_for(scene, light))]
+    assert {"energy", "spot_size", "spot_blend"} <= names(lamp, light.data)
+    slots = [e for c in panels("material") if c.poll(context_for(scene, ball)) for e in shown(c, context_for(scene, ball))]
+    assert "material_slots" in names(slots, ball) and len(ball.material_slots) == 2

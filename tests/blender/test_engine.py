@@ -130,6 +130,7 @@ def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
     ball = bpy.data.objects["Ball"]
     ball.visible_shadow, ball.visible_glossy = False, False
     bpy.data.objects["Floor"].is_shadow_catcher = True
+    ball.light_linking.blocker_collection = bpy.data.collections.new("Blockers")
     leaf = blender_scenes._material("leaf", "BSDF_PRINCIPLED", {"Alpha": 0.5})
     bpy.data.objects["Floor"].data.materials[0] = leaf
     hair = bpy.data.objects.new("Fur", bpy.data.hair_curves.new("Fur"))
@@ -145,6 +146,7 @@ def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
     ball = next(i for i in exported.description.instances if i.name == "Ball")
     assert (ball.visible_camera, ball.visible_shadow, ball.visible_indirect) == (True, False, True)
     assert "object 'Floor': shadow catcher is not modelled" in text
+    assert "object 'Ball': light and shadow linking are not modelled" in text
     assert "object 'Fur': hair curves are not rendered by cudapt; skipped" in text
     assert "material 'clay': the volume shader on the Material Output is not modelled" in text
     assert "material 'leaf', node 'Principled BSDF': 'Alpha' lets camera and scattered rays through; shadow " \
@@ -359,3 +361,30 @@ def test_image_texture_exports_and_renders(tmp_path):
     assert ball.uvs is not None
     image, _ = native.render(native.build(desc), native.settings_for(desc, width=32, height=24, samples=4, device="cpu"))
     assert np.all(np.isfinite(image)) and image[..., :3].mean() > 0
+
+
+def test_status_line_tells_each_phase_and_the_end(monkeypatch):
+    """Exporting, building, uploading, samples with time and memory, then Finished."""
+    from cudapt.blender.engine import CudaptRenderEngine
+    shown = []
+    monkeypatch.setattr(CudaptRenderEngine, "_show", lambda self, text: shown.append(text))
+    scene = blender_scenes.world_lit()
+    scene.render.resolution_x, scene.render.resolution_y = 16, 12
+    scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
+    scene.render.engine = "CUDAPT"
+    bpy.ops.render.render()
+    assert shown[:3] == ["Exporting the scene", "Building the scene", "Building the BVH and uploading"]
+    assert any(t.startswith("Sample ") and "Remaining" in t and "cpu (" in t for t in shown)
+    assert shown[-1].startswith("Finished | 2 samples | ")
+
+
+def test_preview_renders_report_no_export_warnings():
+    """Blender's material preview scene is Blender's own: its export warnings are not the user's."""
+    from types import SimpleNamespace
+
+    from cudapt.blender.engine import CudaptRenderEngine
+    reported = []
+    for is_preview in (True, False):
+        engine = SimpleNamespace(is_preview=is_preview, report=lambda kind, text: reported.append(text))
+        CudaptRenderEngine._report_warnings(engine, ["object 'preview_hair': hair is not rendered"])
+    assert reported == ["object 'preview_hair': hair is not rendered"]

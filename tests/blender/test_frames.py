@@ -73,3 +73,30 @@ def test_animation_render_through_the_engine(tmp_path):
     bpy.ops.render.render(animation=True)
     written = sorted(p for p in os.listdir(tmp_path) if p.startswith("anim_") and p.endswith(".exr"))
     assert written == ["anim_0001.exr", "anim_0002.exr", "anim_0003.exr"]
+
+
+def test_cli_on_a_blend_opens_it_with_the_engine_and_previews_through_its_view_transform(tmp_path):
+    """No "engine not available" on opening a file set to cudapt; the .png beside the .exr is what Blender's
+    colour management makes of it: the plain sRGB curve under Standard, AgX's tone curve under AgX."""
+    from PIL import Image
+
+    from cudapt.image_io import to_srgb8
+    scene = blender_scenes.world_lit()
+    scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
+    scene.render.resolution_x, scene.render.resolution_y = 32, 24
+    scene.render.engine = "CUDAPT"
+    previews = {}
+    for transform in ("Standard", "AgX"):
+        scene.view_settings.view_transform = transform
+        path = str(tmp_path / f"{transform}.blend")
+        blender_scenes.save(path)
+        out = tmp_path / f"{transform}.exr"
+        r = subprocess.run([sys.executable, "-m", "cudapt", "render", path, "-o", str(out)], capture_output=True,
+                           text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        assert "not available" not in r.stderr + r.stdout
+        previews[transform] = np.asarray(Image.open(tmp_path / f"{transform}.png").convert("RGB"), dtype=np.int16)
+        linear = read_image(str(out))  # the same both times: only the view transform differs
+    standard = to_srgb8(linear)
+    assert np.abs(previews["Standard"] - standard.astype(np.int16)).max() <= 2
+    assert np.abs(previews["AgX"] - previews["Standard"]).mean() > 5

@@ -740,3 +740,16 @@ def test_object_info_matches_cycles(tmp_path):
             scene.collection.objects.link(copy)
         copy.location, copy.color, copy.pass_index = (x, 0.0, 0.0), color, k + 2
     _compare(tmp_path, scene, atol=0.01)
+
+
+def test_material_index_matches_cycles(tmp_path):
+    """Object Info's Material Index is the material's pass index (Material > Settings)."""
+    scene, tree, emission = _emission_plane()
+    info, scale, gradient = (tree.nodes.new(t) for t in ("ShaderNodeObjectInfo", "ShaderNodeMath",
+                                                         "ShaderNodeTexGradient"))
+    scale.operation = "MULTIPLY"
+    tree.links.new(info.outputs["Material Index"], scale.inputs[0])
+    tree.links.new(gradient.outputs["Fac"], scale.inputs[1])  # a ramp, so the picture is not flat
+    tree.links.new(scale.outputs[0], emission.inputs["Strength"])
+    bpy.data.materials["nodes"].pass_index = 3
+    _compare(tmp_path, scene, atol=0.01)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import blender_scenes
-from cudapt.blender.engine import ViewportSync, classify_updates
+from cudapt.blender.viewport_sync import ViewportSync, classify_updates
 
 
 class Update:

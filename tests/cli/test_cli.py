@@ -126,3 +126,53 @@ def test_command_line_overrides_the_scene_file(tmp_path):
     assert r.returncode == 0, r.stderr
     assert read_image(str(tmp_path / "o.exr")).shape == (8, 12, 3)
     assert "12x8, 1 spp" in r.stdout
+
+
+def test_progress_piped_to_a_file_is_a_few_lines(tmp_path):
+    """stderr not a terminal: a line per tenth of the render at most (here: a pipe), no carriage returns."""
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(tmp_path / "c.exr"), "--spp", "64",
+            "--resolution", "48x48", "--device", "cpu", "--progressive", "off", "--tile-size", "8")
+    assert r.returncode == 0, r.stderr
+    assert "\r" not in r.stderr
+    lines = [line for line in r.stderr.splitlines() if line.startswith("progress")]
+    assert 1 <= len(lines) <= 12 and "100.0%" in lines[-1]
+
+
+def test_progress_redraws_in_place_on_a_terminal_and_logs_by_tenths():
+    from cudapt.progress import Progress
+
+    class Stream(list):
+        def __init__(self, tty):
+            super().__init__()
+            self.tty = tty
+
+        def isatty(self):
+            return self.tty
+
+        def write(self, text):
+            self.append(text)
+
+        def flush(self):
+            pass
+    now = [0.0]
+    for tty in (True, False):
+        stream = Stream(tty)
+        progress = Progress(stream, clock=lambda: now[0])
+        for step in range(1001):  # a thousand updates over 100 s
+            now[0] = step * 0.1
+            progress({"progress": step / 1000})
+        progress.finish()
+        text = "".join(stream)
+        if tty:
+            assert text.count("\r") <= 100 * 4 + 1 and text.endswith("\n") and "100.0%" in text
+        else:
+            assert "\r" not in text and len(stream) == 11  # 0%, 10%, ..., 100%
+
+
+def test_version_and_options_that_do_not_apply(tmp_path):
+    import cudapt
+    r = run("--version")
+    assert r.returncode == 0 and r.stdout.strip() == f"cudapt {cudapt.__version__}"
+    r = run("render", os.path.join(SCENES, "cornell.json"), "--frames", "1-3", "-o", str(tmp_path / "c.exr"))
+    assert r.returncode == 2 and "--frames" in r.stderr and "JSON scene" in r.stderr
+    assert not (tmp_path / "c.exr").exists()

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ...scene import Light
-from .visibility import hidden_scattered_rays
+from .visibility import hidden_scattered_rays, warn_light_linking
 
 AREA_SHAPES = {"SQUARE": "rectangle", "RECTANGLE": "rectangle", "DISK": "ellipse", "ELLIPSE": "ellipse"}
 
@@ -23,6 +23,7 @@ def convert(obj, matrix: np.ndarray, warn) -> Light | None:
     if not power > 0 or max(color) <= 0:
         warn(f"{where}: has no power; it gives no light")
         return None
+    warn_light_linking(obj, warn)
     hidden = hidden_scattered_rays(obj)
     if hidden:
         warn(f"{where}: ray visibility other than the camera's is not modelled ({', '.join(hidden)} off); "

@@ -27,7 +27,7 @@ def convert(mat, warn, textures=None) -> Material:
         return m
     load_image = (lambda node: textures.load(node, warn, where)) if textures is not None else (lambda node: None)
     try:
-        program = shader_nodes.compile_surface(output, where, warn, load_image)
+        program = shader_nodes.compile_surface(output, where, warn, load_image, int(mat.pass_index))
     except ProgramTooLarge as e:
         warn(f"{where}: the node tree {e}; rendered as grey diffuse")
         m.base_color = (0.8, 0.8, 0.8)

@@ -37,8 +37,9 @@ class TreeCompiler:
     """Compiles one material's tree. load_image(node) -> texture index (decoded to linear as the image's
     colour space says) or None."""
 
-    def __init__(self, where: str, warn, load_image):
+    def __init__(self, where: str, warn, load_image, pass_index: int = 0):
         self.where, self.warn, self.load_image = where, warn, load_image
+        self.pass_index = pass_index  # the material's, which Object Info's Material Index reads
         self.builder = ProgramBuilder()
         self._outputs: dict = {}
         self._depth = 0
@@ -442,7 +443,7 @@ def _object_info(c, node, ctx):
     location, color, alpha, index, random = c.builder.emit("object_info", [], ["vector", "color", "float", "float",
                                                                              "float"])
     return {"Location": location, "Color": color, "Alpha": alpha, "Object Index": index, "Random": random,
-            "Material Index": ZERO}
+            "Material Index": constant(float(c.pass_index), "float")}
 
 
 def _fresnel(c, node, ctx):
@@ -629,9 +630,10 @@ def output_node(tree, node_type="OUTPUT_MATERIAL"):
     return next((n for n in outputs if n.is_active_output), None) or (outputs[0] if outputs else None)
 
 
-def compile_surface(output, where, warn, load_image):
-    """The closures of output's Surface (a Material or World Output) as a program (ShaderProgram)."""
-    c = TreeCompiler(where, warn, load_image)
+def compile_surface(output, where, warn, load_image, pass_index=0):
+    """The closures of output's Surface (a Material or World Output) as a program (ShaderProgram);
+    pass_index: the material's pass index."""
+    c = TreeCompiler(where, warn, load_image, pass_index)
     c.shader(output.inputs["Surface"], (), ONE)
     return c.builder.finish()
 

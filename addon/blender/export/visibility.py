@@ -10,6 +10,14 @@ def hidden_scattered_rays(obj) -> list[str]:
     return [ray for ray in SCATTERED_RAYS if not getattr(obj, f"visible_{ray}", True)]
 
 
+def warn_light_linking(obj, warn) -> None:
+    """Light and shadow linking (Object > Shading > Light Linking) are not modelled: said once per object."""
+    linking = getattr(obj, "light_linking", None)
+    if linking is not None and (linking.receiver_collection is not None or linking.blocker_collection is not None):
+        warn(f"object '{obj.name}': light and shadow linking are not modelled; its light reaches every object "
+             "and every object casts its shadow")
+
+
 def instance_visibility(obj, warn) -> dict:
     """The Instance's ray visibility. An object hidden from some scattered rays but not all stays visible
     to all, with a warning. Holdout and shadow catcher are not modelled: said too."""
@@ -17,6 +25,7 @@ def instance_visibility(obj, warn) -> dict:
     if 0 < len(hidden) < len(SCATTERED_RAYS):
         warn(f"object '{obj.name}': only diffuse, glossy and transmission visibility off together are modelled "
              f"({', '.join(hidden)} off); those rays still see it")
+    warn_light_linking(obj, warn)
     for attribute, what in (("is_holdout", "holdout"), ("is_shadow_catcher", "shadow catcher")):
         if getattr(obj, attribute, False):
             warn(f"object '{obj.name}': {what} is not modelled; rendered as an ordinary object")

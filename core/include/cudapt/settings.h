@@ -1,5 +1,5 @@
-// Render settings: every speed/accuracy switch is a runtime field here (never a #define). The
-// README's settings table gives each field's name in Python, on the CLI and in JSON.
+// Render settings: every speed/accuracy switch is a runtime field here (never a #define), declared once in
+// CUDAPT_RENDER_SETTINGS. The README's settings table gives each one's name in Python, on the CLI and in JSON.
 #pragma once
 #include "config.h"
 
@@ -11,45 +11,108 @@ enum class DeviceKind : uint32_t { kAuto = 0, kCpu = 1, kCuda = 2 };
 // measured against (rng.h).
 enum class Sampler : uint32_t { kIndependent = 0, kSobol = 1, kCis565 = 2, kCis565FastHash = 3 };
 
+// The choices of an enum setting, in the enum's order: the name is what Python, the CLI and JSON say, the
+// label and help are what Blender shows.
+struct SettingChoice {
+  const char* name;
+  const char* label;
+  const char* help;
+};
+struct SettingChoices {
+  const SettingChoice* items;
+  uint32_t count;
+};
+inline constexpr SettingChoice kFresnelChoices[] = {
+    {"exact", "Exact", "The dielectric Fresnel equations"},
+    {"schlick", "Schlick", "Schlick's approximation: a little faster, up to 0.04 off near grazing angles"}};
+inline constexpr SettingChoice kSamplerChoices[] = {
+    {"independent", "Independent", "Hashed random numbers"},
+    {"sobol", "Sobol-Burley", "Owen-scrambled Sobol points (Cycles' Sobol-Burley): less noise at low sample counts"},
+    {"cis565", "CIS 565 LCG", "The seed's LCG seeded by utilhash"},
+    {"cis565_fasthash", "CIS 565 LCG, packed hash",
+     "The seed's LCG seeded by a hash of index + (iter << 16) + (depth << 8)"}};
+inline constexpr SettingChoice kDeviceChoices[] = {
+    {"auto", "Auto", "CUDA when a device exists, else the CPU"},
+    {"cpu", "CPU", "Every core of this machine"},
+    {"cuda", "CUDA", "Every NVIDIA GPU together, or those named as cuda:0,2"}};
+inline constexpr SettingChoices setting_choices(FresnelModel) { return {kFresnelChoices, 2}; }
+inline constexpr SettingChoices setting_choices(Sampler) { return {kSamplerChoices, 4}; }
+inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceChoices, 3}; }
+
+// Every render setting, once: X(type, name, default, minimum, maximum, label, help). The struct below and
+// the bindings' fields, table and range checks are generated from this list; Python's table
+// (cudapt.settings: CLI flags, JSON keys, Blender's properties, the README's table) is read from the
+// bindings. Minimum and maximum bound numbers (unused for bool and enum settings). Depth: max_depth
+// counts path segments (1 = emitters seen directly; Cycles' max bounces + 2). The per-kind bounce limits
+// count as Cycles does: a path goes on from a vertex while it has made at most that many bounces of each
+// kind (the last bounce past a limit still collects emission).
+#define CUDAPT_RENDER_SETTINGS(X)                                                                                      \
+  X(uint32_t, width, 512, 1, 65536, "Width", "image width in pixels")                                                  \
+  X(uint32_t, height, 512, 1, 65536, "Height", "image height in pixels")                                               \
+  X(uint32_t, samples, 64, 1, 1 << 24, "Samples", "samples per pixel")                                                 \
+  X(uint32_t, max_depth, 8, 0, 1 << 20, "Max Depth",                                                                   \
+    "path segments traced: 1 = emitters seen directly (= Cycles' max bounces + 2)")                                    \
+  X(uint32_t, max_diffuse_bounces, 1024, 0, 1024, "Diffuse",                                                           \
+    "diffuse bounces as Cycles counts them (Blender: scene.cycles' value)")                                            \
+  X(uint32_t, max_glossy_bounces, 1024, 0, 1024, "Glossy", "mirror and glass reflections as Cycles counts them")       \
+  X(uint32_t, max_transmission_bounces, 1024, 0, 1024, "Transmission", "refractions as Cycles counts them")            \
+  X(Sampler, sampler, Sampler::kIndependent, 0, 0, "Sampler",                                                          \
+    "random numbers: independent hashes, Owen-scrambled Sobol points (Cycles' Sobol-Burley; less noise at low "        \
+    "sample counts), or the CIS 565 seed's LCG seeded by utilhash or by a hash of a packed sum (kept to be measured)") \
+  X(uint32_t, seed, 0, 0, 4294967295.0, "Seed", "seed of the hashed random numbers")                                   \
+  X(bool, anti_aliasing, true, 0, 0, "Anti-Aliasing",                                                                  \
+    "jitter samples inside the pixel (off: through its centre; aliased edges)")                                        \
+  X(bool, depth_of_field, true, 0, 0, "Depth of Field", "use the camera's lens (off: pinhole, everything sharp)")      \
+  X(bool, russian_roulette, true, 0, 0, "Russian Roulette",                                                            \
+    "end low-throughput paths at random, unbiased (off: trace to max depth)")                                          \
+  X(uint32_t, rr_start_depth, 5, 0, 4096, "Roulette Start", "segments before roulette starts")                         \
+  X(float, rr_survival, 0.95f, 0.001, 1, "Roulette Survival",                                                          \
+    "survival probability cap: p = min(rr_survival, max throughput)")                                                  \
+  X(FresnelModel, fresnel, FresnelModel::kExact, 0, 0, "Fresnel",                                                      \
+    "dielectric Fresnel: exact equations or Schlick's approximation")                                                  \
+  X(bool, multiscatter_ggx, true, 0, 0, "Multiscatter GGX",                                                            \
+    "rough metal and glass keep the energy single-scattering GGX loses, as Cycles' Multiscatter GGX (off: single "     \
+    "scattering, darker)")                                                                                             \
+  X(bool, next_event_estimation, true, 0, 0, "Light Sampling",                                                         \
+    "sample a light at every non-specular bounce, weighted by MIS (off: light only when a path hits an emitter; "      \
+    "lamps then go dark)")                                                                                             \
+  X(bool, environment_sampling, true, 0, 0, "World Importance Sampling",                                               \
+    "sample the world map in proportion to its brightness (off: uniformly)")                                           \
+  X(float, sample_clamp, 0.0f, 0, 3.4e38, "Sample Clamp",                                                              \
+    "largest value a sample may add (fewer fireflies, biased darker); 0: off")                                         \
+  X(float, exposure, 1.0f, 0, 4294967296.0, "Exposure",                                                                \
+    "image brightness scale, as Cycles' Film > Exposure (Blender: follows scene.cycles' until set)")                   \
+  X(bool, stream_compaction, true, 0, 0, "Stream Compaction", "CUDA: remove finished paths between bounces")           \
+  X(float, compaction_threshold, 1.0f, 0, 1, "Compaction Threshold",                                                   \
+    "CUDA: compact when fewer than this fraction of paths trace (1: every bounce)")                                    \
+  X(bool, sort_by_material, false, 0, 0, "Sort by Material", "CUDA: sort paths by material before shading")            \
+  X(uint32_t, sort_window, 0, 0, 4294967295.0, "Sort Window",                                                          \
+    "CUDA: sort within windows of this many paths (Cycles: 65536; 0: whole batch)")                                    \
+  X(bool, material_queues, false, 0, 0, "Material Queues",                                                             \
+    "CUDA: shade paths on diffuse surfaces apart from the others, each queue with its own kernel (pbrt-v4's "          \
+    "per-material queues; pays on scenes mixing many kinds of material)")                                              \
+  X(bool, path_refill, false, 0, 0, "Path Refill",                                                                     \
+    "CUDA: a finished path's slot starts the next camera path at once, so the card stays full (with stream "           \
+    "compaction only; pays on open scenes where paths escape early)")                                                  \
+  X(bool, kernel_specialization, true, 0, 0, "Kernel Specialisation",                                                  \
+    "CUDA: kernels compiled for the scene's features only (off: generic)")                                             \
+  X(bool, progressive, true, 0, 0, "Progressive", "deliver whole-frame passes (off: finished tiles)")                  \
+  X(bool, render_passes, false, 0, 0, "Render Passes",                                                                 \
+    "also render Depth, Normal and the Denoising Albedo / Normal passes (Blender's compositor Denoise node takes "     \
+    "them)")                                                                                                           \
+  X(bool, film_transparent, false, 0, 0, "Transparent",                                                                \
+    "Blender's Film > Transparent: the world is left out behind the objects and alpha is the share of camera rays "    \
+    "that hit something (the world still lights the scene)")                                                           \
+  X(uint32_t, tile_size, 64, 1, 65536, "Tile Size", "tile edge in pixels")                                             \
+  X(uint32_t, threads, 0, 0, 4096, "Threads", "CPU worker threads (0: every core)")                                    \
+  X(DeviceKind, device, DeviceKind::kAuto, 0, 0, "Device",                                                             \
+    "backend: auto (CUDA when a device exists, else the CPU), cpu, cuda (every visible device together) or "           \
+    "cuda:0,2 (those devices)")
+
 struct RenderSettings {
-  uint32_t width = 512;
-  uint32_t height = 512;
-  uint32_t samples = 64;      // samples per pixel
-  uint32_t max_depth = 8;     // path segments: 1 = emitters seen directly (= max_bounces + 2)
-  // Per-lobe bounce limits counted as Cycles counts them: a path goes on from a vertex while it has made
-  // at most this many bounces of each kind (the last bounce past a limit still collects emission).
-  uint32_t max_diffuse_bounces = 1024;
-  uint32_t max_glossy_bounces = 1024;       // mirror reflection and glass reflection
-  uint32_t max_transmission_bounces = 1024; // refraction through glass
-  uint32_t seed = 0;
-  Sampler sampler = Sampler::kIndependent;  // independent hashed numbers, Owen-scrambled Sobol, or the seed's
-  bool anti_aliasing = true;  // jitter inside the pixel; off = through the pixel centre
-  bool depth_of_field = true; // use the camera's lens radius; off = pinhole
-  bool russian_roulette = true;
-  uint32_t rr_start_depth = 5;  // segments traced before roulette may end a path
-  float rr_survival = 0.95f;    // survival probability = min(rr_survival, max throughput)
-  FresnelModel fresnel = FresnelModel::kExact;
-  float sample_clamp = 0.0f;
-  bool multiscatter_ggx = true;  // add back the energy single-scattering GGX metal and glass lose (off: single scattering)
-  bool next_event_estimation = true;  // sample a light at every non-delta vertex, MIS with the BSDF sample
-  bool environment_sampling = true;   // world map sampled by luminance (off: uniform directions)  // largest component a sample may have (bounds fireflies, biased); 0 = off
-  // Wavefront (CUDA) scheduling switches; the CPU's per-path loop has no use for them.
-  bool stream_compaction = true;
-  float compaction_threshold = 1.0f;  // compact once fewer than this fraction of the slots still trace (1: every bounce)
-  bool sort_by_material = false;
-  uint32_t sort_window = 0;  // sort within windows of this many paths (Cycles: 65536); 0 = the whole batch
-  bool material_queues = false;  // shade paths that hit diffuse surfaces apart from the others, each with its own kernel
-  bool path_refill = false;  // a finished path's slot takes the batch's next camera path (with compaction only)
-  bool kernel_specialization = true;  // compile paths only for the scene's features (off: generic kernels)
-  // Output: progressive passes of the whole frame, or finished tiles.
-  bool progressive = true;
-  bool render_passes = false;  // also Depth, Normal, Denoising Albedo and Denoising Normal (passes.h)
-  // Blender's Film > Transparent: camera rays that miss add nothing, and each pixel's alpha is the share
-  // of its camera rays that hit something (kept with the passes).
-  bool film_transparent = false;
-  uint32_t tile_size = 64;
-  uint32_t threads = 0;  // CPU worker threads, 0 = every core
-  DeviceKind device = DeviceKind::kAuto;
+#define CUDAPT_SETTING_FIELD(type, name, value, lo, hi, label, help) type name = value;
+  CUDAPT_RENDER_SETTINGS(CUDAPT_SETTING_FIELD)
+#undef CUDAPT_SETTING_FIELD
   // CUDA devices to render on together ("cuda:0,2"); 0 = every visible one. A device may be named twice
   // (two scene copies on one card: how one GPU tests the split).
   static constexpr uint32_t kMaxDevices = 16;

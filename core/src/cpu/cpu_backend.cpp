@@ -6,7 +6,9 @@ namespace cudapt {
 
 CpuBackend::CpuBackend(unsigned threads) : pool_(threads) {}
 
-std::string CpuBackend::name() const { return "cpu (" + std::to_string(pool_.size()) + " threads)"; }
+std::string CpuBackend::name() const {
+  return "cpu (" + std::to_string(pool_.size()) + (pool_.size() == 1 ? " thread)" : " threads)");
+}
 
 void CpuBackend::upload(const Scene&, const SceneView& view) { view_ = view; }
 

@@ -220,7 +220,7 @@ class CudaBackend : public Backend {
     }
     const double* pass_sums = film.transparent() && pass_sums_.size() ? pass_sums_.data() : nullptr;
     mean_kernel<<<blocks_for(pixel_count), kBlock>>>(uint32_t(pixel_count), sums_.data(), counts_.data(), pass_sums,
-                                                     image_.data());
+                                                     film.exposure(), image_.data());
     CUDAPT_CUDA_LAUNCH("mean_kernel");
     // Into page-locked memory: a full-speed copy, then one host copy into the caller's image.
     CUDAPT_CUDA(cudaMemcpy(image_host_.data(), image_.data(), pixel_count * sizeof(float4), cudaMemcpyDeviceToHost));

@@ -20,5 +20,7 @@ bool cuda_compiled();
 // True when a usable device exists; otherwise why says what is missing (no driver, no device, ...).
 bool cuda_available(std::string& why);
 std::vector<CudaDeviceInfo> cuda_devices();
+// Bytes of device memory cudapt's buffers and textures hold now, over every device (0 without CUDA).
+uint64_t cuda_bytes_held();
 
 }  // namespace cudapt

@@ -1,11 +1,20 @@
 // A typed device allocation that frees itself on every path out (errors and cancellation included).
 #pragma once
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "cuda_check.h"
 
 namespace cudapt {
+
+// Bytes of device memory cudapt holds now, over every device (buffers and texture arrays): what the
+// statistics report as device memory.
+inline std::atomic<uint64_t>& device_bytes_held() {
+  static std::atomic<uint64_t> bytes{0};
+  return bytes;
+}
 
 template <typename T>
 class DeviceBuffer {
@@ -35,6 +44,7 @@ class DeviceBuffer {
     if (count == 0) return;
     CUDAPT_CUDA(cudaMalloc(reinterpret_cast<void**>(&data_), count * sizeof(T)));
     count_ = count;
+    device_bytes_held() += count * sizeof(T);
   }
   void upload(const T* host, size_t count) {
     allocate(count);
@@ -53,7 +63,10 @@ class DeviceBuffer {
     if (count_) CUDAPT_CUDA(cudaMemset(data_, 0, count_ * sizeof(T)));
   }
   void release() {
-    if (data_) cudaFree(data_);  // cannot fail usefully here; errors surface on the next checked call
+    if (data_) {
+      cudaFree(data_);  // cannot fail usefully here; errors surface on the next checked call
+      device_bytes_held() -= count_ * sizeof(T);
+    }
     data_ = nullptr;
     count_ = 0;
   }

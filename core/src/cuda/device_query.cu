@@ -1,17 +1,31 @@
 #include <cuda_runtime.h>
 
 #include "cuda_device.h"
+#include "device_buffer.h"
 
 namespace cudapt {
 
 bool cuda_compiled() { return true; }
 
+uint64_t cuda_bytes_held() { return device_bytes_held().load(); }
+
 bool cuda_available(std::string& why) {
   int count = 0;
   cudaError_t err = cudaGetDeviceCount(&count);
   if (err != cudaSuccess) {
-    why = std::string("cudaGetDeviceCount: ") + cudaGetErrorString(err);
     cudaGetLastError();  // clear the sticky-free error so later calls start clean
+    // Without any NVIDIA driver the runtime says "driver version is insufficient": tell the two apart
+    // (cudaDriverGetVersion gives 0 where no driver is installed).
+    int driver = 0;
+    cudaDriverGetVersion(&driver);
+    auto version = [](int v) { return std::to_string(v / 1000) + "." + std::to_string(v % 1000 / 10); };
+    if (err == cudaErrorInsufficientDriver && driver == 0)
+      why = "no NVIDIA driver found";
+    else if (err == cudaErrorInsufficientDriver)
+      why = "the NVIDIA driver supports CUDA " + version(driver) + ", older than the CUDA " + version(CUDART_VERSION) +
+            " this build needs: update the driver";
+    else
+      why = std::string("cudaGetDeviceCount: ") + cudaGetErrorString(err);
     return false;
   }
   if (count == 0) {

@@ -21,6 +21,8 @@ class DeviceTexture {
     pixels_.upload(host.pixels, size_t(host.width) * host.height);
     cudaChannelFormatDesc desc = cudaCreateChannelDesc<float4>();
     CUDAPT_CUDA(cudaMallocArray(&array_, &desc, host.width, host.height));
+    array_bytes_ = size_t(host.width) * host.height * sizeof(vec4);
+    device_bytes_held() += array_bytes_;
     CUDAPT_CUDA(cudaMemcpy2DToArray(array_, 0, 0, host.pixels, host.width * sizeof(vec4), host.width * sizeof(vec4),
                                     host.height, cudaMemcpyHostToDevice));
     cudaResourceDesc res = {};
@@ -42,13 +44,17 @@ class DeviceTexture {
  private:
   void release() {
     if (object_) cudaDestroyTextureObject(object_);
-    if (array_) cudaFreeArray(array_);
+    if (array_) {
+      cudaFreeArray(array_);
+      device_bytes_held() -= array_bytes_;
+    }
     object_ = 0;
     array_ = nullptr;
     pixels_.release();
   }
   DeviceBuffer<vec4> pixels_;
   cudaArray_t array_ = nullptr;
+  size_t array_bytes_ = 0;
   cudaTextureObject_t object_ = 0;
 };
 

@@ -14,6 +14,8 @@ bool cuda_available(std::string& why) {
 
 std::vector<CudaDeviceInfo> cuda_devices() { return {}; }
 
+uint64_t cuda_bytes_held() { return 0; }
+
 TraceTiming cuda_trace_rays(Scene&, const std::vector<Ray>&, bool, int, std::vector<float>&) {
   throw DeviceError("this build has no CUDA backend (nvcc was not found when it was compiled)");
 }

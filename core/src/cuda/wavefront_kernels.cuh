@@ -235,10 +235,11 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
 // The image a progressive pass streams: each pixel's mean, resolved where the film lives. pass_sums: a
 // transparent film's passes, whose Alpha is the image's alpha (null: alpha 1).
 __global__ void mean_kernel(uint32_t pixel_count, const double* sums, const uint32_t* counts, const double* pass_sums,
-                            float4* rgba) {
+                            float exposure, float4* rgba) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
   if (p >= pixel_count) return;
-  pixel_mean(sums + 3 * size_t(p), counts[p], pass_sums ? pass_sums + kPassFloats * size_t(p) : nullptr, &rgba[p].x);
+  pixel_mean(sums + 3 * size_t(p), counts[p], pass_sums ? pass_sums + kPassFloats * size_t(p) : nullptr, exposure,
+             &rgba[p].x);
 }
 
 // Each kernel is instantiated only over the features it depends on: generation on depth of field,
