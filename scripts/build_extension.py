@@ -14,8 +14,14 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 STAGE = os.path.join(ROOT, "build", "extension")
 DIST = os.path.join(ROOT, "dist")
-# What Blender 4.2-5.0 does not bundle (it has numpy); versions that work with its numpy 1.26.
-BUNDLED = ["OpenEXR==3.5.3", "tinyobjloader==2.0.0rc13", "pillow==11.3.0", "imagecodecs==2026.1.14"]
+# What Blender 4.2-5.0 does not bundle (it has numpy) and cudapt needs there: OpenEXR and tinyobjloader
+# for File > Export > cudapt scene (EXR maps, OBJ meshes). Pillow and imagecodecs read and write the
+# command line's images only, so Blender goes without them. Versions that work with its numpy 1.26.
+BUNDLED = ["OpenEXR==3.5.3", "tinyobjloader==2.0.0rc13"]
+
+# The oldest glibc the module built here runs on (glibc 2.34 symbols, GCC 12's libstdc++): older systems
+# need the wheel built in a manylinux_2_28 toolchain.
+MANYLINUX = "manylinux_2_35_x86_64"
 
 MANIFEST = """schema_version = "1.0.0"
 id = "cudapt"
@@ -24,6 +30,8 @@ name = "cudapt"
 tagline = "Physically based CPU and CUDA path tracer"
 maintainer = "cudapt developers"
 type = "add-on"
+tags = ["Render"]
+copyright = ["2026 cudapt developers"]
 blender_version_min = "4.2.0"
 blender_version_max = "5.1.0"
 license = ["SPDX:GPL-3.0-or-later"]
@@ -67,8 +75,14 @@ def main() -> str:
     shutil.rmtree(STAGE, ignore_errors=True)
     wheels = os.path.join(STAGE, "wheels")
     os.makedirs(wheels)
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", wheels, ROOT],
+    built = os.path.join(ROOT, "build", "extension_wheel")
+    shutil.rmtree(built, ignore_errors=True)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", built, ROOT],
                    check=True)
+    # The manylinux tag that says which glibc the module needs (auditwheel reads its symbol versions;
+    # nothing is grafted in: the CUDA runtime is linked statically).
+    subprocess.run([sys.executable, "-m", "auditwheel", "repair", "--only-plat", "--plat", MANYLINUX, "-w", wheels,
+                    *glob.glob(os.path.join(built, "cudapt-*.whl"))], check=True, capture_output=True)
     subprocess.run([sys.executable, "-m", "pip", "download", "-q", "--no-deps", "--only-binary=:all:",
                     "--python-version", "3.11", "--implementation", "cp", "--platform", "manylinux_2_28_x86_64",
                     "--platform", "manylinux_2_17_x86_64", "--platform", "manylinux2014_x86_64", "-d", wheels,

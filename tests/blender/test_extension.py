@@ -55,10 +55,16 @@ def test_zip_holds_manifest_init_and_wheels(extension_zip):
         names = z.namelist()
         manifest = z.read("blender_manifest.toml").decode()
     assert "__init__.py" in names and "LICENSE" in names
+    assert {n.split("/")[0] for n in names} == {"__init__.py", "LICENSE", "blender_manifest.toml", "wheels"}
     assert 'id = "cudapt"' in manifest and 'blender_version_min = "4.2.0"' in manifest
     assert 'blender_version_max = "5.1.0"' in manifest and 'platforms = ["linux-x64"]' in manifest
     assert 'license = ["SPDX:GPL-3.0-or-later"]' in manifest
+    assert 'tags = ["Render"]' in manifest and 'copyright = ["2026 cudapt developers"]' in manifest
     wheels = [n for n in names if n.startswith("wheels/")]
+    assert any(w.startswith("wheels/cudapt-") and "manylinux_2_35_x86_64" in w for w in wheels), wheels
+    assert not [w for w in wheels if w.split("/")[1].lower().startswith(("pillow", "imagecodecs"))], wheels
+    wheels = [n for n in names if n.startswith("wheels/")]
+    assert any(w.startswith("wheels/cudapt-") and "manylinux_2_35_x86_64" in w for w in wheels), wheels
     assert any(n.startswith("wheels/cudapt-") and "cp311" in n for n in wheels)
     assert any("openexr" in n for n in wheels)
 
