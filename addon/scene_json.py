@@ -28,7 +28,7 @@ from ._core import SceneError
 from .image_io import read_image, write_exr
 from .mesh_io import load_obj, write_obj
 from .scene import Camera, Instance, Light, Material, SceneDescription, Texture, World
-from .shader_program import from_json as program_from_json, to_json as program_to_json
+from .shader_program import TEXTURE_OPS, from_json as program_from_json, to_json as program_to_json
 from .warnings import warn
 
 MATERIAL_TYPES = {
@@ -53,7 +53,6 @@ MATERIAL_KEYS = {"TYPE", "RGB", "SPECRGB", "IOR", "ETA", "EMITTANCE", "EMISSION"
 TEXTURE_KEYS = {"TEXTURE": ("base_color", True), "ROUGHNESS_TEXTURE": ("roughness", False),
                 "METALLIC_TEXTURE": ("metallic", False), "NORMAL_TEXTURE": ("normal", False)}
 WRAPS = ("repeat", "extend", "clip", "mirror")
-IMAGE_OPS = ("image", "environment")  # the program instructions that sample a texture
 CAMERA_KEYS = {"RES", "FOVY", "ITERATIONS", "DEPTH", "FILE", "EYE", "LOOKAT", "UP", "LENSRADIUS", "APERTURE",
                "FOCALDISTANCE", "FOCALDIST", "FOCUS_DIS", "FOCUS_DISTANCE", "FOCALLENGTH", "DEFOCUS_ANGLE",
                "ORTHO_HEIGHT"}
@@ -151,7 +150,7 @@ def _program(reader: _Reader, where: str, data: dict):
     # The program's images are linear (colour images are decoded when the scene is written).
     indices = [_texture(reader, f"{where}: PROGRAM_TEXTURES", f, w, False) for f, w in zip(files, wraps)]
     for k, ins in enumerate(program.instructions):
-        if ins.op in IMAGE_OPS:
+        if ins.op in TEXTURE_OPS:
             if not 0 <= ins.texture < len(indices):
                 raise SceneError(f"{reader.path}: {where}: PROGRAM instruction {k}: texture {ins.texture} is not "
                                  f"in PROGRAM_TEXTURES ({len(indices)} files)")
@@ -470,11 +469,11 @@ def write(desc: SceneDescription, path: str) -> None:
 
     def program_keys(program):
         """PROGRAM with its images as files: the image instructions index PROGRAM_TEXTURES."""
-        used = sorted({ins.texture for ins in program.instructions if ins.op in IMAGE_OPS})
+        used = sorted({ins.texture for ins in program.instructions if ins.op in TEXTURE_OPS})
         local = {t: k for k, t in enumerate(used)}
         instructions = program_to_json(program)
         for d in instructions:
-            if d["op"] in IMAGE_OPS:
+            if d["op"] in TEXTURE_OPS:
                 d["texture"] = local[d["texture"]]
         return {"PROGRAM": instructions, "PROGRAM_TEXTURES": [texture_file(t) for t in used],
                 "PROGRAM_WRAPS": [desc.textures[t].wrap for t in used]}

@@ -14,7 +14,7 @@ from .shader_program import Instruction, ShaderProgram, constant4, encode, table
 CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"}
 ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
 # Instructions whose result depends on the shading point: never folded.
-VARYING = {"image", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
+VARYING = {"image", "image_box", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
            "attribute", "bump", "bump_point", "vector_transform", "object_info"} | CLOSURES
 
 

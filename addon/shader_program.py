@@ -46,12 +46,17 @@ MODE_TABLES = {"math": "math", "vector_math": "vector_math", "mix_color": "blend
                "map_range_vector": "map_range",
                "clamp": "clamp", "separate_color": "color", "combine_color": "color", "gradient": "gradient",
                "mapping": "mapping", "normal_map": "normal_map", "environment": "projection",
+               "image_projection": "image_projection",
                "noise": "noise_dimensions", "white_noise": "noise_dimensions", "bump_point": "bump_point",
                "bump": "bump", "vector_rotate": "vector_rotate", "voronoi": "noise_dimensions",
                "vector_transform": "vector_transform", "wave": "wave_profile",
                "magic": "magic_depth"}
 VARIANT_TABLES = {"noise": "noise_type", "vector_rotate": "rotate_direction", "voronoi": "voronoi",
                   "vector_transform": "transform_spaces", "wave": "wave"}  # a second mode, in the parameter word's upper half
+
+
+# The instructions that sample one of the scene's textures (program.h: samples_texture).
+TEXTURE_OPS = ("image", "image_box", "environment")
 
 
 def constant4(value) -> tuple:

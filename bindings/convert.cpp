@@ -190,6 +190,7 @@ py::dict shader_tables() {
   tables["mapping"] = modes({CUDAPT_MAPPING_MODES(CUDAPT_MODE_NAME)});
   tables["normal_map"] = modes({CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_NAME)});
   tables["projection"] = modes({CUDAPT_PROJECTION_MODES(CUDAPT_MODE_NAME)});
+  tables["image_projection"] = modes({CUDAPT_IMAGE_PROJECTIONS(CUDAPT_MODE_NAME)});
   tables["vector_rotate"] = modes({CUDAPT_ROTATE_MODES(CUDAPT_MODE_NAME)});
   tables["rotate_direction"] = modes({CUDAPT_ROTATE_DIRECTIONS(CUDAPT_MODE_NAME)});
   tables["bump_point"] = modes({CUDAPT_BUMP_POINTS(CUDAPT_MODE_NAME)});

@@ -27,6 +27,7 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kMapping: return uint32_t(MappingMode::kCount);
     case ShaderOp::kNormalMap: return uint32_t(NormalMapMode::kCount);
     case ShaderOp::kEnvironment: return uint32_t(ProjectionMode::kCount);
+    case ShaderOp::kImageProjection: return uint32_t(ImageProjection::kCount);
     case ShaderOp::kBumpPoint: return uint32_t(BumpPoint::kCount);
     case ShaderOp::kBump: return uint32_t(BumpMode::kCount);
     case ShaderOp::kVectorRotate: return uint32_t(RotateMode::kCount);
@@ -88,7 +89,7 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
         (op == ShaderOp::kVoronoi &&
          param_table(param) >= uint32_t(VoronoiFeature::kCount) * uint32_t(VoronoiMetric::kCount)))
       throw SceneError(at + ": variant " + std::to_string(param_table(param)) + " out of range");
-    if ((op == ShaderOp::kImage || op == ShaderOp::kEnvironment) && param_table(param) >= texture_count)
+    if (samples_texture(op) && param_table(param) >= texture_count)
       throw SceneError(at + ": texture " + std::to_string(param_table(param)) + " out of range (" +
                        std::to_string(texture_count) + " textures)");
     for (uint32_t k = 0; k < n_in; ++k) {
@@ -122,7 +123,7 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
 std::vector<uint32_t> program_textures(const ShaderProgram& p) {
   std::vector<uint32_t> textures;
   for_each_instruction("program", p.code, [&](const std::string&, ShaderOp op, uint32_t param, size_t, uint32_t, uint32_t) {
-    if (op == ShaderOp::kImage || op == ShaderOp::kEnvironment) textures.push_back(param_table(param));
+    if (samples_texture(op)) textures.push_back(param_table(param));
   });
   return textures;
 }

@@ -753,3 +753,51 @@ def test_material_index_matches_cycles(tmp_path):
     tree.links.new(scale.outputs[0], emission.inputs["Strength"])
     bpy.data.materials["nodes"].pass_index = 3
     _compare(tmp_path, scene, atol=0.01)
+
+
+def _pattern_image(n=16, seed=3):
+    image = bpy.data.images.new("pattern", n, n, float_buffer=True)
+    image.pixels.foreach_set(np.random.default_rng(seed).uniform(0.05, 0.95, n * n * 4).astype(np.float32))
+    return image
+
+
+def _image_at_object_coordinates(tree, emission, rotation=(0.0, 0.0, 0.0)):
+    """An Image Texture of a random pattern at the object's coordinates squeezed into [0, 1]^3 (turned by
+    rotation first), feeding the emission; returns the texture node."""
+    tex, mapping, coords = (tree.nodes.new(t) for t in ("ShaderNodeTexImage", "ShaderNodeMapping", "ShaderNodeTexCoord"))
+    tex.image = _pattern_image()
+    mapping.inputs["Rotation"].default_value = rotation
+    mapping.inputs["Scale"].default_value = (0.5, 0.5, 0.5)
+    mapping.inputs["Location"].default_value = (0.5, 0.5, 0.5)
+    tree.links.new(coords.outputs["Object"], mapping.inputs["Vector"])
+    tree.links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+    tree.links.new(tex.outputs["Color"], emission.inputs["Color"])
+    return tex
+
+
+@pytest.mark.parametrize("projection", ["SPHERE", "TUBE"])
+def test_image_sphere_and_tube_projections_match_cycles(tmp_path, projection):
+    scene, tree, emission = _emission_plane()
+    tex = _image_at_object_coordinates(tree, emission, rotation=(0.7, 0.4, 0.2))  # the plane's z varies
+    tex.projection = projection
+    _compare(tmp_path, scene, atol=0.02)
+
+
+@pytest.mark.parametrize("blend", [0.0, 0.3])
+def test_image_box_projection_matches_cycles(tmp_path, blend):
+    """A smooth ball seen from above: its normals pick and blend the box's three projections."""
+    scene, tree, emission = _emission_plane()
+    plane = bpy.data.objects["Plane"]
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.85, segments=64, ring_count=32)
+    ball = bpy.context.active_object
+    ball.data.materials.append(plane.data.materials[0])
+    ball.data.shade_smooth()
+    bpy.data.objects.remove(plane)
+    tex = _image_at_object_coordinates(tree, emission)
+    tex.projection, tex.projection_blend = "BOX", blend
+    ours, reference = _render_pair(tmp_path, scene)
+    assert np.ptp(reference) > 0.3
+    off = np.abs(ours - reference).max(axis=-1) > 0.01
+    # Without blending a face ends at a hard edge: a pixel whose normal lies on it (within rounding) may
+    # take the other face. Measured: 1 pixel of 576 at blend 0, none at 0.3 (the rest agree within 1e-5).
+    assert off.sum() <= (2 if blend == 0 else 0), np.argwhere(off)

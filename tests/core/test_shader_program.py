@@ -8,7 +8,8 @@ import pytest
 from cudapt import SceneError, _core, native, scene_json
 from cudapt.scene import Material
 from cudapt.shader_build import ProgramBuilder, constant, plain_material, take_constant_emission
-from cudapt.shader_program import MODE_TABLES, VARIANT_TABLES, Instruction, ShaderProgram, Table, encode, from_json, tables, to_json
+from cudapt.shader_program import (MODE_TABLES, TEXTURE_OPS, VARIANT_TABLES, Instruction, ShaderProgram, Table, encode,
+                                   from_json, tables, to_json)
 from tests.conftest import furnace_scene, render
 from tests.numerics.test_furnace import centre
 
@@ -304,7 +305,7 @@ def random_program(rng, texture=0) -> ShaderProgram:
             mode = str(rng.choice(["2D", "3D"]))  # the dimensions it models
         variant = str(rng.choice(list(t[VARIANT_TABLES[op]]))) if op in VARIANT_TABLES else ""
         flags = tuple(str(f) for f in rng.choice(flag_names, size=int(rng.integers(0, 3)), replace=False))
-        outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op in ("image", "environment") else -1,
+        outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op in TEXTURE_OPS else -1,
                       attribute="Col" if op == "attribute" else "", variant=variant)
         if not outs:  # bump_point moves the point the next instructions read
             continue

@@ -378,13 +378,17 @@ def _image(c, node, ctx):
     texture = c.load_image(node)
     if texture is None:
         return {}
-    if node.projection != "FLAT":
-        c.warn(f"{c.at(node)}: {node.projection.lower()} projection is drawn as flat")
     if node.interpolation not in ("Linear", "Closest"):
         c.warn(f"{c.at(node)}: {node.interpolation} interpolation is drawn as linear")
     flags = ("closest",) if node.interpolation == "Closest" else ()
-    color, alpha = c.builder.emit("image", [c.vector(node, ctx, "UV")], ["color", "float"], flags=flags,
-                                  texture=texture)
+    vector = c.vector(node, ctx, "UV")
+    if node.projection == "BOX":
+        color, alpha = c.builder.emit("image_box", [vector, constant(float(node.projection_blend), "float")],
+                                      ["color", "float"], flags=flags, texture=texture)
+        return {"Color": color, "Alpha": alpha}
+    if node.projection in ("SPHERE", "TUBE"):
+        vector = c.builder.emit("image_projection", [vector], ["vector"], node.projection)[0]
+    color, alpha = c.builder.emit("image", [vector], ["color", "float"], flags=flags, texture=texture)
     return {"Color": color, "Alpha": alpha}
 
 

@@ -278,6 +278,24 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         out1(1, c.w);
         break;
       }
+      case ShaderOp::kImageProjection:
+        out3(0, image_projection(ImageProjection(mode), v(0)));
+        break;
+      case ShaderOp::kImageBox: {
+        const TextureView& t = scene.textures[param_table(param)];
+        vec3 co = v(0), n = tex_coord_node(at, 1);  // the object-space normal picks the faces
+        vec3 w = box_projection_weights(n, glm::clamp(f(1), 0.0f, 1.0f));
+        // Each face's image is laid so that none is seen mirrored.
+        const vec2 uvs[3] = {vec2(n.x < 0.0f ? 1.0f - co.y : co.y, co.z), vec2(n.y > 0.0f ? 1.0f - co.x : co.x, co.z),
+                             vec2(n.z > 0.0f ? 1.0f - co.y : co.y, co.x)};
+        vec4 c(0.0f);
+        for (int k = 0; k < 3; ++k)
+          if (w[k] > 0.0f)
+            c += w[k] * ((flags & kFlagClosest) ? sample_texture_closest(t, uvs[k]) : sample_texture(t, uvs[k]));
+        out3(0, vec3(c));
+        out1(1, c.w);
+        break;
+      }
       case ShaderOp::kEnvironment: {
         const TextureView& t = scene.textures[param_table(param)];
         out3(0, vec3(sample_texture(t, environment_node_uv(ProjectionMode(mode), v(0)))));

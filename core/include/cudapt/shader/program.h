@@ -43,6 +43,8 @@ namespace cudapt {
   X(kMagic, "magic", 3, 2)                     \
   X(kBrick, "brick", 14, 2)                    \
   X(kImage, "image", 1, 2)                     \
+  X(kImageProjection, "image_projection", 1, 1) \
+  X(kImageBox, "image_box", 2, 2)              \
   X(kEnvironment, "environment", 1, 1)         \
   X(kTexCoord, "tex_coord", 0, 7)              \
   X(kGeometry, "geometry", 0, 6)               \
@@ -114,6 +116,7 @@ enum class ShaderOp : uint32_t { CUDAPT_SHADER_OPS(CUDAPT_SHADER_ENUM) kCount };
 #define CUDAPT_BUMP_POINTS(X) X(kCentre, "CENTRE") X(kAlongX, "X") X(kAlongY, "Y")
 #define CUDAPT_BUMP_MODES(X) X(kOutward, "OUTWARD") X(kInverted, "INVERTED")
 #define CUDAPT_PROJECTION_MODES(X) X(kEquirectangular, "EQUIRECTANGULAR") X(kMirrorBall, "MIRROR_BALL")
+#define CUDAPT_IMAGE_PROJECTIONS(X) X(kSphere, "SPHERE") X(kTube, "TUBE")
 
 #define CUDAPT_MODE_ENUM(e, name) e,
 enum class MathMode : uint32_t { CUDAPT_MATH_MODES(CUDAPT_MODE_ENUM) kCount };
@@ -132,6 +135,7 @@ enum class TransformSpace : uint32_t { CUDAPT_TRANSFORM_SPACES(CUDAPT_MODE_ENUM)
 enum class BumpPoint : uint32_t { CUDAPT_BUMP_POINTS(CUDAPT_MODE_ENUM) kCount };
 enum class BumpMode : uint32_t { CUDAPT_BUMP_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class ProjectionMode : uint32_t { CUDAPT_PROJECTION_MODES(CUDAPT_MODE_ENUM) kCount };
+enum class ImageProjection : uint32_t { CUDAPT_IMAGE_PROJECTIONS(CUDAPT_MODE_ENUM) kCount };
 
 // Flags (the parameter word's second byte); which apply depends on the op.
 enum ShaderFlags : uint32_t {
@@ -161,6 +165,11 @@ CUDAPT_HD inline ShaderOpInfo shader_op_info(ShaderOp op) {
   return table[uint32_t(op)];
 }
 #undef CUDAPT_SHADER_INFO
+
+// The instructions that sample one of the scene's textures (named by the parameter word's table field).
+CUDAPT_HD inline bool samples_texture(ShaderOp op) {
+  return op == ShaderOp::kImage || op == ShaderOp::kImageBox || op == ShaderOp::kEnvironment;
+}
 
 CUDAPT_HD inline uint32_t instruction_words(uint32_t header) { return 2u + ((header >> 16) & 0xffu) + (header >> 24); }
 

@@ -50,6 +50,50 @@ CUDAPT_HD inline vec4 sample_texture_closest(const TextureView& t, vec2 uv) {
   return texel(t, wrap_texel(int(fx), int(t.width), t.wrap_x), row < 0 ? -1 : int(t.height) - 1 - row);
 }
 
+// The Image Texture's Sphere and Tube projections of a point of the unit box [0, 1]^3 (Blender's texture
+// space): centred to [-1, 1]^3, then longitude and latitude about z, or the angle about z and the height.
+CUDAPT_HD inline vec3 image_projection(ImageProjection mode, vec3 p) {
+  vec3 c = 2.0f * p - vec3(1.0f);
+  if (mode == ImageProjection::kSphere) {
+    float r = glm::length(c);
+    if (!(r > 0.0f)) return vec3(0.0f);
+    float u = (c.x == 0.0f && c.y == 0.0f) ? 0.0f : 0.5f - glm::atan(c.x, c.y) * (0.5f * kInvPi);
+    return vec3(u, 1.0f - glm::acos(glm::clamp(c.z / r, -1.0f, 1.0f)) * kInvPi, 0.0f);
+  }
+  float r = glm::sqrt(c.x * c.x + c.y * c.y);
+  if (!(r > 0.0f)) return vec3(0.0f);
+  return vec3(0.5f * (1.0f - glm::atan(c.x / r, c.y / r) * kInvPi), 0.5f * (c.z + 1.0f), 0.0f);
+}
+
+// The Image Texture's Box projection: the weights of the three axis-aligned projections for an
+// object-space normal n. Each face's image covers the corner of the triangle of |n| (normalised to sum 1)
+// nearest its axis; blend widens the bands where two, and the middle where three, fade into each other.
+CUDAPT_HD inline vec3 box_projection_weights(vec3 n, float blend) {
+  n = glm::abs(n);
+  float sum = n.x + n.y + n.z;
+  if (!(sum > 0.0f)) return vec3(1.0f, 0.0f, 0.0f);
+  n /= sum;
+  float limit = 0.5f * (1.0f + blend);
+  if (n.x > limit * (n.x + n.y) && n.x > limit * (n.x + n.z)) return vec3(1.0f, 0.0f, 0.0f);
+  if (n.y > limit * (n.x + n.y) && n.y > limit * (n.y + n.z)) return vec3(0.0f, 1.0f, 0.0f);
+  if (n.z > limit * (n.x + n.z) && n.z > limit * (n.y + n.z)) return vec3(0.0f, 0.0f, 1.0f);
+  if (!(blend > 0.0f)) return vec3(1.0f, 0.0f, 0.0f);  // no corner holds it and nothing blends: one face
+  auto fade = [&](float a, float b) { return glm::clamp((a / (a + b) - 0.5f * (1.0f - blend)) / blend, 0.0f, 1.0f); };
+  if (n.z < (1.0f - limit) * (n.x + n.y)) {
+    float x = fade(n.x, n.y);
+    return vec3(x, 1.0f - x, 0.0f);
+  }
+  if (n.x < (1.0f - limit) * (n.y + n.z)) {
+    float y = fade(n.y, n.z);
+    return vec3(0.0f, y, 1.0f - y);
+  }
+  if (n.y < (1.0f - limit) * (n.x + n.z)) {
+    float x = fade(n.x, n.z);
+    return vec3(x, 0.0f, 1.0f - x);
+  }
+  return ((2.0f - limit) * n + vec3(limit - 1.0f)) / (2.0f * limit - 1.0f);  // all three
+}
+
 // The Environment Texture's map coordinates of a direction: equirectangular (environment.h's, as the
 // world map uses) or a mirror ball seen from -y.
 CUDAPT_HD inline vec2 environment_node_uv(ProjectionMode mode, vec3 d) {
