@@ -140,3 +140,16 @@ def test_cuda_device_without_gpu_is_a_device_error(cornell_scene):
     r.start(cornell_scene, make_settings(width=8, height=8, samples=1, device="auto"))
     r.wait()
     assert "CPU" in r.message and r.statistics()["device"].startswith("cpu")
+
+
+@pytest.mark.skipif(not _core.cuda_compiled(), reason="this build has no CUDA backend: the reason is the build's")
+def test_the_reason_no_cuda_device_is_used_is_true():
+    """Without an NVIDIA driver the CUDA runtime says the driver is 'insufficient': cudapt says none was found."""
+    import ctypes.util
+    ok, why = _core.cuda_status()
+    if ok:
+        pytest.skip("a CUDA device exists here; tests/gpu covers it")
+    if ctypes.util.find_library("cuda") is None:
+        assert why == "no NVIDIA driver found"
+    else:
+        assert "insufficient" not in why or "older than the CUDA" in why
