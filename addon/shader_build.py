@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 from .scene import Material
 from .shader_program import Instruction, ShaderProgram, constant4, encode, tables
 
-CLOSURES = {"principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"}
+CLOSURES = {"principled", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"}
 ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
 # Instructions whose result depends on the shading point: never folded.
 VARYING = {"image", "image_box", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
@@ -149,7 +149,7 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
     if len(program.instructions) != 1:
         return False
     ins = program.instructions[0]
-    if not _all_constant(ins) or ins.op in ("transparent", "translucent") or ins.inputs[0][0] != 1.0:
+    if not _all_constant(ins) or ins.op in ("oren_nayar", "transparent", "translucent") or ins.inputs[0][0] != 1.0:
         return False
     args = ins.inputs[1:]
     if not args or args[-1] is not None or any(v is None for v in args[:-1]):

@@ -801,3 +801,16 @@ def test_image_box_projection_matches_cycles(tmp_path, blend):
     # Without blending a face ends at a hard edge: a pixel whose normal lies on it (within rounding) may
     # take the other face. Measured: 1 pixel of 576 at blend 0, none at 0.3 (the rest agree within 1e-5).
     assert off.sum() <= (2 if blend == 0 else 0), np.argwhere(off)
+
+
+@pytest.mark.parametrize("roughness", [0.5, 1.0])
+def test_rough_diffuse_matches_cycles(tmp_path, roughness):
+    """The Diffuse BSDF's Roughness (Oren-Nayar with energy compensation) on the ball and the floor under
+    a lamp and the world: Cycles' brightness and picture, where Lambert would be off at the rim."""
+    scene = blender_scenes.world_lit()
+    for name in ("clay", "floor"):
+        bpy.data.materials[name].node_tree.nodes["Diffuse BSDF"].inputs["Roughness"].default_value = roughness
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.data.energy, lamp.location = 600.0, (-2.5, -3.0, 3.5)
+    scene.collection.objects.link(lamp)
+    _assert_lit_matches_cycles(tmp_path, scene, blocks_within=1.0)

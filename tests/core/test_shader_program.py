@@ -283,7 +283,7 @@ def random_program(rng, texture=0) -> ShaderProgram:
     results and random constants, ending in every closure with weights from those results: for the
     fuzz tests here and the CPU-vs-CUDA agreement test (tests/gpu)."""
     t = tables()
-    closures = ["principled", "diffuse", "glossy", "glass", "transparent", "translucent", "emission"]
+    closures = ["principled", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"]
     b = ProgramBuilder()
     values = list(b.emit("tex_coord", [], ["vector"] * 7)) + list(b.emit("geometry", [], ["vector"] * 5 + ["float"]))
     flag_names = list(t["flags"])

@@ -70,3 +70,20 @@ def test_overflowing_samples_are_dropped_and_counted():
     image, stats = render(desc, width=8, height=8, samples=4)
     assert np.all(np.isfinite(image))
     assert stats["dropped_samples"] > 0
+
+
+@pytest.mark.parametrize("roughness", [0.3, 1.0])
+def test_rough_diffuse_keeps_white_energy_in_furnace(roughness):
+    """Oren-Nayar with its multiple-scattering term (the Diffuse BSDF's Roughness): a white sphere in a
+    white furnace reflects all it receives at every angle, as Lambert does."""
+    from cudapt.shader_build import ProgramBuilder, constant
+    b = ProgramBuilder()
+    b.closure("oren_nayar", constant(1.0, "float"), [constant((1.0,) * 3, "color"), constant(roughness, "float"), None])
+    material = Material("rough", base_color=(1.0,) * 3)
+    material.program = b.finish()
+    image, stats = render(furnace_scene(material), width=32, height=32, samples=512, max_depth=16,
+                          russian_roulette=False, next_event_estimation=False)
+    assert stats["dropped_samples"] == 0
+    c = centre(image, half=6)  # on the sphere, from head-on to 40 degrees
+    assert c.mean() == pytest.approx(1.0, abs=0.01)
+    assert np.abs(c.mean(axis=(0, 1)) - 1.0).max() < 0.01

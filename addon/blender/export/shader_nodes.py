@@ -571,10 +571,20 @@ def _principled(c, node, ctx, weight):
         v = c.input(node, layer, ctx, "float")
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
+    if "Diffuse Roughness" in node.inputs:  # Blender 4.3+
+        v = c.input(node, "Diffuse Roughness", ctx, "float")
+        if not v.constant or v.value[0] > 0.0:
+            c.warn(f"{c.at(node)}: 'Diffuse Roughness' is not modelled in the Principled BSDF's base; it is "
+                   "Lambertian (the Diffuse BSDF's Roughness is)")
 
 
 def _diffuse(c, node, ctx, weight):
-    c.builder.closure("diffuse", weight, [c.input(node, "Color", ctx, "color"), c.normal(node, "Normal", ctx)])
+    """Lambert where the roughness is 0, else the Oren-Nayar lobe (which is Lambert's below 1e-5 too)."""
+    color, roughness = c.input(node, "Color", ctx, "color"), c.input(node, "Roughness", ctx, "float")
+    if roughness.constant and roughness.value[0] < 1e-5:
+        c.builder.closure("diffuse", weight, [color, c.normal(node, "Normal", ctx)])
+    else:
+        c.builder.closure("oren_nayar", weight, [color, roughness, c.normal(node, "Normal", ctx)])
 
 
 def _glossy(c, node, ctx, weight):

@@ -5,18 +5,19 @@
 // is weighted by f_sum / pdf_sum as Cycles' multi-closure evaluation does.
 #pragma once
 #include "bsdf.h"
+#include "lobe_oren_nayar.h"
 #include "lobe_translucent.h"
 #include "lobe_transparent.h"
 #include "passes.h"
 
 namespace cudapt {
 
-enum class ClosureKind : uint32_t { kBsdf = 0, kTransparent = 1, kTranslucent = 2 };
+enum class ClosureKind : uint32_t { kBsdf = 0, kTransparent = 1, kTranslucent = 2, kOrenNayar = 3 };
 constexpr uint32_t kMaxClosures = 8;
 
 struct Closure {
-  Material material;  // kBsdf: the model, its colours included
-  vec3 weight;        // the Mix / Add Shader weight; times the colour for transparent and translucent
+  Material material;  // kBsdf: the model, its colours included; kOrenNayar: base_color and roughness
+  vec3 weight;        // the Mix / Add Shader weight; times the colour for the other kinds
   vec3 normal;        // unit, on the incoming side
   ClosureKind kind;
   float pick;         // probability of being chosen to scatter (prepare_closures)
@@ -95,6 +96,9 @@ CUDAPT_HD inline vec3 eval_closures(const ClosureSet& set, vec3 wi, vec3 ng, boo
       value = eval_bsdf<F>(c.material, c.sp, wi, ng, front_face, settings, lobe_pdf);
     } else if (c.kind == ClosureKind::kTranslucent && glm::dot(wi, ng) < 0.0f && c.sp.wo_local.z > 0.0f) {
       value = vec3(translucent_eval(c.sp.frame.to_local(wi), lobe_pdf));
+    } else if (c.kind == ClosureKind::kOrenNayar && glm::dot(wi, ng) > 0.0f && c.sp.wo_local.z > 0.0f) {
+      value = oren_nayar_eval(c.material.base_color, c.material.roughness, c.sp.wo_local, c.sp.frame.to_local(wi),
+                              lobe_pdf);
     }
     f += c.weight * value;
     pdf += c.pick * lobe_pdf;
@@ -129,6 +133,9 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
   } else if (c.kind == ClosureKind::kTranslucent) {
     if (!(c.sp.wo_local.z > 0.0f)) return s;
     s = translucent_sample(c.sp.frame, ng, vec2(u.y, u.z));
+  } else if (c.kind == ClosureKind::kOrenNayar) {
+    if (!(c.sp.wo_local.z > 0.0f)) return s;
+    s = oren_nayar_sample(c.material.base_color, c.material.roughness, c.sp.frame, c.sp.wo_local, ng, vec2(u.y, u.z));
   } else {
     s = scatter<F>(c.material, c.sp, ng, front_face, u, settings);
   }

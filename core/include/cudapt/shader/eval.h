@@ -400,6 +400,14 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.ior = glm::max(f(3), 1e-4f);
             normal_input = 4;
             break;
+          case ShaderOp::kOrenNayar:
+            c->kind = ClosureKind::kOrenNayar;
+            c->material = closure_material(MaterialKind::kDiffuse, param);
+            c->material.base_color = clamp_color(v(1));
+            c->material.roughness = unit(f(2));
+            c->weight *= c->material.base_color;
+            normal_input = 3;
+            break;
           case ShaderOp::kTransparent:
             c->kind = ClosureKind::kTransparent;
             c->weight *= clamp_color(v(1));

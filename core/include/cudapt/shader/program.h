@@ -61,6 +61,7 @@ namespace cudapt {
   X(kObjectInfo, "object_info", 0, 5)          \
   X(kPrincipled, "principled", 7, 0)           \
   X(kDiffuse, "diffuse", 3, 0)                 \
+  X(kOrenNayar, "oren_nayar", 4, 0)            \
   X(kGlossy, "glossy", 4, 0)                   \
   X(kGlass, "glass", 5, 0)                     \
   X(kTransparent, "transparent", 2, 0)         \
