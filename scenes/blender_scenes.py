@@ -194,6 +194,33 @@ def rough_metal_and_glass(distribution="MULTI_GGX"):
     return scene
 
 
+def lamp_lit_plane(shader="BSDF_PRINCIPLED", inputs=None):
+    """A plane seen at 45 degrees under a point lamp (1000 W, radius 0.1, soft falloff) and a dim world,
+    one material: the Principled layering and the glossy lobes' energy show in its brightness."""
+    scene = _reset()
+    _world(scene, color=(0.05, 0.05, 0.05))
+    _add("plane", "Plane", _material("surface", shader, inputs), size=4)
+    _lamp(scene, "POINT", "Bulb", (0.5, -0.5, 3.0), energy=1000.0, shadow_soft_size=0.1, use_soft_falloff=True)
+    _camera(scene, (0, -4, 4), (0, 0, 0))
+    return scene
+
+
+def principled_box(roughness=0.5):
+    """A closed box of Principled walls (base 0.8, IOR 1.45) around a ball, lit by one point lamp inside
+    and a dim world outside: every light path is many Principled bounces long."""
+    scene = _reset()
+    _world(scene, color=(0.05, 0.05, 0.05))
+    walls = _material("walls", "BSDF_PRINCIPLED", {"Base Color": (0.8, 0.8, 0.8, 1), "Roughness": roughness, "IOR": 1.45})
+    room = _add("cube", "Room", walls, size=6, location=(0, 0, 3))
+    room.data.flip_normals()
+    _add("uv_sphere", "Ball", _material("ball", "BSDF_PRINCIPLED", {"Base Color": (0.8, 0.3, 0.2, 1),
+                                                                     "Roughness": roughness, "IOR": 1.45}),
+         radius=0.8, location=(0.8, 0.5, 0.8))
+    _lamp(scene, "POINT", "Bulb", (-1, -1, 4.5), energy=1000.0, shadow_soft_size=0.1, use_soft_falloff=True)
+    _camera(scene, (0, -2.8, 3), (0, 0, 2), lens=20.0)
+    return scene
+
+
 def _link(tree, a, b):
     tree.links.new(a, b)
 

@@ -32,6 +32,24 @@ def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     assert_brightness_matches_cycles(tmp_path, build(), tolerance)
 
 
+@pytest.mark.parametrize("shader, inputs", [
+    ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.5, 0.5, 1), "Roughness": 0.2}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.5, 0.5, 1), "Roughness": 0.5}),
+    ("BSDF_PRINCIPLED", {"Base Color": (1, 1, 1, 1), "Roughness": 1.0}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.9, 0.6, 0.2, 1), "Roughness": 0.5, "Metallic": 1.0}),
+    ("BSDF_GLOSSY", {"Color": (0.8, 0.8, 0.8, 1), "Roughness": 1.0}),
+], ids=["plastic_0.2", "plastic_0.5", "white_plastic_1.0", "gold_0.5", "glossy_1.0"])
+def test_lamp_lit_layers_match_cycles(tmp_path, shader, inputs):
+    """Principled's diffuse base weighed by what its specular layer reflects at wo, and Multiscatter
+    GGX's compensation, as Cycles does them: measured within 0.3% (the reciprocal layering before was
+    4.7% bright for the grey plastic at roughness 0.5; the reciprocal metal lobe 1.2%)."""
+    assert_brightness_matches_cycles(tmp_path, blender_scenes.lamp_lit_plane(shader, inputs), 0.01)
+
+
+def test_closed_principled_box_matches_cycles(tmp_path):
+    assert_brightness_matches_cycles(tmp_path, blender_scenes.principled_box(), 0.015)
+
+
 def assert_brightness_matches_cycles(tmp_path, scene, tolerance):
     scene.render.resolution_x, scene.render.resolution_y = 48, 36
     cycles_settings(scene, 256)

@@ -184,13 +184,13 @@ def test_coordinates_per_material_slot_and_shared_meshes_match_cycles(tmp_path):
 
 def test_what_is_not_followed_warns():
     obj, mat, tex = _textured_plane()
-    tex.projection = "BOX"
+    tex.projection, tex.interpolation = "BOX", "Cubic"
     coords = mat.node_tree.nodes.new("ShaderNodeTexCoord")
     mat.node_tree.links.new(coords.outputs["Normal"], tex.inputs["Vector"])
     exported, mesh = _export()
     text = "\n".join(exported.warnings)
-    assert "box projection is drawn as flat" in text
-    assert "coordinates" not in text  # Normal coordinates are evaluated, not approximated
+    assert "Cubic interpolation is drawn as linear" in text
+    assert "projection" not in text and "coordinates" not in text  # both evaluated, not approximated
 
 
 def test_missing_uv_map_warns_and_renders():

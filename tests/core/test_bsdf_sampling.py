@@ -180,22 +180,21 @@ def test_white_furnace(ior, roughness):
             assert plastic == pytest.approx(1.0, abs=0.025), (ior, roughness, theta_o, plastic)
 
 
-@pytest.mark.parametrize("name", ["rough mirror", "principled plastic", "principled metal", "principled mix"])
+@pytest.mark.parametrize("name", ["rough mirror", "principled metal"])
 def test_reflection_is_reciprocal(name):
+    """Single-scattering GGX reflection is reciprocal. What cudapt adds to match Cycles is not, as in
+    Cycles: Multiscatter GGX scales a lobe by its missing energy at wo, and the Principled diffuse base is
+    weighed by 1 - the specular layer's albedo at wo (so plastic and mixes are left out here)."""
     material = dict(MATERIALS[name], roughness=0.4)
     rng = np.random.default_rng(5)
     a = to_dirs(rng.uniform(0.05, 1, 200), rng.uniform(0, 2 * np.pi, 200))
     b = to_dirs(rng.uniform(0.05, 1, 200), rng.uniform(0, 2 * np.pi, 200))
 
-    def f(wo, wi, multiscatter=True):  # f(wo, wi) with the cosine divided out
-        return probes.bsdf_eval(material, list(map(float, wo)), wi[None], True, "exact", multiscatter)[0][0] / wi[2]
+    def f(wo, wi):  # f(wo, wi) with the cosine divided out
+        return probes.bsdf_eval(material, list(map(float, wo)), wi[None], True, "exact", False)[0][0] / wi[2]
 
-    # The glass lobe's energy compensation scales by 1 / E(mu_o), as Cycles' Multiscatter GGX glass does:
-    # not reciprocal, so a material with transmission is checked with single scattering. Metal's
-    # compensation lobe is reciprocal and stays on.
-    multiscatter = MATERIALS[name].get("transmission", 0.0) == 0.0
-    f_ab = np.array([f(x, y, multiscatter) for x, y in zip(a, b)])
-    f_ba = np.array([f(y, x, multiscatter) for x, y in zip(a, b)])
+    f_ab = np.array([f(x, y) for x, y in zip(a, b)])
+    f_ba = np.array([f(y, x) for x, y in zip(a, b)])
     np.testing.assert_allclose(f_ab, f_ba, rtol=2e-3, atol=1e-6)
 
 

@@ -49,12 +49,28 @@ struct Lobes {
   float specular, metal, glass;
   float p_diffuse, p_specular, p_metal, p_glass;  // sum to 1
   float total;  // the lobes' summed weights (an estimate of the albedo): how closures are chosen
-  // Principled: the diffuse under the specular layer gets (1 - F(cos_o)) (1 - F(cos_i)) / (1 - F_avg),
-  // which is reciprocal and, with the layer's reflection F(cos_o), adds up to 1 for a white base.
-  float layer_eta;           // 0: no layer
-  float fresnel_o;
-  float inv_one_minus_favg;
+  // Principled: the diffuse under the specular layer gets 1 - layer_albedo, what the layer does not
+  // reflect towards wo, as Cycles layers it (not reciprocal; with the layer's own reflection it adds
+  // up to about 1 for a white base). With multiscatter the albedo is that of the compensated layer,
+  // (F0 + (1 - F0) s) (E + F_ms (1 - E)), as Cycles' estimate includes the compensation's darkening.
+  float layer_eta;  // 0: no layer
+  float layer_albedo;
+  // Multiscatter GGX on the specular layer, as Cycles: single scattering scaled by 1 + F_ms (1 - E) / E
+  // at wo (E the GGX albedo, F_ms Kulla-Conty's multiple-bounce Fresnel of the layer's average F).
+  float layer_energy;
+  // The same on the metal lobe, tinted by its average Fresnel (the mirror tint, or Principled's
+  // Schlick average f0 + (1 - f0) / 21): Cycles' compensation, not reciprocal, sampled as single scattering.
+  vec3 metal_energy;
 };
+
+// 1 + F_ms (1 - E(mu_o)) / E(mu_o) for a GGX lobe whose average Fresnel is f_ss (Kulla and Conty's
+// multiple-bounce Fresnel F_ms, as Cycles scales its Multiscatter GGX lobes).
+CUDAPT_HD inline vec3 ggx_energy_scale(float cos_o, float roughness, vec3 f_ss) {
+  float e = glm::max(ggx_albedo(cos_o, roughness), 1e-3f), e_avg = ggx_average_albedo(roughness);
+  f_ss = glm::clamp(f_ss, vec3(0.0f), vec3(1.0f));  // a tint above 1 must not turn the term negative
+  vec3 f_ms = f_ss * e_avg / (vec3(1.0f) - f_ss * (1.0f - e_avg));
+  return vec3(1.0f) + f_ms * ((1.0f - e) / e);
+}
 
 // Hemispherical average of the dielectric Fresnel reflectance, 2 int F(mu) mu dmu (Gauss-Legendre, 6 points).
 CUDAPT_HD inline float average_fresnel(float eta, FresnelModel model) {
@@ -65,6 +81,17 @@ CUDAPT_HD inline float average_fresnel(float eta, FresnelModel model) {
   return 2.0f * sum;
 }
 
+CUDAPT_HD inline vec3 schlick_conductor(vec3 f0, float cos_theta) {
+  float m = glm::clamp(1.0f - cos_theta, 0.0f, 1.0f);
+  float m5 = m * m * m * m * m;
+  return f0 + (vec3(1.0f) - f0) * m5;
+}
+
+// The metal lobe's reflectance: the seed's mirror tint, or Schlick's from the base colour (Principled).
+CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
+  return m.kind == MaterialKind::kPrincipled ? schlick_conductor(m.base_color, cos_theta) : m.specular_color;
+}
+
 // Without kFeatureSpecular in F (and in the functions below) a scene has only diffuse and emissive
 // materials: the other kinds' code is not compiled.
 template <uint32_t F = kFeatureAll>
@@ -73,8 +100,9 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
   l.diffuse = vec3(0.0f);
   l.specular = l.metal = l.glass = 0.0f;
   l.layer_eta = 0.0f;
-  l.fresnel_o = 0.0f;
-  l.inv_one_minus_favg = 1.0f;
+  l.layer_albedo = 0.0f;
+  l.layer_energy = 1.0f;
+  l.metal_energy = vec3(1.0f);
   switch (m.kind) {
     case MaterialKind::kDiffuse: l.diffuse = m.base_color; break;
     case MaterialKind::kMirror: l.metal = 1.0f; break;
@@ -83,10 +111,14 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
       if constexpr (!(F & kFeatureSpecular)) break;
       float metallic = glm::clamp(m.metallic, 0.0f, 1.0f), transmission = glm::clamp(m.transmission, 0.0f, 1.0f);
       float base = (1.0f - metallic) * (1.0f - transmission);
-      // The specular layer reflects F of the light; the diffuse below gets what it lets through.
+      // The specular layer reflects its albedo of the light; the diffuse below gets what it lets through.
       l.layer_eta = glm::max(m.ior, 1.0001f);
-      l.fresnel_o = fresnel_dielectric(cos_o, l.layer_eta, settings.fresnel);
-      l.inv_one_minus_favg = 1.0f / (1.0f - average_fresnel(l.layer_eta, settings.fresnel));
+      l.layer_albedo = is_smooth(m) ? fresnel_dielectric(cos_o, l.layer_eta, settings.fresnel)
+                                    : specular_layer_albedo(cos_o, m.roughness, l.layer_eta);
+      if (!is_smooth(m) && uses_multiscatter(m, settings)) {
+        l.layer_energy = ggx_energy_scale(cos_o, m.roughness, vec3(average_fresnel(l.layer_eta, settings.fresnel))).x;
+        l.layer_albedo *= glm::max(ggx_albedo(cos_o, m.roughness), 1e-3f) * l.layer_energy;  // E + F_ms (1 - E)
+      }
       l.specular = base;
       l.diffuse = m.base_color * base;
       l.metal = metallic;
@@ -95,7 +127,12 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
     }
     case MaterialKind::kEmission: break;
   }
-  float wd = glm::max(average(l.diffuse), 0.0f) * (1.0f - l.fresnel_o), ws = l.specular * l.fresnel_o;
+  if (l.metal > 0.0f && !is_smooth(m) && uses_multiscatter(m, settings)) {
+    vec3 f0 = metal_reflectance(m, 1.0f);
+    l.metal_energy = ggx_energy_scale(cos_o, m.roughness, m.kind == MaterialKind::kPrincipled
+                                                                ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) : f0);
+  }
+  float wd = glm::max(average(l.diffuse), 0.0f) * (1.0f - l.layer_albedo), ws = l.specular * l.layer_albedo;
   float wm = l.metal, wg = l.glass;
   float total = wd + ws + wm + wg;
   l.total = total;
@@ -121,17 +158,6 @@ CUDAPT_HD inline bool is_delta(const Material& m) {
   }
 }
 
-CUDAPT_HD inline vec3 schlick_conductor(vec3 f0, float cos_theta) {
-  float m = glm::clamp(1.0f - cos_theta, 0.0f, 1.0f);
-  float m5 = m * m * m * m * m;
-  return f0 + (vec3(1.0f) - f0) * m5;
-}
-
-// The metal lobe's reflectance: the seed's mirror tint, or Schlick's from the base colour (Principled).
-CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
-  return m.kind == MaterialKind::kPrincipled ? schlick_conductor(m.base_color, cos_theta) : m.specular_color;
-}
-
 // The sum of the non-delta lobes' f |cos_i| for local directions, and their mixture pdf.
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec3 wi, bool front_face,
@@ -140,41 +166,24 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   vec3 f(0.0f);
   float eta = relative_eta(m, front_face);
   if (l.p_diffuse > 0.0f && wi.z > 0.0f) {
-    float layer = l.layer_eta > 0.0f ? (1.0f - l.fresnel_o) * (1.0f - fresnel_dielectric(wi.z, l.layer_eta, settings.fresnel)) *
-                                           l.inv_one_minus_favg
-                                     : 1.0f;
-    f += l.diffuse * (wi.z * kInvPi * layer);
+    f += l.diffuse * (wi.z * kInvPi * (1.0f - l.layer_albedo));
     pdf += l.p_diffuse * cosine_hemisphere_pdf(wi.z);
   }
   if constexpr (!(F & kFeatureSpecular)) return f;
   if (is_smooth(m)) return f;
   float alpha = ggx_alpha(m.roughness);
   bool multiscatter = uses_multiscatter(m, settings);
-  if (l.p_metal > 0.0f && wi.z > 0.0f && multiscatter) {
-    // The energy single scattering loses between facets, as a reciprocal lobe (Kulla & Conty 2017):
-    // (1 - E(mu_o)) (1 - E(mu_i)) / (pi (1 - E_avg)) integrates to exactly what E(mu_o) misses, and
-    // F_ms tints it for a coloured metal. It is sampled by the single-scattering lobe's directions.
-    float e_o = ggx_albedo(wo.z, m.roughness), e_i = ggx_albedo(wi.z, m.roughness);
-    float e_avg = ggx_average_albedo(m.roughness);
-    if (e_avg < 1.0f) {
-      vec3 f0 = metal_reflectance(m, 1.0f);
-      vec3 f_avg = m.kind == MaterialKind::kPrincipled ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) : f0;
-      f_avg = glm::clamp(f_avg, vec3(0.0f), vec3(1.0f));  // a tint above 1 must not turn the term negative
-      vec3 f_ms = f_avg * f_avg * e_avg / (vec3(1.0f) - f_avg * (1.0f - e_avg));
-      f += l.metal * f_ms * ((1.0f - e_o) * (1.0f - e_i) / (kPi * (1.0f - e_avg)) * wi.z);
-    }
-  }
   if ((l.p_specular > 0.0f || l.p_metal > 0.0f) && wi.z > 0.0f) {
     float lobe_pdf;
     float value = rough_conductor_eval(wo, wi, alpha, lobe_pdf);
     if (value > 0.0f) {
       float wo_m = glm::dot(wo, glm::normalize(wo + wi));
       if (l.p_specular > 0.0f) {
-        f += vec3(l.specular * value * fresnel_dielectric(wo_m, l.layer_eta, settings.fresnel));
+        f += vec3(l.specular * l.layer_energy * value * fresnel_dielectric(wo_m, l.layer_eta, settings.fresnel));
         pdf += l.p_specular * lobe_pdf;
       }
       if (l.p_metal > 0.0f) {
-        f += l.metal * value * metal_reflectance(m, wo_m);
+        f += l.metal * value * metal_reflectance(m, wo_m) * l.metal_energy;
         pdf += l.p_metal * lobe_pdf;
       }
     }
@@ -292,7 +301,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     } else {
       wi_l = reflect_local(wo_l, normal);
       s.weight = lobe == kMetal ? metal_reflectance(m, wo_l.z)
-                                : vec3(l.fresnel_o);
+                                : vec3(l.layer_albedo);
       s.weight *= (lobe == kMetal ? l.metal : l.specular);
     }
     // A delta lobe's share of the mixture: divide by the probability of having picked it.

@@ -5,6 +5,7 @@
 #pragma once
 #include "fresnel.h"
 #include "ggx_albedo.h"
+#include "specular_albedo.h"
 #include "sampling.h"
 
 namespace cudapt {
@@ -116,6 +117,24 @@ CUDAPT_HD inline float ggx_albedo(float mu, float roughness) {
 CUDAPT_HD inline float ggx_average_albedo(float roughness) {
   TableCell y = table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize);
   return (1.0f - y.t) * ggx_average_albedo_entry(y.i) + y.t * ggx_average_albedo_entry(y.i + 1);
+}
+
+// The share of the light a dielectric GGX specular layer reflects towards mu = cos(theta_o), as Cycles
+// estimates it to weigh the base beneath: F0 + (1 - F0) s(roughness, mu, IOR), s the generated table's
+// facet-averaged Fresnel factor (trilinear; z = sqrt(sqrt(F0)) spaces its IOR axis).
+CUDAPT_HD inline float specular_layer_albedo(float mu, float roughness, float eta) {
+  float r = (eta - 1.0f) / (eta + 1.0f), f0 = r * r;
+  TableCell x = table_cell(glm::clamp(mu, 0.0f, 1.0f) * (kSpecularAlbedoSize - 1), kSpecularAlbedoSize);
+  TableCell y = table_cell(roughness * (kSpecularAlbedoSize - 1), kSpecularAlbedoSize);
+  TableCell z = table_cell(glm::sqrt(glm::abs(r)) * (kSpecularAlbedoSize - 1), kSpecularAlbedoSize);
+  float s = 0.0f;
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy) {
+      float row = (1.0f - x.t) * specular_albedo_entry(z.i + dz, y.i + dy, x.i) +
+                  x.t * specular_albedo_entry(z.i + dz, y.i + dy, x.i + 1);
+      s += (dz ? z.t : 1.0f - z.t) * (dy ? y.t : 1.0f - y.t) * row;
+    }
+  return f0 + (1.0f - f0) * s;
 }
 
 // E(mu, roughness, eta) of the white single-scattering rough dielectric (reflection + transmission),
