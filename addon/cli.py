@@ -95,19 +95,25 @@ def _render_blend(args) -> int:
         values.update({k: v for k, v in _overrides(args).items() if v is not None})
         settings = make_settings(values)
         output = headless.frame_path(pattern, frame)
-        _check_output(output)
+        _check_output(output, headless.input_files(args.scene))
         _render_one(args, native.build(prepared.description), settings, output, pass_names or None,
                     lambda path, image: headless.write_preview(scene, path, image))
     return 0
 
 
-def _check_output(output: str) -> None:
-    """Refuses an output that cannot be written, before anything is built or rendered."""
+def _check_output(output: str, inputs=()) -> None:
+    """Refuses an output that cannot be written, or that would replace one of the scene's input files (the
+    output or the .png preview an .exr gets beside it), before anything is built or rendered."""
     ext = os.path.splitext(output)[1].lower()
     if ext not in (".exr", ".png"):
         raise _core.SceneError(f"output {output}: unsupported extension '{ext}' (use .exr or .png)")
     if not os.path.isdir(os.path.dirname(os.path.abspath(output))):
         raise _core.SceneError(f"output {output}: folder does not exist")
+    written = [output] + ([os.path.splitext(output)[0] + ".png"] if ext == ".exr" else [])
+    real_inputs = {os.path.realpath(p) for p in inputs}
+    for path in written:
+        if os.path.realpath(path) in real_inputs:
+            raise _core.SceneError(f"output {output}: would overwrite {path}, one of the scene's input files")
 
 
 def _render_one(args, native_scene, settings, output, pass_names=None, write_preview=None) -> None:
@@ -154,7 +160,7 @@ def _render(args) -> int:
         overrides["device"] = "auto"
     settings = native.settings_for(desc, **overrides)
     output = args.output or os.path.join(os.getcwd(), desc.settings.get("output", "render") + ".exr")
-    _check_output(output)
+    _check_output(output, desc.inputs)
     _render_one(args, native.build(desc), settings, output)
     return 0
 

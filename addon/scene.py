@@ -129,3 +129,5 @@ class SceneDescription:
     # Render settings the scene file carries (samples, max_depth, width, height, output).
     settings: dict = field(default_factory=dict)
     source: str | None = None
+    # Every file the scene was read from (the scene file, meshes, images): what an output must not replace.
+    inputs: list = field(default_factory=list)

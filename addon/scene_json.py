@@ -75,6 +75,7 @@ class _Reader:
         self.warned: set = set()
         self.textures: list = []
         self.texture_index: dict = {}  # (file, wrap, colour) -> index into textures
+        self.inputs: set = {os.path.abspath(path)}  # every file read
 
     def unknown_keys(self, where: str, data: dict, known: set) -> None:
         for key in data:
@@ -86,19 +87,27 @@ class _Reader:
         """FILE paths are relative to the JSON's folder; failing that, the basename beside the JSON."""
         candidate = name if os.path.isabs(name) else os.path.join(self.folder, name)
         if os.path.isfile(candidate):
+            self.inputs.add(os.path.abspath(candidate))
             return candidate
         beside = os.path.join(self.folder, os.path.basename(name))
         if os.path.isfile(beside):
             warn(f"{self.path}: {what}: '{name}' not found; using '{os.path.basename(name)}' beside the scene file")
+            self.inputs.add(os.path.abspath(beside))
             return beside
         raise SceneError(f"{self.path}: {what}: file '{name}' not found (looked in {self.folder})")
 
 
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
 def _vec(where: str, value, n: int = 3) -> tuple:
+    if not isinstance(value, (list, tuple)) or not all(_is_number(x) for x in value):
+        raise SceneError(f"{where}: expected a list of {n} numbers, got {value!r}")
     try:
         v = tuple(float(x) for x in value)
-    except (TypeError, ValueError):
-        raise SceneError(f"{where}: expected {n} numbers, got {value!r}") from None
+    except OverflowError:  # an integer too large for a float
+        raise SceneError(f"{where}: numbers must be finite, got {value!r}") from None
     if len(v) != n:
         raise SceneError(f"{where}: expected {n} numbers, got {len(v)}")
     if not all(math.isfinite(x) for x in v):
@@ -107,13 +116,33 @@ def _vec(where: str, value, n: int = 3) -> tuple:
 
 
 def _number(where: str, value) -> float:
+    if not _is_number(value):
+        raise SceneError(f"{where}: expected a number, got {value!r}")
     try:
         x = float(value)
-    except (TypeError, ValueError):
-        raise SceneError(f"{where}: expected a number, got {value!r}") from None
+    except OverflowError:
+        x = math.inf
     if not math.isfinite(x):
         raise SceneError(f"{where}: must be finite, got {value!r}")
     return x
+
+
+def _integer(where: str, value) -> int:
+    x = _number(where, value)
+    if x != int(x):
+        raise SceneError(f"{where}: expected a whole number, got {value!r}")
+    return int(x)
+
+
+def _matrix(where: str, value) -> np.ndarray:
+    """A 4x4 matrix of finite numbers, row-major as four lists of four."""
+    if not (isinstance(value, list) and len(value) == 4 and all(isinstance(r, list) and len(r) == 4 and
+                                                                all(_is_number(x) for x in r) for r in value)):
+        raise SceneError(f"{where}: TRANSFORM must be a 4x4 matrix (four rows of four numbers)")
+    m = np.array(value, dtype=np.float64)
+    if not np.all(np.isfinite(m)):
+        raise SceneError(f"{where}: TRANSFORM must be finite")
+    return m
 
 
 def _flag(where: str, value) -> bool:
@@ -185,8 +214,8 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
         m.emission = _vec(f"{where}: EMISSION", data["EMISSION"])
     if any(c < 0 for c in m.emission) or any(c < 0 for c in m.base_color):
         raise SceneError(f"{reader.path}: {where}: colours and emission must be >= 0")
-    m.one_sided = bool(data.get("ONESIDED", False))
-    m.multiscatter = bool(data.get("MULTISCATTER", True))
+    m.one_sided = _flag(f"{reader.path}: {where}: ONESIDED", data.get("ONESIDED", False))
+    m.multiscatter = _flag(f"{reader.path}: {where}: MULTISCATTER", data.get("MULTISCATTER", True))
     m.roughness = _number(f"{where}: ROUGHNESS", data.get("ROUGHNESS", 0.0))
     m.metallic = _number(f"{where}: METALLIC", data.get("METALLIC", 0.0))
     m.transmission = _number(f"{where}: TRANSMISSION", data.get("TRANSMISSION", 0.0))
@@ -218,9 +247,7 @@ def _light(reader: _Reader, i: int, data, to_z_up: np.ndarray) -> Light:
     if kind not in LIGHT_TYPES:
         raise SceneError(f"{where}: TYPE must be one of {', '.join(LIGHT_TYPES)}, got {data.get('TYPE')!r}")
     if "TRANSFORM" in data:
-        m = np.asarray(data["TRANSFORM"], dtype=np.float64)
-        if m.shape != (4, 4) or not np.all(np.isfinite(m)):
-            raise SceneError(f"{where}: TRANSFORM must be 4x4 finite numbers")
+        m = _matrix(where, data["TRANSFORM"])
     else:
         position = np.array(_vec(f"{where}: POSITION", data.get("POSITION", (0.0, 0.0, 0.0))))
         direction = np.array(_vec(f"{where}: DIRECTION", data.get("DIRECTION", (0.0, 0.0, -1.0))))
@@ -232,12 +259,12 @@ def _light(reader: _Reader, i: int, data, to_z_up: np.ndarray) -> Light:
     light.color = _vec(f"{where}: COLOR", data.get("COLOR", (1.0, 1.0, 1.0)))
     light.power = _number(f"{where}: POWER", data.get("POWER", light.power))
     light.radius = _number(f"{where}: RADIUS", data.get("RADIUS", 0.0))
-    light.soft_falloff = bool(data.get("SOFT_FALLOFF", False))
+    light.soft_falloff = _flag(f"{where}: SOFT_FALLOFF", data.get("SOFT_FALLOFF", False))
     light.spot_angle = math.radians(_number(f"{where}: SPOT_ANGLE", data.get("SPOT_ANGLE", math.degrees(light.spot_angle))))
     light.spot_blend = _number(f"{where}: SPOT_BLEND", data.get("SPOT_BLEND", light.spot_blend))
     light.sun_angle = math.radians(_number(f"{where}: ANGLE", data.get("ANGLE", 0.0)))
     light.size = _vec(f"{where}: SIZE", data.get("SIZE", light.size), 2)
-    light.visible_camera = bool(data.get("VISIBLE_CAMERA", False))
+    light.visible_camera = _flag(f"{where}: VISIBLE_CAMERA", data.get("VISIBLE_CAMERA", False))
     light.cast_shadow = _flag(f"{where}: CAST_SHADOW", data.get("CAST_SHADOW", True))
     if light.power < 0 or min(light.color) < 0:
         raise SceneError(f"{where}: COLOR and POWER must be >= 0")
@@ -257,16 +284,21 @@ def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> t
             raise SceneError(f"{reader.path}: Camera: RES must be two positive integers, got {data['RES']!r}")
         settings["width"], settings["height"] = int(res[0]), int(res[1])
     if "ITERATIONS" in data:
-        settings["samples"] = int(_number("Camera: ITERATIONS", data["ITERATIONS"]))
+        settings["samples"] = _integer("Camera: ITERATIONS", data["ITERATIONS"])
     if "DEPTH" in data:
-        settings["max_depth"] = int(_number("Camera: DEPTH", data["DEPTH"]))
+        settings["max_depth"] = _integer("Camera: DEPTH", data["DEPTH"])
     if "FILE" in data:
         settings["output"] = str(data["FILE"])
     exact = marker.get("camera")
     if exact:  # cudapt's own files keep the exact camera
-        cam = Camera(to_world=np.asarray(exact["to_world"], dtype=np.float64), window=tuple(exact["window"]),
-                     lens_radius=float(exact["lens_radius"]), focus_distance=float(exact["focus_distance"]),
-                     clip=tuple(exact["clip"]), orthographic=bool(exact.get("orthographic", False)))
+        where = f"{reader.path}: cudapt.camera"
+        if not isinstance(exact, dict) or not {"to_world", "window", "lens_radius", "focus_distance", "clip"} <= set(exact):
+            raise SceneError(f"{where}: expected an object with to_world, window, lens_radius, focus_distance and clip")
+        cam = Camera(to_world=_matrix(where, exact["to_world"]), window=_vec(f"{where}: window", exact["window"], 4),
+                     lens_radius=_number(f"{where}: lens_radius", exact["lens_radius"]),
+                     focus_distance=_number(f"{where}: focus_distance", exact["focus_distance"]),
+                     clip=_vec(f"{where}: clip", exact["clip"], 2),
+                     orthographic=_flag(f"{where}: orthographic", exact.get("orthographic", False)))
         return cam, settings
     try:
         eye = _vec("Camera: EYE", data.get("EYE", (0, 0, 0)))
@@ -308,10 +340,7 @@ def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> t
 
 def _object_transform(reader: _Reader, where: str, data: dict, shape: str, to_z_up: np.ndarray) -> np.ndarray:
     if "TRANSFORM" in data:
-        m = np.asarray(data["TRANSFORM"], dtype=np.float64)
-        if m.shape != (4, 4) or not np.all(np.isfinite(m)):
-            raise SceneError(f"{reader.path}: {where}: TRANSFORM must be a finite 4x4 matrix")
-        return to_z_up @ m
+        return to_z_up @ _matrix(f"{reader.path}: {where}", data["TRANSFORM"])
     t = _vec(f"{where}: TRANS", data.get("TRANS", (0, 0, 0)))
     r = _vec(f"{where}: ROTAT", data.get("ROTAT", (0, 0, 0)))
     s = _vec(f"{where}: SCALE", data.get("SCALE", (1, 1, 1)))
@@ -336,6 +365,8 @@ def load(path: str) -> SceneDescription:
     reader = _Reader(path)
     reader.unknown_keys("top level", data, TOP_KEYS)
     marker = data.get("cudapt") or {}
+    if not isinstance(marker, dict) or not isinstance(marker.get("settings", {}), dict):
+        raise SceneError(f"{path}: 'cudapt' must be an object, its 'settings' an object of setting names to values")
     own = bool(marker) and marker.get("up") == "Z"
     to_z_up = np.eye(4) if own else transforms.Y_UP_TO_Z_UP
     desc = SceneDescription(source=os.path.abspath(path))
@@ -418,9 +449,16 @@ def load(path: str) -> SceneDescription:
 
     env = data.get("EnvMap", data.get("EnvironmentMap"))
     world = marker.get("world", {})
-    desc.world = World(color=tuple(world.get("color", (0.0, 0.0, 0.0))), strength=float(world.get("strength", 1.0)))
+    if not isinstance(world, dict):
+        raise SceneError(f"{path}: cudapt.world: expected an object")
+    desc.world = World(color=_vec(f"{path}: cudapt.world: color", world.get("color", [0.0, 0.0, 0.0])),
+                       strength=_number(f"{path}: cudapt.world: strength", world.get("strength", 1.0)))
     if world.get("rotation") is not None:
-        desc.world.rotation = np.asarray(world["rotation"], dtype=np.float64)
+        rotation = world["rotation"]
+        if not (isinstance(rotation, list) and len(rotation) == 3 and
+                all(isinstance(r, list) and len(r) == 3 and all(_is_number(x) for x in r) for r in rotation)):
+            raise SceneError(f"{path}: cudapt.world: rotation must be a 3x3 matrix")
+        desc.world.rotation = np.array(rotation, dtype=np.float64)
     if "PROGRAM" in world:
         desc.world.program = _program(reader, "world", world)
         size = world.get("BAKE_SIZE", [1024, 512])
@@ -445,6 +483,7 @@ def load(path: str) -> SceneDescription:
             r = transforms.rotate_xyz(_vec("environment map: ROTAT", env["ROTAT"]))
             c = to_z_up
             desc.world.rotation = (c @ r @ c.T)[:3, :3]
+    desc.inputs = sorted(reader.inputs)
     return desc
 
 

@@ -38,21 +38,44 @@ SETTINGS_BY_NAME = {s.name: s for s in SETTINGS}
 
 
 def make_settings(values: dict | None = None, **overrides) -> RenderSettings:
-    """RenderSettings from defaults, then `values`, then keyword overrides; unknown names are an error."""
+    """RenderSettings from defaults, then `values`, then keyword overrides; an unknown name or a value of
+    the wrong kind or out of range is a SceneError naming the setting."""
     rs = RenderSettings()
     merged = dict(values or {})
     merged.update({k: v for k, v in overrides.items() if v is not None})  # None: keep what values say
     for name, value in merged.items():
         if name not in SETTINGS_BY_NAME:
-            from ._core import SceneError
-            raise SceneError(f"settings: unknown setting '{name}'")
-        setting = SETTINGS_BY_NAME[name]
-        if setting.kind in (int,) and (isinstance(value, bool) or int(value) != value or value < 0):
-            from ._core import SceneError
-            raise SceneError(f"settings: {name} must be a non-negative integer, got {value!r}")
-        setattr(rs, name, value)
+            raise _core.SceneError(f"settings: unknown setting '{name}'")
+        setattr(rs, name, checked_value(SETTINGS_BY_NAME[name], value))
     rs.validate()
     return rs
+
+
+def checked_value(setting: Setting, value):
+    """value as the setting takes it: the kind it declares (integral floats count as integers), integers
+    inside the range the core declares (RenderSettings' fields are 32-bit); else a SceneError."""
+    def bad(expected: str):
+        return _core.SceneError(f"settings: {setting.name} must be {expected}, got {value!r}")
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if setting.kind is bool:
+        if not isinstance(value, bool):
+            raise bad("true or false")
+        return value
+    if setting.kind is int:
+        if not number or value != value or value in (float("inf"), float("-inf")) or int(value) != value:
+            raise bad("a whole number")
+        if value < setting.minimum:
+            raise bad(f"at least {setting.minimum}")
+        if value > setting.maximum:
+            raise bad(f"at most {setting.maximum}")
+        return int(value)
+    if setting.kind is float:
+        if not number:
+            raise bad("a number")
+        return float(value)
+    if not isinstance(value, str):
+        raise bad("a name" if setting.kind is str else "one of " + ", ".join(f"'{c}'" for c in setting.kind))
+    return value
 
 
 def settings_dict(rs: RenderSettings) -> dict:

@@ -2,6 +2,7 @@
 exporter the engine uses. Used by `python -m cudapt render scene.blend --frames A-B -o out_####.exr`."""
 from __future__ import annotations
 
+import os
 import re
 
 import bpy
@@ -26,6 +27,15 @@ def open_blend(path: str):
         cudapt.register()
     bpy.ops.wm.open_mainfile(filepath=path)
     return bpy.context.scene
+
+
+def input_files(blend_path: str) -> list[str]:
+    """The open .blend and every image file it reads (what an output must not replace)."""
+    files = [os.path.abspath(blend_path)]
+    for image in bpy.data.images:
+        if image.source in ("FILE", "SEQUENCE", "TILED") and image.filepath and image.packed_file is None:
+            files.append(os.path.abspath(bpy.path.abspath(image.filepath)))
+    return files
 
 
 def export_frame(scene, frame: int):

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <system_error>
 #include <type_traits>
 
 #include "cpu/cpu_backend.h"
@@ -89,7 +90,14 @@ std::unique_ptr<Backend> make_backend(const RenderSettings& settings, std::strin
     message = "device auto: no CUDA device (" + why + "); using the CPU";
   }
   unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
-  return std::make_unique<CpuBackend>(threads);
+  std::unique_ptr<CpuBackend> cpu;
+  try {
+    cpu = std::make_unique<CpuBackend>(threads);
+  } catch (const std::system_error& e) {
+    throw DeviceError(std::string("cpu: could not start a single worker thread (") + e.what() + ")");
+  }
+  if (!cpu->shortfall().empty()) message += (message.empty() ? "" : "; ") + cpu->shortfall();
+  return cpu;
 }
 
 Renderer::~Renderer() {
@@ -146,7 +154,18 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   scene->acquire();
   scene_ = std::move(scene);
   start_time_ = std::chrono::steady_clock::now();
-  thread_ = std::thread([this] { run(); });
+  try {
+    thread_ = std::thread([this] { run(); });
+  } catch (const std::system_error& e) {  // the workers took what the system allows (a memory or process limit)
+    scene_->release();
+    scene_.reset();
+    backend_.reset();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    throw DeviceError(std::string("could not start the render thread (") + e.what() + "); ask for fewer threads");
+  }
 }
 
 void Renderer::push(TileUpdate update) {

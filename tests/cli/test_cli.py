@@ -176,3 +176,42 @@ def test_version_and_options_that_do_not_apply(tmp_path):
     r = run("render", os.path.join(SCENES, "cornell.json"), "--frames", "1-3", "-o", str(tmp_path / "c.exr"))
     assert r.returncode == 2 and "--frames" in r.stderr and "JSON scene" in r.stderr
     assert not (tmp_path / "c.exr").exists()
+
+
+def test_more_threads_than_the_system_allows_render_with_fewer(tmp_path):
+    """Under an address-space limit only some of 4096 worker threads can start: the render runs on those
+    that did (leaving room for the renderer's own thread), says so, and ends (it once deadlocked)."""
+    import resource
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+    out = tmp_path / "c.exr"
+    r = subprocess.run([sys.executable, "-m", "cudapt", "render", os.path.join(SCENES, "cornell.json"), "-o", str(out),
+                        "--spp", "2", "--resolution", "16x16", "--device", "cpu", "--threads", "4096"],
+                       capture_output=True, text=True, timeout=120, preexec_fn=limit)
+    assert r.returncode == 0, r.stderr
+    assert "CPU threads asked for" in r.stderr and out.exists()
+
+
+def test_an_output_never_replaces_an_input(tmp_path):
+    """-o naming the scene file (a JSON scene saved as .exr) or the scene's environment map: an error before
+    anything is written (the .png beside an .exr output is checked the same way); inputs stay as they were."""
+    import shutil
+    scene = tmp_path / "scene.json"
+    shutil.copy(os.path.join(SCENES, "cornell.json"), scene)
+    alias = tmp_path / "scene.exr"
+    shutil.copy(scene, alias)
+    before = scene.read_bytes()
+    r = run("render", str(alias), "-o", str(alias), "--spp", "1", "--resolution", "8x8", "--device", "cpu")
+    assert r.returncode == 2 and "scene.exr, one of the scene's input files" in r.stderr, r.stderr
+    assert alias.read_bytes() == before
+    data = json.loads(before)
+    sky = tmp_path / "sky.exr"
+    from cudapt.image_io import write_exr
+    write_exr(str(sky), np.ones((4, 8, 4), np.float32))
+    data["EnvMap"] = {"FILE": "sky.exr"}
+    (tmp_path / "lit.json").write_text(json.dumps(data))
+    sky_bytes = sky.read_bytes()
+    r = run("render", str(tmp_path / "lit.json"), "-o", str(sky), "--spp", "1", "--resolution", "8x8", "--device", "cpu")
+    assert r.returncode == 2 and "sky.exr, one of the scene's input files" in r.stderr, r.stderr
+    assert sky.read_bytes() == sky_bytes

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import cudapt
-from cudapt import _core, scene_json
+from cudapt import _core, native, scene_json
 from cudapt.settings import make_settings
 
 TRI = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
@@ -85,7 +85,13 @@ def test_material_errors(kw, match):
 
 
 @pytest.mark.parametrize("kw, match", [
-    ({"width": 0}, "resolution must be at least 1x1"),
+    ({"width": 0}, "width must be at least 1, got 0"),
+    ({"width": 4294967297}, "width must be at most 65536"),
+    ({"samples": 2.5}, "samples must be a whole number, got 2.5"),
+    ({"max_depth": 1e20}, "max_depth must be at most"),
+    ({"progressive": "no"}, "progressive must be true or false, got 'no'"),
+    ({"sample_clamp": "big"}, "sample_clamp must be a number"),
+    ({"sampler": 3}, "sampler must be one of 'independent'"),
     ({"samples": 0}, "samples must be at least 1, got 0"),
     ({"tile_size": 0}, "tile_size"),
     ({"rr_survival": 0.0}, "rr_survival"),
@@ -93,7 +99,7 @@ def test_material_errors(kw, match):
     ({"fresnel": "fast"}, "fresnel must be 'exact' or 'schlick'"),
     ({"device": "tpu"}, "device must be"),
     ({"bogus": 1}, "unknown setting 'bogus'"),
-    ({"samples": -3}, "non-negative integer"),
+    ({"samples": -3}, "samples must be at least 1, got -3"),
 ])
 def test_settings_errors(kw, match):
     with pytest.raises(cudapt.SceneError, match=match):
@@ -145,7 +151,7 @@ def test_json_object_errors(tmp_path):
         scene_json.load(write(tmp_path, d))
     d = minimal()
     d["Objects"][0]["TRANS"] = [0, "x", 0]
-    with pytest.raises(cudapt.SceneError, match="TRANS: expected 3 numbers"):
+    with pytest.raises(cudapt.SceneError, match="TRANS: expected a list of 3 numbers"):
         scene_json.load(write(tmp_path, d))
 
 
@@ -174,3 +180,46 @@ def test_non_finite_json_number(tmp_path):
     text = json.dumps(d).replace('"TRANS": [0, 0, 0]', '"TRANS": [0, NaN, 0]')
     with pytest.raises(cudapt.SceneError, match="TRANS: numbers must be finite"):
         scene_json.load(write(tmp_path, text))
+
+
+def _edited(change):
+    d = minimal(Lights=[{"TYPE": "point", "POSITION": [0, 0, 3], "POWER": 10}])
+    change(d)
+    return d
+
+
+@pytest.mark.parametrize("change, match", [
+    (lambda d: d["Materials"]["white"].update(ONESIDED="false"), "ONESIDED: expected true or false, got 'false'"),
+    (lambda d: d["Materials"]["white"].update(MULTISCATTER="no"), "MULTISCATTER: expected true or false"),
+    (lambda d: d["Lights"][0].update(SOFT_FALLOFF="false"), "SOFT_FALLOFF: expected true or false"),
+    (lambda d: d["Lights"][0].update(VISIBLE_CAMERA="false"), "VISIBLE_CAMERA: expected true or false"),
+    (lambda d: d["Objects"][0].update(TRANS="123"), "TRANS: expected a list of 3 numbers, got '123'"),
+    (lambda d: d["Objects"][0].update(TRANS=[True, 0, 0]), "TRANS: expected a list of 3 numbers"),
+    (lambda d: d["Objects"][0].update(TRANSFORM="abc"), "TRANSFORM must be a 4x4 matrix"),
+    (lambda d: d["Objects"][0].update(TRANSFORM=[[1, 0, 0, 0], [0, 1, 0], [0, 0, 1, 0], [0, 0, 0, 1]]),
+     "TRANSFORM must be a 4x4 matrix"),
+    (lambda d: d["Lights"][0].update(TRANSFORM=[[1e400] * 4] * 4), "TRANSFORM must be finite"),
+    (lambda d: d["Camera"].update(ITERATIONS=2.7), "ITERATIONS: expected a whole number, got 2.7"),
+    (lambda d: d["Camera"].update(DEPTH="3"), "DEPTH: expected a number, got '3'"),
+    (lambda d: d["Camera"].update(FOVY=10 ** 400), "FOVY: must be finite"),
+    (lambda d: d.update(cudapt=5), "'cudapt' must be an object"),
+    (lambda d: d.update(cudapt={"settings": [1, 2]}), "'settings' an object"),
+    (lambda d: d.update(cudapt={"up": "Z", "camera": {"to_world": "x"}}), "cudapt.camera: expected an object with"),
+], ids=["onesided", "multiscatter", "soft_falloff", "visible_camera", "trans_string", "trans_bool", "transform_string",
+        "transform_ragged", "transform_inf", "iterations_fraction", "depth_string", "fovy_huge", "marker_number",
+        "settings_list", "exact_camera"])
+def test_json_values_of_the_wrong_kind_are_errors_naming_them(tmp_path, change, match):
+    """Nothing is read as what it is not: a string "false" is not true, "123" is not three numbers, 2.7
+    iterations are not 2; each is one SceneError naming the key (never a traceback from numpy or pybind)."""
+    with pytest.raises(cudapt.SceneError, match=match):
+        scene_json.load(write(tmp_path, _edited(change)))
+
+
+@pytest.mark.parametrize("settings, match", [
+    ({"samples": 4294967296}, "samples must be at most"), ({"width": 10 ** 20}, "width must be at most 65536"),
+    ({"progressive": "no"}, "progressive must be true or false"), ({"threads": 100000}, "threads must be at most 4096"),
+])
+def test_json_settings_out_of_range_are_errors(tmp_path, settings, match):
+    desc = scene_json.load(write(tmp_path, minimal(cudapt={"settings": settings})))
+    with pytest.raises(cudapt.SceneError, match=match):
+        native.settings_for(desc, device="cpu")

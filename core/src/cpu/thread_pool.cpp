@@ -1,10 +1,28 @@
 #include "thread_pool.h"
 
+#include <algorithm>
+
 namespace cudapt {
 
 ThreadPool::ThreadPool(unsigned threads) {
   if (threads == 0) threads = 1;
-  for (unsigned i = 0; i < threads; ++i) workers_.emplace_back([this] { work(); });
+  try {
+    for (unsigned i = 0; i < threads; ++i) workers_.emplace_back([this, i] { work(i); });
+  } catch (const std::system_error& e) {
+    // The system would start no more (a process or memory limit): work with fewer, leaving room for
+    // the threads of the renderer and its caller, and say so. With none there is nothing to render with.
+    if (workers_.empty()) throw;
+    size_t keep = std::max<size_t>(1, workers_.size() > kHeadroom ? workers_.size() - kHeadroom : 1);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      limit_ = keep;
+    }
+    wake_.notify_all();
+    for (size_t i = keep; i < workers_.size(); ++i) workers_[i].join();
+    workers_.resize(keep);
+    shortfall_ = "running " + std::to_string(keep) + " of the " + std::to_string(threads) +
+                 " CPU threads asked for (" + e.what() + ")";
+  }
 }
 
 ThreadPool::~ThreadPool() {
@@ -29,12 +47,12 @@ void ThreadPool::parallel_for(size_t n, const std::function<void(size_t)>& task)
   if (error_) std::rethrow_exception(error_);
 }
 
-void ThreadPool::work() {
+void ThreadPool::work(size_t index) {
   uint64_t seen = 0;
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stop_ || (task_ && generation_ != seen && next_ < count_); });
-    if (stop_) return;
+    wake_.wait(lock, [&] { return stop_ || index >= limit_ || (task_ && generation_ != seen && next_ < count_); });
+    if (stop_ || index >= limit_) return;
     while (task_ && next_ < count_) {
       size_t i = next_++;
       active_++;
