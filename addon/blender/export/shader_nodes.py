@@ -560,6 +560,14 @@ def _principled(c, node, ctx, weight):
         rest = c.builder.emit("math", [ONE, alpha, None], ["float"], "SUBTRACT")[0]
         c.builder.closure("transparent", c.scale(weight, rest), [constant((1, 1, 1), "color")])
         weight = c.scale(weight, alpha)
+    coat = c.input(node, "Coat Weight", ctx, "float")
+    if not coat.constant or coat.value[0] > 0.0:  # over everything below, emission included (as Cycles)
+        (attenuation,) = c.builder.emit("coat", [weight, coat, c.input(node, "Coat Roughness", ctx, "float"),
+                                                 c.input(node, "Coat IOR", ctx, "float"),
+                                                 c.input(node, "Coat Tint", ctx, "color"),
+                                                 c.normal(node, "Coat Normal", ctx)], ["color"],
+                                        flags=c.distribution(node))
+        weight = c.builder.emit("vector_math", [attenuation, None, None, weight], ["color", "float"], "SCALE")[0]
     normal = c.normal(node, "Normal", ctx)
     ins = [c.input(node, "Base Color", ctx, "color"), c.input(node, "Metallic", ctx, "float"),
            c.input(node, "Roughness", ctx, "float"), c.input(node, "IOR", ctx, "float"),
@@ -567,7 +575,7 @@ def _principled(c, node, ctx, weight):
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
-    for layer in ("Coat Weight", "Sheen Weight", "Subsurface Weight"):
+    for layer in ("Sheen Weight", "Subsurface Weight"):
         v = c.input(node, layer, ctx, "float")
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")

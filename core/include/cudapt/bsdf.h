@@ -92,6 +92,27 @@ CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
   return m.kind == MaterialKind::kPrincipled ? schlick_conductor(m.base_color, cos_theta) : m.specular_color;
 }
 
+// A dielectric specular layer (Principled's, and its Coat) seen from cos_o: the share of the light it
+// reflects (what the layers below do not get) and, with multiscatter, its compensation scale.
+struct SpecularLayer {
+  float albedo;
+  float energy;
+};
+CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, float eta, FresnelModel model,
+                                              bool multiscatter) {
+  SpecularLayer layer{0.0f, 1.0f};
+  if (roughness < kSmoothRoughness) {
+    layer.albedo = fresnel_dielectric(cos_o, eta, model);
+    return layer;
+  }
+  layer.albedo = specular_layer_albedo(cos_o, roughness, eta);
+  if (multiscatter) {
+    layer.energy = ggx_energy_scale(cos_o, roughness, vec3(average_fresnel(eta, model))).x;
+    layer.albedo *= glm::max(ggx_albedo(cos_o, roughness), 1e-3f) * layer.energy;  // E + F_ms (1 - E)
+  }
+  return layer;
+}
+
 // Without kFeatureSpecular in F (and in the functions below) a scene has only diffuse and emissive
 // materials: the other kinds' code is not compiled.
 template <uint32_t F = kFeatureAll>
@@ -113,12 +134,9 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
       float base = (1.0f - metallic) * (1.0f - transmission);
       // The specular layer reflects its albedo of the light; the diffuse below gets what it lets through.
       l.layer_eta = glm::max(m.ior, 1.0001f);
-      l.layer_albedo = is_smooth(m) ? fresnel_dielectric(cos_o, l.layer_eta, settings.fresnel)
-                                    : specular_layer_albedo(cos_o, m.roughness, l.layer_eta);
-      if (!is_smooth(m) && uses_multiscatter(m, settings)) {
-        l.layer_energy = ggx_energy_scale(cos_o, m.roughness, vec3(average_fresnel(l.layer_eta, settings.fresnel))).x;
-        l.layer_albedo *= glm::max(ggx_albedo(cos_o, m.roughness), 1e-3f) * l.layer_energy;  // E + F_ms (1 - E)
-      }
+      SpecularLayer layer = specular_layer(cos_o, m.roughness, l.layer_eta, settings.fresnel, uses_multiscatter(m, settings));
+      l.layer_albedo = layer.albedo;
+      l.layer_energy = layer.energy;
       l.specular = base;
       l.diffuse = m.base_color * base;
       l.metal = metallic;

@@ -360,16 +360,50 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         break;
       }
       case ShaderOp::kEmission: {
-        float w = f(0);
-        if (w > 0.0f) set.emission += w * clamp_color(v(1)) * glm::max(f(2), 0.0f);
+        vec3 w = clamp_color(v(0));
+        set.emission += w * clamp_color(v(1)) * glm::max(f(2), 0.0f);
         break;
       }
-      default: {  // the closures: the weight first, then the node's inputs
-        float w = f(0);
+      case ShaderOp::kCoat: {
+        // Principled's Coat: a dielectric GGX layer over the rest, which gets what the coat does not
+        // reflect towards the viewer, tinted by Beer's law along the refracted view ray (as Cycles).
+        float w = f(0), cw = glm::max(f(1), 0.0f), ior = glm::max(f(3), 1.0001f);
+        vec3 attenuation(1.0f);
+        if (w > 0.0f && cw > 1e-5f) {
+          vec3 n = normal_or_default(g, v(5));
+          if (!(glm::dot(n, g.true_normal) > 0.0f)) n = g.normal;
+          if (n != g.normal) n = valid_reflection_normal(g.true_normal, g.incoming, n);
+          Material coat = closure_material(MaterialKind::kPrincipled, param);
+          coat.base_color = vec3(0.0f);
+          coat.roughness = unit(f(2));
+          coat.ior = ior;
+          float cos_i = glm::clamp(glm::dot(g.incoming, n), 0.0f, 1.0f);
+          SpecularLayer layer = specular_layer(cos_i, coat.roughness, ior, FresnelModel::kExact,
+                                               !(coat.flags & kMaterialSingleScatter));
+          attenuation = vec3(unit(1.0f - cw * layer.albedo));
+          vec3 tint = clamp_color(v(4));
+          if (tint != vec3(1.0f)) {
+            float cos_t = glm::sqrt(glm::max(1.0f - (1.0f - cos_i * cos_i) / (ior * ior), 0.0f));
+            vec3 absorbed = glm::pow(tint, vec3(1.0f / glm::max(cos_t, 1e-4f)));
+            attenuation *= vec3(1.0f) + cw * (absorbed - vec3(1.0f));
+          }
+          if (Closure* c = add_closure(set, w * cw)) {
+            c->kind = ClosureKind::kBsdf;
+            c->material = coat;
+            c->weight = vec3(w * cw);
+            c->normal = n;
+          }
+        }
+        out3(0, attenuation);
+        break;
+      }
+      default: {  // the closures: the weight (a float, or a colour under a coat) first, then the node's inputs
+        vec3 wc = clamp_color(v(0));
+        float w = glm::max(wc.x, glm::max(wc.y, wc.z));
         if (!(w > 0.0f)) break;
-        Closure* c = add_closure(set, w);
+        Closure* c = add_closure(set, average(wc));
         if (!c) break;
-        c->weight = vec3(w);
+        c->weight = wc;
         c->kind = ClosureKind::kBsdf;
         uint32_t normal_input = 0;
         switch (ShaderOp(header & 0xffffu)) {
