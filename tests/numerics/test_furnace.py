@@ -87,3 +87,24 @@ def test_rough_diffuse_keeps_white_energy_in_furnace(roughness):
     c = centre(image, half=6)  # on the sphere, from head-on to 40 degrees
     assert c.mean() == pytest.approx(1.0, abs=0.01)
     assert np.abs(c.mean(axis=(0, 1)) - 1.0).max() < 0.01
+
+
+@pytest.mark.parametrize("coat_roughness", [0.0, 0.2, 0.8])
+def test_coated_white_principled_keeps_energy_in_furnace(coat_roughness):
+    """A clear coat over a white Principled base: what the coat reflects and what reaches the base add up
+    to the light received (the layer albedos and the multiple-scattering compensation keep it)."""
+    from cudapt.shader_build import ProgramBuilder, constant
+    b = ProgramBuilder()
+    one = constant(1.0, "float")
+    (attenuation,) = b.emit("coat", [one, one, constant(coat_roughness, "float"), constant(1.5, "float"),
+                                     constant((1.0, 1.0, 1.0), "color"), None], ["color"], flags=("multiscatter",))
+    b.closure("principled", attenuation, [constant((1.0,) * 3, "color"), constant(0.0, "float"),
+                                          constant(0.5, "float"), constant(1.45, "float"), constant(0.0, "float"),
+                                          None], ("multiscatter",))
+    material = Material("coated", kind="principled", base_color=(1.0,) * 3)
+    material.program = b.finish()
+    image, stats = render(furnace_scene(material), width=32, height=32, samples=512, max_depth=32,
+                          russian_roulette=False, next_event_estimation=False)
+    c = centre(image, half=6)
+    assert stats["dropped_samples"] == 0
+    assert c.mean() == pytest.approx(1.0, abs=0.005)  # measured 0.9995-0.9999
