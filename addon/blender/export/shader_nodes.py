@@ -569,21 +569,40 @@ def _principled(c, node, ctx, weight):
                                         flags=c.distribution(node))
         weight = c.builder.emit("vector_math", [attenuation, None, None, weight], ["color", "float"], "SCALE")[0]
     normal = c.normal(node, "Normal", ctx)
+    transmission = c.input(node, "Transmission Weight", ctx, "float")
     ins = [c.input(node, "Base Color", ctx, "color"), c.input(node, "Metallic", ctx, "float"),
-           c.input(node, "Roughness", ctx, "float"), c.input(node, "IOR", ctx, "float"),
-           c.input(node, "Transmission Weight", ctx, "float"), normal]
+           c.input(node, "Roughness", ctx, "float"), _specular_ior(c, node, ctx, transmission), transmission, normal]
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
-    for layer in ("Sheen Weight", "Subsurface Weight"):
-        v = c.input(node, layer, ctx, "float")
+    for layer in ("Sheen Weight", "Subsurface Weight", "Anisotropic", "Thin Film Thickness"):
+        v = c.input(node, layer, ctx, "float") if layer in node.inputs else ZERO
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
+    tint = c.input(node, "Specular Tint", ctx, "color")
+    if not tint.constant or tuple(tint.value[:3]) != (1.0, 1.0, 1.0):
+        c.warn(f"{c.at(node)}: 'Specular Tint' is not modelled; the specular layer is untinted")
     if "Diffuse Roughness" in node.inputs:  # Blender 4.3+
         v = c.input(node, "Diffuse Roughness", ctx, "float")
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: 'Diffuse Roughness' is not modelled in the Principled BSDF's base; it is "
                    "Lambertian (the Diffuse BSDF's Roughness is)")
+
+
+def _specular_ior(c, node, ctx, transmission) -> Value:
+    """The IOR of the specular layer: Blender's IOR with Specular IOR Level applied as Cycles does
+    (F0 scaled by 2 level, the IOR that reflects that F0). The glass of a transmissive Principled shares it."""
+    ior = c.input(node, "IOR", ctx, "float")
+    level = c.input(node, "Specular IOR Level", ctx, "float")
+    if level.constant and level.value[0] == 0.5:
+        return ior
+    if not transmission.constant or transmission.value[0] > 0.0:
+        c.warn(f"{c.at(node)}: 'Specular IOR Level' also changes the refraction of its transmission")
+    math = lambda op, a, b=None: c.builder.emit("math", [a, b, None], ["float"], op)[0]
+    r = math("DIVIDE", math("SUBTRACT", ior, ONE), math("ADD", ior, ONE))
+    f0 = math("MULTIPLY", math("MULTIPLY", r, r), math("MULTIPLY", level, constant(2.0, "float")))
+    root = math("SQRT", math("MINIMUM", math("MAXIMUM", f0, ZERO), constant(0.9999, "float")))
+    return math("DIVIDE", math("ADD", ONE, root), math("SUBTRACT", ONE, root))
 
 
 def _diffuse(c, node, ctx, weight):
