@@ -5,6 +5,7 @@ import argparse
 import os
 import signal
 import sys
+import tempfile
 import warnings
 
 from . import __version__, _core
@@ -107,8 +108,16 @@ def _check_output(output: str, inputs=()) -> None:
     ext = os.path.splitext(output)[1].lower()
     if ext not in (".exr", ".png"):
         raise _core.SceneError(f"output {output}: unsupported extension '{ext}' (use .exr or .png)")
-    if not os.path.isdir(os.path.dirname(os.path.abspath(output))):
+    folder = os.path.dirname(os.path.abspath(output))
+    if not os.path.isdir(folder):
         raise _core.SceneError(f"output {output}: folder does not exist")
+    if os.path.isdir(output):
+        raise _core.SceneError(f"output {output}: is a folder")
+    try:  # the one sure test of a folder's writability (permissions, read-only mounts, /proc): write there
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".cudapt-check-"):
+            pass
+    except OSError as e:
+        raise _core.SceneError(f"output {output}: cannot write in {folder} ({e.strerror})") from None
     written = [output] + ([os.path.splitext(output)[0] + ".png"] if ext == ".exr" else [])
     real_inputs = {os.path.realpath(p) for p in inputs}
     for path in written:

@@ -48,6 +48,9 @@ def make_settings(values: dict | None = None, **overrides) -> RenderSettings:
             raise _core.SceneError(f"settings: unknown setting '{name}'")
         setattr(rs, name, checked_value(SETTINGS_BY_NAME[name], value))
     rs.validate()
+    if rs.max_depth == 0:
+        from .warnings import warn
+        warn("settings: max_depth 0 traces no path segment: the image is black")
     return rs
 
 

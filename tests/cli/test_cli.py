@@ -215,3 +215,13 @@ def test_an_output_never_replaces_an_input(tmp_path):
     r = run("render", str(tmp_path / "lit.json"), "-o", str(sky), "--spp", "1", "--resolution", "8x8", "--device", "cpu")
     assert r.returncode == 2 and "sky.exr, one of the scene's input files" in r.stderr, r.stderr
     assert sky.read_bytes() == sky_bytes
+
+
+@pytest.mark.parametrize("where", ["folder", "proc"])
+def test_an_output_that_cannot_be_written_is_refused_before_rendering(tmp_path, where):
+    (tmp_path / "out.exr").mkdir()
+    output = str(tmp_path / "out.exr") if where == "folder" else "/proc/cudapt.exr"
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", output, "--spp", "4000", "--resolution", "64x64",
+            "--device", "cpu")
+    assert r.returncode == 2 and ("is a folder" in r.stderr or "cannot write in /proc" in r.stderr), r.stderr
+    assert "progress" not in r.stderr  # refused before the render, not after it

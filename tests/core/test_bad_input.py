@@ -223,3 +223,8 @@ def test_json_settings_out_of_range_are_errors(tmp_path, settings, match):
     desc = scene_json.load(write(tmp_path, minimal(cudapt={"settings": settings})))
     with pytest.raises(cudapt.SceneError, match=match):
         native.settings_for(desc, device="cpu")
+
+
+def test_depth_zero_says_the_image_is_black():
+    with pytest.warns(cudapt.SceneWarning, match="max_depth 0 traces no path segment"):
+        make_settings(max_depth=0)
