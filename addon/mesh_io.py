@@ -13,13 +13,20 @@ from .scene import Mesh
 from .warnings import warn
 
 _NON_FINITE = re.compile(rb"(?i)nan|inf|#ind")
+# A face index of ten digits or more: past what tinyobjloader's int holds (it would wrap to a valid vertex).
+_HUGE_INDEX = re.compile(rb"(?m)^[ \t]*f[ \t][^\n]*?(?<![\d.eE+-])-?(\d{10,})")
 
 
-def _non_finite_vertices(path: str) -> np.ndarray:
+def _check_face_indices(path: str, name: str, data: bytes) -> None:
+    m = _HUGE_INDEX.search(data)
+    if m and int(m.group(1)) > 2**31 - 1:
+        line = data.count(b"\n", 0, m.start()) + 1
+        raise SceneError(f"mesh '{name}': {path} line {line}: face index {m.group(1).decode()} is out of range")
+
+
+def _non_finite_vertices(data: bytes) -> np.ndarray:
     """Indices of `v` records that are not finite. tinyobjloader reads 'nan'/'inf' as ordinary numbers,
     so they are found here first; files without such tokens are not scanned line by line."""
-    with open(path, "rb") as f:
-        data = f.read()
     if not _NON_FINITE.search(data):
         return np.zeros(0, dtype=np.int64)
     bad = []
@@ -40,6 +47,12 @@ def _non_finite_vertices(path: str) -> np.ndarray:
 def load_obj(path: str, name: str | None = None) -> tuple[Mesh, list[str]]:
     """One Mesh holding every shape of the file, and the material names of its .mtl (slot order)."""
     name = name or os.path.splitext(os.path.basename(path))[0]
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        raise SceneError(f"mesh '{name}': cannot read {path}: {e.strerror}") from None
+    _check_face_indices(path, name, data)
     reader = tinyobjloader.ObjReader()
     config = tinyobjloader.ObjReaderConfig()
     config.triangulate = True
@@ -71,7 +84,7 @@ def load_obj(path: str, name: str | None = None) -> tuple[Mesh, list[str]]:
     keep = np.all((vi >= 0) & (vi < len(positions)), axis=1)
     if not np.all(keep):
         warn(f"mesh '{name}': dropped {int((~keep).sum())} triangles with out-of-range vertex indices")
-    bad = _non_finite_vertices(path)
+    bad = _non_finite_vertices(data)
     if bad.size:
         touches = np.isin(vi, bad).any(axis=1) & keep
         if touches.any():

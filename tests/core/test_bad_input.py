@@ -228,3 +228,13 @@ def test_json_settings_out_of_range_are_errors(tmp_path, settings, match):
 def test_depth_zero_says_the_image_is_black():
     with pytest.warns(cudapt.SceneWarning, match="max_depth 0 traces no path segment"):
         make_settings(max_depth=0)
+
+
+@pytest.mark.parametrize("index", ["4294967299", "100000000000000000000", "-4294967297"])
+def test_obj_face_index_past_int_is_an_error_not_a_wrapped_vertex(tmp_path, index):
+    """tinyobjloader keeps indices in an int: 2^32 + 3 would wrap to vertex 3 and render. Refused instead."""
+    from cudapt.mesh_io import load_obj
+    path = tmp_path / "m.obj"
+    path.write_text(f"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 {index}\n")
+    with pytest.raises(cudapt.SceneError, match=f"line 6: face index {index.lstrip('-')} is out of range"):
+        load_obj(str(path))
