@@ -354,12 +354,22 @@ def _object_transform(reader: _Reader, where: str, data: dict, shape: str, to_z_
 def load(path: str) -> SceneDescription:
     """Reads a scene file; errors are SceneError naming the file and the object, warnings SceneWarning."""
     try:
-        with open(path) as f:
+        with open(path, encoding="utf-8") as f:
             data = json.load(f)
     except FileNotFoundError:
         raise SceneError(f"{path}: scene file not found") from None
+    except IsADirectoryError:
+        raise SceneError(f"{path}: is a folder, not a scene file") from None
+    except OSError as e:
+        raise SceneError(f"{path}: cannot read: {e.strerror}") from None
     except json.JSONDecodeError as e:
         raise SceneError(f"{path}: not valid JSON: {e.msg} at line {e.lineno}, column {e.colno}") from None
+    except UnicodeDecodeError:
+        raise SceneError(f"{path}: not a JSON scene (not UTF-8 text)") from None
+    except RecursionError:
+        raise SceneError(f"{path}: not a scene: arrays or objects nested too deep") from None
+    except ValueError as e:  # a number of thousands of digits
+        raise SceneError(f"{path}: not valid JSON: {e}") from None
     if not isinstance(data, dict):
         raise SceneError(f"{path}: expected a JSON object at the top level")
     reader = _Reader(path)

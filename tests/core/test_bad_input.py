@@ -238,3 +238,22 @@ def test_obj_face_index_past_int_is_an_error_not_a_wrapped_vertex(tmp_path, inde
     path.write_text(f"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 {index}\n")
     with pytest.raises(cudapt.SceneError, match=f"line 6: face index {index.lstrip('-')} is out of range"):
         load_obj(str(path))
+
+
+@pytest.mark.parametrize("content, match", [
+    ("[" * 100000 + "]" * 100000, "nested too deep"),
+    (bytes(range(256)) * 4, "not a JSON scene|not valid JSON"),
+    ('{"Materials": {"a": {"TYPE": "Diffuse", "RGB": [1' + "0" * 5000 + ', 0, 0]}}}', "not valid JSON"),
+    ('{"Materials": {"a": {"TYPE": "Diffuse", "RGB": [1' + "0" * 400 + ', 0, 0]}}, "Camera": {}}',
+     "must be finite"),
+], ids=["deep", "random_bytes", "huge_integer", "big_integer"])
+def test_hostile_scene_files_are_one_error(tmp_path, content, match):
+    path = tmp_path / "scene.json"
+    (path.write_bytes if isinstance(content, bytes) else path.write_text)(content)
+    with pytest.raises(cudapt.SceneError, match=match):
+        scene_json.load(str(path))
+
+
+def test_a_folder_given_as_the_scene_is_an_error(tmp_path):
+    with pytest.raises(cudapt.SceneError, match="is a folder"):
+        scene_json.load(str(tmp_path))
