@@ -33,7 +33,6 @@ def split_layout(panel):
     return layout
 
 
-
 def panel_for(attribute: str, context: str):
     """A panel base for a Properties tab, shown while context.<attribute> (a light, a world, ...) exists."""
     class DataPanel(CudaptPanel):
