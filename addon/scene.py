@@ -31,7 +31,7 @@ class Material:
     name: str
     kind: str = "diffuse"                 # diffuse | mirror | dielectric | principled | emission
     base_color: tuple = (0.8, 0.8, 0.8)   # diffuse albedo; transmission tint of a dielectric
-    specular_color: tuple = (1.0, 1.0, 1.0)  # mirror tint; reflection tint of a dielectric
+    specular_color: tuple = (1.0, 1.0, 1.0)  # mirror tint; reflection tint of a dielectric; Principled's Specular Tint
     metallic: float = 0.0
     roughness: float = 0.0
     ior: float = 1.5

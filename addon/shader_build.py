@@ -162,6 +162,7 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
         material.kind = "principled"
         material.base_color, material.metallic, material.roughness = rgb(args[0]), unit(args[1]), unit(args[2])
         material.ior, material.transmission = max(float(args[3][0]), 1.0001), unit(args[4])
+        material.specular_color = rgb(args[5])  # Specular Tint
     elif ins.op == "diffuse":
         material.kind, material.base_color = "diffuse", rgb(args[0])
     elif ins.op == "glossy":

@@ -191,8 +191,11 @@ def from_json(data, where: str) -> ShaderProgram:
         mode, attribute, variant = d.get("mode", ""), d.get("attribute", ""), d.get("variant", "")
         if not all(isinstance(x, str) for x in (mode, attribute, variant)):
             raise ValueError(f"{at}: 'mode', 'attribute' and 'variant' must be strings")
-        program.instructions.append(Instruction(d["op"], [_input_from_json(v, at) for v in inputs], list(outputs),
-                                                mode, tuple(flags), texture, attribute, variant))
+        inputs = [_input_from_json(v, at) for v in inputs]
+        if d["op"] == "principled" and len(inputs) == 7:  # written by 0.4.0, before Specular Tint: untinted
+            inputs.insert(6, (1.0, 1.0, 1.0))
+        program.instructions.append(Instruction(d["op"], inputs, list(outputs), mode, tuple(flags), texture, attribute,
+                                                variant))
     return program
 
 

@@ -177,14 +177,15 @@ def test_a_constant_tree_is_a_plain_material_and_constant_emission_is_a_light():
     (color,) = b.emit("mix_color", [constant(0.5, "float"), constant((1, 0, 0), "color"),
                                     constant((0, 0, 1), "color")], ["color"], "MIX")
     b.closure("principled", constant(1.0, "float"), [color, constant(0.0, "float"), constant(0.3, "float"),
-                                                      constant(1.45, "float"), constant(0.0, "float"), None],
-              ("multiscatter",))
+                                                      constant(1.45, "float"), constant(0.0, "float"),
+                                                      constant((0.9, 0.8, 0.7), "color"), None], ("multiscatter",))
     b.closure("emission", constant(1.0, "float"), [constant((1, 1, 1), "color"), constant(2.0, "float")])
     p = b.finish()
     m = Material("m")
     assert take_constant_emission(p) == (2.0, 2.0, 2.0)
     assert plain_material(p, m) and m.kind == "principled"
     assert m.base_color == pytest.approx((0.5, 0.0, 0.5)) and m.roughness == pytest.approx(0.3)
+    assert m.specular_color == pytest.approx((0.9, 0.8, 0.7))  # Specular Tint
 
 
 def _mix(weights_and_ops):

@@ -571,7 +571,8 @@ def _principled(c, node, ctx, weight):
     normal = c.normal(node, "Normal", ctx)
     transmission = c.input(node, "Transmission Weight", ctx, "float")
     ins = [c.input(node, "Base Color", ctx, "color"), c.input(node, "Metallic", ctx, "float"),
-           c.input(node, "Roughness", ctx, "float"), _specular_ior(c, node, ctx, transmission), transmission, normal]
+           c.input(node, "Roughness", ctx, "float"), _specular_ior(c, node, ctx, transmission), transmission,
+           c.input(node, "Specular Tint", ctx, "color"), normal]
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
@@ -579,9 +580,6 @@ def _principled(c, node, ctx, weight):
         v = c.input(node, layer, ctx, "float") if layer in node.inputs else ZERO
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
-    tint = c.input(node, "Specular Tint", ctx, "color")
-    if not tint.constant or tuple(tint.value[:3]) != (1.0, 1.0, 1.0):
-        c.warn(f"{c.at(node)}: 'Specular Tint' is not modelled; the specular layer is untinted")
     if "Diffuse Roughness" in node.inputs:  # Blender 4.3+
         v = c.input(node, "Diffuse Roughness", ctx, "float")
         if not v.constant or v.value[0] > 0.0:

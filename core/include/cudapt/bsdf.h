@@ -43,6 +43,19 @@ CUDAPT_HD inline bool uses_multiscatter(const Material& m, const RenderSettings&
   return settings.multiscatter_ggx && !(m.flags & kMaterialSingleScatter);
 }
 
+// A dielectric specular layer (Principled's, and its Coat) seen from cos_o: the share of the light it
+// reflects (what the layers below do not get) and, with multiscatter, its compensation scale. Specular
+// Tint scales F0, as Cycles' generalised Schlick: F = F0 tint + (1 - F0 tint) (F_real - F0) / (1 - F0).
+struct SpecularLayer {
+  vec3 f0;      // F0 times the tint
+  float f0_real;
+  vec3 albedo;
+  vec3 energy;
+};
+CUDAPT_HD inline vec3 tinted_fresnel(const SpecularLayer& layer, float f_real) {
+  float s = glm::clamp((f_real - layer.f0_real) / (1.0f - layer.f0_real), 0.0f, 1.0f);
+  return layer.f0 + (vec3(1.0f) - layer.f0) * s;
+}
 // Energy weights and sampling probabilities of the four lobes for an outgoing cosine.
 struct Lobes {
   vec3 diffuse;  // colour weights
@@ -54,10 +67,11 @@ struct Lobes {
   // up to about 1 for a white base). With multiscatter the albedo is that of the compensated layer,
   // (F0 + (1 - F0) s) (E + F_ms (1 - E)), as Cycles' estimate includes the compensation's darkening.
   float layer_eta;  // 0: no layer
-  float layer_albedo;
+  SpecularLayer layer;
+  float base_weight;  // 1 - the largest channel of layer.albedo (Cycles' closure_layering_weight)
   // Multiscatter GGX on the specular layer, as Cycles: single scattering scaled by 1 + F_ms (1 - E) / E
-  // at wo (E the GGX albedo, F_ms Kulla-Conty's multiple-bounce Fresnel of the layer's average F).
-  float layer_energy;
+  // at wo (E the GGX albedo, F_ms Kulla-Conty's multiple-bounce Fresnel of the layer's average F):
+  // layer.energy.
   // The same on the metal lobe, tinted by its average Fresnel (the mirror tint, or Principled's
   // Schlick average f0 + (1 - f0) / 21): Cycles' compensation, not reciprocal, sampled as single scattering.
   vec3 metal_energy;
@@ -92,22 +106,21 @@ CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
   return m.kind == MaterialKind::kPrincipled ? schlick_conductor(m.base_color, cos_theta) : m.specular_color;
 }
 
-// A dielectric specular layer (Principled's, and its Coat) seen from cos_o: the share of the light it
-// reflects (what the layers below do not get) and, with multiscatter, its compensation scale.
-struct SpecularLayer {
-  float albedo;
-  float energy;
-};
-CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, float eta, FresnelModel model,
+CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, float eta, vec3 tint, FresnelModel model,
                                               bool multiscatter) {
-  SpecularLayer layer{0.0f, 1.0f};
+  SpecularLayer layer;
+  float r = (eta - 1.0f) / (eta + 1.0f);
+  layer.f0_real = r * r;
+  layer.f0 = layer.f0_real * glm::clamp(tint, vec3(0.0f), vec3(1.0f));
+  layer.energy = vec3(1.0f);
   if (roughness < kSmoothRoughness) {
-    layer.albedo = fresnel_dielectric(cos_o, eta, model);
+    layer.albedo = tinted_fresnel(layer, fresnel_dielectric(cos_o, eta, model));
     return layer;
   }
-  layer.albedo = specular_layer_albedo(cos_o, roughness, eta);
+  float s = specular_layer_share(cos_o, roughness, eta);
+  layer.albedo = layer.f0 + (vec3(1.0f) - layer.f0) * s;
   if (multiscatter) {
-    layer.energy = ggx_energy_scale(cos_o, roughness, vec3(average_fresnel(eta, model))).x;
+    layer.energy = ggx_energy_scale(cos_o, roughness, tinted_fresnel(layer, average_fresnel(eta, model)));
     layer.albedo *= glm::max(ggx_albedo(cos_o, roughness), 1e-3f) * layer.energy;  // E + F_ms (1 - E)
   }
   return layer;
@@ -121,8 +134,9 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
   l.diffuse = vec3(0.0f);
   l.specular = l.metal = l.glass = 0.0f;
   l.layer_eta = 0.0f;
-  l.layer_albedo = 0.0f;
-  l.layer_energy = 1.0f;
+  l.layer.albedo = vec3(0.0f);
+  l.layer.energy = vec3(1.0f);
+  l.base_weight = 1.0f;
   l.metal_energy = vec3(1.0f);
   switch (m.kind) {
     case MaterialKind::kDiffuse: l.diffuse = m.base_color; break;
@@ -134,9 +148,9 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
       float base = (1.0f - metallic) * (1.0f - transmission);
       // The specular layer reflects its albedo of the light; the diffuse below gets what it lets through.
       l.layer_eta = glm::max(m.ior, 1.0001f);
-      SpecularLayer layer = specular_layer(cos_o, m.roughness, l.layer_eta, settings.fresnel, uses_multiscatter(m, settings));
-      l.layer_albedo = layer.albedo;
-      l.layer_energy = layer.energy;
+      l.layer = specular_layer(cos_o, m.roughness, l.layer_eta, m.specular_color, settings.fresnel,
+                               uses_multiscatter(m, settings));
+      l.base_weight = glm::clamp(1.0f - max_component(l.layer.albedo), 0.0f, 1.0f);
       l.specular = base;
       l.diffuse = m.base_color * base;
       l.metal = metallic;
@@ -150,7 +164,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
     l.metal_energy = ggx_energy_scale(cos_o, m.roughness, m.kind == MaterialKind::kPrincipled
                                                                 ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) : f0);
   }
-  float wd = glm::max(average(l.diffuse), 0.0f) * (1.0f - l.layer_albedo), ws = l.specular * l.layer_albedo;
+  float wd = glm::max(average(l.diffuse), 0.0f) * l.base_weight, ws = l.specular * average(l.layer.albedo);
   float wm = l.metal, wg = l.glass;
   float total = wd + ws + wm + wg;
   l.total = total;
@@ -184,7 +198,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   vec3 f(0.0f);
   float eta = relative_eta(m, front_face);
   if (l.p_diffuse > 0.0f && wi.z > 0.0f) {
-    f += l.diffuse * (wi.z * kInvPi * (1.0f - l.layer_albedo));
+    f += l.diffuse * (wi.z * kInvPi * l.base_weight);
     pdf += l.p_diffuse * cosine_hemisphere_pdf(wi.z);
   }
   if constexpr (!(F & kFeatureSpecular)) return f;
@@ -197,7 +211,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
     if (value > 0.0f) {
       float wo_m = glm::dot(wo, glm::normalize(wo + wi));
       if (l.p_specular > 0.0f) {
-        f += vec3(l.specular * l.layer_energy * value * fresnel_dielectric(wo_m, l.layer_eta, settings.fresnel));
+        f += l.specular * value * l.layer.energy * tinted_fresnel(l.layer, fresnel_dielectric(wo_m, l.layer_eta, settings.fresnel));
         pdf += l.p_specular * lobe_pdf;
       }
       if (l.p_metal > 0.0f) {
@@ -319,7 +333,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     } else {
       wi_l = reflect_local(wo_l, normal);
       s.weight = lobe == kMetal ? metal_reflectance(m, wo_l.z)
-                                : vec3(l.layer_albedo);
+                                : l.layer.albedo;
       s.weight *= (lobe == kMetal ? l.metal : l.specular);
     }
     // A delta lobe's share of the mixture: divide by the probability of having picked it.

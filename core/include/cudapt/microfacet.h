@@ -119,11 +119,11 @@ CUDAPT_HD inline float ggx_average_albedo(float roughness) {
   return (1.0f - y.t) * ggx_average_albedo_entry(y.i) + y.t * ggx_average_albedo_entry(y.i + 1);
 }
 
-// The share of the light a dielectric GGX specular layer reflects towards mu = cos(theta_o), as Cycles
-// estimates it to weigh the base beneath: F0 + (1 - F0) s(roughness, mu, IOR), s the generated table's
-// facet-averaged Fresnel factor (trilinear; z = sqrt(sqrt(F0)) spaces its IOR axis).
-CUDAPT_HD inline float specular_layer_albedo(float mu, float roughness, float eta) {
-  float r = (eta - 1.0f) / (eta + 1.0f), f0 = r * r;
+// How far a dielectric GGX specular layer's reflection towards mu = cos(theta_o) is from F0 to 1, as
+// Cycles estimates it to weigh the base beneath: its albedo is F0 + (1 - F0) s(roughness, mu, IOR), s the
+// generated table's facet-averaged Fresnel factor (trilinear; z = sqrt(sqrt(F0)) spaces its IOR axis).
+CUDAPT_HD inline float specular_layer_share(float mu, float roughness, float eta) {
+  float r = (eta - 1.0f) / (eta + 1.0f);
   TableCell x = table_cell(glm::clamp(mu, 0.0f, 1.0f) * (kSpecularAlbedoSize - 1), kSpecularAlbedoSize);
   TableCell y = table_cell(roughness * (kSpecularAlbedoSize - 1), kSpecularAlbedoSize);
   TableCell z = table_cell(glm::sqrt(glm::abs(r)) * (kSpecularAlbedoSize - 1), kSpecularAlbedoSize);
@@ -134,7 +134,7 @@ CUDAPT_HD inline float specular_layer_albedo(float mu, float roughness, float et
                   x.t * specular_albedo_entry(z.i + dz, y.i + dy, x.i + 1);
       s += (dz ? z.t : 1.0f - z.t) * (dy ? y.t : 1.0f - y.t) * row;
     }
-  return f0 + (1.0f - f0) * s;
+  return s;
 }
 
 // E(mu, roughness, eta) of the white single-scattering rough dielectric (reflection + transmission),

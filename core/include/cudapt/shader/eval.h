@@ -378,9 +378,9 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
           coat.roughness = unit(f(2));
           coat.ior = ior;
           float cos_i = glm::clamp(glm::dot(g.incoming, n), 0.0f, 1.0f);
-          SpecularLayer layer = specular_layer(cos_i, coat.roughness, ior, FresnelModel::kExact,
+          SpecularLayer layer = specular_layer(cos_i, coat.roughness, ior, vec3(1.0f), FresnelModel::kExact,
                                                !(coat.flags & kMaterialSingleScatter));
-          attenuation = vec3(unit(1.0f - cw * layer.albedo));
+          attenuation = vec3(unit(1.0f - cw * layer.albedo.x));
           vec3 tint = clamp_color(v(4));
           if (tint != vec3(1.0f)) {
             float cos_t = glm::sqrt(glm::max(1.0f - (1.0f - cos_i * cos_i) / (ior * ior), 0.0f));
@@ -414,7 +414,8 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.roughness = unit(f(3));
             c->material.ior = glm::max(f(4), 1.0001f);
             c->material.transmission = unit(f(5));
-            normal_input = 6;
+            c->material.specular_color = clamp_color(v(6));  // Specular Tint
+            normal_input = 7;
             break;
           case ShaderOp::kDiffuse:
             c->material = closure_material(MaterialKind::kDiffuse, param);
