@@ -42,6 +42,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--depth", type=int, dest="max_depth", help="max path segments (alias of --max-depth)")
     r.add_argument("--resolution", type=_resolution, help="WIDTHxHEIGHT")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--strict-paths", action="store_true",
+                   help="a JSON scene may read no file outside its own folder (otherwise a warning)")
     for s in SETTINGS:
         kwargs = {"dest": s.name, "help": s.help, "default": None}
         if s.kind is bool:
@@ -62,6 +64,9 @@ def _overrides(args) -> dict:
     return overrides
 
 
+MAX_FRAME = 1048574  # Blender's MAXFRAME
+
+
 def _frames(text: str) -> range:
     try:
         a, _, b = text.partition("-")
@@ -70,6 +75,8 @@ def _frames(text: str) -> range:
         raise _core.SceneError(f"--frames: expected A-B or A, got '{text}'") from None
     if end < start:
         raise _core.SceneError(f"--frames: end {end} is before start {start}")
+    if not -MAX_FRAME <= start <= end <= MAX_FRAME:
+        raise _core.SceneError(f"--frames: Blender's frames lie in -{MAX_FRAME}..{MAX_FRAME}, got '{text}'")
     return range(start, end + 1)
 
 
@@ -100,6 +107,15 @@ def _render_blend(args) -> int:
         _render_one(args, native.build(prepared.description), settings, output, pass_names or None,
                     lambda path, image: headless.write_preview(scene, path, image))
     return 0
+
+
+def _default_output(desc) -> str:
+    """Without -o: the scene's FILE name (the seed's Camera FILE) in the working folder, never elsewhere."""
+    name = str(desc.settings.get("output", "render"))
+    base = os.path.basename(name.replace("\\", "/")) or "render"
+    if base != name:
+        sys.stderr.write(f"warning: the scene's output name '{name}' is written as '{base}' in the working folder\n")
+    return os.path.join(os.getcwd(), base + ".exr")
 
 
 def _check_output(output: str, inputs=()) -> None:
@@ -163,12 +179,12 @@ def _render(args) -> int:
         return _render_blend(args)
     if args.frames:
         raise _core.SceneError(f"--frames: {args.scene} is a JSON scene, which has one frame (--frames is for .blend files)")
-    desc = scene_json.load(args.scene)
+    desc = scene_json.load(args.scene, strict_paths=args.strict_paths)
     overrides = _overrides(args)
     if overrides.get("device") is None:
         overrides["device"] = "auto"
     settings = native.settings_for(desc, **overrides)
-    output = args.output or os.path.join(os.getcwd(), desc.settings.get("output", "render") + ".exr")
+    output = args.output or _default_output(desc)
     _check_output(output, desc.inputs)
     _render_one(args, native.build(desc), settings, output)
     return 0

@@ -69,8 +69,9 @@ TOP_KEYS = {"Materials", "Camera", "Objects", "Lights", "EnvMap", "EnvironmentMa
 
 
 class _Reader:
-    def __init__(self, path: str):
+    def __init__(self, path: str, strict_paths: bool = False):
         self.path = path
+        self.strict_paths = strict_paths
         self.folder = os.path.dirname(os.path.abspath(path))
         self.warned: set = set()
         self.textures: list = []
@@ -83,10 +84,21 @@ class _Reader:
                 self.warned.add((where, key))
                 warn(f"{self.path}: {where}: unknown key '{key}' ignored")
 
+    def _check_inside(self, what: str, name: str, file: str) -> None:
+        """A scene from someone else should not read files outside its own folder without saying so."""
+        resolved = os.path.realpath(file)
+        if os.path.commonpath([resolved, os.path.realpath(self.folder)]) == os.path.realpath(self.folder):
+            return
+        message = f"{self.path}: {what}: '{name}' is outside the scene's folder ({resolved})"
+        if self.strict_paths:
+            raise SceneError(message + "; refused (--strict-paths)")
+        warn(message)
+
     def resolve(self, what: str, name: str) -> str:
         """FILE paths are relative to the JSON's folder; failing that, the basename beside the JSON."""
         candidate = name if os.path.isabs(name) else os.path.join(self.folder, name)
         if os.path.isfile(candidate):
+            self._check_inside(what, name, candidate)
             self.inputs.add(os.path.abspath(candidate))
             return candidate
         beside = os.path.join(self.folder, os.path.basename(name))
@@ -285,8 +297,13 @@ def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> t
         settings["width"], settings["height"] = int(res[0]), int(res[1])
     if "ITERATIONS" in data:
         settings["samples"] = _integer("Camera: ITERATIONS", data["ITERATIONS"])
+        if settings["samples"] < 1:
+            raise SceneError(f"{reader.path}: Camera: ITERATIONS must be at least 1, got {settings['samples']}")
     if "DEPTH" in data:
         settings["max_depth"] = _integer("Camera: DEPTH", data["DEPTH"])
+        if settings["max_depth"] < 1:
+            raise SceneError(f"{reader.path}: Camera: DEPTH must be at least 1 (1 sees emitters only), got "
+                             f"{settings['max_depth']}")
     if "FILE" in data:
         settings["output"] = str(data["FILE"])
     exact = marker.get("camera")
@@ -351,8 +368,9 @@ def _object_transform(reader: _Reader, where: str, data: dict, shape: str, to_z_
     return to_z_up @ transforms.trs(t, r, s)
 
 
-def load(path: str) -> SceneDescription:
-    """Reads a scene file; errors are SceneError naming the file and the object, warnings SceneWarning."""
+def load(path: str, strict_paths: bool = False) -> SceneDescription:
+    """Reads a scene file; errors are SceneError naming the file and the object, warnings SceneWarning.
+    A file the scene refers to outside its folder is a warning, or with strict_paths an error."""
     try:
         with open(path, encoding="utf-8") as f:
             data = json.load(f)
@@ -372,7 +390,7 @@ def load(path: str) -> SceneDescription:
         raise SceneError(f"{path}: not valid JSON: {e}") from None
     if not isinstance(data, dict):
         raise SceneError(f"{path}: expected a JSON object at the top level")
-    reader = _Reader(path)
+    reader = _Reader(path, strict_paths)
     reader.unknown_keys("top level", data, TOP_KEYS)
     marker = data.get("cudapt") or {}
     if not isinstance(marker, dict) or not isinstance(marker.get("settings", {}), dict):

@@ -45,6 +45,8 @@ def look_at(eye, target, up) -> np.ndarray:
     """Camera to_world: the camera looks down its -Z towards target, +Y towards up."""
     eye, target, up = (np.asarray(v, dtype=np.float64) for v in (eye, target, up))
     back = eye - target
+    if not np.all(np.isfinite(back)) or not np.isfinite(np.linalg.norm(back)):
+        raise ValueError("EYE and LOOKAT are too far apart to form a view direction")
     if not np.linalg.norm(back) > 0:
         raise ValueError("EYE and LOOKAT coincide")
     back /= np.linalg.norm(back)

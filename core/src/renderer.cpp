@@ -29,6 +29,8 @@ std::vector<TileRect> make_tiles(uint32_t width, uint32_t height, uint32_t size)
 
 // Film memory is 32 bytes a pixel; refuse requests that cannot be held before allocating anything.
 constexpr uint64_t kMaxFilmPixels = uint64_t(1) << 30;
+// A poll waits at most a day (an infinite or huge timeout would overflow the clock's arithmetic).
+constexpr double kMaxPollSeconds = 86400.0;
 
 std::string number_text(double v) {
   std::ostringstream out;
@@ -134,8 +136,16 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   settings_ = settings;
   message_ = message;
   backend_ = std::move(backend);
-  film_ = std::make_unique<Film>(settings.width, settings.height, records_passes(settings), settings.film_transparent,
-                                 settings.exposure);
+  try {
+    film_ = std::make_unique<Film>(settings.width, settings.height, records_passes(settings), settings.film_transparent,
+                                   settings.exposure);
+  } catch (const std::bad_alloc&) {
+    backend_.reset();
+    double gib = double(settings.width) * settings.height * (records_passes(settings) ? 28 + 8 * kPassFloats : 28) /
+                 double(1ull << 30);
+    throw DeviceError("not enough memory for a " + std::to_string(settings.width) + "x" +
+                      std::to_string(settings.height) + " film (" + std::to_string(int(gib + 0.5)) + " GiB)");
+  }
   counters_.samples = 0;
   counters_.segments = 0;
   for (auto& ns : counters_.stage_ns) ns = 0;
@@ -224,7 +234,7 @@ std::vector<TileUpdate> Renderer::poll(double timeout_s) {
   std::unique_lock<std::mutex> lock(mutex_);
   auto deadline = std::chrono::steady_clock::now() +
                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                      std::chrono::duration<double>(std::max(0.0, timeout_s)));
+                      std::chrono::duration<double>(std::clamp(timeout_s, 0.0, kMaxPollSeconds)));
   cv_.wait_until(lock, deadline, [&] { return !queue_.empty() || done_; });
   std::vector<TileUpdate> out(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
   queue_.clear();

@@ -8,6 +8,7 @@ import sys
 import numpy as np
 import pytest
 
+import cudapt
 from cudapt.image_io import read_image
 from tests.conftest import SCENES
 
@@ -225,3 +226,47 @@ def test_an_output_that_cannot_be_written_is_refused_before_rendering(tmp_path, 
             "--device", "cpu")
     assert r.returncode == 2 and ("is a folder" in r.stderr or "cannot write in /proc" in r.stderr), r.stderr
     assert "progress" not in r.stderr  # refused before the render, not after it
+
+
+def test_a_film_larger_than_memory_is_one_error(tmp_path):
+    """Under a 4 GiB address-space limit a 16384x16384 film (7 GiB) cannot be held: an error, not a
+    MemoryError traceback, and nothing written."""
+    import resource
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+    out = tmp_path / "big.exr"
+    r = subprocess.run([sys.executable, "-m", "cudapt", "render", os.path.join(SCENES, "cornell.json"), "-o", str(out),
+                        "--spp", "1", "--resolution", "16384x16384", "--device", "cpu"],
+                       capture_output=True, text=True, timeout=120, preexec_fn=limit)
+    assert r.returncode == 2 and "not enough memory for a 16384x16384 film" in r.stderr, r.stderr
+    assert not out.exists()
+
+
+def test_frames_beyond_blenders_range_are_an_error(tmp_path):
+    from cudapt.cli import _frames
+    with pytest.raises(cudapt.SceneError, match="frames lie in"):
+        _frames("99999999999999999999")
+
+
+def test_scene_files_stay_in_their_folder(tmp_path):
+    """A mesh outside the scene's folder is a warning naming where it resolves (an error with
+    --strict-paths); the scene's own output name cannot point outside the working folder."""
+    import shutil
+    (tmp_path / "scene").mkdir()
+    shutil.copy(os.path.join(SCENES, "cornell.json"), tmp_path / "scene" / "box.json")
+    data = json.loads((tmp_path / "scene" / "box.json").read_text())
+    (tmp_path / "tri.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    data["Objects"].append({"TYPE": "mesh", "FILE": "../tri.obj", "MATERIAL": next(iter(data["Materials"])),
+                            "TRANS": [0, 0, 0], "ROTAT": [0, 0, 0], "SCALE": [1, 1, 1]})
+    data["Camera"]["FILE"] = "../../escaped"
+    (tmp_path / "scene" / "box.json").write_text(json.dumps(data))
+    work = tmp_path / "work"
+    work.mkdir()
+    args = ("render", str(tmp_path / "scene" / "box.json"), "--spp", "1", "--resolution", "8x8", "--device", "cpu")
+    r = run(*args, cwd=str(work))
+    assert r.returncode == 0, r.stderr
+    assert "is outside the scene's folder" in r.stderr and str(tmp_path / "tri.obj") in r.stderr
+    assert (work / "escaped.exr").exists() and not (tmp_path.parent / "escaped.exr").exists()
+    r = run(*args, "--strict-paths", cwd=str(work))
+    assert r.returncode == 2 and "refused (--strict-paths)" in r.stderr

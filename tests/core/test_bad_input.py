@@ -1,5 +1,6 @@
 """Every bad input gives a clear SceneError (or a warning where something sensible can render)."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -7,6 +8,7 @@ import pytest
 import cudapt
 from cudapt import _core, native, scene_json
 from cudapt.settings import make_settings
+from tests.conftest import SCENES
 
 TRI = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
 IDX = np.array([[0, 1, 2]], np.int32)
@@ -257,3 +259,21 @@ def test_hostile_scene_files_are_one_error(tmp_path, content, match):
 def test_a_folder_given_as_the_scene_is_an_error(tmp_path):
     with pytest.raises(cudapt.SceneError, match="is a folder"):
         scene_json.load(str(tmp_path))
+
+
+@pytest.mark.parametrize("camera, match", [({"DEPTH": 0}, "DEPTH must be at least 1"),
+                                           ({"ITERATIONS": 0}, "ITERATIONS must be at least 1"),
+                                           ({"EYE": [1e308, 0, 0], "LOOKAT": [-1e308, 0, 0]}, "too far apart")])
+def test_camera_values_that_render_nothing_are_errors(tmp_path, camera, match):
+    d = minimal()
+    d["Camera"].update(camera)
+    with pytest.raises(cudapt.SceneError, match=match):
+        scene_json.load(write(tmp_path, d))
+
+
+def test_poll_with_a_huge_timeout_waits_for_the_render():
+    r = _core.Renderer()
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    r.start(native.build(desc), native.settings_for(desc, device="cpu", width=8, height=8, samples=1))
+    assert len(r.poll(1e300)) > 0  # waits for the first update (a timeout overflowing the clock returned at once)
+    r.wait()
