@@ -4,6 +4,7 @@ interrupted write never leaves a half-written image."""
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 
 import numpy as np
@@ -56,9 +57,29 @@ def read_image(path: str, colour: bool = True) -> np.ndarray:
         raise SceneError(f"image {path}: cannot read: {e}") from e
 
 
+def _remove_orphans(folder: str) -> None:
+    """Temporary files left by writers that were killed mid-write (their process is gone): removed."""
+    for name in os.listdir(folder):
+        m = re.match(r"\.cudapt-(\d+)-", name)
+        if not m or int(m.group(1)) == os.getpid():
+            continue
+        try:
+            os.kill(int(m.group(1)), 0)
+        except ProcessLookupError:
+            try:
+                os.remove(os.path.join(folder, name))
+            except OSError:
+                pass
+        except OSError:
+            pass  # alive, but another user's
+
+
 def _replace_atomically(path: str, write) -> None:
+    """Writes into a temporary file beside path (named after this process), then renames it over path,
+    so no half-written file ever has the final name."""
     folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".cudapt-", suffix=os.path.splitext(path)[1])
+    _remove_orphans(folder)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".cudapt-{os.getpid()}-", suffix=os.path.splitext(path)[1])
     os.close(fd)
     umask = os.umask(0)
     os.umask(umask)

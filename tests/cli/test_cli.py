@@ -270,3 +270,14 @@ def test_scene_files_stay_in_their_folder(tmp_path):
     assert (work / "escaped.exr").exists() and not (tmp_path.parent / "escaped.exr").exists()
     r = run(*args, "--strict-paths", cwd=str(work))
     assert r.returncode == 2 and "refused (--strict-paths)" in r.stderr
+
+
+def test_a_killed_writers_temporary_file_is_cleaned_on_the_next_write(tmp_path):
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True).stdout.strip()
+    orphan = tmp_path / f".cudapt-{dead}-abc.exr"
+    orphan.write_bytes(b"")
+    r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(tmp_path / "c.exr"), "--spp", "1",
+            "--resolution", "8x8", "--device", "cpu")
+    assert r.returncode == 0, r.stderr
+    assert not orphan.exists()
