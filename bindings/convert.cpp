@@ -140,6 +140,9 @@ std::vector<Ray> render_space_rays(Scene& scene, py::handle origins, py::handle 
   for (py::ssize_t k = 0; k < n; ++k) {
     rays[k].origin = vec3(float(op[3 * k] - origin.x), float(op[3 * k + 1] - origin.y), float(op[3 * k + 2] - origin.z));
     rays[k].direction = vec3(dp[3 * k], dp[3 * k + 1], dp[3 * k + 2]);
+    if (!is_finite(rays[k].direction) || !(glm::dot(rays[k].direction, rays[k].direction) > 0.0f) ||
+        !is_finite(rays[k].origin))
+      throw SceneError(what + ": ray " + std::to_string(k) + " has a zero or non-finite direction or origin");
     rays[k].tmax = tmax.is_none() ? kInfinity : tm.data()[k];
     rays[k].kind = kRayQuery;
   }

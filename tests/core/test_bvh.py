@@ -106,3 +106,14 @@ def test_build_statistics_and_bounded_depth():
     assert s["leaves"] >= n // 4
     assert s["nodes"] == 2 * s["leaves"] - 1
     assert s["sah_cost"] > 0 and s["seconds"] >= 0
+
+
+def test_a_ray_with_a_zero_or_non_finite_direction_is_an_error_not_a_nan_hit():
+    scene = _core.Scene()
+    scene.add_material("m", "diffuse")
+    mesh = scene.add_mesh("tri", np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32), np.array([[0, 1, 2]], np.int32))
+    scene.add_instance("tri", "mesh", np.eye(4), [0], mesh=mesh)
+    scene.set_camera(np.eye(4), [-1, 1, -1, 1])
+    for direction in ([0, 0, 0], [np.nan, 0, -1], [np.inf, 0, 0]):
+        with pytest.raises(_core.SceneError, match="ray 0 has a zero or non-finite direction"):
+            scene.trace(np.array([[0.0, 0.0, 1.0]]), np.array([direction], np.float32))
