@@ -36,7 +36,7 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kWhiteNoise: return uint32_t(NoiseDimensions::kCount);
     case ShaderOp::kWave: return uint32_t(WaveProfile::kCount);
     case ShaderOp::kMagic: return kMagicMaxDepth + 1;
-    case ShaderOp::kVoronoi: return 3;  // 2D and 3D (modes 1 and 2 of the dimensions; 1D is refused below)
+    case ShaderOp::kVoronoi: return 3;  // 1D, 2D and 3D (4D is not modelled)
     default: return 1;
   }
 }
@@ -80,7 +80,6 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
                                           uint32_t n_out) {
     if (param_mode(param) >= mode_count(op))
       throw SceneError(at + ": mode " + std::to_string(param_mode(param)) + " out of range");
-    if (op == ShaderOp::kVoronoi && param_mode(param) == 0) throw SceneError(at + ": 1D voronoi is not modelled");
     if ((op == ShaderOp::kNoise && param_table(param) >= uint32_t(NoiseType::kCount)) ||
         (op == ShaderOp::kVectorRotate && param_table(param) >= uint32_t(RotateDirection::kCount)) ||
         (op == ShaderOp::kWave && param_table(param) >= uint32_t(WaveType::kCount)) ||

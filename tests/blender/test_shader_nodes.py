@@ -814,3 +814,28 @@ def test_rough_diffuse_matches_cycles(tmp_path, roughness):
     lamp.data.energy, lamp.location = 600.0, (-2.5, -3.0, 3.5)
     scene.collection.objects.link(lamp)
     _assert_lit_matches_cycles(tmp_path, scene, blocks_within=1.0)
+
+
+@pytest.mark.parametrize("feature, detail", [("F1", 0.0), ("F2", 0.0), ("SMOOTH_F1", 0.0), ("DISTANCE_TO_EDGE", 0.0),
+                                             ("N_SPHERE_RADIUS", 0.0), ("F1", 2.5), ("DISTANCE_TO_EDGE", 1.5)])
+def test_voronoi_1d_matches_cycles(tmp_path, feature, detail):
+    """1D Voronoi over W (here Generated x): Blender's float hash of the cell, its 1D edge distance, and W."""
+    scene, tree, emission = _emission_plane()
+    node = tree.nodes.new("ShaderNodeTexVoronoi")
+    node.voronoi_dimensions, node.feature, node.normalize = "1D", feature, detail > 0
+    for name, value in (("Scale", 3.0), ("Detail", detail), ("Smoothness", 0.6), ("Randomness", 0.9)):
+        _by_id(node.inputs, name).default_value = value
+    coords, separate, combine, color = (tree.nodes.new(t) for t in ("ShaderNodeTexCoord", "ShaderNodeSeparateXYZ",
+                                                                    "ShaderNodeCombineXYZ", "ShaderNodeSeparateColor"))
+    tree.links.new(coords.outputs["Generated"], separate.inputs[0])
+    tree.links.new(separate.outputs["X"], node.inputs["W"])
+    tree.links.new(node.outputs["Radius" if feature == "N_SPHERE_RADIUS" else "Distance"], combine.inputs["X"])
+    if feature not in ("DISTANCE_TO_EDGE", "N_SPHERE_RADIUS"):
+        tree.links.new(node.outputs["Color"], color.inputs[0])
+        tree.links.new(color.outputs["Green"], combine.inputs["Y"])
+        tree.links.new(node.outputs["W"], combine.inputs["Z"])
+    tree.links.new(combine.outputs[0], emission.inputs["Color"])
+    ours, reference = _render_pair(tmp_path, scene)
+    assert np.ptp(reference) > 0.05
+    wrong = np.abs(ours - reference).max(axis=-1) > 0.01
+    assert wrong.mean() < 0.02, f"{wrong.mean():.3f} of the pixels differ"

@@ -303,7 +303,7 @@ def random_program(rng, texture=0) -> ShaderProgram:
                 inputs.append(constant(tuple(rng.uniform(-2, 2, 3)), "vector"))
         mode = str(rng.choice(list(t[MODE_TABLES[op]]))) if op in MODE_TABLES else ""
         if op == "voronoi":
-            mode = str(rng.choice(["2D", "3D"]))  # the dimensions it models
+            mode = str(rng.choice(["1D", "2D", "3D"]))  # the dimensions it models
         variant = str(rng.choice(list(t[VARIANT_TABLES[op]]))) if op in VARIANT_TABLES else ""
         flags = tuple(str(f) for f in rng.choice(flag_names, size=int(rng.integers(0, 3)), replace=False))
         outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op in TEXTURE_OPS else -1,

@@ -327,15 +327,19 @@ def _noise(c, node, ctx):
 
 
 def _voronoi(c, node, ctx):
-    if node.voronoi_dimensions not in ("2D", "3D"):
+    if node.voronoi_dimensions not in ("1D", "2D", "3D"):
         c.warn(f"{c.at(node)}: {node.voronoi_dimensions} Voronoi is drawn as 3D")
-    dimensions = node.voronoi_dimensions if node.voronoi_dimensions in ("2D", "3D") else "3D"
+    dimensions = node.voronoi_dimensions if node.voronoi_dimensions in ("1D", "2D", "3D") else "3D"
     ins = [c.vector(node, ctx, "Generated")] + [c.input(node, k, ctx, "float") for k in (
         "W", "Scale", "Detail", "Roughness", "Lacunarity", "Smoothness", "Exponent", "Randomness")]
     flags = ("normalize",) if node.normalize else ()
     distance, color, position, radius = c.builder.emit(
         "voronoi", ins, ["float", "color", "vector", "float"], dimensions, flags,
         variant=f"{node.feature}/{node.distance}")
+    if dimensions == "1D":  # the core's Position carries W in x
+        w = c.builder.emit("separate_xyz", [position], ["float", "float", "float"])[0]
+        return {"Distance": distance, "Color": color, "Position": constant((0.0, 0.0, 0.0), "vector"), "Radius": radius,
+                "W": w}
     return {"Distance": distance, "Color": color, "Position": position, "Radius": radius, "W": ZERO}
 
 

@@ -232,7 +232,8 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         vp.feature = VoronoiFeature(variant / uint32_t(VoronoiMetric::kCount));
         vp.metric = VoronoiMetric(variant % uint32_t(VoronoiMetric::kCount));
         float scale = f(2), radius;
-        VoronoiResult r = voronoi_texture(vp, v(0) * scale, scale, radius);
+        // 1D reads W; its Position output carries W in x (the compiler gives it as the node's W).
+        VoronoiResult r = voronoi_texture(vp, (vp.dims == 1 ? vec3(f(1), 0.0f, 0.0f) : v(0)) * scale, scale, radius);
         out1(0, r.distance);
         out3(1, r.color);
         out3(2, r.position);

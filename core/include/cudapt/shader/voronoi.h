@@ -1,7 +1,7 @@
-// Blender's Voronoi Texture in 2D and 3D: cells jittered by the PCG hash of their integer position
-// (Jarzynski and Olano 2020, as Blender uses it), the F1, F2, smooth F1, distance-to-edge and
-// n-sphere-radius features under four metrics, and its fractal octaves. The same hash gives the same
-// cells as Cycles.
+// Blender's Voronoi Texture in 1D, 2D and 3D: cells jittered by the PCG hash of their integer position
+// (Jarzynski and Olano 2020, as Blender uses it; in 1D lookup3 of the cell's float, as Blender), the F1,
+// F2, smooth F1, distance-to-edge and n-sphere-radius features under four metrics (all one in 1D), and
+// its fractal octaves. The same hashes give the same cells as Cycles.
 #pragma once
 #include "math_nodes.h"
 #include "noise.h"
@@ -24,7 +24,7 @@ struct VoronoiParams {
   bool normalize;
   VoronoiFeature feature;
   VoronoiMetric metric;
-  int dims;  // 2 or 3 (z is 0 in 2D)
+  int dims;  // 1, 2 or 3 (the unused axes are 0)
 };
 
 struct VoronoiResult {
@@ -78,18 +78,22 @@ CUDAPT_HD inline float voronoi_metric_distance(vec3 a, vec3 b, const VoronoiPara
 // Visits the cells around `cell` (radius 1, or 2 for smooth F1) with each one's offset and point.
 template <typename Visit>
 CUDAPT_HD inline void for_each_cell(const VoronoiParams& p, const vec3& cell, int radius, Visit&& visit) {
-  int zr = p.dims == 3 ? radius : 0;
+  int zr = p.dims == 3 ? radius : 0, yr = p.dims >= 2 ? radius : 0;
   for (int k = -zr; k <= zr; ++k)
-    for (int j = -radius; j <= radius; ++j)
+    for (int j = -yr; j <= yr; ++j)
       for (int i = -radius; i <= radius; ++i) {
         vec3 offset = vec3(float(i), float(j), float(k));
-        vec3 jitter = pcg_hash_unit(int(cell.x) + i, int(cell.y) + j, int(cell.z) + k, p.dims);
+        vec3 jitter = p.dims == 1 ? vec3(hash_floats(vec4(cell.x + offset.x, 0.0f, 0.0f, 0.0f), 1), 0.0f, 0.0f)
+                                  : pcg_hash_unit(int(cell.x) + i, int(cell.y) + j, int(cell.z) + k, p.dims);
         if (p.dims == 2) jitter.z = 0.0f;
         visit(offset, offset + jitter * p.randomness);
       }
 }
 
-CUDAPT_HD inline vec3 voronoi_cell_color(vec3 cell) {
+CUDAPT_HD inline vec3 voronoi_cell_color(const VoronoiParams& p, vec3 cell) {
+  if (p.dims == 1)
+    return vec3(hash_floats(vec4(cell.x, 0.0f, 0.0f, 0.0f), 1), hash_floats(vec4(cell.x, 1.0f, 0.0f, 0.0f), 2),
+                hash_floats(vec4(cell.x, 2.0f, 0.0f, 0.0f), 2));
   return pcg_hash_unit(int(cell.x), int(cell.y), int(cell.z), 3);  // 2D cells hash with z = 0
 }
 
@@ -106,7 +110,7 @@ CUDAPT_HD inline VoronoiResult voronoi_octave(const VoronoiParams& p, vec3 coord
       float correction = p.smoothness * h * (1.0f - h);
       distance = glm::mix(distance, d, h) - correction;
       correction /= 1.0f + 3.0f * p.smoothness;
-      color = glm::mix(color, voronoi_cell_color(cell + offset), h) - vec3(correction);
+      color = glm::mix(color, voronoi_cell_color(p, cell + offset), h) - vec3(correction);
       position = glm::mix(position, point, h) - vec3(correction);
     });
     r.distance = distance;
@@ -128,11 +132,11 @@ CUDAPT_HD inline VoronoiResult voronoi_octave(const VoronoiParams& p, vec3 coord
   });
   if (second) {
     r.distance = d2;
-    r.color = voronoi_cell_color(cell + o2);
+    r.color = voronoi_cell_color(p, cell + o2);
     r.position = p2 + cell;
   } else {
     r.distance = voronoi_metric_distance(p1, local, p, false);
-    r.color = voronoi_cell_color(cell + o1);
+    r.color = voronoi_cell_color(p, cell + o1);
     r.position = p1 + cell;
   }
   return r;
@@ -140,6 +144,13 @@ CUDAPT_HD inline VoronoiResult voronoi_octave(const VoronoiParams& p, vec3 coord
 
 CUDAPT_HD inline float voronoi_edge_octave(const VoronoiParams& p, vec3 coord) {
   vec3 cell = glm::floor(coord), local = coord - cell;
+  if (p.dims == 1) {  // the edges either side of this cell's own point, as Blender measures in 1D
+    auto point = [&](float offset) {
+      return offset + hash_floats(vec4(cell.x + offset, 0.0f, 0.0f, 0.0f), 1) * p.randomness;
+    };
+    float mid = point(0.0f);
+    return glm::min(glm::abs(0.5f * (mid + point(-1.0f)) - local.x), glm::abs(0.5f * (mid + point(1.0f)) - local.x));
+  }
   vec3 closest(0.0f);
   float best = 3.4e38f;
   for_each_cell(p, cell, 1, [&](vec3, vec3 point) {
@@ -179,7 +190,8 @@ CUDAPT_HD inline VoronoiResult voronoi_texture(VoronoiParams p, vec3 coord, floa
   p.roughness = glm::clamp(p.roughness, 0.0f, 1.0f);
   p.randomness = glm::clamp(p.randomness, 0.0f, 1.0f);
   p.smoothness = glm::clamp(p.smoothness * 0.5f, 0.0f, 0.5f);
-  if (p.dims == 2) coord.z = 0.0f;
+  if (p.dims <= 2) coord.z = 0.0f;
+  if (p.dims == 1) coord.y = 0.0f;
   // Cells numbered in int range however far the point (octaves scale it by the lacunarity too).
   coord = glm::clamp(coord, vec3(-1.0e6f), vec3(1.0e6f));
   p.lacunarity = glm::clamp(p.lacunarity, -64.0f, 64.0f);
@@ -219,7 +231,8 @@ CUDAPT_HD inline VoronoiResult voronoi_texture(VoronoiParams p, vec3 coord, floa
     return out;
   }
   float edge = 0.5f + 0.5f * p.randomness;
-  p.max_distance = voronoi_metric_distance(vec3(0.0f), vec3(edge, edge, p.dims == 3 ? edge : 0.0f), p, false) *
+  p.max_distance = voronoi_metric_distance(vec3(0.0f), vec3(edge, p.dims >= 2 ? edge : 0.0f, p.dims == 3 ? edge : 0.0f),
+                                           p, false) *
                    (p.feature == VoronoiFeature::kF2 ? 2.0f : 1.0f);
   float max_amplitude = 0.0f;
   for (int i = 0; i <= int(glm::ceil(p.detail)); ++i) {
