@@ -159,6 +159,8 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
     rgb = lambda v: tuple(max(float(x), 0.0) for x in v[:3])
     unit = lambda v: min(max(float(v[0]), 0.0), 1.0)
     if ins.op == "principled":
+        if args[6][0] > 0.0:
+            return False  # a rough (Oren-Nayar) base: only programs carry it
         material.kind = "principled"
         material.base_color, material.metallic, material.roughness = rgb(args[0]), unit(args[1]), unit(args[2])
         material.ior, material.transmission = max(float(args[3][0]), 1.0001), unit(args[4])

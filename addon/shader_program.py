@@ -192,8 +192,8 @@ def from_json(data, where: str) -> ShaderProgram:
         if not all(isinstance(x, str) for x in (mode, attribute, variant)):
             raise ValueError(f"{at}: 'mode', 'attribute' and 'variant' must be strings")
         inputs = [_input_from_json(v, at) for v in inputs]
-        if d["op"] == "principled" and len(inputs) == 7:  # written by 0.4.0, before Specular Tint: untinted
-            inputs.insert(6, (1.0, 1.0, 1.0))
+        if d["op"] == "principled" and len(inputs) == 7:  # written by 0.4.0: untinted, a Lambertian base
+            inputs[6:6] = [(1.0, 1.0, 1.0), (0.0,)]
         program.instructions.append(Instruction(d["op"], inputs, list(outputs), mode, tuple(flags), texture, attribute,
                                                 variant))
     return program

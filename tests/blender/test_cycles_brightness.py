@@ -46,8 +46,9 @@ def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.5, 0.5, 1), "Roughness": 0.3, "Specular IOR Level": 1.0}),
     ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.5, 0.5, 1), "Roughness": 0.3, "Specular IOR Level": 0.0}),
     ("BSDF_PRINCIPLED", {"Base Color": (0.3, 0.3, 0.3, 1), "Roughness": 0.3, "Specular Tint": (1.0, 0.4, 0.1, 1)}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.6, 0.6, 0.6, 1), "Roughness": 0.5, "Diffuse Roughness": 1.0}),
 ], ids=["plastic_0.2", "plastic_0.5", "white_plastic_1.0", "gold_0.5", "glossy_1.0", "tinted_coat", "coated_gold",
-        "ior_level_1", "ior_level_0", "specular_tint"])
+        "ior_level_1", "ior_level_0", "specular_tint", "diffuse_roughness"])
 def test_lamp_lit_layers_match_cycles(tmp_path, shader, inputs):
     """Principled's diffuse base weighed by what its specular layer reflects at wo, Multiscatter GGX's
     compensation, and the Coat over it all (emission included, tinted along the refracted view ray), as

@@ -178,7 +178,8 @@ def test_a_constant_tree_is_a_plain_material_and_constant_emission_is_a_light():
                                     constant((0, 0, 1), "color")], ["color"], "MIX")
     b.closure("principled", constant(1.0, "float"), [color, constant(0.0, "float"), constant(0.3, "float"),
                                                       constant(1.45, "float"), constant(0.0, "float"),
-                                                      constant((0.9, 0.8, 0.7), "color"), None], ("multiscatter",))
+                                                      constant((0.9, 0.8, 0.7), "color"), constant(0.0, "float"), None],
+              ("multiscatter",))
     b.closure("emission", constant(1.0, "float"), [constant((1, 1, 1), "color"), constant(2.0, "float")])
     p = b.finish()
     m = Material("m")

@@ -100,7 +100,8 @@ def test_coated_white_principled_keeps_energy_in_furnace(coat_roughness):
                                      constant((1.0, 1.0, 1.0), "color"), None], ["color"], flags=("multiscatter",))
     b.closure("principled", attenuation, [constant((1.0,) * 3, "color"), constant(0.0, "float"),
                                           constant(0.5, "float"), constant(1.45, "float"), constant(0.0, "float"),
-                                          constant((1.0,) * 3, "color"), None], ("multiscatter",))
+                                          constant((1.0,) * 3, "color"), constant(0.0, "float"), None],
+              ("multiscatter",))
     material = Material("coated", kind="principled", base_color=(1.0,) * 3)
     material.program = b.finish()
     image, stats = render(furnace_scene(material), width=32, height=32, samples=512, max_depth=32,

@@ -576,7 +576,8 @@ def _principled(c, node, ctx, weight):
     transmission = c.input(node, "Transmission Weight", ctx, "float")
     ins = [c.input(node, "Base Color", ctx, "color"), c.input(node, "Metallic", ctx, "float"),
            c.input(node, "Roughness", ctx, "float"), _specular_ior(c, node, ctx, transmission), transmission,
-           c.input(node, "Specular Tint", ctx, "color"), normal]
+           c.input(node, "Specular Tint", ctx, "color"),
+           c.input(node, "Diffuse Roughness", ctx, "float") if "Diffuse Roughness" in node.inputs else ZERO, normal]
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
@@ -584,11 +585,6 @@ def _principled(c, node, ctx, weight):
         v = c.input(node, layer, ctx, "float") if layer in node.inputs else ZERO
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
-    if "Diffuse Roughness" in node.inputs:  # Blender 4.3+
-        v = c.input(node, "Diffuse Roughness", ctx, "float")
-        if not v.constant or v.value[0] > 0.0:
-            c.warn(f"{c.at(node)}: 'Diffuse Roughness' is not modelled in the Principled BSDF's base; it is "
-                   "Lambertian (the Diffuse BSDF's Roughness is)")
 
 
 def _specular_ior(c, node, ctx, transmission) -> Value:

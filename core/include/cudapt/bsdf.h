@@ -10,6 +10,7 @@
 #include "features.h"
 #include "material.h"
 #include "microfacet.h"
+#include "oren_nayar.h"
 #include "settings.h"
 
 namespace cudapt {
@@ -198,7 +199,12 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   vec3 f(0.0f);
   float eta = relative_eta(m, front_face);
   if (l.p_diffuse > 0.0f && wi.z > 0.0f) {
-    f += l.diffuse * (wi.z * kInvPi * l.base_weight);
+    vec3 shape(wi.z * kInvPi);
+    if (m.kind == MaterialKind::kPrincipled && m.diffuse_roughness >= kOrenNayarMinRoughness) {
+      float unused;
+      shape = oren_nayar_eval(m.base_color, m.diffuse_roughness, wo, wi, unused);
+    }
+    f += l.diffuse * shape * l.base_weight;
     pdf += l.p_diffuse * cosine_hemisphere_pdf(wi.z);
   }
   if constexpr (!(F & kFeatureSpecular)) return f;

@@ -35,6 +35,7 @@ struct Material {
   int32_t metallic_texture = kNoTexture;    // luminance of the image replaces metallic
   int32_t normal_texture = kNoTexture;      // tangent-space normal map (meshes with UVs)
   float normal_strength = 1.0f;             // Blender's Normal Map strength: 0 = the surface's own normal
+  float diffuse_roughness = 0.0f;           // Principled: the base's Oren-Nayar roughness (shader programs set it)
   // A shader program (shader/program.h): words [program_begin, program_end) of SceneView::programs.
   // When it has one, the program's closures shade the surface and the fields above only give the
   // constant emission that light sampling knows (the program may add more).

@@ -416,7 +416,8 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.ior = glm::max(f(4), 1.0001f);
             c->material.transmission = unit(f(5));
             c->material.specular_color = clamp_color(v(6));  // Specular Tint
-            normal_input = 7;
+            c->material.diffuse_roughness = unit(f(7));
+            normal_input = 8;
             break;
           case ShaderOp::kDiffuse:
             c->material = closure_material(MaterialKind::kDiffuse, param);

@@ -59,7 +59,7 @@ namespace cudapt {
   X(kLightPath, "light_path", 0, 11)           \
   X(kAttribute, "attribute", 0, 3)             \
   X(kObjectInfo, "object_info", 0, 5)          \
-  X(kPrincipled, "principled", 8, 0)           \
+  X(kPrincipled, "principled", 9, 0)           \
   X(kCoat, "coat", 6, 1)                       \
   X(kDiffuse, "diffuse", 3, 0)                 \
   X(kOrenNayar, "oren_nayar", 4, 0)            \
