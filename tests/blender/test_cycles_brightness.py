@@ -2,6 +2,7 @@
 today: world light, lamps (with and without soft falloff), emissive meshes, glass, mirrors, diffuse."""
 import functools
 
+import numpy as np
 import pytest
 
 import blender_scenes
@@ -210,3 +211,22 @@ def test_blend_made_in_cycles_renders_the_same_and_shows_its_settings(tmp_path):
     assert {"energy", "spot_size", "spot_blend"} <= names(lamp, light.data)
     slots = [e for c in panels("material") if c.poll(context_for(scene, ball)) for e in shown(c, context_for(scene, ball))]
     assert "material_slots" in names(slots, ball) and len(ball.material_slots) == 2
+
+
+def test_lamp_colour_temperature_matches_cycles(tmp_path):
+    """A 2700 K lamp with a tint: Blender's blackbody colour times the tint, per channel as Cycles."""
+    import bpy
+    scene = blender_scenes.world_lit()
+    blender_scenes._world(scene, color=(0.0, 0.0, 0.0))
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.data.energy, lamp.location = 300.0, (1.5, -1.0, 4.0)
+    lamp.data.use_temperature, lamp.data.temperature, lamp.data.color = True, 2700.0, (1.0, 0.9, 0.8)
+    scene.collection.objects.link(lamp)
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 128)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")
+    ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
+    print(f"cudapt / Cycles per channel {ratio}")
+    assert np.all(np.abs(ratio - 1) < 0.02), ratio

@@ -137,7 +137,8 @@ def test_bounce_and_exposure_fields_show_what_renders(scene):
 
 
 # What export/lights.py reads, per lamp type (and area shape).
-LIGHT_READS = {"POINT": {"color", "energy", "shadow_soft_size", "use_soft_falloff", "use_shadow"},
+LIGHT_READS = {"POINT": {"color", "energy", "shadow_soft_size", "use_soft_falloff", "use_shadow", "use_temperature",
+                         "temperature"},
                "SPOT": {"color", "energy", "shadow_soft_size", "use_soft_falloff", "use_shadow", "spot_size",
                         "spot_blend"},
                "SUN": {"color", "energy", "angle", "use_shadow"},

@@ -18,8 +18,8 @@ def convert(obj, matrix: np.ndarray, warn) -> Light | None:
     where = f"light '{obj.name}'"
     power = float(lamp.energy) * 2.0 ** float(getattr(lamp, "exposure", 0.0))  # exposure: Blender 4.5+
     color = tuple(float(c) for c in lamp.color)
-    if getattr(lamp, "use_temperature", False):
-        warn(f"{where}: colour temperature is not modelled; the light's colour is used")
+    if getattr(lamp, "use_temperature", False):  # Blender 4.5+: the colour tints the blackbody's (Blender computes it)
+        color = tuple(c * float(t) for c, t in zip(color, lamp.temperature_color))
     if not power > 0 or max(color) <= 0:
         warn(f"{where}: has no power; it gives no light")
         return None

@@ -16,7 +16,13 @@ class CUDAPT_LIGHT_PT_light(LightPanel, bpy.types.Panel):
         light = context.light
         self.layout.row().prop(light, "type", expand=True)
         layout = split_layout(self)
-        layout.prop(light, "color")
+        if hasattr(light, "use_temperature"):  # Blender 4.5+: a blackbody colour the Color tints
+            row = layout.row(heading="Temperature")
+            row.prop(light, "use_temperature", text="")
+            sub = row.row()
+            sub.active = light.use_temperature
+            sub.prop(light, "temperature", text="")
+        layout.prop(light, "color", text="Tint" if getattr(light, "use_temperature", False) else "Color")
         col = layout.column()
         col.prop(light, "energy")
         if hasattr(light, "exposure"):  # Blender 4.5+
