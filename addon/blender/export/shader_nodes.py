@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ... import blackbody_table
 from ...shader_build import ProgramBuilder, Value, constant
 from ...shader_program import Table, tables
 
@@ -279,6 +280,28 @@ def _separate_xyz(c, node, ctx):
     return {"X": x, "Y": y, "Z": z}
 
 
+def _blackbody(c, node, ctx):
+    """Blender's blackbody colour of the Temperature (constant beyond 800 K and 12000 K): a constant, or a
+    table in 1/T (where the colour changes evenly) read through the ramp instruction."""
+    temperature = c.input(node, "Temperature", ctx, "float")
+    lo, hi = 1.0 / blackbody_table.HIGH, 1.0 / blackbody_table.LOW
+
+    def at(fraction):  # the table, linear between its entries
+        x = min(max(fraction, 0.0), 1.0) * (blackbody_table.SIZE - 1)
+        i = min(int(x), blackbody_table.SIZE - 2)
+        a, b = blackbody_table.COLORS[i], blackbody_table.COLORS[i + 1]
+        return tuple(p + (x - i) * (q - p) for p, q in zip(a, b)) + (1.0,)
+    if temperature.constant:
+        t = max(temperature.value[0], 1e-6)
+        return {"Color": constant(at((1.0 / t - lo) / (hi - lo))[:3], "color")}
+    inverse = c.builder.emit("math", [ONE, temperature, None], ["float"], "DIVIDE")[0]
+    fraction = c.builder.emit("map_range", [inverse, constant(lo, "float"), constant(hi, "float"), ZERO, ONE, ZERO],
+                              ["float"], "LINEAR", ("clamp_result",))[0]
+    table = Table(tuple(tuple(v) + (1.0,) for v in blackbody_table.COLORS))
+    color, _ = c.builder.emit("ramp", [fraction, table], ["color", "float"], flags=("interpolate",))
+    return {"Color": color}
+
+
 def _color_ramp(c, node, ctx):
     ramp = node.color_ramp
     table = c.table(lambda x: ramp.evaluate(x))
@@ -541,7 +564,7 @@ NODES = {
     "RGBTOBW": _simple("rgb_to_bw", [("Color", "color")], "Val", "float"),
     "SEPARATE_COLOR": _separate_color, "COMBINE_COLOR": _combine_color, "SEPXYZ": _separate_xyz,
     "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
-    "VALTORGB": _color_ramp, "CURVE_RGB": _rgb_curves,
+    "VALTORGB": _color_ramp, "BLACKBODY": _blackbody, "CURVE_RGB": _rgb_curves,
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
     "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi, "TEX_WAVE": _wave,
     "TEX_MAGIC": _magic, "TEX_BRICK": _brick,
