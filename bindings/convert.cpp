@@ -20,7 +20,12 @@ Matrix4d to_matrix(const py::handle& obj, const std::string& what) {
 }
 
 vec3 to_vec3(const py::handle& obj, const std::string& what) {
-  auto seq = py::cast<std::vector<double>>(obj);
+  std::vector<double> seq;
+  try {
+    seq = py::cast<std::vector<double>>(obj);
+  } catch (const py::cast_error&) {
+    throw SceneError(what + ": expected 3 numbers, got " + std::string(py::str(py::repr(obj))));
+  }
   if (seq.size() != 3) throw SceneError(what + ": expected 3 numbers, got " + std::to_string(seq.size()));
   return vec3(float(seq[0]), float(seq[1]), float(seq[2]));
 }

@@ -277,3 +277,12 @@ def test_poll_with_a_huge_timeout_waits_for_the_render():
     r.start(native.build(desc), native.settings_for(desc, device="cpu", width=8, height=8, samples=1))
     assert len(r.poll(1e300)) > 0  # waits for the first update (a timeout overflowing the clock returned at once)
     r.wait()
+
+
+def test_colours_of_the_wrong_kind_at_the_bindings_are_scene_errors():
+    scene = _core.Scene()
+    for value in (None, "abc", [1, 2]):
+        with pytest.raises(cudapt.SceneError, match="material 'm': base_color: expected 3 numbers"):
+            scene.add_material("m", "diffuse", base_color=value)
+    with pytest.raises(cudapt.SceneError, match="light 'l': power: expected 3 numbers, got 'abc'"):
+        scene.add_light("l", "point", np.eye(4), power="abc")
