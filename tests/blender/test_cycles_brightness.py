@@ -230,3 +230,22 @@ def test_lamp_colour_temperature_matches_cycles(tmp_path):
     ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
     print(f"cudapt / Cycles per channel {ratio}")
     assert np.all(np.abs(ratio - 1) < 0.02), ratio
+
+
+def test_metal_specular_tint_matches_cycles_at_grazing_angles(tmp_path):
+    """Principled metal's F82-tint Fresnel: Specular Tint colours the reflection towards grazing angles
+    (here it takes a third of Cycles' red away), per channel as Cycles."""
+    scene = blender_scenes._reset()
+    blender_scenes._world(scene, color=(0.6, 0.7, 0.9))
+    blender_scenes._add("plane", "Plane", blender_scenes._material(
+        "metal", "BSDF_PRINCIPLED", {"Base Color": (0.9, 0.6, 0.2, 1), "Roughness": 0.2, "Metallic": 1.0,
+                                     "Specular Tint": (0.3, 0.6, 1.0, 1)}), size=20)
+    blender_scenes._camera(scene, (0, -6, 0.5), (0, 2, 0))
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 128)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")
+    ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
+    print(f"cudapt / Cycles per channel {ratio}")
+    assert np.all(np.abs(ratio - 1) < 0.01), ratio

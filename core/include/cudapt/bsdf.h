@@ -102,9 +102,20 @@ CUDAPT_HD inline vec3 schlick_conductor(vec3 f0, float cos_theta) {
   return f0 + (vec3(1.0f) - f0) * m5;
 }
 
-// The metal lobe's reflectance: the seed's mirror tint, or Schlick's from the base colour (Principled).
+// Principled metal: Blender's F82-tint Fresnel, Schlick's from the base colour less b cos (1 - cos)^6,
+// b chosen so that at cos = 1/7 (about 82 degrees) it is Schlick's times the Specular Tint (b = 0 for a
+// white tint). f0: the base colour.
+CUDAPT_HD inline vec3 f82_tint_b(vec3 f0, vec3 tint) {
+  const float f = 6.0f / 7.0f, f5 = f * f * f * f * f;
+  return (f0 + (vec3(1.0f) - f0) * f5) * (7.0f / (f5 * f)) * (vec3(1.0f) - glm::clamp(tint, vec3(0.0f), vec3(1.0f)));
+}
+
+// The metal lobe's reflectance: the seed's mirror tint, or Principled's F82-tint Fresnel.
 CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
-  return m.kind == MaterialKind::kPrincipled ? schlick_conductor(m.base_color, cos_theta) : m.specular_color;
+  if (m.kind != MaterialKind::kPrincipled) return m.specular_color;
+  float c = glm::clamp(cos_theta, 0.0f, 1.0f), s = 1.0f - c, s6 = s * s * s * s * s * s;
+  vec3 f0 = glm::clamp(m.base_color, vec3(0.0f), vec3(1.0f));
+  return glm::clamp(schlick_conductor(f0, c) - f82_tint_b(f0, m.specular_color) * (c * s6), vec3(0.0f), vec3(1.0f));
 }
 
 CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, float eta, vec3 tint, FresnelModel model,
@@ -161,9 +172,11 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
     case MaterialKind::kEmission: break;
   }
   if (l.metal > 0.0f && !is_smooth(m) && uses_multiscatter(m, settings)) {
-    vec3 f0 = metal_reflectance(m, 1.0f);
+    vec3 f0 = metal_reflectance(m, 1.0f);  // the average Fresnel: Schlick's, less the F82 term's b / 126
     l.metal_energy = ggx_energy_scale(cos_o, m.roughness, m.kind == MaterialKind::kPrincipled
-                                                                ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) : f0);
+                                                                ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) -
+                                                                      f82_tint_b(f0, m.specular_color) * (1.0f / 126.0f)
+                                                                : f0);
   }
   float wd = glm::max(average(l.diffuse), 0.0f) * l.base_weight, ws = l.specular * average(l.layer.albedo);
   float wm = l.metal, wg = l.glass;
