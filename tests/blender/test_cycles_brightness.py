@@ -74,6 +74,18 @@ def assert_brightness_matches_cycles(tmp_path, scene, tolerance):
     assert abs(ratio - 1) < tolerance, f"cudapt / Cycles mean brightness {ratio:.4f}"
 
 
+def assert_channels_match_cycles(tmp_path, scene, tolerance):
+    """Each colour channel's mean within tolerance of Cycles' (128 spp, 48x36)."""
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 128)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")
+    ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
+    print(f"cudapt / Cycles per channel {ratio}")
+    assert np.all(np.abs(ratio - 1) < tolerance), ratio
+
+
 def test_hdri_lit_scene_matches_cycles(tmp_path, assets):
     # A clay ball and a chrome ball under a measured HDRI with a Mapping rotation (importance-sampled
     # by both renderers).
@@ -222,14 +234,7 @@ def test_lamp_colour_temperature_matches_cycles(tmp_path):
     lamp.data.energy, lamp.location = 300.0, (1.5, -1.0, 4.0)
     lamp.data.use_temperature, lamp.data.temperature, lamp.data.color = True, 2700.0, (1.0, 0.9, 0.8)
     scene.collection.objects.link(lamp)
-    scene.render.resolution_x, scene.render.resolution_y = 48, 36
-    cycles_settings(scene, 128)
-    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
-    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
-    ours = render_to_array(tmp_path, scene, name="cudapt")
-    ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
-    print(f"cudapt / Cycles per channel {ratio}")
-    assert np.all(np.abs(ratio - 1) < 0.02), ratio
+    assert_channels_match_cycles(tmp_path, scene, 0.02)
 
 
 def test_metal_specular_tint_matches_cycles_at_grazing_angles(tmp_path):
@@ -241,11 +246,4 @@ def test_metal_specular_tint_matches_cycles_at_grazing_angles(tmp_path):
         "metal", "BSDF_PRINCIPLED", {"Base Color": (0.9, 0.6, 0.2, 1), "Roughness": 0.2, "Metallic": 1.0,
                                      "Specular Tint": (0.3, 0.6, 1.0, 1)}), size=20)
     blender_scenes._camera(scene, (0, -6, 0.5), (0, 2, 0))
-    scene.render.resolution_x, scene.render.resolution_y = 48, 36
-    cycles_settings(scene, 128)
-    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
-    scene.cudapt.samples, scene.cudapt.device = 128, "CPU"
-    ours = render_to_array(tmp_path, scene, name="cudapt")
-    ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
-    print(f"cudapt / Cycles per channel {ratio}")
-    assert np.all(np.abs(ratio - 1) < 0.01), ratio
+    assert_channels_match_cycles(tmp_path, scene, 0.01)

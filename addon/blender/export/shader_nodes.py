@@ -281,20 +281,10 @@ def _separate_xyz(c, node, ctx):
 
 
 def _blackbody(c, node, ctx):
-    """Blender's blackbody colour of the Temperature (constant beyond 800 K and 12000 K): a constant, or a
-    table in 1/T (where the colour changes evenly) read through the ramp instruction."""
-    temperature = c.input(node, "Temperature", ctx, "float")
+    """Blender's blackbody colour of the Temperature (constant beyond 800 K and 12000 K): a table in 1/T
+    (where the colour changes evenly) read through the ramp instruction; a constant temperature folds."""
     lo, hi = 1.0 / blackbody_table.HIGH, 1.0 / blackbody_table.LOW
-
-    def at(fraction):  # the table, linear between its entries
-        x = min(max(fraction, 0.0), 1.0) * (blackbody_table.SIZE - 1)
-        i = min(int(x), blackbody_table.SIZE - 2)
-        a, b = blackbody_table.COLORS[i], blackbody_table.COLORS[i + 1]
-        return tuple(p + (x - i) * (q - p) for p, q in zip(a, b)) + (1.0,)
-    if temperature.constant:
-        t = max(temperature.value[0], 1e-6)
-        return {"Color": constant(at((1.0 / t - lo) / (hi - lo))[:3], "color")}
-    inverse = c.builder.emit("math", [ONE, temperature, None], ["float"], "DIVIDE")[0]
+    inverse = c.builder.emit("math", [ONE, c.input(node, "Temperature", ctx, "float"), None], ["float"], "DIVIDE")[0]
     fraction = c.builder.emit("map_range", [inverse, constant(lo, "float"), constant(hi, "float"), ZERO, ONE, ZERO],
                               ["float"], "LINEAR", ("clamp_result",))[0]
     table = Table(tuple(tuple(v) + (1.0,) for v in blackbody_table.COLORS))
