@@ -9,4 +9,8 @@ if [ ! -f /usr/include/glm/glm.hpp ]; then
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq libglm-dev >/dev/null
 fi
-python3 -m pip install -q --disable-pip-version-check ".[test]"
+# The build tools first, then the package without build isolation: an isolated build records its
+# throw-away tool paths, so scikit-build-core would wipe build/ and recompile the CUDA code on the next
+# build (scripts/build_extension.py's wheel reuses this one's build folder).
+python3 -m pip install -q --disable-pip-version-check "scikit-build-core>=0.10" "pybind11>=2.12" "cmake>=3.24" ninja
+python3 -m pip install -q --disable-pip-version-check --no-build-isolation ".[test]"

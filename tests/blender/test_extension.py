@@ -42,6 +42,11 @@ INSTALL_AND_RENDER = textwrap.dedent('''
 ''')
 
 
+# The wheel reuses setup.sh's build folder; where that cannot be (an install with build isolation), it
+# compiles the CUDA code for four architectures, which takes two cores well over the default limit.
+pytestmark = pytest.mark.timeout(2400)
+
+
 @pytest.fixture(scope="module")
 def extension_zip():
     r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "build_extension.py")], capture_output=True,
