@@ -263,6 +263,31 @@ def layered_material():
     return mat
 
 
+def leaf_shadows(alpha="checker", layers=1):
+    """Leaf cards over a white floor under a point lamp and a dim world: Principled leaves whose Alpha is a
+    Checker Texture (cut-out squares) or a constant, `layers` of them stacked 0.15 apart; their shadows
+    on the floor are the light that passes them, for camera, scattered and shadow rays alike."""
+    scene = _reset()
+    _world(scene, color=(0.05, 0.05, 0.05))
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.8, 0.8, 0.8, 1)}), size=6)
+    mat, tree = _bare_material("leaf")
+    leaf = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    leaf.inputs["Base Color"].default_value = (0.2, 0.6, 0.1, 1)
+    if alpha == "checker":
+        checker = tree.nodes.new("ShaderNodeTexChecker")
+        checker.inputs["Scale"].default_value = 4.0
+        checker.inputs["Color1"].default_value, checker.inputs["Color2"].default_value = (1, 1, 1, 1), (0, 0, 0, 1)
+        _link(tree, checker.outputs["Fac"], leaf.inputs["Alpha"])
+    else:
+        leaf.inputs["Alpha"].default_value = alpha
+    _link(tree, leaf.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    for k in range(layers):
+        _add("plane", f"Leaf{k}", mat, size=1.6, location=(0.2 * k, 0.1 * k, 1.0 + 0.15 * k))
+    _lamp(scene, "POINT", "Bulb", (0.3, 0.2, 3.5), energy=800.0, shadow_soft_size=0.1, use_soft_falloff=True)
+    _camera(scene, (0, -4.5, 4), (0, 0, 0.4))
+    return scene
+
+
 def shader_nodes():
     """Node-graph materials of the kinds downloaded scenes use, lit by a lamp and the world: a checker
     floor mixing Diffuse and a Glossy whose roughness follows the checker through Math; a ball mixing Diffuse and rough Glossy by

@@ -9,16 +9,18 @@ from ..settings import SETTINGS, SETTINGS_BY_NAME
 # Table settings Blender takes from its own data (render size, Film > Transparent, the view layer's
 # passes) or spells its own way below (samples per use, bounces as Cycles counts them, the device).
 NOT_PROPERTIES = {"width", "height", "samples", "max_depth", "max_diffuse_bounces", "max_glossy_bounces",
-                  "max_transmission_bounces", "render_passes", "film_transparent", "device"}
+                  "max_transmission_bounces", "max_transparent_bounces", "render_passes", "film_transparent", "device"}
 SCENE_SETTINGS = [s.name for s in SETTINGS if s.name not in NOT_PROPERTIES]
 
 # Ours that follow Cycles' scene.cycles.<name> until set here: (ours, Cycles', the table's setting or None).
 FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "diffuse_bounces", "max_diffuse_bounces"),
                   ("glossy_bounces", "glossy_bounces", "max_glossy_bounces"),
                   ("transmission_bounces", "transmission_bounces", "max_transmission_bounces"),
+                  ("transparent_bounces", "transparent_max_bounces", "max_transparent_bounces"),
                   ("exposure", "film_exposure", "exposure"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}
-BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12}
+BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12,
+                    "transparent_bounces": 8}
 
 
 def _following(key: str, make, default, **kwargs):
@@ -86,7 +88,7 @@ def settings_values(scene, preview: bool = False) -> dict:
     values = {n: getattr(props, n) for n in SCENE_SETTINGS}
     values["samples"] = props.viewport_samples if preview else props.samples
     values["max_depth"] = props.max_bounces + 2
-    for kind in ("diffuse", "glossy", "transmission"):
+    for kind in ("diffuse", "glossy", "transmission", "transparent"):
         values[f"max_{kind}_bounces"] = getattr(props, f"{kind}_bounces")
     # Render > Film > Transparent, as Cycles takes it; the viewport draws the world behind the objects.
     values["film_transparent"] = bool(scene.render.film_transparent) and not preview

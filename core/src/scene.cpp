@@ -33,6 +33,13 @@ Aabb unit_shape_bounds(ShapeKind shape) {
   return b;
 }
 
+// m with the flags its program decides (the caller's are ignored).
+Material with_program_flags(Material m, const ShaderProgram& program) {
+  m.flags &= ~uint32_t(kMaterialSeeThrough);
+  if (program_is_see_through(program)) m.flags |= kMaterialSeeThrough;
+  return m;
+}
+
 }  // namespace
 
 void Scene::check_not_rendering(const char* what) const {
@@ -145,7 +152,7 @@ uint32_t Scene::add_material(const std::string& name, const Material& m, ShaderP
   check_not_rendering("add a material");
   validate_material(name, m);
   validate_program("material '" + name + "': program", program, textures_.size());
-  materials_.push_back(m);
+  materials_.push_back(with_program_flags(m, program));
   programs_.push_back(std::move(program));
   programs_dirty_ = true;
   material_names_.push_back(name);
@@ -157,7 +164,7 @@ void Scene::set_material(uint32_t index, const Material& m, ShaderProgram progra
   if (index >= materials_.size()) throw SceneError("material index " + std::to_string(index) + " out of range");
   validate_material(material_names_[index], m);
   validate_program("material '" + material_names_[index] + "': program", program, textures_.size());
-  materials_[index] = m;
+  materials_[index] = with_program_flags(m, program);
   programs_[index] = std::move(program);
   programs_dirty_ = true;
 }
@@ -457,6 +464,10 @@ const SceneView& Scene::prepare() {
   v.materials = materials_.data();
   v.material_slots = slot_table_.data();
   v.material_count = uint32_t(materials_.size());
+  std::vector<bool> used = used_materials();
+  v.see_through_materials = 0;
+  for (size_t i = 0; i < materials_.size(); ++i)
+    if (used[i] && (materials_[i].flags & kMaterialSeeThrough)) v.see_through_materials = 1;
   v.has_environment_map = world_.pixels.empty() ? 0u : 1u;
   EnvironmentView& env = v.environment;
   env.color = world_.color * world_.strength;

@@ -127,6 +127,14 @@ std::vector<uint32_t> program_textures(const ShaderProgram& p) {
   return textures;
 }
 
+bool program_is_see_through(const ShaderProgram& p) {
+  bool found = false;
+  for_each_instruction("program", p.code, [&](const std::string&, ShaderOp op, uint32_t, size_t, uint32_t, uint32_t) {
+    found |= op == ShaderOp::kTransparent;
+  });
+  return found;
+}
+
 LinkedPrograms link_programs(const std::vector<ShaderProgram>& programs) {
   LinkedPrograms linked;
   for (const ShaderProgram& p : programs) {

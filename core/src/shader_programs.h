@@ -26,6 +26,9 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
 // The textures p's Image instructions sample.
 std::vector<uint32_t> program_textures(const ShaderProgram& p);
 
+// Whether p may yield a Transparent closure (light passes the surface unchanged in part).
+bool program_is_see_through(const ShaderProgram& p);
+
 // All programs, concatenated: ranges[i] = (begin, end) words of programs[i] in code, whose constant
 // operands are rebased onto the shared constant array.
 struct LinkedPrograms {

@@ -149,8 +149,7 @@ def test_what_cycles_renders_and_cudapt_does_not_is_named(tmp_path):
     assert "object 'Ball': light and shadow linking are not modelled" in text
     assert "object 'Fur': hair curves are not rendered by cudapt; skipped" in text
     assert "material 'clay': the volume shader on the Material Output is not modelled" in text
-    assert "material 'leaf', node 'Principled BSDF': 'Alpha' lets camera and scattered rays through; shadow " \
-           "rays are still blocked" in text
+    assert not any("'Alpha'" in w for w in exported.warnings)  # modelled: shadow rays evaluate it too
     assert sorted(i.name for i in exported.description.instances) == ["Ball", "Floor"]
     assert not any("Motion Blur" in w for w in exported.warnings)
     scene.render.use_motion_blur = True

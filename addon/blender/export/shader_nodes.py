@@ -510,13 +510,12 @@ def _normal_map(c, node, ctx):
 
 def _light_path(c, node, ctx):
     names = ["Is Camera Ray", "Is Diffuse Ray", "Is Glossy Ray", "Is Singular Ray", "Is Reflection Ray",
-             "Is Transmission Ray", "Ray Length", "Ray Depth", "Diffuse Depth", "Glossy Depth", "Transmission Depth"]
-    outs = dict(zip(names, c.builder.emit("light_path", [], ["float"] * 11)))
-    outs["Is Shadow Ray"] = ZERO  # shadow rays never evaluate shaders in cudapt
+             "Is Transmission Ray", "Ray Length", "Ray Depth", "Diffuse Depth", "Glossy Depth", "Transmission Depth",
+             "Is Shadow Ray", "Transparent Depth"]
+    outs = dict(zip(names, c.builder.emit("light_path", [], ["float"] * len(names))))
     outs["Is Volume Scatter Ray"] = ZERO  # no volumes
-    for missing in ("Transparent Depth", "Portal Depth"):
-        if any(l for l in node.outputs[missing].links):
-            c.warn(f"{c.at(node)}: output '{missing}' is not supported; gives 0")
+    if any(l for l in node.outputs["Portal Depth"].links):
+        c.warn(f"{c.at(node)}: output 'Portal Depth' is not supported (no ray portals); gives 0")
     return outs
 
 
@@ -571,8 +570,6 @@ def _principled(c, node, ctx, weight):
     alpha = c.input(node, "Alpha", ctx, "float")
     opaque = alpha.constant and alpha.value[0] >= 1.0
     if not opaque:  # Blender's Alpha: the rest of the light passes through, as a Transparent BSDF
-        c.warn(f"{c.at(node)}: 'Alpha' lets camera and scattered rays through; shadow rays are still blocked "
-               "as by an opaque surface")
         alpha = c.builder.emit("clamp", [alpha, ZERO, ONE], ["float"], "MINMAX")[0]
         rest = c.builder.emit("math", [ONE, alpha, None], ["float"], "SUBTRACT")[0]
         c.builder.closure("transparent", c.scale(weight, rest), [constant((1, 1, 1), "color")])
@@ -642,8 +639,6 @@ def _glass(c, node, ctx, weight):
 
 
 def _transparent(c, node, ctx, weight):
-    c.warn(f"{c.at(node)}: the Transparent BSDF lets camera and scattered rays through; shadow rays are still "
-           "blocked as by an opaque surface")
     c.builder.closure("transparent", weight, [c.input(node, "Color", ctx, "color")])
 
 

@@ -86,6 +86,7 @@ class CUDAPT_RENDER_PT_light_paths_max_bounces(CudaptPanel, bpy.types.Panel):
         layout = split_layout(self)
         layout.column(align=True).prop(props, "max_bounces")
         draw_props(layout.column(align=True), props, ("diffuse_bounces", "glossy_bounces", "transmission_bounces"))
+        layout.column(align=True).prop(props, "transparent_bounces")
 
 
 CUDAPT_RENDER_PT_light_paths_clamping = setting_panel("CUDAPT_RENDER_PT_light_paths_clamping", "Clamping",

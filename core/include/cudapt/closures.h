@@ -156,6 +156,15 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
   return s;
 }
 
+// How much light the set lets straight through: its Transparent closures' weights (what a shadow ray
+// keeps of its light there).
+CUDAPT_HD inline vec3 closures_transparency(const ClosureSet& set) {
+  vec3 t(0.0f);
+  for (uint32_t i = 0; i < set.count; ++i)
+    if (set.closures[i].kind == ClosureKind::kTransparent) t += glm::max(set.closures[i].weight, vec3(0.0f));
+  return t;
+}
+
 // What the set reflects at most (the denoising albedo).
 CUDAPT_HD inline vec3 closures_albedo(const ClosureSet& set) {
   vec3 a(0.0f);

@@ -129,10 +129,12 @@ CUDAPT_HD inline float environment_light_pdf(const SceneView& scene, const Rende
   return pdf * lights.lights[lights.environment].select_pdf;
 }
 
-// The solid-angle pdf with which sample_light picks the emitter point a ray hit (0: not a light).
-CUDAPT_HD inline float emitter_hit_pdf(const SceneView& scene, const Ray& ray, const Hit& hit, const Material& m) {
+// The solid-angle pdf with which sample_light picks the emitter point a ray hit (0: not a light), from
+// the vertex mis_offset behind the ray's origin.
+CUDAPT_HD inline float emitter_hit_pdf(const SceneView& scene, const Ray& ray, float mis_offset, const Hit& hit,
+                                       const Material& m) {
   const InstanceView& inst = scene.instances[hit.instance];
-  float distance = hit.t * glm::length(ray.direction);
+  float distance = mis_offset + hit.t * glm::length(ray.direction);
   vec3 d = glm::normalize(ray.direction);
   if (inst.shape == ShapeKind::kMesh) {
     const vec3* v = scene.meshes[inst.mesh].vertices + 3 * hit.primitive;

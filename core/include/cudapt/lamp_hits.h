@@ -20,17 +20,18 @@ CUDAPT_HD inline bool lamp_is_hittable(const Light& l) {
   }
 }
 
-// Where the ray from p along the unit direction d meets lamp l before t_max: the radiance it sees
-// there and the solid-angle pdf (selection excluded) with which sample_light picks that direction
+// Where the ray from p along the unit direction d meets lamp l between t_min and t_max: the radiance it
+// sees there and the solid-angle pdf (selection excluded) with which sample_light picks that direction
 // from p. The sun is met only by rays that escape (t_max infinite).
-CUDAPT_HD inline bool intersect_lamp(const Light& l, vec3 p, vec3 d, float t_max, vec3& radiance, float& pdf) {
+CUDAPT_HD inline bool intersect_lamp(const Light& l, vec3 p, vec3 d, float t_min, float t_max, vec3& radiance,
+                                     float& pdf) {
   switch (l.kind) {
     case LightKind::kRectangle:
     case LightKind::kEllipse: {
       float cos_light = -glm::dot(d, l.direction);
       if (!(cos_light > 0.0f) || !(l.area > 0.0f)) return false;  // one-sided: seen from its front only
       float t = glm::dot(p - l.position, l.direction) / cos_light;
-      if (!(t > 0.0f && t < t_max)) return false;
+      if (!(t > t_min && t < t_max)) return false;
       // Coordinates along the (possibly sheared) axes: q = a axis_u + b axis_v.
       vec3 q = p + t * d - l.position;
       vec3 n = glm::cross(l.axis_u, l.axis_v);
@@ -53,7 +54,7 @@ CUDAPT_HD inline bool intersect_lamp(const Light& l, vec3 p, vec3 d, float t_max
         float cos_light = -glm::dot(d, v.light_n);
         if (!(cos_light > 0.0f)) return false;
         float t = v.distance / cos_light;
-        if (!(t < t_max)) return false;
+        if (!(t > t_min && t < t_max)) return false;
         vec3 q = p + t * d - l.position;
         if (glm::dot(q, q) > r2) return false;
         pdf = t * t / (cos_light * kPi * r2);
@@ -62,7 +63,7 @@ CUDAPT_HD inline bool intersect_lamp(const Light& l, vec3 p, vec3 d, float t_max
         float b = glm::dot(p - l.position, d), disc = b * b - (d2 - r2);
         if (!(disc >= 0.0f)) return false;
         float t = -b - glm::sqrt(disc);
-        if (!(t > 0.0f && t < t_max)) return false;
+        if (!(t > t_min && t < t_max)) return false;
         pdf = 1.0f / (2.0f * kPi * cone_one_minus_cos(r2, d2));
       }
       radiance = l.radiance * v.attenuation;

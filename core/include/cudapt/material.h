@@ -16,6 +16,9 @@ constexpr uint32_t kMaterialKindCount = 5;
 enum MaterialFlags : uint32_t {
   kMaterialOneSidedEmission = 1u << 0,  // emits only on the side the geometric normal faces
   kMaterialSingleScatter = 1u << 1,     // GGX lobes without multiple-scattering compensation (Cycles' "GGX")
+  // Set by the scene, not the caller: the shader program may yield a Transparent closure, so shadow
+  // rays evaluate it where they meet the surface (shadow.h) instead of stopping there.
+  kMaterialSeeThrough = 1u << 2,
 };
 
 constexpr int32_t kNoTexture = -1;

@@ -71,8 +71,13 @@ CUDAPT_HD inline void record_hit_passes(const CameraView& camera, uint32_t depth
   p.denoising_done = 1;
 }
 
-// A path that escapes before any rough vertex leaves the background's zeros (and Cycles' depth).
-CUDAPT_HD inline void record_miss_passes(PathPasses& p) { p.denoising_done = 1; }
+// A path that escapes before any rough vertex leaves the background's zeros (and Cycles' depth). A
+// camera ray that escapes, after passing see-through surfaces or none, leaves the film as transparent
+// as its throughput: the light they let through (their passes were chosen at random, weighted).
+CUDAPT_HD inline void record_miss_passes(bool camera_ray, vec3 throughput, PathPasses& p) {
+  p.denoising_done = 1;
+  if (camera_ray) p.alpha = glm::clamp(1.0f - average(throughput), 0.0f, 1.0f);
+}
 
 CUDAPT_HD inline void pass_values(const PathPasses& p, float* out) {
   out[0] = p.depth;

@@ -12,6 +12,11 @@
 
 namespace cudapt {
 
+// A path's bounces by kind, as Cycles counts them; transparent: passes through see-through surfaces.
+struct BounceCounts {
+  uint16_t diffuse, glossy, transmission, transparent;
+};
+
 struct PathState {
   Ray ray;
   vec3 throughput;
@@ -19,15 +24,22 @@ struct PathState {
   vec3 radiance;
   PathRng rng;
   float mis_pdf;  // solid-angle pdf of the BSDF sample that made `ray`; 0: camera ray or delta lobe
-  uint16_t diffuse_bounces, glossy_bounces, transmission_bounces;
+  // How far ray.origin lies along the ray from the vertex that sampled it: 0 but after passing see-through
+  // surfaces, which move the origin and keep the direction, the pdf and the ray's kind (as Cycles moves
+  // its ray's tmin), so an emitter met behind them is weighted from that vertex.
+  float mis_offset;
+  BounceCounts bounces;
   uint16_t flags;  // PathFlags (shader/globals.h)
 };
 
 // Next-event estimation's shadow ray: when the ray reaches its end unoccluded, `contribution` is added
-// to the path's radiance. Zero contribution: no shadow ray.
+// to the path's radiance (shadow.h: times what see-through surfaces on the way let through). Zero
+// contribution: no shadow ray. depth and bounces: the path's at the vertex that sent it.
 struct ShadowRay {
   Ray ray;
   vec3 contribution;
+  uint32_t depth;
+  BounceCounts bounces;
 };
 
 CUDAPT_HD inline bool shadow_wanted(const ShadowRay& s) { return max_component(s.contribution) > 0.0f; }
@@ -45,33 +57,55 @@ CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettin
   s.radiance = vec3(0.0f);
   s.depth = 0;
   s.mis_pdf = 0.0f;
-  s.diffuse_bounces = s.glossy_bounces = s.transmission_bounces = 0;
+  s.mis_offset = 0.0f;
+  s.bounces = BounceCounts{0, 0, 0, 0};
   s.flags = 0;
   return s;
 }
 
+// The segments the path has traced that count against max_depth: passes through see-through surfaces
+// have their own limit (max_transparent_bounces), as in Cycles.
+CUDAPT_HD inline uint32_t counted_depth(uint32_t depth, const BounceCounts& b) { return depth - b.transparent; }
+CUDAPT_HD inline uint32_t counted_depth(const PathState& s) { return counted_depth(s.depth, s.bounces); }
+
+// The most segments a path can trace: its bounces and, between them, its passes through see-through
+// surfaces.
+CUDAPT_HD inline uint32_t max_segments(const RenderSettings& settings) {
+  return settings.max_depth + settings.max_transparent_bounces;
+}
+
 // Whether the path may trace another segment.
 CUDAPT_HD inline bool path_wants_segment(const PathState& s, const RenderSettings& settings) {
-  return s.depth < settings.max_depth;
+  return counted_depth(s) < settings.max_depth;
+}
+
+// Counts a pass through a see-through surface; the path ends at the next surface once there have been
+// max_transparent_bounces (Cycles' transparent_max_bounce, counted the same way).
+CUDAPT_HD inline void count_transparent_pass(PathState& s, const RenderSettings& settings) {
+  if (s.bounces.transparent < 0xffffu) ++s.bounces.transparent;
+  if (s.bounces.transparent >= settings.max_transparent_bounces) s.flags |= kPathEmissionOnly;
 }
 
 // Counts the bounce by lobe, as Cycles does, and marks the path to end after the next hit's emission
 // once a count passes its limit. Counts saturate, so a limit of 65535 or more never ends a path. The
 // ray's kind is kept for the Light Path node; passing through a transparent surface changes neither.
 CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings, const BsdfSample& bs) {
-  if (bs.transparent) return;
+  if (bs.transparent) {
+    count_transparent_pass(s, settings);
+    return;
+  }
   s.flags = uint16_t((s.flags & kPathEmissionOnly) | kPathBounced | (bs.diffuse ? kPathDiffuseRay : kPathGlossyRay) |
                      (bs.delta ? kPathSingularRay : 0) | (bs.transmitted ? kPathTransmissionRay : 0));
   uint16_t* count;
   uint32_t limit;
   if (bs.transmitted) {
-    count = &s.transmission_bounces;
+    count = &s.bounces.transmission;
     limit = settings.max_transmission_bounces;
   } else if (bs.diffuse) {
-    count = &s.diffuse_bounces;
+    count = &s.bounces.diffuse;
     limit = settings.max_diffuse_bounces;
   } else {
-    count = &s.glossy_bounces;
+    count = &s.bounces.glossy;
     limit = settings.max_glossy_bounces;
   }
   if (*count < 0xffffu) ++*count;
@@ -84,21 +118,26 @@ CUDAPT_HD inline bool mis_weighted(const PathState& s, const RenderSettings& set
   return settings.next_event_estimation && s.mis_pdf > 0.0f;
 }
 
+// Whether s's ray is still the camera's (it may have passed see-through surfaces).
+CUDAPT_HD inline bool is_camera_ray(const PathState& s) { return !(s.flags & kPathBounced); }
+
 // Adds the lamps that the segment of s meets before t_end (its hit's t, or the ray's tmax after a miss),
 // MIS-weighted like any emitter a BSDF sample finds. Camera rays see only lamps visible to the camera.
+// Lamps are met, and their pdfs taken, from the vertex that sampled the ray (mis_offset behind its origin).
 CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings& settings, PathState& s, float t_end) {
   const LightsView& lights = scene.lights;
   if (lights.lamp_count == 0) return;
   float length = glm::length(s.ray.direction);
   vec3 d = s.ray.direction / length;
-  float t_max = t_end < kInfinity ? t_end * length : kInfinity;
-  bool camera_ray = s.depth == 1, weighted = mis_weighted(s, settings);
+  vec3 vertex = s.ray.origin - s.mis_offset * d;
+  float t_max = t_end < kInfinity ? s.mis_offset + t_end * length : kInfinity;
+  bool camera_ray = is_camera_ray(s), weighted = mis_weighted(s, settings);
   for (uint32_t i = 0; i < lights.lamp_count; ++i) {
     const Light& l = lights.lights[i];
     if (camera_ray && !(l.flags & kLightVisibleCamera)) continue;
     vec3 radiance;
     float pdf;
-    if (!intersect_lamp(l, s.ray.origin, d, t_max, radiance, pdf)) continue;
+    if (!intersect_lamp(l, vertex, d, s.mis_offset, t_max, radiance, pdf)) continue;
     float w = weighted ? power_heuristic(s.mis_pdf, pdf * l.select_pdf) : 1.0f;
     s.radiance += s.throughput * radiance * w;
   }
@@ -108,9 +147,9 @@ CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& settings, PathState& s,
                                  PathPasses* passes = nullptr) {
-  if (passes) record_miss_passes(*passes);
+  if (passes) record_miss_passes(is_camera_ray(s), s.throughput, *passes);
   add_lamp_hits(scene, settings, s, s.ray.tmax);
-  if (settings.film_transparent && s.depth == 1) return;  // the world behind the objects is left out
+  if (settings.film_transparent && is_camera_ray(s)) return;  // the world behind the objects is left out
   vec3 emitted = environment_radiance<F>(scene, s.ray.direction);
   if (max_component(emitted) <= 0.0f) return;
   float w = mis_weighted(s, settings)
@@ -127,6 +166,7 @@ struct MaterialShader {
   ShadingPoint sp;
 
   CUDAPT_HD vec3 emission() const { return m.emission; }
+  CUDAPT_HD vec3 transparency() const { return vec3(0.0f); }
   CUDAPT_HD bool absorbs() const { return m.kind == MaterialKind::kEmission; }
   CUDAPT_HD bool all_delta() const { return is_delta(m); }
   CUDAPT_HD vec3 albedo() const { return material_albedo(m); }
@@ -148,6 +188,7 @@ struct ProgramShader {
   ClosureSet set;
 
   CUDAPT_HD vec3 emission() const { return set.emission; }
+  CUDAPT_HD vec3 transparency() const { return closures_transparency(set); }
   CUDAPT_HD bool absorbs() const { return set.count == 0; }
   CUDAPT_HD bool all_delta() const { return closures_all_delta(set); }
   CUDAPT_HD vec3 albedo() const { return closures_albedo(set); }
@@ -165,16 +206,26 @@ struct ProgramShader {
   }
 };
 
-// What a program at this hit reads.
-CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const RenderSettings& settings,
-                                              const PathState& s, const Hit& hit, const SurfaceInteraction& si) {
+// What a program reads at the hit of `ray` (a path's or a shadow ray's) about the ray's path.
+CUDAPT_HD inline void set_path_globals(ShaderGlobals& g, uint32_t ray_depth, const BounceCounts& b, uint32_t flags) {
+  g.ray_depth = ray_depth;
+  g.diffuse_depth = b.diffuse;
+  g.glossy_depth = b.glossy;
+  g.transmission_depth = b.transmission;
+  g.transparent_depth = b.transparent;
+  g.ray_flags = flags;
+}
+
+// What a program reads at the hit of `ray` about the surface (set_path_globals: the rest).
+CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const RenderSettings& settings, const Ray& ray,
+                                              const Hit& hit, const SurfaceInteraction& si) {
   ShaderGlobals g;
   const InstanceView& inst = scene.instances[hit.instance];
   g.position = si.position;
   g.normal = si.shading_normal;
   g.true_normal = si.geometric_normal;
-  float length = glm::length(s.ray.direction);
-  g.incoming = -s.ray.direction / length;
+  float length = glm::length(ray.direction);
+  g.incoming = -ray.direction / length;
   g.object_position = si.object_position;
   if (inst.shape == ShapeKind::kMesh) {
     const MeshView& mesh = scene.meshes[inst.mesh];
@@ -197,11 +248,6 @@ CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const Rend
   g.b2 = hit.b2;
   g.camera = &scene.camera;
   g.backfacing = !si.front_face;
-  g.ray_depth = s.depth - 1;
-  g.diffuse_depth = s.diffuse_bounces;
-  g.glossy_depth = s.glossy_bounces;
-  g.transmission_depth = s.transmission_bounces;
-  g.ray_flags = s.flags;
   g.ray_length = hit.t * length;
   return g;
 }
@@ -228,6 +274,29 @@ CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSe
   }
   r.kind = ls.unshadowed ? kRayUnblocked : kRayShadow;
   shadow.contribution = contribution;
+  shadow.depth = s.depth;
+  shadow.bounces = s.bounces;
+}
+
+// Moves s's ray past the see-through surface it hit, unbent; its direction, pdf and kind stay.
+CUDAPT_HD inline void pass_surface(PathState& s, const Hit& hit, const SurfaceInteraction& si) {
+  s.mis_offset += hit.t * glm::length(s.ray.direction);
+  s.ray.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, s.ray.direction);
+  s.ray.tmax = kInfinity;
+}
+
+// A path past its last bounce still passes see-through surfaces, weighted by how much light they let
+// through, to the emitters behind them (as Cycles' paths do after their last bounce). As there, the
+// first pass is always allowed (count_transparent_pass ends the path at the next surface after it).
+CUDAPT_HD inline bool pass_after_last_bounce(PathState& s, const RenderSettings& settings, const Hit& hit,
+                                             const SurfaceInteraction& si, vec3 transparency) {
+  if (!(max_component(transparency) > 0.0f) ||
+      s.bounces.transparent >= glm::max(settings.max_transparent_bounces, 1u))
+    return false;
+  s.throughput *= transparency;
+  count_transparent_pass(s, settings);
+  pass_surface(s, hit, si);
+  return true;
 }
 
 // Shades hit segment s.depth with a surface's shader: emission, the light sample, the BSDF sample
@@ -240,10 +309,12 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   if (passes) record_hit_passes(scene.camera, s.depth, s.throughput, si, shader.all_delta(), shader.albedo(), *passes);
   vec3 emitted = shader.emission();
   if (max_component(emitted) > 0.0f && (si.front_face || !(base.flags & kMaterialOneSidedEmission))) {
-    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, hit, base)) : 1.0f;
+    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, s.mis_offset, hit, base)) : 1.0f;
     s.radiance += s.throughput * emitted * w;
   }
-  if (shader.absorbs() || s.depth >= settings.max_depth || (s.flags & kPathEmissionOnly)) return false;
+  if (shader.absorbs()) return false;
+  if (counted_depth(s) >= settings.max_depth || (s.flags & kPathEmissionOnly))
+    return pass_after_last_bounce(s, settings, hit, si, shader.transparency());
 
   uint32_t bounce = s.depth;
   vec3 wo = -s.ray.direction;
@@ -256,7 +327,6 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   BsdfSample bs = shader.template sample<F>(wo, si, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
-  s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
   count_bounce(s, settings, bs);
 
   if (settings.russian_roulette && s.depth >= settings.rr_start_depth) {
@@ -266,6 +336,12 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   }
   if (max_component(s.throughput) <= 0.0f) return false;
 
+  if (bs.transparent) {
+    pass_surface(s, hit, si);
+    return true;
+  }
+  s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
+  s.mis_offset = 0.0f;
   s.ray.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, bs.direction);
   s.ray.direction = bs.direction;
   s.ray.tmax = kInfinity;
@@ -286,8 +362,9 @@ CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& se
     if (has_program(base)) {
       ProgramShader shader;
       vec4 registers[kShaderRegisters];
-      eval_program(scene, base.program_begin, base.program_end, shader_globals(scene, settings, s, hit, si), shader.set,
-                   registers);
+      ShaderGlobals g = shader_globals(scene, settings, s.ray, hit, si);
+      set_path_globals(g, counted_depth(s) - 1, s.bounces, s.flags);  // bounces before this hit
+      eval_program(scene, base.program_begin, base.program_end, g, shader.set, registers);
       shader.set.emission += base.emission;  // the constant part the compiler folded out (a light)
       return shade_surface<F>(scene, settings, s, hit, si, shader, shadow, passes);
     }

@@ -87,6 +87,7 @@ struct SceneView {
   const Material* materials;
   const uint32_t* material_slots;
   uint32_t material_count;
+  uint32_t see_through_materials;  // 1: a used material is kMaterialSeeThrough (shadow rays evaluate it)
   uint32_t texture_count;
   const TextureView* textures;  // a texture no used material refers to may be left empty
   uint32_t has_environment_map;

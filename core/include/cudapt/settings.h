@@ -56,6 +56,9 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
     "diffuse bounces as Cycles counts them (Blender: scene.cycles' value)")                                            \
   X(uint32_t, max_glossy_bounces, 1024, 0, 1024, "Glossy", "mirror and glass reflections as Cycles counts them")       \
   X(uint32_t, max_transmission_bounces, 1024, 0, 1024, "Transmission", "refractions as Cycles counts them")            \
+  X(uint32_t, max_transparent_bounces, 8, 0, 1024, "Transparent",                                                      \
+    "see-through surfaces (Alpha, Transparent BSDF) a path or shadow ray passes before they block it, as Cycles' "     \
+    "Transparent max bounces (not counted in max depth; Blender: scene.cycles' value)")                                \
   X(Sampler, sampler, Sampler::kIndependent, 0, 0, "Sampler",                                                          \
     "random numbers: independent hashes, Owen-scrambled Sobol points (Cycles' Sobol-Burley; less noise at low "        \
     "sample counts), or the CIS 565 seed's LCG seeded by utilhash or by a hash of a packed sum (kept to be measured)") \

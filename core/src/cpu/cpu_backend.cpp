@@ -1,6 +1,6 @@
 #include "cpu_backend.h"
 
-#include <cudapt/path.h>
+#include <cudapt/shadow.h>
 
 namespace cudapt {
 
@@ -42,8 +42,8 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
             }
             ShadowRay shadow;
             bool more = shade_hit(scene, settings, path, hit, shadow, record);
-            Hit blocker;
-            if (shadow_wanted(shadow) && !trace<true>(scene, shadow.ray, blocker)) path.radiance += shadow.contribution;
+            if (shadow_wanted(shadow))
+              path.radiance += shadow.contribution * shadow_transmittance<kFeatureAll>(scene, settings, shadow);
             if (!more) break;
           }
           film.add(x, y, sample_value(path, settings), record);

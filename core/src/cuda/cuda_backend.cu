@@ -322,9 +322,10 @@ class CudaBackend : public Backend {
     CUDAPT_CUDA_LAUNCH("generate_kernel");
     timer.end();
     uint32_t bound = n;  // at least the live count on the device
-    // Every max_depth bounces each slot has finished a path at least once, so refill has started every
-    // job after max_depth x (jobs / slots) bounces, and those finish within max_depth more.
-    uint32_t max_bounces = refill ? settings.max_depth * ((jobs.count + n - 1) / n + 1) : settings.max_depth;
+    // Every max_segments bounces each slot has finished a path at least once, so refill has started every
+    // job after max_segments x (jobs / slots) bounces, and those finish within max_segments more.
+    uint32_t segments = max_segments(settings);
+    uint32_t max_bounces = refill ? segments * ((jobs.count + n - 1) / n + 1) : segments;
     if (traced_.size() < max_bounces) {
       traced_.allocate(max_bounces);
       traced_host_.allocate(max_bounces);
@@ -399,10 +400,13 @@ class CudaBackend : public Backend {
         timer.begin(kStageShadow);
         for (const Work& w : work) {
           if (!w.count) continue;
-          dispatch_intersect(f, [&](auto F) {
-            shadow_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, w.count, w.indices, paths_.span(),
+          // See-through surfaces need the shader interpreter in the shadow kernel: one generic variant.
+          auto launch = [&](auto F) {
+            shadow_kernel<F.value><<<blocks_for(bound), kBlock>>>(view_, settings, w.count, w.indices, paths_.span(),
                                                                   shadows_.span());
-          });
+          };
+          if (view_.see_through_materials) launch(std::integral_constant<uint32_t, kFeatureAll>());
+          else dispatch_intersect(f, launch);
           CUDAPT_CUDA_LAUNCH("shadow_kernel");
         }
         timer.end();

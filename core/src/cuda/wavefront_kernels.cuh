@@ -2,7 +2,7 @@
 // (cuda_backend.cu). Each calls the shared path steps (core/include/cudapt/path.h) for the slots named
 // by an index list whose length lives on the device.
 #pragma once
-#include <cudapt/path.h>
+#include <cudapt/shadow.h>
 #include <cudapt/pixel_mean.h>
 
 #include <cstddef>
@@ -21,6 +21,7 @@ constexpr size_t kPathRadianceEnd = kPathRadianceBegin + sizeof(vec3);
 constexpr size_t kShadowContributionBegin = offsetof(ShadowRay, contribution);
 constexpr size_t kShadowContributionEnd = kShadowContributionBegin + sizeof(vec3);
 constexpr size_t kShadowSegmentBegin = offsetof(ShadowRay, ray), kShadowSegmentEnd = kShadowSegmentBegin + sizeof(Ray);
+constexpr size_t kShadowVertexBegin = offsetof(ShadowRay, depth), kShadowVertexEnd = sizeof(ShadowRay);
 
 constexpr uint32_t kNoJob = 0xffffffffu;
 
@@ -167,8 +168,8 @@ __global__ void shade_kernel(SceneView scene, RenderSettings settings, const uin
 }
 
 template <uint32_t F>
-__global__ void shadow_kernel(SceneView scene, const uint32_t* count, const uint32_t* indices, SoaSpan<PathState> paths,
-                              SoaSpan<ShadowRay> shadows) {
+__global__ void shadow_kernel(SceneView scene, RenderSettings settings, const uint32_t* count, const uint32_t* indices,
+                              SoaSpan<PathState> paths, SoaSpan<ShadowRay> shadows) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k >= *count) return;
   uint32_t i = indices[k];
@@ -176,11 +177,12 @@ __global__ void shadow_kernel(SceneView scene, const uint32_t* count, const uint
   shadows.load(i, shadow, kShadowContributionBegin, kShadowContributionEnd);
   if (!shadow_wanted(shadow)) return;
   shadows.load(i, shadow, kShadowSegmentBegin, kShadowSegmentEnd);
-  Hit blocker;
-  if (trace<true, F>(scene, shadow.ray, blocker)) return;
+  if (scene.see_through_materials) shadows.load(i, shadow, kShadowVertexBegin, kShadowVertexEnd);
+  vec3 arrives = shadow_transmittance<F>(scene, settings, shadow);
+  if (!(max_component(arrives) > 0.0f)) return;
   PathState path;
   paths.load(i, path, kPathRadianceBegin, kPathRadianceEnd);
-  path.radiance += shadow.contribution;
+  path.radiance += shadow.contribution * arrives;
   paths.store(i, path, kPathRadianceBegin, kPathRadianceEnd);
 }
 

@@ -336,9 +336,9 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
                        BumpMode(mode) == BumpMode::kInverted));
         break;
       case ShaderOp::kLightPath: {
-        float r[11];
+        float r[kLightPathOutputs];
         light_path_node(g, r);
-        for (uint32_t k = 0; k < 11; ++k) out1(k, r[k]);
+        for (uint32_t k = 0; k < kLightPathOutputs; ++k) out1(k, r[k]);
         break;
       }
       case ShaderOp::kObjectInfo: {  // Location, Color, Alpha, Object Index, Random

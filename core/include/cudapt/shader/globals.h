@@ -15,6 +15,7 @@ enum PathFlags : uint16_t {
   kPathGlossyRay = 1u << 3,    // rough reflection or refraction, and singular ones
   kPathSingularRay = 1u << 4,  // a perfect mirror or smooth glass
   kPathTransmissionRay = 1u << 5,
+  kPathShadowRay = 1u << 6,  // in ShaderGlobals only: a shadow ray evaluating a see-through surface (shadow.h)
 };
 
 struct ShaderGlobals {
@@ -35,7 +36,7 @@ struct ShaderGlobals {
   const CameraView* camera;
   bool backfacing;
   uint32_t ray_depth;     // bounces before this hit (0: a camera ray's)
-  uint32_t diffuse_depth, glossy_depth, transmission_depth;
+  uint32_t diffuse_depth, glossy_depth, transmission_depth, transparent_depth;
   uint32_t ray_flags;     // the kind of the ray that arrived (path.h's PathFlags)
   float ray_length;
   vec3 texspace_scale;    // Generated coordinates per object-space unit (1 for the unit shapes)

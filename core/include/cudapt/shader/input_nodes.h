@@ -241,11 +241,13 @@ CUDAPT_HD inline vec3 bump_node(const ShaderGlobals& g, float strength, float di
 }
 
 // Is Camera / Diffuse / Glossy / Singular / Reflection / Transmission Ray, Ray Length, Ray Depth,
-// Diffuse, Glossy and Transmission Depth.
-CUDAPT_HD inline void light_path_node(const ShaderGlobals& g, float out[11]) {
+// Diffuse, Glossy and Transmission Depth, Is Shadow Ray, Transparent Depth. A shadow ray is of no other
+// kind (as in Cycles).
+constexpr uint32_t kLightPathOutputs = 13;
+CUDAPT_HD inline void light_path_node(const ShaderGlobals& g, float out[kLightPathOutputs]) {
   uint32_t f = g.ray_flags;
-  auto is = [f](uint32_t bit) { return (f & bit) ? 1.0f : 0.0f; };
-  out[0] = 1.0f - is(kPathBounced);
+  auto is = [f](uint32_t bits) { return (f & bits) ? 1.0f : 0.0f; };
+  out[0] = 1.0f - is(kPathBounced | kPathShadowRay);
   out[1] = is(kPathDiffuseRay);
   out[2] = is(kPathGlossyRay);
   out[3] = is(kPathSingularRay);
@@ -256,6 +258,8 @@ CUDAPT_HD inline void light_path_node(const ShaderGlobals& g, float out[11]) {
   out[8] = float(g.diffuse_depth);
   out[9] = float(g.glossy_depth);
   out[10] = float(g.transmission_depth);
+  out[11] = is(kPathShadowRay);
+  out[12] = float(g.transparent_depth);
 }
 
 }  // namespace cudapt

@@ -56,7 +56,7 @@ namespace cudapt {
   X(kNormalMap, "normal_map", 2, 1)            \
   X(kBumpPoint, "bump_point", 1, 0)            \
   X(kBump, "bump", 7, 1)                       \
-  X(kLightPath, "light_path", 0, 11)           \
+  X(kLightPath, "light_path", 0, 13)           \
   X(kAttribute, "attribute", 0, 3)             \
   X(kObjectInfo, "object_info", 0, 5)          \
   X(kPrincipled, "principled", 9, 0)           \
