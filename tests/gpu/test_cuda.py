@@ -329,3 +329,16 @@ def test_render_passes_agree_with_cpu():
     assert sorted(images["cuda"]) == ["Denoising Albedo", "Denoising Normal", "Depth", "Normal"]
     for name, cpu in images["cpu"].items():
         np.testing.assert_allclose(images["cuda"][name], cpu, rtol=1e-3, atol=1e-3, err_msg=name)
+
+
+def test_see_through_shadows_agree_with_cpu():
+    """Cards mixing a tinted Transparent closure with a diffuse one, seen by the camera and casting
+    coloured part-shadows under a sun and a grey world: the generic shadow kernel that evaluates their
+    programs, passes through them by camera and scattered rays, and the transparent bounce limit."""
+    from tests.numerics.test_transparent_shadows import card, floor_under
+    desc = floor_under([card("half", 0.5), card("amber", 0.8, (1.0, 0.5, 0.25)), card("faint", 0.9)])
+    for inst in desc.instances:
+        inst.visible_camera = True
+    desc.world.color = (0.2, 0.2, 0.2)
+    assert_backends_agree(desc, width=64, height=64, samples=256, seed=5, max_depth=8)
+    assert_backends_agree(desc, width=64, height=64, samples=256, seed=5, max_depth=8, max_transparent_bounces=1)
