@@ -6,6 +6,9 @@ from bpy_extras.io_utils import ExportHelper
 from .. import scene_json
 from .frame import prepare_frame
 
+# Settings of the machine that renders, not of the picture: the exported scene leaves them to its renderer.
+MACHINE_SETTINGS = ("device", "threads")
+
 
 class CUDAPT_OT_export_scene(bpy.types.Operator, ExportHelper):
     bl_idname = "export_scene.cudapt"
@@ -19,7 +22,9 @@ class CUDAPT_OT_export_scene(bpy.types.Operator, ExportHelper):
         for message in frame.warnings:
             self.report({"WARNING"}, message)
         desc = frame.description
-        desc.settings = {name: frame.values[name] for name in ("width", "height", "samples", "max_depth", "seed")}
+        # Every setting that makes the picture (bounces per kind, film, clamps, sampler, ...), so that the
+        # file renders what F12 renders.
+        desc.settings = {name: value for name, value in frame.values.items() if name not in MACHINE_SETTINGS}
         scene_json.write(desc, self.filepath)
         return {"FINISHED"}
 

@@ -387,3 +387,26 @@ def test_preview_renders_report_no_export_warnings():
         engine = SimpleNamespace(is_preview=is_preview, report=lambda kind, text: reported.append(text))
         CudaptRenderEngine._report_warnings(engine, ["object 'preview_hair': hair is not rendered"])
     assert reported == ["object 'preview_hair': hair is not rendered"]
+
+
+def test_exported_scene_renders_what_f12_renders(tmp_path):
+    """File > Export > cudapt scene writes every setting that makes the picture: a lamp room with
+    Cycles' bounce limits (followed), an exposure, a transparent film, alpha cards and a seed renders
+    from its JSON bit for bit as F12 renders it."""
+    scene = blender_scenes.leaf_shadows(alpha="checker", layers=2)
+    scene.cycles.diffuse_bounces, scene.cycles.transparent_max_bounces, scene.cycles.film_exposure = 1, 1, 1.7
+    scene.render.film_transparent = True
+    scene.render.resolution_x, scene.render.resolution_y = 32, 24
+    scene.cudapt.samples, scene.cudapt.device, scene.cudapt.seed, scene.cudapt.sample_clamp = 8, "CPU", 11, 5.0
+    import OpenEXR
+    scene.render.image_settings.color_mode = "RGBA"
+    render_to_array(tmp_path, scene, name="f12")
+    f12 = OpenEXR.File(str(tmp_path / "f12.exr")).channels()["RGBA"].pixels
+    path = str(tmp_path / "exported.json")
+    assert bpy.ops.export_scene.cudapt(filepath=path) == {"FINISHED"}
+    desc = scene_json.load(path)
+    assert {"max_diffuse_bounces", "max_transparent_bounces", "exposure", "film_transparent", "seed",
+            "sample_clamp"} <= set(desc.settings) and "device" not in desc.settings
+    image, _ = native.render(native.build(desc), native.settings_for(desc, device="cpu"))
+    assert image.shape == f12.shape and 0.0 < f12[..., 3].mean() < 1.0
+    assert np.array_equal(image, f12)
