@@ -288,6 +288,21 @@ def leaf_shadows(alpha="checker", layers=1):
     return scene
 
 
+def glass_ball_caustics():
+    """A glass ball and a rough metal ball on a white floor under a small point lamp and a dim world:
+    the caustic under the glass and the lamp's highlight in the metal are where clamping bites."""
+    scene = _reset()
+    _world(scene, color=(0.02, 0.02, 0.02))
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.8, 0.8, 0.8, 1)}), size=8)
+    _add("uv_sphere", "Glass", _material("glass", "BSDF_GLASS", {"Roughness": 0.0, "IOR": 1.5}), radius=0.6,
+         location=(-0.7, 0, 0.6))
+    _add("uv_sphere", "Metal", _material("metal", "BSDF_PRINCIPLED", {"Metallic": 1.0, "Roughness": 0.15}),
+         radius=0.5, location=(0.8, 0.3, 0.5))
+    _lamp(scene, "POINT", "Bulb", (-0.4, -0.6, 2.5), energy=500.0, shadow_soft_size=0.05, use_soft_falloff=True)
+    _camera(scene, (0, -4.5, 3), (0, 0, 0.4))
+    return scene
+
+
 def shader_nodes():
     """Node-graph materials of the kinds downloaded scenes use, lit by a lamp and the world: a checker
     floor mixing Diffuse and a Glossy whose roughness follows the checker through Math; a ball mixing Diffuse and rough Glossy by

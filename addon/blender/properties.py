@@ -17,7 +17,8 @@ FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "dif
                   ("glossy_bounces", "glossy_bounces", "max_glossy_bounces"),
                   ("transmission_bounces", "transmission_bounces", "max_transmission_bounces"),
                   ("transparent_bounces", "transparent_max_bounces", "max_transparent_bounces"),
-                  ("exposure", "film_exposure", "exposure"))
+                  ("exposure", "film_exposure", "exposure"), ("clamp_direct", "sample_clamp_direct", "clamp_direct"),
+                  ("clamp_indirect", "sample_clamp_indirect", "clamp_indirect"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}
 BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12,
                     "transparent_bounces": 8}

@@ -247,3 +247,20 @@ def test_metal_specular_tint_matches_cycles_at_grazing_angles(tmp_path):
                                      "Specular Tint": (0.3, 0.6, 1.0, 1)}), size=20)
     blender_scenes._camera(scene, (0, -6, 0.5), (0, 2, 0))
     assert_channels_match_cycles(tmp_path, scene, 0.01)
+
+
+def test_cycles_default_clamping_is_followed_and_matches(tmp_path):
+    """Cycles' default Clamping (indirect light at 10) is what cudapt renders a Blender scene with too,
+    and the bright Principled box under it stays within 1.5% of Cycles (tests/numerics/test_clamping.py
+    shows what each clamp removes). Strong clamps are not compared: what a clamp keeps depends on each
+    renderer's sampling (light selection), and at an indirect clamp of 0.3 this box measures 1.12 of
+    Cycles."""
+    scene = blender_scenes.principled_box()
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 256)
+    scene.cycles.sample_clamp_direct, scene.cycles.sample_clamp_indirect = 0.0, 10.0
+    assert (scene.cudapt.clamp_direct, scene.cudapt.clamp_indirect) == (0.0, 10.0)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+    scene.cudapt.samples, scene.cudapt.device = 256, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")
+    assert ours.mean() / reference.mean() == pytest.approx(1.0, abs=0.015)

@@ -89,8 +89,17 @@ class CUDAPT_RENDER_PT_light_paths_max_bounces(CudaptPanel, bpy.types.Panel):
         layout.column(align=True).prop(props, "transparent_bounces")
 
 
-CUDAPT_RENDER_PT_light_paths_clamping = setting_panel("CUDAPT_RENDER_PT_light_paths_clamping", "Clamping",
-                                                      "CUDAPT_RENDER_PT_light_paths", "sample_clamp", "All Light")
+class CUDAPT_RENDER_PT_light_paths_clamping(CudaptPanel, bpy.types.Panel):
+    """Cycles' Direct and Indirect Light (each shows Cycles' value until set here), and the whole sample."""
+    bl_label = "Clamping"
+    bl_parent_id = "CUDAPT_RENDER_PT_light_paths"
+
+    def draw(self, context):
+        props = context.scene.cudapt
+        column = split_layout(self).column(align=True)
+        column.prop(props, "clamp_direct")
+        column.prop(props, "clamp_indirect")
+        column.prop(props, "sample_clamp", text="All Light")
 
 
 class CUDAPT_RENDER_PT_film(CudaptPanel, bpy.types.Panel):

@@ -118,6 +118,28 @@ CUDAPT_HD inline bool mis_weighted(const PathState& s, const RenderSettings& set
   return settings.next_event_estimation && s.mis_pdf > 0.0f;
 }
 
+// Cycles' Clamping: light that reaches the camera from its first surface (that vertex's light sample,
+// or an emitter its BSDF sample finds) or is seen directly is limited to clamp_direct, later light to
+// clamp_indirect, each contribution by the sum of its channels against 3x the setting (0: off).
+// bounce: the bounces before the vertex that gathers it (0: the camera ray's hit).
+CUDAPT_HD inline vec3 clamped_light(vec3 light, uint32_t bounce, const RenderSettings& settings) {
+  float limit = 3.0f * (bounce > 0 ? settings.clamp_indirect : settings.clamp_direct);
+  float sum = glm::abs(light.x) + glm::abs(light.y) + glm::abs(light.z);
+  return limit > 0.0f && sum > limit ? light * (limit / sum) : light;
+}
+
+// Adds light that s's current segment found (an emitter hit, a lamp on the way, the world): gathered by
+// the vertex the segment left.
+CUDAPT_HD inline void add_found_light(PathState& s, vec3 light, const RenderSettings& settings) {
+  uint32_t segment = counted_depth(s);
+  s.radiance += clamped_light(light, segment >= 2 ? segment - 2 : 0, settings);
+}
+
+// The light a shadow ray brings, once what arrives of it is known (shadow.h).
+CUDAPT_HD inline vec3 shadow_light(const ShadowRay& shadow, vec3 arrives, const RenderSettings& settings) {
+  return clamped_light(shadow.contribution * arrives, counted_depth(shadow.depth, shadow.bounces) - 1, settings);
+}
+
 // Whether s's ray is still the camera's (it may have passed see-through surfaces).
 CUDAPT_HD inline bool is_camera_ray(const PathState& s) { return !(s.flags & kPathBounced); }
 
@@ -139,7 +161,7 @@ CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings
     float pdf;
     if (!intersect_lamp(l, vertex, d, s.mis_offset, t_max, radiance, pdf)) continue;
     float w = weighted ? power_heuristic(s.mis_pdf, pdf * l.select_pdf) : 1.0f;
-    s.radiance += s.throughput * radiance * w;
+    add_found_light(s, s.throughput * radiance * w, settings);
   }
 }
 
@@ -155,7 +177,7 @@ CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& s
   float w = mis_weighted(s, settings)
                 ? power_heuristic(s.mis_pdf, environment_light_pdf<F>(scene, settings, s.ray.direction))
                 : 1.0f;
-  s.radiance += s.throughput * emitted * w;
+  add_found_light(s, s.throughput * emitted * w, settings);
 }
 
 // How a surface scatters at one shading point, in one of two forms with the same shape: a material
@@ -310,7 +332,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   vec3 emitted = shader.emission();
   if (max_component(emitted) > 0.0f && (si.front_face || !(base.flags & kMaterialOneSidedEmission))) {
     float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, s.mis_offset, hit, base)) : 1.0f;
-    s.radiance += s.throughput * emitted * w;
+    add_found_light(s, s.throughput * emitted * w, settings);
   }
   if (shader.absorbs()) return false;
   if (counted_depth(s) >= settings.max_depth || (s.flags & kPathEmissionOnly))

@@ -81,8 +81,14 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
     "lamps then go dark)")                                                                                             \
   X(bool, environment_sampling, true, 0, 0, "World Importance Sampling",                                               \
     "sample the world map in proportion to its brightness (off: uniformly)")                                           \
+  X(float, clamp_direct, 0.0f, 0, 3.4e38, "Direct Light",                                                             \
+    "Cycles' Clamping > Direct Light: largest light a sample gathers at its first surface or sees directly "          \
+    "(a channel sum of 3x this), fewer fireflies, biased darker; 0: off (Blender: scene.cycles' value)")             \
+  X(float, clamp_indirect, 0.0f, 0, 3.4e38, "Indirect Light",                                                         \
+    "Cycles' Clamping > Indirect Light: the same for light after more bounces (Blender: scene.cycles' value, 10 by " \
+    "default); 0: off")                                                                                                \
   X(float, sample_clamp, 0.0f, 0, 3.4e38, "Sample Clamp",                                                              \
-    "largest value a sample may add (fewer fireflies, biased darker); 0: off")                                         \
+    "largest value a whole sample may add (fewer fireflies, biased darker); 0: off")                                   \
   X(float, exposure, 1.0f, 0, 4294967296.0, "Exposure",                                                                \
     "image brightness scale, as Cycles' Film > Exposure (Blender: follows scene.cycles' until set)")                   \
   X(bool, stream_compaction, true, 0, 0, "Stream Compaction", "CUDA: remove finished paths between bounces")           \

@@ -43,7 +43,7 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
             ShadowRay shadow;
             bool more = shade_hit(scene, settings, path, hit, shadow, record);
             if (shadow_wanted(shadow))
-              path.radiance += shadow.contribution * shadow_transmittance<kFeatureAll>(scene, settings, shadow);
+              path.radiance += shadow_light(shadow, shadow_transmittance<kFeatureAll>(scene, settings, shadow), settings);
             if (!more) break;
           }
           film.add(x, y, sample_value(path, settings), record);
