@@ -47,7 +47,7 @@ def _parser() -> argparse.ArgumentParser:
     for s in SETTINGS:
         kwargs = {"dest": s.name, "help": s.help, "default": None}
         if s.kind is bool:
-            kwargs.update(type=_bool, metavar="on|off")
+            kwargs.update(type=_bool, metavar="on|off", nargs="?", const=True)  # a bare --denoise: on
         elif isinstance(s.kind, tuple):
             kwargs.update(choices=s.kind)
         else:

@@ -94,7 +94,8 @@ def _replace_atomically(path: str, write) -> None:
 
 
 # Blender's channel names of the render passes beside Combined.
-PASS_CHANNELS = {"Depth": "Z", "Normal": "XYZ", "Denoising Albedo": "RGB", "Denoising Normal": "XYZ"}
+PASS_CHANNELS = {"Depth": "Z", "Normal": "XYZ", "Denoising Albedo": "RGB", "Denoising Normal": "XYZ",
+                 "Noisy Image": "RGBA"}
 
 
 def write_exr(path: str, rgba: np.ndarray, passes: dict | None = None) -> None:

@@ -6,7 +6,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import _core
+from . import _core, denoise
 from .scene import Camera, Light, Material, SceneDescription, World
 from .settings import make_settings
 from .shader_program import attribute_names, encode
@@ -108,6 +108,10 @@ def render(scene: _core.Scene, settings: _core.RenderSettings,
     stats = renderer.statistics()
     stats["message"] = renderer.message
     stats["cancelled"] = cancelled or stats["cancelled"]
-    if settings.render_passes:
-        stats["passes"] = renderer.passes()
-    return renderer.image(), stats
+    image = renderer.image()
+    if settings.render_passes or settings.denoise:
+        passes = renderer.passes()
+        if settings.denoise and stats["finished"]:
+            image, passes = denoise.finish(image, passes, settings)
+        stats["passes"] = passes if settings.render_passes else {k: v for k, v in passes.items() if k == "Noisy Image"}
+    return image, stats

@@ -15,9 +15,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 STAGE = os.path.join(ROOT, "build", "extension")
 DIST = os.path.join(ROOT, "dist")
 # What Blender 4.2-5.0 does not bundle (it has numpy) and cudapt needs there: OpenEXR and tinyobjloader
-# for File > Export > cudapt scene (EXR maps, OBJ meshes). Pillow and imagecodecs read and write the
-# command line's images only, so Blender goes without them. Versions that work with its numpy 1.26.
-BUNDLED = ["OpenEXR==3.5.3", "tinyobjloader==2.0.0rc13"]
+# for File > Export > cudapt scene (EXR maps, OBJ meshes), and Intel Open Image Denoise (pyoidn, with the
+# cffi it loads the library through) for the render denoiser Cycles' scenes switch on by default. Pillow
+# and imagecodecs read and write the command line's images only, so Blender goes without them. Versions
+# that work with its numpy 1.26.
+BUNDLED = ["OpenEXR==3.5.3", "tinyobjloader==2.0.0rc13", "pyoidn==2.5.1.0", "cffi==2.0.0", "pycparser==2.23"]
 
 # The oldest glibc the module built here runs on (glibc 2.34 symbols, GCC 12's libstdc++): older systems
 # need the wheel built in a manylinux_2_28 toolchain.

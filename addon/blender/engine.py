@@ -7,8 +7,9 @@ import time
 import bpy
 import numpy as np
 
-from .. import _core, memory, native
+from .. import _core, denoise, memory, native
 from ..settings import make_settings
+from . import properties
 from .frame import prepare_frame, wanted_passes
 from .viewport_draw import draw_image
 from .viewport_sync import ViewportSync, view_camera
@@ -59,7 +60,8 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
 
     def update_render_passes(self, scene=None, renderlayer=None):
         self.register_pass(scene, renderlayer, "Combined", 4, "RGBA", "COLOR")
-        for name, channels, ids, kind, _ in wanted_passes(renderlayer):
+        denoise = scene is not None and properties.settings_values(scene)["denoise"]
+        for name, channels, ids, kind, _ in wanted_passes(renderlayer, denoise):
             self.register_pass(scene, renderlayer, name, channels, ids, kind)
 
     def render(self, depsgraph):
@@ -70,7 +72,7 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
             values = frame.values
             passes = [] if self.is_preview else frame.passes
             if self.is_preview:
-                values.update(samples=min(values["samples"], PREVIEW_SAMPLES), progressive=True)
+                values.update(samples=min(values["samples"], PREVIEW_SAMPLES), progressive=True, denoise=False)
             values["render_passes"] = bool(passes)
             settings = make_settings(values)
             self._show("Building the scene")
@@ -95,9 +97,10 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
         return self.test_break()
 
     @staticmethod
-    def _write_passes(result, renderer):
-        """The finished render's passes into result (a whole-frame result)."""
-        for name, array in renderer.passes().items():
+    def _write_finished(result, image, passes):
+        """The finished render's image and passes into result (a whole-frame result)."""
+        result.layers[0].passes["Combined"].rect.foreach_set(to_blender_rows(image))
+        for name, array in passes.items():
             target = result.layers[0].passes.get(name)
             if target is not None:
                 target.rect.foreach_set(to_blender_rows(array))
@@ -149,14 +152,16 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
                     break
             renderer.wait()
             stats = renderer.statistics()
+            if (settings.render_passes or settings.denoise) and stats["finished"]:
+                if settings.denoise:
+                    self._show(f"Denoising | {stats['elapsed']:.1f} s")
+                image, passes = denoise.finish(renderer.image(), renderer.passes(), settings)
+                if full is None:  # tiles were ended one by one: these go in one more whole-frame result
+                    full = self.begin_result(0, 0, w, h)
+                self._write_finished(full, image, passes)
             ended = "Finished" if stats["finished"] else "Cancelled"
             self._show(f"{ended} | {stats['samples_done'] // max(1, w * h)} samples | "
                                   f"{stats['elapsed']:.1f} s | {stats['device']}{self._report_memory()}")
-            if settings.render_passes and stats["finished"]:
-                if full is None:  # tiles were ended one by one: the passes go in one more whole-frame result
-                    full = self.begin_result(0, 0, w, h)
-                    full.layers[0].passes["Combined"].rect.foreach_set(to_blender_rows(renderer.image()))
-                self._write_passes(full, renderer)
         except Exception as e:
             renderer.cancel()
             self.report({"ERROR"}, f"cudapt: {e}")

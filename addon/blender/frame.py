@@ -12,7 +12,8 @@ from . import export, properties
 # Cycles' passes cudapt renders beside Combined: name, channels, channel ids, type, the view-layer flag.
 PASSES = [(name, len(PASS_CHANNELS[name]), PASS_CHANNELS[name], kind, flag) for name, kind, flag in
           (("Depth", "VALUE", "use_pass_z"), ("Normal", "VECTOR", "use_pass_normal"),
-           ("Denoising Albedo", "COLOR", "denoising"), ("Denoising Normal", "VECTOR", "denoising"))]
+           ("Denoising Albedo", "COLOR", "denoising"), ("Denoising Normal", "VECTOR", "denoising"),
+           ("Noisy Image", "COLOR", "noisy"))]
 
 
 @dataclass
@@ -40,11 +41,13 @@ def border_rect(scene, width, height):
     return (x0, y0, x1 - x0, y1 - y0), (x0 / width, x1 / width, y0 / height, y1 / height)
 
 
-def wanted_passes(view_layer) -> list:
-    """The PASSES the view layer asks for (Denoising Data through Cycles' own view-layer flag)."""
+def wanted_passes(view_layer, denoise: bool = False) -> list:
+    """The PASSES the view layer asks for (Denoising Data through Cycles' own view-layer flag; with it, a
+    denoised render keeps its Noisy Image, as Cycles')."""
     cycles = getattr(view_layer, "cycles", None)
+    data = bool(getattr(cycles, "denoising_store_passes", False))
     flags = {"use_pass_z": view_layer.use_pass_z, "use_pass_normal": view_layer.use_pass_normal,
-             "denoising": bool(getattr(cycles, "denoising_store_passes", False))}
+             "denoising": data, "noisy": data and denoise}
     return [p for p in PASSES if flags[p[4]]]
 
 
@@ -55,7 +58,7 @@ def prepare_frame(depsgraph, view_layer=None) -> Frame:
     width, height = render_size(scene)
     (_, _, w, h), border = border_rect(scene, width, height)
     exported = export.export_scene(depsgraph, width, height, border)
-    passes = wanted_passes(view_layer or depsgraph.view_layer)
     values = properties.settings_values(scene)
+    passes = wanted_passes(view_layer or depsgraph.view_layer, values["denoise"])
     values.update(width=w, height=h, render_passes=bool(passes))
     return Frame(exported.description, exported.warnings, values, passes)

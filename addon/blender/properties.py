@@ -18,22 +18,32 @@ FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "dif
                   ("transmission_bounces", "transmission_bounces", "max_transmission_bounces"),
                   ("transparent_bounces", "transparent_max_bounces", "max_transparent_bounces"),
                   ("exposure", "film_exposure", "exposure"), ("clamp_direct", "sample_clamp_direct", "clamp_direct"),
-                  ("clamp_indirect", "sample_clamp_indirect", "clamp_indirect"))
+                  ("clamp_indirect", "sample_clamp_indirect", "clamp_indirect"), ("denoise", "use_denoising", "denoise"),
+                  ("denoise_prefilter", "denoising_prefilter", "denoise_prefilter"),
+                  ("denoise_quality", "denoising_quality", "denoise_quality"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}
 BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12,
                     "transparent_bounces": 8}
 
 
-def _following(key: str, make, default, **kwargs):
-    """A property that shows (and renders) Cycles' value until the user sets it here."""
+def _following(key: str, make, default, items=None, **kwargs):
+    """A property that shows (and renders) Cycles' value until the user sets it here. items: an enum's
+    (identifier, label, help) choices, whose getter Blender asks for an index (Cycles' identifiers are
+    ours in capitals)."""
     def get(self):
         if key in self:  # set here (also in files saved before properties followed this way)
             return self[key]
         cycles = getattr(self.id_data, "cycles", None)
-        return getattr(cycles, FOLLOWS[key], default) if cycles is not None else default
+        value = getattr(cycles, FOLLOWS[key], default) if cycles is not None else default
+        if items is None:
+            return value
+        names = [item[0] for item in items]
+        return names.index(value.lower()) if value.lower() in names else names.index(default)
 
     def set(self, value):
         self[key] = value
+    if items is not None:
+        kwargs["items"] = items
     return make(default=default, get=get, set=set, **kwargs)
 
 
@@ -44,9 +54,16 @@ def _property(setting, name=None, label=None, default=None):
     default = setting.default if default is None else default
     description = setting.help[0].upper() + setting.help[1:]
     if setting.kind is bool:
+        if name in FOLLOWS:
+            return _following(name, bpy.props.BoolProperty, default, name=label,
+                              description=description + "; follows Cycles' setting until set here")
         return bpy.props.BoolProperty(name=label, default=default, description=description)
     if isinstance(setting.kind, tuple):
-        return bpy.props.EnumProperty(name=label, items=list(setting.choices), default=default, description=description)
+        items = list(setting.choices)
+        if name in FOLLOWS:
+            return _following(name, bpy.props.EnumProperty, default, items=items, name=label,
+                              description=description + "; follows Cycles' setting until set here")
+        return bpy.props.EnumProperty(name=label, items=items, default=default, description=description)
     make = bpy.props.IntProperty if setting.kind is int else bpy.props.FloatProperty
     limits = dict(min=setting.minimum, max=min(setting.maximum, 2**31 - 1) if setting.kind is int else setting.maximum)
     if setting.kind is float:

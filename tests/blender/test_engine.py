@@ -229,7 +229,7 @@ def test_empty_scene_renders_the_world(tmp_path):
     scene.render.resolution_x, scene.render.resolution_y = 16, 16
     blender_scenes._world(scene, color=(0.25, 0.5, 0.75))
     blender_scenes._camera(scene, (0, -5, 0))  # Blender itself refuses to render without a camera
-    scene.cudapt.samples = 1
+    scene.cudapt.samples, scene.cudapt.denoise = 1, False  # the world's exact colour, as rendered
     image = render_to_array(tmp_path, scene)
     np.testing.assert_allclose(image.mean(axis=(0, 1)), (0.25, 0.5, 0.75), rtol=1e-4)
 
@@ -245,6 +245,44 @@ def test_cuda_device_list_reaches_the_settings():
     assert settings_values(scene)["device"] == "auto"  # a list applies to CUDA only: auto may fall back
 
 
+def capture_finished(monkeypatch) -> dict:
+    """What the engine writes into the finished whole-frame render result, read back from Blender's own
+    result by pass name (filled when the render finishes)."""
+    from cudapt.blender.engine import CudaptRenderEngine
+    seen = {}
+    write = CudaptRenderEngine._write_finished
+
+    def capture(result, image, passes):
+        write(result, image, passes)
+        h, w = image.shape[:2]
+        for p in result.layers[0].passes:
+            values = np.empty(w * h * p.channels, np.float32)
+            p.rect.foreach_get(values)
+            seen[p.name] = values.reshape(h, w, p.channels)[::-1]  # Blender's row 0 is the bottom
+    monkeypatch.setattr(CudaptRenderEngine, "_write_finished", staticmethod(capture))
+    return seen
+
+
+def test_denoise_follows_cycles_and_keeps_the_noisy_image(monkeypatch):
+    """Cycles' Denoise checkbox (and prefilter) is what F12 renders with until set here; the Combined
+    pass is denoised, and with Denoising Data on the render keeps Cycles' Noisy Image pass."""
+    pytest.importorskip("pyoidn", reason="pyoidn (Intel Open Image Denoise) is not installed: pip install pyoidn")
+    scene = blender_scenes.world_lit()
+    scene.render.resolution_x, scene.render.resolution_y = 32, 24
+    scene.cycles.use_denoising, scene.cycles.denoising_prefilter = True, "FAST"
+    assert scene.cudapt.denoise and scene.cudapt.denoise_prefilter == "fast"
+    scene.view_layers[0].cycles.denoising_store_passes = True
+    scene.render.engine = "CUDAPT"
+    scene.cudapt.samples, scene.cudapt.device = 4, "CPU"
+    seen = capture_finished(monkeypatch)
+    bpy.ops.render.render()
+    assert sorted(seen) == ["Combined", "Denoising Albedo", "Denoising Normal", "Noisy Image"]
+    roughness = lambda a: np.abs(np.diff(a[..., :3], axis=1)).mean()
+    assert roughness(seen["Combined"]) < 0.5 * roughness(seen["Noisy Image"])
+    scene.cudapt.denoise = False  # set here: Cycles' checkbox no longer counts
+    assert not scene.cudapt.denoise and scene.cycles.use_denoising
+
+
 def test_render_passes_reach_the_render_result(monkeypatch):
     # Depth, Normal and Denoising Data as the view layer asks (Cycles' flags); what the engine writes
     # is read back from Blender's own render result.
@@ -254,19 +292,11 @@ def test_render_passes_reach_the_render_result(monkeypatch):
     layer = scene.view_layers[0]
     layer.use_pass_z = layer.use_pass_normal = True
     layer.cycles.denoising_store_passes = True
+    scene.cycles.use_denoising = False  # Cycles' default is on, which would add the Noisy Image
     scene.render.engine = "CUDAPT"
     scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
     scene.cudapt.anti_aliasing = False  # every sample through the pixel centre: no edge averages
-    seen = {}
-    write = CudaptRenderEngine._write_passes
-
-    def capture(result, renderer):
-        write(result, renderer)
-        for p in result.layers[0].passes:
-            values = np.empty(32 * 24 * p.channels, np.float32)
-            p.rect.foreach_get(values)
-            seen[p.name] = values.reshape(24, 32, p.channels)[::-1]  # Blender's row 0 is the bottom
-    monkeypatch.setattr(CudaptRenderEngine, "_write_passes", staticmethod(capture))
+    seen = capture_finished(monkeypatch)
     bpy.ops.render.render()
     assert sorted(seen) == ["Combined", "Denoising Albedo", "Denoising Normal", "Depth", "Normal"]
     depth = seen["Depth"][..., 0]
@@ -307,6 +337,7 @@ def test_compositor_denoise_node_works_on_cudapt_renders(tmp_path):
     # the group output. A 2-spp render comes out smooth with its mean brightness kept.
     scene = blender_scenes.world_lit()
     scene.cudapt.samples, scene.cudapt.device = 2, "CPU"
+    scene.cudapt.denoise = False  # the compositor's node denoises here, not the render's own denoiser
     scene.render.engine = "CUDAPT"  # the Render Layers node shows the passes the engine declares
     scene.view_layers[0].cycles.denoising_store_passes = True
     tree = bpy.data.node_groups.new("denoise", "CompositorNodeTree")

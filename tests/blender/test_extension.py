@@ -15,10 +15,11 @@ INSTALL_AND_RENDER = textwrap.dedent('''
     import importlib.machinery, os, sys, sysconfig
     site = sysconfig.get_paths()["purelib"]
     class HideInstalledCudapt:
-        """Finds 'cudapt' anywhere but this environment's site-packages: only the bundled wheel counts."""
+        """Finds 'cudapt' and 'pyoidn' anywhere but this environment's site-packages: only the bundled
+        wheels count."""
         @staticmethod
         def find_spec(name, path=None, target=None):
-            if name != "cudapt":
+            if name not in ("cudapt", "pyoidn"):
                 return None
             return importlib.machinery.PathFinder.find_spec(name, [p for p in sys.path if p != site])
     sys.meta_path.insert(0, HideInstalledCudapt)
@@ -26,6 +27,9 @@ INSTALL_AND_RENDER = textwrap.dedent('''
     bpy.ops.extensions.package_install_files(filepath=sys.argv[1], repo="user_default", enable_on_install=True)
     import cudapt
     assert not cudapt.__file__.startswith(site), cudapt.__file__
+    assert bpy.context.scene.cudapt.denoise  # Cycles' default: the bundled denoiser runs in the render below
+    import pyoidn
+    assert not pyoidn.__file__.startswith(site), pyoidn.__file__
     scene = bpy.context.scene
     scene.render.engine = "CUDAPT"
     scene.render.resolution_x, scene.render.resolution_y = 16, 16
@@ -68,10 +72,9 @@ def test_zip_holds_manifest_init_and_wheels(extension_zip):
     wheels = [n for n in names if n.startswith("wheels/")]
     assert any(w.startswith("wheels/cudapt-") and "manylinux_2_35_x86_64" in w for w in wheels), wheels
     assert not [w for w in wheels if w.split("/")[1].lower().startswith(("pillow", "imagecodecs"))], wheels
-    wheels = [n for n in names if n.startswith("wheels/")]
-    assert any(w.startswith("wheels/cudapt-") and "manylinux_2_35_x86_64" in w for w in wheels), wheels
     assert any(n.startswith("wheels/cudapt-") and "cp311" in n for n in wheels)
     assert any("openexr" in n for n in wheels)
+    assert any(n.startswith("wheels/pyoidn-") for n in wheels) and any(n.startswith("wheels/cffi-") for n in wheels)
 
 
 def test_installs_and_renders_in_a_fresh_blender(extension_zip, tmp_path):

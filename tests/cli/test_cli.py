@@ -52,6 +52,26 @@ def test_render_passes_go_into_the_exr_as_layers(tmp_path):
     assert read_image(str(out)).shape == (16, 24, 3)  # Combined still reads as the image
 
 
+def test_denoise_writes_the_denoised_image_and_keeps_the_noisy_one(tmp_path):
+    import OpenEXR
+    pytest.importorskip("pyoidn", reason="pyoidn (Intel Open Image Denoise) is not installed: pip install pyoidn")
+    out, noisy = tmp_path / "d.exr", tmp_path / "n.exr"
+    common = (os.path.join(SCENES, "cornell.json"), "--spp", "4", "--resolution", "32x24", "--device", "cpu")
+    r = run("render", *common, "-o", str(noisy))
+    assert r.returncode == 0, r.stderr
+    r = run("render", *common, "--denoise", "-o", str(out))  # a bare --denoise: on
+    assert r.returncode == 0, r.stderr
+    channels = OpenEXR.File(str(out), separate_channels=True).channels()
+    assert {"R", "G", "B", "A", "Noisy Image.R", "Noisy Image.G", "Noisy Image.B", "Noisy Image.A"} == set(channels)
+    raw = read_image(str(noisy))
+    kept = np.stack([channels[f"Noisy Image.{c}"].pixels for c in "RGB"], axis=-1)
+    assert np.array_equal(kept, raw)
+    denoised = read_image(str(out))
+    # Smoother: neighbouring pixels differ far less than in the 4-spp render.
+    roughness = lambda a: np.abs(np.diff(a, axis=1)).mean()
+    assert roughness(denoised) < 0.5 * roughness(raw)
+
+
 def test_render_passes_with_a_png_output_warn(tmp_path):
     out = tmp_path / "p.png"
     r = run("render", os.path.join(SCENES, "cornell.json"), "-o", str(out), "--spp", "1", "--resolution", "8x8",

@@ -25,6 +25,23 @@ CUDAPT_RENDER_PT_sampling_render = setting_panel("CUDAPT_RENDER_PT_sampling_rend
                                                  "CUDAPT_RENDER_PT_sampling", "samples")
 
 
+class CUDAPT_RENDER_PT_sampling_render_denoise(CudaptPanel, bpy.types.Panel):
+    """Cycles' Render > Denoise: the checkbox in the header, the prefilter and quality below (each follows
+    Cycles' value until set here)."""
+    bl_label = "Denoise"
+    bl_parent_id = "CUDAPT_RENDER_PT_sampling_render"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw_header(self, context):
+        self.layout.prop(context.scene.cudapt, "denoise", text="")
+
+    def draw(self, context):
+        props = context.scene.cudapt
+        layout = split_layout(self)
+        layout.active = props.denoise
+        draw_props(layout.column(), props, ("denoise_prefilter", "denoise_quality"))
+
+
 class CUDAPT_RENDER_PT_sampling_tradeoffs(CudaptPanel, bpy.types.Panel):
     bl_label = "Speed / Accuracy"
     bl_parent_id = "CUDAPT_RENDER_PT_sampling"
@@ -185,6 +202,7 @@ class CUDAPT_RENDER_PT_passes_data(CudaptPanel, bpy.types.Panel):
 
 
 classes = (CUDAPT_RENDER_PT_sampling, CUDAPT_RENDER_PT_sampling_viewport, CUDAPT_RENDER_PT_sampling_render,
+           CUDAPT_RENDER_PT_sampling_render_denoise,
            CUDAPT_RENDER_PT_sampling_tradeoffs, CUDAPT_RENDER_PT_sampling_tradeoffs_cuda, CUDAPT_RENDER_PT_light_paths,
            CUDAPT_RENDER_PT_light_paths_max_bounces, CUDAPT_RENDER_PT_light_paths_clamping, CUDAPT_RENDER_PT_film,
            CUDAPT_RENDER_PT_film_transparency, CUDAPT_RENDER_PT_performance, CUDAPT_RENDER_PT_performance_threads,

@@ -32,8 +32,9 @@ constexpr uint32_t kPassAlpha =
     kPassLayout[0].channels + kPassLayout[1].channels + kPassLayout[2].channels + kPassLayout[3].channels;
 constexpr uint32_t kPassFloats = kPassAlpha + 1;
 
+// Denoising needs the albedo and normal passes as its guides.
 CUDAPT_HD inline bool records_passes(const RenderSettings& settings) {
-  return settings.render_passes || settings.film_transparent;
+  return settings.render_passes || settings.film_transparent || settings.denoise;
 }
 
 CUDAPT_HD inline void start_passes(PathPasses& p) {

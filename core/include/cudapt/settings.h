@@ -10,6 +10,10 @@ enum class DeviceKind : uint32_t { kAuto = 0, kCpu = 1, kCuda = 2 };
 // kCis565 and kCis565FastHash: the seed's two ways of seeding a minstd LCG per path vertex, kept to be
 // measured against (rng.h).
 enum class Sampler : uint32_t { kIndependent = 0, kSobol = 1, kCis565 = 2, kCis565FastHash = 3 };
+// What the host's denoiser (Python: cudapt.denoise, Intel Open Image Denoise) does with the guiding passes,
+// and how hard it works: Cycles' Denoising Prefilter and Quality.
+enum class DenoisePrefilter : uint32_t { kNone = 0, kFast = 1, kAccurate = 2 };
+enum class DenoiseQuality : uint32_t { kHigh = 0, kBalanced = 1, kFast = 2 };
 
 // The choices of an enum setting, in the enum's order: the name is what Python, the CLI and JSON say, the
 // label and help are what Blender shows.
@@ -35,7 +39,17 @@ inline constexpr SettingChoice kDeviceChoices[] = {
     {"auto", "Auto", "CUDA when a device exists, else the CPU"},
     {"cpu", "CPU", "Every core of this machine"},
     {"cuda", "CUDA", "Every NVIDIA GPU together, or those named as cuda:0,2"}};
+inline constexpr SettingChoice kDenoisePrefilterChoices[] = {
+    {"none", "None", "The albedo and normal passes go in as they are (use when they are noise-free)"},
+    {"fast", "Fast", "The albedo and normal passes are denoised together with the image"},
+    {"accurate", "Accurate", "The albedo and normal passes are denoised first, each on its own (Cycles' default)"}};
+inline constexpr SettingChoice kDenoiseQualityChoices[] = {
+    {"high", "High", "The best quality"},
+    {"balanced", "Balanced", "Between speed and quality"},
+    {"fast", "Fast", "The fastest"}};
 inline constexpr SettingChoices setting_choices(FresnelModel) { return {kFresnelChoices, 2}; }
+inline constexpr SettingChoices setting_choices(DenoisePrefilter) { return {kDenoisePrefilterChoices, 3}; }
+inline constexpr SettingChoices setting_choices(DenoiseQuality) { return {kDenoiseQualityChoices, 3}; }
 inline constexpr SettingChoices setting_choices(Sampler) { return {kSamplerChoices, 4}; }
 inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceChoices, 3}; }
 
@@ -109,6 +123,13 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
   X(bool, render_passes, false, 0, 0, "Render Passes",                                                                 \
     "also render Depth, Normal and the Denoising Albedo / Normal passes (Blender's compositor Denoise node takes "     \
     "them)")                                                                                                           \
+  X(bool, denoise, false, 0, 0, "Denoise",                                                                             \
+    "denoise the finished image with Intel Open Image Denoise (the pyoidn package) guided by the albedo and "        \
+    "normal passes, as Cycles' render denoiser; the noisy image is kept as the Noisy Image pass (Blender: "         \
+    "scene.cycles' value until set)")                                                                                  \
+  X(DenoisePrefilter, denoise_prefilter, DenoisePrefilter::kAccurate, 0, 0, "Prefilter",                              \
+    "what the denoiser does with the albedo and normal passes, as Cycles' Denoising Prefilter")                       \
+  X(DenoiseQuality, denoise_quality, DenoiseQuality::kHigh, 0, 0, "Quality", "the denoiser's quality, as Cycles'")   \
   X(bool, film_transparent, false, 0, 0, "Transparent",                                                                \
     "Blender's Film > Transparent: the world is left out behind the objects and alpha is the share of camera rays "    \
     "that hit something (the world still lights the scene)")                                                           \
