@@ -162,7 +162,8 @@ def _render_one(args, native_scene, settings, output, pass_names=None, write_pre
     rate = stats["samples_per_second"] / 1e6
     print(f"{settings.width}x{settings.height}, {settings.samples} spp, depth {settings.max_depth} on "
           f"{stats['device']}: {stats['elapsed']:.2f} s, {rate:.2f} Msamples/s, "
-          f"{stats['segments_per_second'] / 1e6:.2f} Msegments/s, {stats['dropped_samples']} dropped samples")
+          f"{stats['segments_per_second'] / 1e6:.2f} Msegments/s, {stats['dropped_samples']} dropped samples, "
+          f"estimated relMSE {stats['error_estimate']:.2g}")
     print("wrote " + ", ".join(written))
 
 

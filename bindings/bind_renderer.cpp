@@ -69,6 +69,7 @@ void bind_renderer(py::module_& m) {
         d["seconds_render"] = s.seconds_render;
         d["seconds_first_update"] = s.seconds_first_update;
         d["elapsed"] = s.elapsed;
+        d["error_estimate"] = s.error_estimate;  // estimated relMSE of the finished image
         double secs = s.elapsed > 0.0 ? s.elapsed : 1e-9;
         d["samples_per_second"] = double(s.samples_done) / secs;
         d["paths_per_second"] = double(s.samples_done) / secs;  // one camera path per sample

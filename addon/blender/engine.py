@@ -160,8 +160,9 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
                     full = self.begin_result(0, 0, w, h)
                 self._write_finished(full, image, passes)
             ended = "Finished" if stats["finished"] else "Cancelled"
+            error = f" | relMSE ~{stats['error_estimate']:.2g}" if stats["finished"] else ""
             self._show(f"{ended} | {stats['samples_done'] // max(1, w * h)} samples | "
-                                  f"{stats['elapsed']:.1f} s | {stats['device']}{self._report_memory()}")
+                                  f"{stats['elapsed']:.1f} s{error} | {stats['device']}{self._report_memory()}")
         except Exception as e:
             renderer.cancel()
             self.report({"ERROR"}, f"cudapt: {e}")

@@ -6,6 +6,7 @@ namespace cudapt {
 
 Film::Film(uint32_t width, uint32_t height, bool passes, bool transparent, float exposure)
     : width_(width), height_(height), sum_(size_t(width) * height * 3, 0.0), count_(size_t(width) * height, 0),
+      half_sum_(size_t(width) * height * 3, 0.0f), half_count_(size_t(width) * height, 0),
       pass_sum_(passes ? size_t(width) * height * kPassFloats : 0, 0.0), transparent_(transparent && passes),
       exposure_(exposure) {}
 
@@ -24,6 +25,8 @@ void Film::copy(const Film& from, const TileRect& rect) {
     size_t p = size_t(rect.y + j) * width_ + rect.x;
     std::copy_n(from.sum_.begin() + 3 * p, 3 * size_t(rect.w), sum_.begin() + 3 * p);
     std::copy_n(from.count_.begin() + p, rect.w, count_.begin() + p);
+    std::copy_n(from.half_sum_.begin() + 3 * p, 3 * size_t(rect.w), half_sum_.begin() + 3 * p);
+    std::copy_n(from.half_count_.begin() + p, rect.w, half_count_.begin() + p);
     if (!pass_sum_.empty() && !from.pass_sum_.empty())
       std::copy_n(from.pass_sum_.begin() + kPassFloats * p, kPassFloats * size_t(rect.w), pass_sum_.begin() + kPassFloats * p);
   }
@@ -32,16 +35,42 @@ void Film::copy(const Film& from, const TileRect& rect) {
 void Film::sum_of(const std::vector<const Film*>& parts) {
   std::fill(sum_.begin(), sum_.end(), 0.0);
   std::fill(count_.begin(), count_.end(), 0u);
+  std::fill(half_sum_.begin(), half_sum_.end(), 0.0f);
+  std::fill(half_count_.begin(), half_count_.end(), 0u);
   std::fill(pass_sum_.begin(), pass_sum_.end(), 0.0);
   uint64_t dropped = 0;
   for (const Film* part : parts) {
     for (size_t i = 0; i < sum_.size(); ++i) sum_[i] += part->sum_[i];
     for (size_t i = 0; i < count_.size(); ++i) count_[i] += part->count_[i];
+    for (size_t i = 0; i < half_sum_.size(); ++i) half_sum_[i] += part->half_sum_[i];
+    for (size_t i = 0; i < half_count_.size(); ++i) half_count_[i] += part->half_count_[i];
     if (part->pass_sum_.size() == pass_sum_.size())
       for (size_t i = 0; i < pass_sum_.size(); ++i) pass_sum_[i] += part->pass_sum_[i];
     dropped += part->dropped();
   }
   dropped_ = dropped;
+}
+
+double Film::error_estimate() const {
+  double total = 0.0;
+  size_t pixels = 0;
+  for (size_t p = 0; p < count_.size(); ++p) {
+    uint32_t n = count_[p], a = half_count_[p];
+    if (a == 0 || a == n) continue;  // fewer than two samples: no estimate here
+    ++pixels;
+    for (int c = 0; c < 3; ++c) {
+      double half_a = half_sum_[3 * p + c] / a;
+      double half_b = (sum_[3 * p + c] - half_sum_[3 * p + c]) / (n - a);
+      double d = half_a - half_b;
+      // Var(mean) = d^2 / 4 for halves of n / 2 samples each (the general weights for unequal ones).
+      double variance = d * d * (double(a) * (n - a)) / (double(n) * n);
+      // Relative to the true value squared, estimated without bias as mean^2 - Var(mean): the noisy mean's
+      // own square would grow with the noise and call a firefly's pixel fine.
+      double mean = sum_[3 * p + c] / n;
+      total += variance / (std::max(mean * mean - variance, 0.0) + 0.01);
+    }
+  }
+  return pixels ? total / (3.0 * pixels) : 0.0;
 }
 
 void Film::read(const TileRect& rect, float* out) const {

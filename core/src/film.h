@@ -1,6 +1,8 @@
 // The accumulation film: per pixel a double-precision sum of sample radiance and a sample count, so a
 // million samples add without drift and every pixel's sum is formed in sample order (deterministic).
-// Samples that are NaN or Inf are dropped and counted, never accumulated.
+// Samples that are NaN or Inf are dropped and counted, never accumulated. Beside them, the sum and count
+// of every other sample (a pixel's 1st, 3rd, ...: Cycles' half buffer), whose difference from the rest
+// estimates the error (error_estimate()).
 #pragma once
 #include <cudapt/math.h>
 #include <cudapt/passes.h>
@@ -34,6 +36,7 @@ class Film {
     sum_[3 * i + 0] += radiance.x;
     sum_[3 * i + 1] += radiance.y;
     sum_[3 * i + 2] += radiance.z;
+    if ((count_[i] & 1u) == 0) add_half(i, radiance);
     count_[i] += 1;
     if (passes) {
       float values[kPassFloats];
@@ -52,14 +55,25 @@ class Film {
   bool transparent() const { return transparent_; }
   float exposure() const { return exposure_; }
 
+  // The image's relative mean squared error, estimated from the two halves of each pixel's samples: the
+  // mean over pixels and channels of (half A - half B)^2 / 4 / (mean^2 + 0.01), the same measure (and
+  // offset) as bench/tradeoff.py's relMSE against a reference. 0 before two samples a pixel.
+  double error_estimate() const;
+
   // The whole film's storage, for a device backend to copy its own accumulation straight in (no
-  // temporary copy per pass): sums (3 a pixel), counts, pass sums (kPassFloats a pixel; null without).
+  // temporary copy per pass): sums (3 a pixel), counts, pass sums (kPassFloats a pixel; null without),
+  // the half buffer's sums (3 a pixel, float: an estimate's precision) and counts.
   struct Storage {
     double* sums;
     uint32_t* counts;
     double* pass_sums;
+    float* half_sums;
+    uint32_t* half_counts;
   };
-  Storage storage() { return Storage{sum_.data(), count_.data(), pass_sum_.empty() ? nullptr : pass_sum_.data()}; }
+  Storage storage() {
+    return Storage{sum_.data(), count_.data(), pass_sum_.empty() ? nullptr : pass_sum_.data(), half_sum_.data(),
+                   half_count_.data()};
+  }
   void set_dropped(uint64_t dropped) { dropped_ = dropped; }
   // Copies rect from another film of the same size (a tile one device rendered alone).
   void copy(const Film& from, const TileRect& rect);
@@ -72,9 +86,18 @@ class Film {
   uint64_t dropped() const { return dropped_.load(); }
 
  private:
+  void add_half(size_t i, vec3 radiance) {
+    half_sum_[3 * i + 0] += radiance.x;
+    half_sum_[3 * i + 1] += radiance.y;
+    half_sum_[3 * i + 2] += radiance.z;
+    half_count_[i] += 1;
+  }
+
   uint32_t width_, height_;
   std::vector<double> sum_;
   std::vector<uint32_t> count_;
+  std::vector<float> half_sum_;
+  std::vector<uint32_t> half_count_;
   std::vector<double> pass_sum_;
   bool transparent_;
   float exposure_;

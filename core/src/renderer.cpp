@@ -218,6 +218,9 @@ void Renderer::run() {
       stats_.passes_done = cancel_ ? 0 : 1;
     }
     backend_->download(*film_);
+    double error = film_->error_estimate();
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_.error_estimate = error;
   } catch (...) {
     std::lock_guard<std::mutex> lock(mutex_);
     error_ = std::current_exception();

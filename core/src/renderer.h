@@ -35,6 +35,9 @@ struct RenderStatistics {
   double seconds_render = 0.0;
   double seconds_first_update = 0.0;  // render start to the first pass/tile queued
   double elapsed = 0.0;
+  // The finished image's relative MSE as its two half buffers estimate it (Film::error_estimate); 0
+  // until the render has ended.
+  double error_estimate = 0.0;
   double stage_seconds[kStageCount] = {};  // device backends only
   bool finished = false;
   bool cancelled = false;

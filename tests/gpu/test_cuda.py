@@ -342,3 +342,12 @@ def test_see_through_shadows_agree_with_cpu():
     desc.world.color = (0.2, 0.2, 0.2)
     assert_backends_agree(desc, width=64, height=64, samples=256, seed=5, max_depth=8)
     assert_backends_agree(desc, width=64, height=64, samples=256, seed=5, max_depth=8, max_transparent_bounces=1)
+
+
+def test_error_estimate_agrees_with_cpu():
+    """The device keeps the film's half buffer as the CPU does: the same estimate up to rounding."""
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    kw = dict(width=64, height=64, samples=64, seed=4)
+    _, gpu = render(desc, "cuda", **kw)
+    _, cpu = render(desc, "cpu", **kw)
+    assert cpu["error_estimate"] > 0 and abs(gpu["error_estimate"] / cpu["error_estimate"] - 1) < 0.05

@@ -206,6 +206,8 @@ class CudaBackend : public Backend {
     Film::Storage storage = film.storage();
     sums_.download(storage.sums);
     counts_.download(storage.counts);
+    half_sums_.download(storage.half_sums);
+    half_counts_.download(storage.half_counts);
     if (storage.pass_sums && pass_sums_.size()) pass_sums_.download(storage.pass_sums);
     download_dropped(film);
   }
@@ -235,9 +237,13 @@ class CudaBackend : public Backend {
     film_height_ = height;
     sums_.allocate(size_t(width) * height * 3);
     counts_.allocate(size_t(width) * height);
+    half_sums_.allocate(size_t(width) * height * 3);
+    half_counts_.allocate(size_t(width) * height);
     dropped_.allocate(1);
     sums_.zero();
     counts_.zero();
+    half_sums_.zero();
+    half_counts_.zero();
     dropped_.zero();
     if (passes) {
       pass_sums_.allocate(size_t(width) * height * kPassFloats);
@@ -456,7 +462,8 @@ class CudaBackend : public Backend {
       timer.begin(kStageAccumulate);
       accumulate_kernel<<<blocks_for(pixel_count), kBlock>>>(settings, pixel_count, sample_count, pixels, paths_.span(),
                                                              refill ? results_.data() : nullptr, film_width_,
-                                                             sums_.data(), counts_.data(), dropped_.data(),
+                                                             sums_.data(), counts_.data(), half_sums_.data(),
+                                                             half_counts_.data(), dropped_.data(),
                                                              refill ? refill_state.job_passes : passes,
                                                              pass_sums_.data());
       CUDAPT_CUDA_LAUNCH("accumulate_kernel");
@@ -514,6 +521,8 @@ class CudaBackend : public Backend {
   DeviceBuffer<double> pass_sums_;  // only when render passes are asked for
   DeviceBuffer<PathPasses> passes_;
   DeviceBuffer<uint32_t> counts_;
+  DeviceBuffer<float> half_sums_;       // Film's half buffer: every other sample of each pixel
+  DeviceBuffer<uint32_t> half_counts_;
   DeviceBuffer<unsigned long long> dropped_;
 
   DeviceBuffer<float4> image_;        // the streamed image (mean_kernel)

@@ -191,14 +191,15 @@ __global__ void shadow_kernel(SceneView scene, RenderSettings settings, const ui
 // sample is in its slot (slot j holds job j), or with path refill in results (passes: by job too).
 __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count, uint32_t sample_count, const uint2* pixels,
                                   SoaSpan<PathState> paths, const vec3* results, uint32_t width, double* sums,
-                                  uint32_t* counts, unsigned long long* dropped, const PathPasses* passes,
-                                  double* pass_sums) {
+                                  uint32_t* counts, float* half_sums, uint32_t* half_counts,
+                                  unsigned long long* dropped, const PathPasses* passes, double* pass_sums) {
   uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
   if (p >= pixel_count) return;
   uint2 xy = pixels[p];
   size_t f = size_t(xy.y) * width + xy.x;
   double r = sums[3 * f], g = sums[3 * f + 1], b = sums[3 * f + 2];
-  uint32_t n = counts[f], bad = 0;
+  float hr = half_sums[3 * f], hg = half_sums[3 * f + 1], hb = half_sums[3 * f + 2];
+  uint32_t n = counts[f], half_n = half_counts[f], bad = 0;
   double pass_acc[kPassFloats];  // the pixel's pass sums, in registers while its samples add
   if (passes)
     for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] = pass_sums[kPassFloats * f + k];
@@ -221,6 +222,12 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
       pass_values(passes[job], values);
       for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] += values[k];
     }
+    if ((n & 1u) == 0) {  // as Film::add: the pixel's 1st, 3rd, ... sample into the half buffer
+      hr += L.x;
+      hg += L.y;
+      hb += L.z;
+      half_n++;
+    }
     r += L.x;
     g += L.y;
     b += L.z;
@@ -230,6 +237,10 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
   sums[3 * f + 1] = g;
   sums[3 * f + 2] = b;
   counts[f] = n;
+  half_sums[3 * f] = hr;
+  half_sums[3 * f + 1] = hg;
+  half_sums[3 * f + 2] = hb;
+  half_counts[f] = half_n;
   if (passes)
     for (uint32_t k = 0; k < kPassFloats; ++k) pass_sums[kPassFloats * f + k] = pass_acc[k];
   if (bad) atomicAdd(dropped, (unsigned long long)bad);
