@@ -20,7 +20,7 @@ FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "dif
                   ("exposure", "film_exposure", "exposure"), ("clamp_direct", "sample_clamp_direct", "clamp_direct"),
                   ("clamp_indirect", "sample_clamp_indirect", "clamp_indirect"), ("denoise", "use_denoising", "denoise"),
                   ("denoise_prefilter", "denoising_prefilter", "denoise_prefilter"),
-                  ("denoise_quality", "denoising_quality", "denoise_quality"))
+                  ("denoise_quality", "denoising_quality", "denoise_quality"), ("time_limit", "time_limit", "time_limit"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}
 BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12,
                     "transparent_bounces": 8}

@@ -193,11 +193,20 @@ void Renderer::run() {
       film_->read(r, u.rgba.data());
       return u;
     };
-    if (settings_.progressive) {
+    // A time limit needs whole-frame passes: each is sized by the time a sample has taken so far, so the
+    // render ends within a sample's time of the limit.
+    const double limit = settings_.time_limit;
+    if (settings_.progressive || limit > 0.0) {
       // Passes of 1, 1, 2, 4, ... samples (at most 64): a first image fast, little overhead later.
       uint32_t done = 0, pass = 1;
       while (done < settings_.samples && !cancel_) {
         uint32_t end = std::min(settings_.samples, done + pass);
+        if (limit > 0.0 && done > 0) {
+          double elapsed = seconds_since(start_time_), per_sample = elapsed / done;
+          double fits = std::floor((limit - elapsed) / per_sample + 0.5);  // the nearest whole-sample end
+          if (fits < 1.0) break;
+          end = uint32_t(std::min<double>(end, done + fits));
+        }
         backend_->render(tiles, done, end, settings_, *film_, cancel_, counters_, nullptr);
         if (cancel_) break;
         done = end;

@@ -441,3 +441,12 @@ def test_exported_scene_renders_what_f12_renders(tmp_path):
     image, _ = native.render(native.build(desc), native.settings_for(desc, device="cpu"))
     assert image.shape == f12.shape and 0.0 < f12[..., 3].mean() < 1.0
     assert np.array_equal(image, f12)
+
+
+def test_time_limit_follows_cycles_until_set():
+    scene = blender_scenes.world_lit()
+    scene.cycles.time_limit = 2.5
+    from cudapt.blender.properties import settings_values
+    assert scene.cudapt.time_limit == 2.5 and settings_values(scene)["time_limit"] == 2.5
+    scene.cudapt.time_limit = 0.0
+    assert settings_values(scene)["time_limit"] == 0.0 and scene.cycles.time_limit == 2.5

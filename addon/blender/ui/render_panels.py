@@ -21,8 +21,15 @@ class CUDAPT_RENDER_PT_sampling(CudaptPanel, bpy.types.Panel):
 
 CUDAPT_RENDER_PT_sampling_viewport = setting_panel("CUDAPT_RENDER_PT_sampling_viewport", "Viewport",
                                                    "CUDAPT_RENDER_PT_sampling", "viewport_samples", "Samples")
-CUDAPT_RENDER_PT_sampling_render = setting_panel("CUDAPT_RENDER_PT_sampling_render", "Render",
-                                                 "CUDAPT_RENDER_PT_sampling", "samples")
+class CUDAPT_RENDER_PT_sampling_render(CudaptPanel, bpy.types.Panel):
+    """Cycles' Render: the samples and the Time Limit (which shows Cycles' value until set here)."""
+    bl_label = "Render"
+    bl_parent_id = "CUDAPT_RENDER_PT_sampling"
+
+    def draw(self, context):
+        column = split_layout(self).column(align=True)
+        column.prop(context.scene.cudapt, "samples")
+        column.prop(context.scene.cudapt, "time_limit")
 
 
 class CUDAPT_RENDER_PT_sampling_render_denoise(CudaptPanel, bpy.types.Panel):

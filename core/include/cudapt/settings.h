@@ -103,6 +103,10 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
     "default); 0: off")                                                                                                \
   X(float, sample_clamp, 0.0f, 0, 3.4e38, "Sample Clamp",                                                              \
     "largest value a whole sample may add (fewer fireflies, biased darker); 0: off")                                   \
+  X(float, time_limit, 0.0f, 0, 3.4e38, "Time Limit",                                                                 \
+    "seconds of rendering (after the scene is built and uploaded) after which the render ends with the samples "     \
+    "it has, as Cycles' Time Limit; renders in whole-frame passes sized to end on time; 0: off (Blender: "           \
+    "scene.cycles' value)")                                                                                            \
   X(float, exposure, 1.0f, 0, 4294967296.0, "Exposure",                                                                \
     "image brightness scale, as Cycles' Film > Exposure (Blender: follows scene.cycles' until set)")                   \
   X(bool, stream_compaction, true, 0, 0, "Stream Compaction", "CUDA: remove finished paths between bounces")           \
