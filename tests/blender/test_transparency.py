@@ -1,7 +1,7 @@
 """Alpha and the Transparent BSDF as Cycles renders them: leaf cards over a floor under a point lamp,
 their cut-outs and shadows (shadow rays evaluate the cards' shaders), the transparent bounce limit, an
 "Is Shadow Ray" mix that casts no shadow, and a tinted Transparent BSDF. Each compared with Cycles in
-8x8-pixel blocks (48x36, 256 spp; measured within 1.3% of Cycles block by block)."""
+8x8-pixel blocks (48x36, 256 spp; measured within 1.5% of Cycles block by block, 2.5% under the bounce limit)."""
 import bpy
 import numpy as np
 import pytest
