@@ -108,10 +108,19 @@ def render(scene: _core.Scene, settings: _core.RenderSettings,
     stats = renderer.statistics()
     stats["message"] = renderer.message
     stats["cancelled"] = cancelled or stats["cancelled"]
-    image = renderer.image()
+    image, passes = finished_output(renderer, settings)
     if settings.render_passes or settings.denoise:
-        passes = renderer.passes()
-        if settings.denoise and stats["finished"]:
-            image, passes = denoise.finish(image, passes, settings)
         stats["passes"] = passes if settings.render_passes else {k: v for k, v in passes.items() if k == "Noisy Image"}
     return image, stats
+
+
+def finished_output(renderer: _core.Renderer, settings: _core.RenderSettings) -> tuple[np.ndarray, dict]:
+    """An ended render's image and passes (by Cycles' name), denoised as settings ask once it finished
+    (with the Noisy Image pass then); no passes unless settings record them."""
+    image = renderer.image()
+    if not (settings.render_passes or settings.denoise):
+        return image, {}
+    passes = renderer.passes()
+    if renderer.statistics()["finished"]:
+        image, passes = denoise.finish(image, passes, settings)
+    return image, passes

@@ -15,6 +15,7 @@ import numpy as np
 from cudapt import native, transforms
 from cudapt.scene import Instance, Light, Material, Mesh, SceneDescription, World
 from cudapt.shader_build import ProgramBuilder, constant
+from variants import time_interleaved
 
 LEAF = constant((0.2, 0.5, 0.1), "color")
 
@@ -81,16 +82,10 @@ def main():
     args = ap.parse_args()
     variants = {"opaque cards": None, "alpha-masked cards (checker)": "checker", "half-transparent cards": 0.5}
     scenes = {name: native.build(scene(alpha)) for name, alpha in variants.items()}
-    best = {name: float("inf") for name in variants}
-    means = {}
-    for _ in range(args.repeat):  # interleaved, so that drift on the machine hits every variant alike
-        for name, s in scenes.items():
-            settings = native.settings_for(SceneDescription(), device=args.device, width=args.res, height=args.res,
-                                           samples=args.spp, max_depth=8, seed=1)
-            image, stats = native.render(s, settings)
-            best[name] = min(best[name], stats["elapsed"])
-            means[name] = float(image[..., :3].mean())
-    print(f"device {stats['device']}, 10,000 cards (20,000 triangles), {args.res}^2, {args.spp} spp, depth 8, "
+    best, images, device = time_interleaved(scenes, args.repeat, device=args.device, width=args.res, height=args.res,
+                                            samples=args.spp, max_depth=8, seed=1)
+    means = {name: float(image[..., :3].mean()) for name, image in images.items()}
+    print(f"device {device}, 10,000 cards (20,000 triangles), {args.res}^2, {args.spp} spp, depth 8, "
           f"best of {args.repeat}")
     print("| variant | seconds | Msamples/s | time / opaque | image mean |")
     print("| --- | --- | --- | --- | --- |")

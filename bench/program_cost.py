@@ -14,6 +14,7 @@ import numpy as np
 from cudapt import native, transforms
 from cudapt.scene import Instance, Light, Material, SceneDescription, World
 from cudapt.shader_build import ProgramBuilder, constant
+from variants import time_interleaved
 
 ONE = constant(1.0, "float")
 
@@ -87,16 +88,11 @@ def main():
         "mix-shader balls program": (plain_floor, Material("balls", program=mix_program())),
     }
     scenes = {name: native.build(scene(*m)) for name, m in variants.items()}
-    best = {name: float("inf") for name in variants}
-    for _ in range(args.repeat):  # interleaved, so that drift on the machine hits every variant alike
-        for name, s in scenes.items():
-            settings = native.settings_for(SceneDescription(), device=args.device, width=args.res, height=args.res,
-                                           samples=args.spp, max_depth=8, seed=1)
-            _, stats = native.render(s, settings)
-            best[name] = min(best[name], stats["elapsed"])
+    best, _, device = time_interleaved(scenes, args.repeat, device=args.device, width=args.res, height=args.res,
+                                       samples=args.spp, max_depth=8, seed=1)
     instructions = {name: sum(len(m.program.instructions) for m in mats if m.program) for name, mats in
                     variants.items()}
-    print(f"device {stats['device']}, {args.res}^2, {args.spp} spp, depth 8, best of {args.repeat}")
+    print(f"device {device}, {args.res}^2, {args.spp} spp, depth 8, best of {args.repeat}")
     print("| variant | instructions | seconds | Msamples/s | time / plain |")
     print("| --- | --- | --- | --- | --- |")
     base = best["plain (baked constants)"]

@@ -7,9 +7,8 @@ import time
 import bpy
 import numpy as np
 
-from .. import _core, denoise, memory, native
+from .. import _core, memory, native
 from ..settings import make_settings
-from . import properties
 from .frame import prepare_frame, wanted_passes
 from .viewport_draw import draw_image
 from .viewport_sync import ViewportSync, view_camera
@@ -60,7 +59,7 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
 
     def update_render_passes(self, scene=None, renderlayer=None):
         self.register_pass(scene, renderlayer, "Combined", 4, "RGBA", "COLOR")
-        denoise = scene is not None and properties.settings_values(scene)["denoise"]
+        denoise = scene is not None and scene.cudapt.denoise  # (it shows Cycles' checkbox until set here)
         for name, channels, ids, kind, _ in wanted_passes(renderlayer, denoise):
             self.register_pass(scene, renderlayer, name, channels, ids, kind)
 
@@ -155,7 +154,7 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
             if (settings.render_passes or settings.denoise) and stats["finished"]:
                 if settings.denoise:
                     self._show(f"Denoising | {stats['elapsed']:.1f} s")
-                image, passes = denoise.finish(renderer.image(), renderer.passes(), settings)
+                image, passes = native.finished_output(renderer, settings)
                 if full is None:  # tiles were ended one by one: these go in one more whole-frame result
                     full = self.begin_result(0, 0, w, h)
                 self._write_finished(full, image, passes)

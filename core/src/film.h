@@ -56,9 +56,16 @@ class Film {
   float exposure() const { return exposure_; }
 
   // The image's relative mean squared error, estimated from the two halves of each pixel's samples: the
-  // mean over pixels and channels of (half A - half B)^2 / 4 / (mean^2 + 0.01), the same measure (and
-  // offset) as bench/tradeoff.py's relMSE against a reference. 0 before two samples a pixel.
+  // mean over pixels and channels of Var(mean) / (mean^2 - Var(mean) + 0.01), Var(mean) from the halves'
+  // difference ((half A - half B)^2 / 4 for equal halves): the same measure (and offset) as
+  // bench/tradeoff.py's relMSE against a reference. 0 before two samples a pixel.
   double error_estimate() const;
+
+  // Host memory a film of this kind takes per pixel (sums, count, half buffer, the passes' sums).
+  static size_t bytes_per_pixel(bool passes) {
+    return 3 * sizeof(double) + sizeof(uint32_t) + 3 * sizeof(float) + sizeof(uint32_t) +
+           (passes ? kPassFloats * sizeof(double) : 0);
+  }
 
   // The whole film's storage, for a device backend to copy its own accumulation straight in (no
   // temporary copy per pass): sums (3 a pixel), counts, pass sums (kPassFloats a pixel; null without),

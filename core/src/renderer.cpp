@@ -141,7 +141,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
                                    settings.exposure);
   } catch (const std::bad_alloc&) {
     backend_.reset();
-    double gib = double(settings.width) * settings.height * (records_passes(settings) ? 28 + 8 * kPassFloats : 28) /
+    double gib = double(settings.width) * settings.height * Film::bytes_per_pixel(records_passes(settings)) /
                  double(1ull << 30);
     throw DeviceError("not enough memory for a " + std::to_string(settings.width) + "x" +
                       std::to_string(settings.height) + " film (" + std::to_string(int(gib + 0.5)) + " GiB)");

@@ -249,7 +249,7 @@ def test_an_output_that_cannot_be_written_is_refused_before_rendering(tmp_path, 
 
 
 def test_a_film_larger_than_memory_is_one_error(tmp_path):
-    """Under a 4 GiB address-space limit a 16384x16384 film (7 GiB) cannot be held: an error, not a
+    """Under a 4 GiB address-space limit a 16384x16384 film (11 GiB) cannot be held: an error, not a
     MemoryError traceback, and nothing written."""
     import resource
 

@@ -39,6 +39,12 @@ CUDAPT_HD inline vec3 see_through_transmittance(const SceneView& scene, const Re
 
 }  // namespace detail
 
+// Whether what a shadow ray brings depends on its vertex's depth and bounces (ShadowRay::depth, bounces):
+// with see-through surfaces to evaluate, or a clamp that tells direct light from indirect (shadow_light).
+CUDAPT_HD inline bool shadow_reads_vertex(const SceneView& scene, const RenderSettings& settings) {
+  return scene.see_through_materials || settings.clamp_direct > 0.0f || settings.clamp_indirect > 0.0f;
+}
+
 // The fraction of shadow.contribution that arrives. Without see-through materials (or shader programs,
 // F) an any-hit query.
 template <uint32_t F>

@@ -177,8 +177,7 @@ __global__ void shadow_kernel(SceneView scene, RenderSettings settings, const ui
   shadows.load(i, shadow, kShadowContributionBegin, kShadowContributionEnd);
   if (!shadow_wanted(shadow)) return;
   shadows.load(i, shadow, kShadowSegmentBegin, kShadowSegmentEnd);
-  if (scene.see_through_materials || settings.clamp_direct > 0.0f || settings.clamp_indirect > 0.0f)
-    shadows.load(i, shadow, kShadowVertexBegin, kShadowVertexEnd);  // the vertex's counters
+  if (shadow_reads_vertex(scene, settings)) shadows.load(i, shadow, kShadowVertexBegin, kShadowVertexEnd);
   vec3 arrives = shadow_transmittance<F>(scene, settings, shadow);
   if (!(max_component(arrives) > 0.0f)) return;
   PathState path;
