@@ -30,7 +30,7 @@ wait "$base" || exit 1
 echo "builds: $(( $(date +%s) - t0 )) s"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 if [ "$tests" = 1 ]; then
-  PYTHONPATH=/tmp/site_new:/tmp/wheels python3 -m pytest -q -p no:cacheprovider tests/gpu 2>&1 | tail -15
+  PYTHONPATH=/tmp/site_new:/tmp/wheels python3 -m pytest -q -rf -p no:cacheprovider tests/gpu 2>&1 | tee "${OUT:-/tmp}/gpu_pytest.log" | tail -25
 fi
 IFS=, read -r -a rows <<< "${SWITCHES:-default,material queues}"
 switch_args=()

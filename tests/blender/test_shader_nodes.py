@@ -841,24 +841,28 @@ def test_voronoi_1d_matches_cycles(tmp_path, feature, detail):
     assert wrong.mean() < 0.02, f"{wrong.mean():.3f} of the pixels differ"
 
 
-@pytest.mark.parametrize("temperature", ["constant", "swept"])
-def test_blackbody_matches_cycles(tmp_path, temperature):
-    """Blackbody colours as Cycles gives them: a constant 4300 K, and temperatures from 1000 K to 11000 K
-    across the plane (through the table in 1/T)."""
+@pytest.mark.parametrize("node_type, socket, constant, lo, hi", [
+    ("ShaderNodeBlackbody", "Temperature", 4300.0, 1000.0, 11000.0),  # through the table in 1/T
+    ("ShaderNodeWavelength", "Wavelength", 600.0, 340.0, 820.0),     # black beyond the visible ends
+])
+@pytest.mark.parametrize("swept", [False, True])
+def test_tabulated_colour_matches_cycles(tmp_path, node_type, socket, constant, lo, hi, swept):
+    """Blackbody and Wavelength colours as Cycles gives them: a constant input, and one swept from lo to hi
+    across the plane."""
     scene, tree, emission = _emission_plane()
-    node = tree.nodes.new("ShaderNodeBlackbody")
-    if temperature == "constant":
-        node.inputs["Temperature"].default_value = 4300.0
+    node = tree.nodes.new(node_type)
+    if not swept:
+        node.inputs[socket].default_value = constant
         checker = tree.nodes.new("ShaderNodeTexChecker")  # the constant colour on a pattern, so it varies
         tree.links.new(node.outputs[0], checker.inputs["Color1"])
         tree.links.new(checker.outputs["Color"], emission.inputs["Color"])
     else:
-        coords, separate, kelvin = (tree.nodes.new(t) for t in ("ShaderNodeTexCoord", "ShaderNodeSeparateXYZ",
+        coords, separate, mapped = (tree.nodes.new(t) for t in ("ShaderNodeTexCoord", "ShaderNodeSeparateXYZ",
                                                                 "ShaderNodeMapRange"))
         tree.links.new(coords.outputs["Generated"], separate.inputs[0])
-        tree.links.new(separate.outputs["X"], kelvin.inputs["Value"])
-        kelvin.inputs["To Min"].default_value, kelvin.inputs["To Max"].default_value = 1000.0, 11000.0
-        tree.links.new(kelvin.outputs[0], node.inputs["Temperature"])
+        tree.links.new(separate.outputs["X"], mapped.inputs["Value"])
+        mapped.inputs["To Min"].default_value, mapped.inputs["To Max"].default_value = lo, hi
+        tree.links.new(mapped.outputs[0], node.inputs[socket])
         tree.links.new(node.outputs[0], emission.inputs["Color"])
     emission.inputs["Strength"].default_value = 0.4
     _compare(tmp_path, scene, atol=0.01)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import blackbody_table
+from ... import blackbody_table, wavelength_table
 from ...shader_build import ProgramBuilder, Value, constant
 from ...shader_program import Table, tables
 
@@ -280,16 +280,28 @@ def _separate_xyz(c, node, ctx):
     return {"X": x, "Y": y, "Z": z}
 
 
-def _blackbody(c, node, ctx):
-    """Blender's blackbody colour of the Temperature (constant beyond 800 K and 12000 K): a table in 1/T
-    (where the colour changes evenly) read through the ramp instruction; a constant temperature folds."""
-    lo, hi = 1.0 / blackbody_table.HIGH, 1.0 / blackbody_table.LOW
-    inverse = c.builder.emit("math", [ONE, c.input(node, "Temperature", ctx, "float"), None], ["float"], "DIVIDE")[0]
-    fraction = c.builder.emit("map_range", [inverse, constant(lo, "float"), constant(hi, "float"), ZERO, ONE, ZERO],
+def _tabulated_color(c, x, lo, hi, colors):
+    """The colour of x from a table of colours evenly spaced over [lo, hi] (held at its ends), read through
+    the ramp instruction; a constant x folds."""
+    fraction = c.builder.emit("map_range", [x, constant(lo, "float"), constant(hi, "float"), ZERO, ONE, ZERO],
                               ["float"], "LINEAR", ("clamp_result",))[0]
-    table = Table(tuple(tuple(v) + (1.0,) for v in blackbody_table.COLORS))
-    color, _ = c.builder.emit("ramp", [fraction, table], ["color", "float"], flags=("interpolate",))
-    return {"Color": color}
+    table = Table(tuple(tuple(v) + (1.0,) for v in colors))
+    return c.builder.emit("ramp", [fraction, table], ["color", "float"], flags=("interpolate",))[0]
+
+
+def _blackbody(c, node, ctx):
+    """Blender's blackbody colour of the Temperature (constant beyond 800 K and 12000 K), tabulated in 1/T,
+    where the colour changes evenly."""
+    inverse = c.builder.emit("math", [ONE, c.input(node, "Temperature", ctx, "float"), None], ["float"], "DIVIDE")[0]
+    return {"Color": _tabulated_color(c, inverse, 1.0 / blackbody_table.HIGH, 1.0 / blackbody_table.LOW,
+                                      blackbody_table.COLORS)}
+
+
+def _wavelength(c, node, ctx):
+    """Cycles' colour of the Wavelength (nm), tabulated per nanometre; the table's ends are black, as Cycles
+    is outside them."""
+    return {"Color": _tabulated_color(c, c.input(node, "Wavelength", ctx, "float"), float(wavelength_table.LOW),
+                                      float(wavelength_table.HIGH), wavelength_table.COLORS)}
 
 
 def _color_ramp(c, node, ctx):
@@ -553,7 +565,7 @@ NODES = {
     "RGBTOBW": _simple("rgb_to_bw", [("Color", "color")], "Val", "float"),
     "SEPARATE_COLOR": _separate_color, "COMBINE_COLOR": _combine_color, "SEPXYZ": _separate_xyz,
     "COMBXYZ": _simple("combine_xyz", [("X", "float"), ("Y", "float"), ("Z", "float")], "Vector", "vector"),
-    "VALTORGB": _color_ramp, "BLACKBODY": _blackbody, "CURVE_RGB": _rgb_curves,
+    "VALTORGB": _color_ramp, "BLACKBODY": _blackbody, "WAVELENGTH": _wavelength, "CURVE_RGB": _rgb_curves,
     "TEX_CHECKER": _checker, "TEX_GRADIENT": _gradient, "TEX_IMAGE": _image, "TEX_ENVIRONMENT": _environment,
     "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi, "TEX_WAVE": _wave,
     "TEX_MAGIC": _magic, "TEX_BRICK": _brick,
