@@ -160,7 +160,7 @@ def _render_one(args, native_scene, settings, output, pass_names=None, write_pre
         written.append(os.path.splitext(output)[0] + ".png")
         (write_preview or image_io.write_png)(written[-1], image)
     rate = stats["samples_per_second"] / 1e6
-    print(f"{settings.width}x{settings.height}, {settings.samples} spp, depth {settings.max_depth} on "
+    print(f"{settings.width}x{settings.height}, {native.samples_text(stats, settings, 'spp')}, depth {settings.max_depth} on "
           f"{stats['device']}: {stats['elapsed']:.2f} s, {rate:.2f} Msamples/s, "
           f"{stats['segments_per_second'] / 1e6:.2f} Msegments/s, {stats['dropped_samples']} dropped samples, "
           f"estimated relMSE {stats['error_estimate']:.2g}")

@@ -114,6 +114,14 @@ def render(scene: _core.Scene, settings: _core.RenderSettings,
     return image, stats
 
 
+def samples_text(stats: dict, settings: _core.RenderSettings, unit: str = "samples") -> str:
+    """The samples an ended render took, for a summary line: with adaptive sampling, per pixel on average."""
+    mean = stats["samples_done"] / max(1, settings.width * settings.height)
+    if settings.adaptive_sampling:
+        return f"{settings.samples} {unit}, adaptive: {mean:.1f} a pixel on average"
+    return f"{int(mean)} {unit}"
+
+
 def finished_output(renderer: _core.Renderer, settings: _core.RenderSettings) -> tuple[np.ndarray, dict]:
     """An ended render's image and passes (by Cycles' name), denoised as settings ask once it finished
     (with the Noisy Image pass then); no passes unless settings record them."""
@@ -121,6 +129,9 @@ def finished_output(renderer: _core.Renderer, settings: _core.RenderSettings) ->
     if not (settings.render_passes or settings.denoise):
         return image, {}
     passes = renderer.passes()
+    if settings.render_passes:  # Cycles' Debug Sample Count: the samples a pixel took over the render's samples
+        counts = renderer.sample_counts()
+        passes["Debug Sample Count"] = (counts / np.float32(max(settings.samples, 1))).astype(np.float32)[..., None]
     if renderer.statistics()["finished"]:
         image, passes = denoise.finish(image, passes, settings)
     return image, passes

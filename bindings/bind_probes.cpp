@@ -2,6 +2,7 @@
 // unit tests.
 #include "bind.h"
 
+#include <cudapt/adaptive.h>
 #include <cudapt/bsdf.h>
 #include <cudapt/camera.h>
 #include <cudapt/shader/eval.h>
@@ -181,8 +182,30 @@ void bind_probes(py::module_& m) {
     py::array_t<float> image({py::ssize_t(settings.height), py::ssize_t(settings.width), py::ssize_t(4)});
     std::copy(rgba.begin(), rgba.end(), image.mutable_data());
     RenderStatistics s = r.statistics();
-    return py::make_tuple(image, s.device, s.device_samples);
+    return py::make_tuple(image, s.device, s.device_samples, r.message());
   }, py::arg("scene"), py::arg("settings"), py::arg("slowdowns"));
+  // Adaptive sampling (adaptive.h): the schedule's threshold, min samples and the sample counts after
+  // which a render of these settings checks; one pixel's test; and which pixels of a converged map stop.
+  probes.def("adaptive_schedule", [](const RenderSettings& settings) {
+    AdaptiveSchedule a = adaptive_schedule(settings);
+    std::vector<uint32_t> checks;
+    for (uint32_t done = a.use ? a.next_check(0) : settings.samples; done < settings.samples; done = a.next_check(done))
+      checks.push_back(done);
+    return py::make_tuple(a.use, a.threshold, a.min_samples, checks);
+  });
+  probes.def("pixel_converged", [](std::vector<double> sum, uint32_t n, std::vector<float> half, uint32_t a,
+                                   float exposure, float threshold) {
+    if (sum.size() != 3 || half.size() != 3) throw py::value_error("sum and half are RGB");
+    return pixel_converged(sum.data(), n, half.data(), a, exposure, threshold);
+  }, py::arg("sum"), py::arg("n"), py::arg("half"), py::arg("a"), py::arg("exposure"), py::arg("threshold"));
+  probes.def("adaptive_stops", [](py::array_t<uint8_t, py::array::c_style | py::array::forcecast> converged) {
+    if (converged.ndim() != 2) throw py::value_error("converged is (height, width)");
+    uint32_t h = uint32_t(converged.shape(0)), w = uint32_t(converged.shape(1));
+    py::array_t<bool> stops({py::ssize_t(h), py::ssize_t(w)});
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) stops.mutable_at(y, x) = neighbourhood_converged(converged.data(), w, h, x, y);
+    return stops;
+  });
   probes.def("camera_rays", [](std::shared_ptr<Scene> scene, const RenderSettings& settings, uint32_t x,
                                uint32_t y, uint32_t samples) {
     const SceneView& view = scene->prepare();

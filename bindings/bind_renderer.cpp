@@ -1,6 +1,8 @@
 // Renderer: start, poll the streamed updates, cancel, and read the image, passes and statistics.
 #include "bind.h"
 
+#include <algorithm>
+
 #include "convert.h"
 #include "renderer.h"
 
@@ -36,6 +38,15 @@ void bind_renderer(py::module_& m) {
         if (img.empty()) return rgba_array({}, 0, 0);
         return rgba_array(std::move(img), s.width, s.height);
       })
+      .def("sample_counts", [](const Renderer& r) {
+        // Samples per pixel, uint32 (height, width), row 0 at the top: fewer where adaptive sampling stopped.
+        std::vector<uint32_t> counts = r.sample_counts();
+        const RenderSettings& s = r.settings();
+        bool empty = counts.empty();
+        py::array_t<uint32_t> a({py::ssize_t(empty ? 0 : s.height), py::ssize_t(empty ? 0 : s.width)});
+        std::copy(counts.begin(), counts.end(), a.mutable_data());
+        return a;
+      })
       .def("passes", [](const Renderer& r) {
         // Cycles' pass names -> float32 (height, width, channels), row 0 at the top; empty without passes.
         std::vector<float> all = r.passes();
@@ -64,6 +75,7 @@ void bind_renderer(py::module_& m) {
         d["segments"] = s.segments;
         d["dropped_samples"] = s.dropped_samples;
         d["passes_done"] = s.passes_done;
+        d["pixels_sampling"] = s.pixels_sampling;  // pixels adaptive sampling has not stopped (its last check)
         d["seconds_prepare"] = s.seconds_prepare;
         d["seconds_upload"] = s.seconds_upload;
         d["seconds_render"] = s.seconds_render;

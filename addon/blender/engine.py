@@ -127,10 +127,12 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
         # The render result covers the border region only: coordinates are relative to it.
         full = self.begin_result(0, 0, w, h) if settings.progressive else None
         start = time.perf_counter()
+        spp_done = 0  # samples of the last update (with adaptive sampling, the pixels still sampling have them)
         try:
             while True:
                 updates = renderer.poll(0.05)
                 for x, y, tw, th, rgba, spp in updates:
+                    spp_done = max(spp_done, spp) if settings.progressive else spp_done
                     if full is not None:
                         full.layers[0].passes["Combined"].rect.foreach_set(to_blender_rows(rgba))
                         self.update_result(full)
@@ -142,7 +144,8 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
                 self.update_progress(stats["progress"])
                 elapsed = time.perf_counter() - start
                 remaining = elapsed * (1 - stats["progress"]) / stats["progress"] if stats["progress"] > 0 else 0
-                spp_done = stats["samples_done"] // max(1, w * h)
+                if not settings.progressive:
+                    spp_done = stats["samples_done"] // max(1, w * h)
                 self._show(f"Sample {spp_done}/{settings.samples} | {elapsed:.1f} s | "
                                       f"Remaining {remaining:.1f} s | {stats['device']}{self._report_memory()}")
                 if self._break_requested():
@@ -160,7 +163,7 @@ class CudaptRenderEngine(bpy.types.RenderEngine):
                 self._write_finished(full, image, passes)
             ended = "Finished" if stats["finished"] else "Cancelled"
             error = f" | relMSE ~{stats['error_estimate']:.2g}" if stats["finished"] else ""
-            self._show(f"{ended} | {stats['samples_done'] // max(1, w * h)} samples | "
+            self._show(f"{ended} | {native.samples_text(stats, settings)} | "
                                   f"{stats['elapsed']:.1f} s{error} | {stats['device']}{self._report_memory()}")
         except Exception as e:
             renderer.cancel()

@@ -13,7 +13,7 @@ from . import export, properties
 PASSES = [(name, len(PASS_CHANNELS[name]), PASS_CHANNELS[name], kind, flag) for name, kind, flag in
           (("Depth", "VALUE", "use_pass_z"), ("Normal", "VECTOR", "use_pass_normal"),
            ("Denoising Albedo", "COLOR", "denoising"), ("Denoising Normal", "VECTOR", "denoising"),
-           ("Noisy Image", "COLOR", "noisy"))]
+           ("Noisy Image", "COLOR", "noisy"), ("Debug Sample Count", "VALUE", "pass_debug_sample_count"))]
 
 
 @dataclass
@@ -47,7 +47,8 @@ def wanted_passes(view_layer, denoise: bool = False) -> list:
     cycles = getattr(view_layer, "cycles", None)
     data = bool(getattr(cycles, "denoising_store_passes", False))
     flags = {"use_pass_z": view_layer.use_pass_z, "use_pass_normal": view_layer.use_pass_normal,
-             "denoising": data, "noisy": data and denoise}
+             "denoising": data, "noisy": data and denoise,
+             "pass_debug_sample_count": bool(getattr(cycles, "pass_debug_sample_count", False))}
     return [p for p in PASSES if flags[p[4]]]
 
 

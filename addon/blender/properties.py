@@ -20,7 +20,10 @@ FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "dif
                   ("exposure", "film_exposure", "exposure"), ("clamp_direct", "sample_clamp_direct", "clamp_direct"),
                   ("clamp_indirect", "sample_clamp_indirect", "clamp_indirect"), ("denoise", "use_denoising", "denoise"),
                   ("denoise_prefilter", "denoising_prefilter", "denoise_prefilter"),
-                  ("denoise_quality", "denoising_quality", "denoise_quality"), ("time_limit", "time_limit", "time_limit"))
+                  ("denoise_quality", "denoising_quality", "denoise_quality"), ("time_limit", "time_limit", "time_limit"),
+                  ("adaptive_sampling", "use_adaptive_sampling", "adaptive_sampling"),
+                  ("adaptive_threshold", "adaptive_threshold", "adaptive_threshold"),
+                  ("adaptive_min_samples", "adaptive_min_samples", "adaptive_min_samples"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}
 BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12,
                     "transparent_bounces": 8}
@@ -108,6 +111,8 @@ def settings_values(scene, preview: bool = False) -> dict:
     values["max_depth"] = props.max_bounces + 2
     for kind in ("diffuse", "glossy", "transmission", "transparent"):
         values[f"max_{kind}_bounces"] = getattr(props, f"{kind}_bounces")
+    # The viewport's progressive preview samples every pixel (Cycles' own viewport switch is apart).
+    values["adaptive_sampling"] = props.adaptive_sampling and not preview
     # Render > Film > Transparent, as Cycles takes it; the viewport draws the world behind the objects.
     values["film_transparent"] = bool(scene.render.film_transparent) and not preview
     values["device"] = props.device.lower()

@@ -45,6 +45,12 @@ class Backend {
   // progressive pass, and film's dropped-sample count brought up to date. A device backend resolves
   // it in its own memory and copies back only the image (16 bytes a pixel instead of the film's 28).
   virtual void read_image(Film& film, float* rgba) { film.read(TileRect{0, 0, film.width(), film.height()}, rgba); }
+  // Adaptive sampling: marks the film's pixels that need no more samples (adaptive.h), from every sample
+  // render() has added, and returns how many still need them; later render() calls skip the others. A
+  // device backend decides on its own copy of the film.
+  virtual uint64_t update_convergence(Film& film, float threshold) { return film.update_convergence(threshold); }
+  // Whether render() skips converged pixels (a render over several devices takes every sample).
+  virtual bool adapts() const { return true; }
   // Pixel samples each device has finished, for a backend over several devices (empty: one device).
   virtual std::vector<uint64_t> samples_per_device() const { return {}; }
 };

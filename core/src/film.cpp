@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <cudapt/adaptive.h>
+
 namespace cudapt {
 
 Film::Film(uint32_t width, uint32_t height, bool passes, bool transparent, float exposure)
@@ -71,6 +73,24 @@ double Film::error_estimate() const {
     }
   }
   return pixels ? total / (3.0 * pixels) : 0.0;
+}
+
+uint64_t Film::update_convergence(float threshold) {
+  size_t pixels = count_.size();
+  if (converged_.empty()) converged_.assign(pixels, 0);
+  for (size_t p = 0; p < pixels; ++p)
+    if (!converged_[p])
+      converged_[p] = pixel_converged(&sum_[3 * p], count_[p], &half_sum_[3 * p], half_count_[p], exposure_, threshold);
+  spare_.resize(pixels);
+  uint64_t active = 0;
+  for (uint32_t y = 0; y < height_; ++y)
+    for (uint32_t x = 0; x < width_; ++x) {
+      bool stop = neighbourhood_converged(converged_.data(), width_, height_, x, y);
+      spare_[size_t(y) * width_ + x] = stop;
+      active += !stop;
+    }
+  converged_.swap(spare_);
+  return active;
 }
 
 void Film::read(const TileRect& rect, float* out) const {

@@ -52,6 +52,8 @@ class Film {
   // The per-pixel means of the render passes of rect, kPassFloats floats a pixel, row 0 at the top.
   void read_passes(const TileRect& rect, float* out) const;
   bool has_passes() const { return !pass_sum_.empty(); }
+  // Samples each pixel has taken (row-major, row 0 at the top): fewer where adaptive sampling stopped it.
+  const std::vector<uint32_t>& sample_counts() const { return count_; }
   bool transparent() const { return transparent_; }
   float exposure() const { return exposure_; }
 
@@ -60,6 +62,14 @@ class Film {
   // difference ((half A - half B)^2 / 4 for equal halves): the same measure (and offset) as
   // bench/tradeoff.py's relMSE against a reference. 0 before two samples a pixel.
   double error_estimate() const;
+
+  // Adaptive sampling (adaptive.h): re-checks every pixel not yet converged against threshold, then keeps
+  // sampling the neighbours of those that have not, and returns how many pixels still need samples.
+  uint64_t update_convergence(float threshold);
+  // Whether pixel (x, y) takes more samples: always, until update_convergence has run.
+  bool needs_samples(uint32_t x, uint32_t y) const {
+    return converged_.empty() || !converged_[size_t(y) * width_ + x];
+  }
 
   // Host memory a film of this kind takes per pixel (sums, count, half buffer, the passes' sums).
   static size_t bytes_per_pixel(bool passes) {
@@ -106,6 +116,7 @@ class Film {
   std::vector<float> half_sum_;
   std::vector<uint32_t> half_count_;
   std::vector<double> pass_sum_;
+  std::vector<uint8_t> converged_, spare_;  // adaptive sampling's flags (empty until its first check)
   bool transparent_;
   float exposure_;
   std::atomic<uint64_t> dropped_{0};

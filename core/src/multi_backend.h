@@ -19,6 +19,7 @@ class MultiBackend : public Backend {
               const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
               BackendCounters& counters, const std::function<void(size_t)>& tile_done) override;
   std::vector<uint64_t> samples_per_device() const override;
+  bool adapts() const override { return false; }  // each device's film would need the others' flags
 
   // Tiles per chunk: about four chunks per device, so the slowest device's last chunk is short.
   static size_t chunk_size(size_t tiles, size_t devices) { return std::max<size_t>(1, (tiles + 4 * devices - 1) / (4 * devices)); }

@@ -6,6 +6,8 @@
 #include <system_error>
 #include <type_traits>
 
+#include <cudapt/adaptive.h>
+
 #include "cpu/cpu_backend.h"
 #include "cuda/cuda_backend.h"
 #include "cuda/cuda_device.h"
@@ -134,6 +136,9 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   double upload_seconds = seconds_since(upload_start);
 
   settings_ = settings;
+  if (settings.adaptive_sampling && !backend->adapts())
+    message += std::string(message.empty() ? "" : "; ") + "adaptive sampling runs on one device at a time: with " +
+               backend->name() + " every pixel takes every sample";
   message_ = message;
   backend_ = std::move(backend);
   try {
@@ -158,6 +163,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
     stats_ = RenderStatistics();
     stats_.device = backend_->name();
     stats_.samples_total = uint64_t(settings.width) * settings.height * settings.samples;
+    stats_.pixels_sampling = uint64_t(settings.width) * settings.height;
     stats_.seconds_prepare = prepare_seconds;
     stats_.seconds_upload = upload_seconds;
   }
@@ -196,11 +202,16 @@ void Renderer::run() {
     // A time limit needs whole-frame passes: each is sized by the time a sample has taken so far, so the
     // render ends within a sample's time of the limit.
     const double limit = settings_.time_limit;
-    if (settings_.progressive || limit > 0.0) {
+    // Adaptive sampling needs them too: passes end where its checks run.
+    AdaptiveSchedule adaptive = adaptive_schedule(settings_);
+    adaptive.use = adaptive.use && backend_->adapts();
+    if (settings_.progressive || limit > 0.0 || adaptive.use) {
       // Passes of 1, 1, 2, 4, ... samples (at most 64): a first image fast, little overhead later.
       uint32_t done = 0, pass = 1;
-      while (done < settings_.samples && !cancel_) {
-        uint32_t end = std::min(settings_.samples, done + pass);
+      uint32_t check = adaptive.use ? adaptive.next_check(0) : settings_.samples;
+      uint64_t active = uint64_t(settings_.width) * settings_.height;
+      while (done < settings_.samples && !cancel_ && active > 0) {
+        uint32_t end = std::min({settings_.samples, done + pass, check});
         if (limit > 0.0 && done > 0) {
           double elapsed = seconds_since(start_time_), per_sample = elapsed / done;
           double fits = std::floor((limit - elapsed) / per_sample + 0.5);  // the nearest whole-sample end
@@ -210,6 +221,14 @@ void Renderer::run() {
         backend_->render(tiles, done, end, settings_, *film_, cancel_, counters_, nullptr);
         if (cancel_) break;
         done = end;
+        if (adaptive.use && done == check && done < settings_.samples) {
+          active = backend_->update_convergence(*film_, adaptive.threshold);
+          check = adaptive.next_check(done);
+          std::lock_guard<std::mutex> lock(mutex_);
+          stats_.pixels_sampling = active;
+          // What is left is the pixels still sampling, so progress reads true.
+          stats_.samples_total = counters_.samples.load() + active * uint64_t(settings_.samples - done);
+        }
         TileUpdate update{TileRect{0, 0, settings_.width, settings_.height},
                           std::vector<float>(size_t(settings_.width) * settings_.height * 4), done};
         backend_->read_image(*film_, update.rgba.data());
@@ -297,6 +316,8 @@ std::vector<float> Renderer::passes() const {
   film_->read_passes(TileRect{0, 0, film_->width(), film_->height()}, out.data());
   return out;
 }
+
+std::vector<uint32_t> Renderer::sample_counts() const { return film_ ? film_->sample_counts() : std::vector<uint32_t>{}; }
 
 std::vector<float> Renderer::image() const {
   if (!film_) return {};

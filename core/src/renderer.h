@@ -26,10 +26,12 @@ struct TileUpdate {
 struct RenderStatistics {
   std::string device;
   uint64_t samples_done = 0;    // pixel samples
-  uint64_t samples_total = 0;
+  uint64_t samples_total = 0;   // what the render will take (adaptive sampling lowers it at each check)
   uint64_t segments = 0;        // ray segments traced
   uint64_t dropped_samples = 0; // NaN/Inf samples not accumulated
   uint32_t passes_done = 0;
+  // Pixels still taking samples: all of them, unless adaptive sampling has stopped some (as of its last check).
+  uint64_t pixels_sampling = 0;
   double seconds_prepare = 0.0; // top-level BVH build and scene view
   double seconds_upload = 0.0;
   double seconds_render = 0.0;
@@ -68,6 +70,8 @@ class Renderer {
   // The whole film (mean per pixel) as RGBA float32, once the render has ended (a device backend
   // copies its film back then; while it runs, the passes and tiles come through poll()).
   std::vector<float> image() const;
+  // Samples each pixel took (Film::sample_counts), once the render has ended.
+  std::vector<uint32_t> sample_counts() const;
   // The render passes (passes.h), kPassFloats floats a pixel; empty unless settings.render_passes.
   std::vector<float> passes() const;
   const RenderSettings& settings() const { return settings_; }

@@ -120,7 +120,10 @@ def test_render_panels_show_every_setting(scene, monkeypatch):
     assert not schedule.poll(context)
     scene.cudapt.device = "CUDA"
     assert schedule.poll(context)
-    log = [entry for c in panels("render") for entry in shown(c, context)]
+    log = []
+    for adaptive in (False, True):  # Min Samples is shown with adaptive sampling on, as in Cycles
+        scene.cudapt.adaptive_sampling = adaptive
+        log += [entry for c in panels("render") for entry in shown(c, context)]
     every = set(properties.CudaptSceneSettings.bl_rna.properties.keys()) - {"rna_type", "name"}
     assert every - names(log, scene.cudapt) == set()
     assert "film_transparent" in names(log, scene.render)
@@ -134,6 +137,18 @@ def test_bounce_and_exposure_fields_show_what_renders(scene):
     scene.cudapt.diffuse_bounces = 3  # set here: no longer follows Cycles
     scene.cycles.diffuse_bounces = 0
     assert scene.cudapt.diffuse_bounces == 3 and properties.settings_values(scene)["max_diffuse_bounces"] == 3
+
+
+def test_adaptive_sampling_follows_cycles_and_stays_off_in_the_viewport(scene):
+    scene.cycles.use_adaptive_sampling, scene.cycles.adaptive_threshold = True, 0.05
+    scene.cycles.adaptive_min_samples = 24
+    assert (scene.cudapt.adaptive_sampling, scene.cudapt.adaptive_min_samples) == (True, 24)
+    assert scene.cudapt.adaptive_threshold == pytest.approx(0.05)
+    values = properties.settings_values(scene)
+    assert values["adaptive_sampling"] and values["adaptive_min_samples"] == 24
+    assert not properties.settings_values(scene, preview=True)["adaptive_sampling"]
+    scene.cycles.use_adaptive_sampling = False
+    assert not properties.settings_values(scene)["adaptive_sampling"]
 
 
 # What export/lights.py reads, per lamp type (and area shape).

@@ -21,7 +21,7 @@ def scene_and_settings(**kw):
 def test_fake_devices_give_the_one_device_image(progressive):
     scene, settings = scene_and_settings(progressive=progressive, threads=1)
     single, _ = native.render(scene, settings)
-    image, name, per_device = _core.probes.render_on_fake_devices(scene, settings, [1.0, 4.0])
+    image, name, per_device, _ = _core.probes.render_on_fake_devices(scene, settings, [1.0, 4.0])
     assert name == "fake:0+fake:1"
     assert sum(per_device) == 64 * 64 * 8
     if progressive:
@@ -34,10 +34,10 @@ def test_fake_devices_give_the_one_device_image(progressive):
 
 def test_the_faster_device_takes_more_of_the_work():
     scene, settings = scene_and_settings(progressive=False)
-    _, _, (fast, slow) = _core.probes.render_on_fake_devices(scene, settings, [1.0, 6.0])
+    _, _, (fast, slow), _ = _core.probes.render_on_fake_devices(scene, settings, [1.0, 6.0])
     assert fast > 2 * slow > 0, (fast, slow)
     # Equal devices share it about evenly.
-    _, _, (a, b) = _core.probes.render_on_fake_devices(scene, settings, [1.0, 1.0])
+    _, _, (a, b), _ = _core.probes.render_on_fake_devices(scene, settings, [1.0, 1.0])
     assert min(a, b) > 0.2 * (a + b), (a, b)
 
 

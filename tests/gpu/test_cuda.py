@@ -47,6 +47,24 @@ def test_cuda_agrees_with_cpu(path):
     np.testing.assert_allclose(blocks(g), blocks(c), rtol=0.03, atol=2e-3)
 
 
+def test_adaptive_sampling_agrees_with_cpu(tmp_path):
+    """The device's own convergence check stops what the CPU's stops: a flat image at the first check on
+    both; on the Cornell box both save about as many samples and the images agree."""
+    from tests.numerics.test_adaptive_sampling import _flat_scene, _render as render_counts
+    flat = _flat_scene(tmp_path)
+    for device in ("cuda", "cpu"):
+        _, stats, counts = render_counts(flat, device, samples=256, adaptive_sampling=True)
+        assert stats["device"].startswith(device) and (counts == 80).all(), device
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    kw = dict(width=64, height=64, samples=1024, seed=1, adaptive_sampling=True, adaptive_threshold=0.02)
+    gpu, gstats, gcounts = render_counts(desc, "cuda", **kw)
+    cpu, _, ccounts = render_counts(desc, "cpu", **kw)
+    assert gstats["samples_done"] == gcounts.sum() and 0.3 < 1 - gcounts.mean() / 1024
+    assert abs(gcounts.mean() / ccounts.mean() - 1) < 0.05, (gcounts.mean(), ccounts.mean())
+    ratio = gpu[..., :3].mean() / cpu[..., :3].mean()
+    assert np.all(np.isfinite(gpu)) and abs(ratio - 1) < 0.01, ratio
+
+
 def test_transparent_film_agrees_with_cpu():
     """Alpha is the share of camera rays that hit: the same rays on both backends (up to rounding at
     silhouettes), and the world behind the objects left out on both, streamed passes included."""

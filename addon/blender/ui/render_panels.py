@@ -22,14 +22,26 @@ class CUDAPT_RENDER_PT_sampling(CudaptPanel, bpy.types.Panel):
 CUDAPT_RENDER_PT_sampling_viewport = setting_panel("CUDAPT_RENDER_PT_sampling_viewport", "Viewport",
                                                    "CUDAPT_RENDER_PT_sampling", "viewport_samples", "Samples")
 class CUDAPT_RENDER_PT_sampling_render(CudaptPanel, bpy.types.Panel):
-    """Cycles' Render: the samples and the Time Limit (which shows Cycles' value until set here)."""
+    """Cycles' Render: Noise Threshold (adaptive sampling's checkbox and threshold), the samples (Max and
+    Min with adaptive sampling), the Time Limit; each follows Cycles' value until set here."""
     bl_label = "Render"
     bl_parent_id = "CUDAPT_RENDER_PT_sampling"
 
     def draw(self, context):
-        column = split_layout(self).column(align=True)
-        column.prop(context.scene.cudapt, "samples")
-        column.prop(context.scene.cudapt, "time_limit")
+        props = context.scene.cudapt
+        layout = split_layout(self)
+        row = layout.column(align=True, heading="Noise Threshold").row(align=True)
+        row.prop(props, "adaptive_sampling", text="")
+        threshold = row.row()
+        threshold.active = props.adaptive_sampling
+        threshold.prop(props, "adaptive_threshold", text="")
+        column = layout.column(align=True)
+        if props.adaptive_sampling:
+            column.prop(props, "samples", text="Max Samples")
+            column.prop(props, "adaptive_min_samples", text="Min Samples")
+        else:
+            column.prop(props, "samples")
+        column.prop(props, "time_limit")
 
 
 class CUDAPT_RENDER_PT_sampling_render_denoise(CudaptPanel, bpy.types.Panel):

@@ -107,6 +107,16 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
     "seconds of rendering (after the scene is built and uploaded) after which the render ends with the samples "     \
     "it has, as Cycles' Time Limit; renders in whole-frame passes sized to end on time; 0: off (Blender: "           \
     "scene.cycles' value)")                                                                                            \
+  X(bool, adaptive_sampling, false, 0, 0, "Adaptive Sampling",                                                        \
+    "Cycles' Noise Threshold checkbox: a pixel stops taking samples once its noise (its two half buffers' "         \
+    "difference relative to its brightness) is under the threshold, checked every 16 samples after Min Samples; "  \
+    "whole-frame passes; off: every pixel takes every sample (Blender: scene.cycles' value)")                        \
+  X(float, adaptive_threshold, 0.01f, 0, 1, "Noise Threshold",                                                         \
+    "adaptive sampling's noise level at which a pixel stops, as Cycles'; 0: automatic, max(0.001, 1 / samples) "   \
+    "(Blender: scene.cycles' value)")                                                                                  \
+  X(uint32_t, adaptive_min_samples, 0, 0, 4294967295.0, "Min Samples",                                                 \
+    "samples every pixel takes before adaptive sampling may stop it, as Cycles'; 0: automatic, "                    \
+    "max(4, 16 / threshold^0.3) (Blender: scene.cycles' value)")                                                       \
   X(float, exposure, 1.0f, 0, 4294967296.0, "Exposure",                                                                \
     "image brightness scale, as Cycles' Film > Exposure (Blender: follows scene.cycles' until set)")                   \
   X(bool, stream_compaction, true, 0, 0, "Stream Compaction", "CUDA: remove finished paths between bounces")           \

@@ -23,8 +23,11 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
     // and every pixel still adds its samples in sample order.
     for (uint32_t sample = sample_begin; sample < sample_end; ++sample) {
       if (cancel.load(std::memory_order_relaxed)) break;
+      uint64_t taken = 0;
       for (uint32_t y = tile.y; y < tile.y + tile.h; ++y)
         for (uint32_t x = tile.x; x < tile.x + tile.w; ++x) {
+          if (!film.needs_samples(x, y)) continue;  // adaptive sampling found it converged
+          taken++;
           PathState path = start_path(scene, settings, x, y, sample);
           PathPasses passes;
           PathPasses* record = nullptr;
@@ -48,7 +51,7 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
           }
           film.add(x, y, sample_value(path, settings), record);
         }
-      counters.samples.fetch_add(uint64_t(tile.w) * tile.h, std::memory_order_relaxed);
+      counters.samples.fetch_add(taken, std::memory_order_relaxed);
     }
     counters.segments.fetch_add(segments, std::memory_order_relaxed);
     if (!cancel.load() && tile_done) tile_done(index);

@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "../scene.h"
+#include "adaptive_kernels.cuh"
 #include "cuda_backend.h"
 #include "cuda_check.h"
 #include "cuda_device.h"
@@ -171,25 +172,20 @@ class CudaBackend : public Backend {
     ensure_film(film.width(), film.height(), records_passes(settings));
     upload_pixels(tiles);
     uint32_t samples = sample_end - sample_begin;
-    uint64_t batch_jobs = refills(settings) ? kRefillJobs : kBatchPaths;
-    uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, batch_jobs));
+    if (adaptive_) {  // adaptive sampling has stopped some pixels: the others, in one chunk (passes have no tiles)
+      render_pixels(settings, sampling_pixels_.data(), sampling_count_host_, sample_begin, samples, cancel, counters);
+      return;
+    }
     // Group whole tiles into chunks of about batch_jobs paths, so a tile is finished with its chunk.
+    uint64_t batch_jobs = batch_jobs_for(settings);
+    uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, batch_jobs));
     size_t t = 0;
     while (t < tiles.size() && !cancel) {
       size_t t_end = t + 1;
       while (t_end < tiles.size() && (tile_pixel_begin_[t_end + 1] - tile_pixel_begin_[t]) * sample_chunk <= batch_jobs)
         t_end++;
-      const uint2* pixels = pixels_.data() + tile_pixel_begin_[t];
-      size_t pixel_count = tile_pixel_begin_[t_end] - tile_pixel_begin_[t];
-      // A chunk larger than a batch (one huge tile) is split by pixels; samples are split by chunks.
-      uint32_t pixels_per_batch = uint32_t(std::max<uint64_t>(1, batch_jobs / sample_chunk));
-      for (uint32_t s0 = 0; s0 < samples && !cancel; s0 += sample_chunk) {
-        uint32_t s_count = std::min(sample_chunk, samples - s0);
-        for (size_t p0 = 0; p0 < pixel_count && !cancel; p0 += pixels_per_batch) {
-          uint32_t p_count = uint32_t(std::min<size_t>(pixels_per_batch, pixel_count - p0));
-          run_batch(settings, pixels + p0, p_count, sample_begin + s0, s_count, cancel, counters);
-        }
-      }
+      render_pixels(settings, pixels_.data() + tile_pixel_begin_[t], tile_pixel_begin_[t_end] - tile_pixel_begin_[t],
+                    sample_begin, samples, cancel, counters);
       if (cancel) break;
       if (tile_done) {
         download(film);
@@ -197,6 +193,37 @@ class CudaBackend : public Backend {
       }
       t = t_end;
     }
+  }
+
+  uint64_t update_convergence(Film& film, float threshold) override {
+    CUDAPT_CUDA(cudaSetDevice(device_));
+    size_t pixel_count = size_t(film_width_) * film_height_;
+    if (!sums_.size() || pixels_.size() != pixel_count) return pixel_count;  // nothing rendered, or not every pixel
+    uint32_t n = uint32_t(pixel_count);
+    if (converged_.size() != pixel_count) {
+      converged_.allocate(pixel_count);
+      converged_.zero();
+      stopped_.allocate(pixel_count);
+      sampling_.allocate(pixel_count);
+      sampling_pixels_.allocate(pixel_count);
+      sampling_count_.allocate(1);
+      size_t bytes = 0;
+      select_sampling(nullptr, bytes, pixels_.data(), sampling_.data(), sampling_pixels_.data(), sampling_count_.data(), n);
+      select_temp_.allocate(bytes);
+    }
+    convergence_kernel<<<blocks_for(n), kBlock>>>(n, sums_.data(), counts_.data(), half_sums_.data(),
+                                                  half_counts_.data(), film.exposure(), threshold, converged_.data());
+    CUDAPT_CUDA_LAUNCH("convergence_kernel");
+    dilate_kernel<<<blocks_for(n), kBlock>>>(n, pixels_.data(), converged_.data(), film_width_, film_height_,
+                                             stopped_.data(), sampling_.data());
+    CUDAPT_CUDA_LAUNCH("dilate_kernel");
+    std::swap(converged_, stopped_);
+    size_t bytes = select_temp_.size();
+    select_sampling(select_temp_.data(), bytes, pixels_.data(), sampling_.data(), sampling_pixels_.data(),
+                    sampling_count_.data(), n);
+    sampling_count_.download(&sampling_count_host_);
+    adaptive_ = true;
+    return sampling_count_host_;
   }
 
   // The device film into the host film's own storage (same size: ensure_film made it so).
@@ -273,6 +300,25 @@ class CudaBackend : public Backend {
     pixel_tiles_.clear();  // a failed upload must not leave the layout looking current
     pixels_.upload(pixels);
     pixel_tiles_ = tiles;
+  }
+
+  uint64_t batch_jobs_for(const RenderSettings& settings) const { return refills(settings) ? kRefillJobs : kBatchPaths; }
+
+  // Samples [sample_begin, sample_begin + samples) of pixels[0, pixel_count), in batches of about batch_jobs
+  // paths: split by samples, and a list too large for one batch (one huge tile) by pixels too.
+  void render_pixels(const RenderSettings& settings, const uint2* pixels, size_t pixel_count, uint32_t sample_begin,
+                     uint32_t samples, const std::atomic<bool>& cancel, BackendCounters& counters) {
+    if (samples == 0 || pixel_count == 0) return;
+    uint64_t batch_jobs = batch_jobs_for(settings);
+    uint32_t sample_chunk = uint32_t(std::min<uint64_t>(samples, batch_jobs));
+    uint32_t pixels_per_batch = uint32_t(std::max<uint64_t>(1, batch_jobs / sample_chunk));
+    for (uint32_t s0 = 0; s0 < samples && !cancel; s0 += sample_chunk) {
+      uint32_t s_count = std::min(sample_chunk, samples - s0);
+      for (size_t p0 = 0; p0 < pixel_count && !cancel; p0 += pixels_per_batch) {
+        uint32_t p_count = uint32_t(std::min<size_t>(pixels_per_batch, pixel_count - p0));
+        run_batch(settings, pixels + p0, p_count, sample_begin + s0, s_count, cancel, counters);
+      }
+    }
   }
 
   // Path refill needs the live paths at the front after every bounce, so it runs with compaction only.
@@ -530,6 +576,14 @@ class CudaBackend : public Backend {
   std::vector<TileRect> pixel_tiles_;  // the tile layout pixels_ holds
   std::vector<size_t> tile_pixel_begin_;
   DeviceBuffer<uint2> pixels_;
+  // Adaptive sampling: per pixel (row-major) the converged flags and the next check's; per entry of pixels_
+  // whether it still samples; those pixels, and their number (also on the host).
+  DeviceBuffer<uint8_t> converged_, stopped_, sampling_;
+  DeviceBuffer<uint2> sampling_pixels_;
+  DeviceBuffer<uint32_t> sampling_count_;
+  DeviceBuffer<uint8_t> select_temp_;
+  uint32_t sampling_count_host_ = 0;
+  bool adaptive_ = false;  // a check has run: render() takes sampling_pixels_ only
   SoaBuffer<PathState> paths_;
   SoaBuffer<Hit> hits_;
   DeviceBuffer<uint32_t> indices_, spare_indices_, keys_, alive_, found_;
