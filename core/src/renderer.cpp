@@ -31,6 +31,8 @@ std::vector<TileRect> make_tiles(uint32_t width, uint32_t height, uint32_t size)
 
 // Film memory is 32 bytes a pixel; refuse requests that cannot be held before allocating anything.
 constexpr uint64_t kMaxFilmPixels = uint64_t(1) << 30;
+// Samples before a target error is first checked: fewer halves describe the error too poorly.
+constexpr uint32_t kFirstErrorCheck = 16;
 // A poll waits at most a day (an infinite or huge timeout would overflow the clock's arithmetic).
 constexpr double kMaxPollSeconds = 86400.0;
 
@@ -205,13 +207,17 @@ void Renderer::run() {
     // Adaptive sampling needs them too: passes end where its checks run.
     AdaptiveSchedule adaptive = adaptive_schedule(settings_);
     adaptive.use = adaptive.use && backend_->adapts();
-    if (settings_.progressive || limit > 0.0 || adaptive.use) {
+    // And a target error: the estimate is taken between passes.
+    const double target = settings_.target_error;
+    if (settings_.progressive || limit > 0.0 || adaptive.use || target > 0.0) {
       // Passes of 1, 1, 2, 4, ... samples (at most 64): a first image fast, little overhead later.
       uint32_t done = 0, pass = 1;
       uint32_t check = adaptive.use ? adaptive.next_check(0) : settings_.samples;
       uint64_t active = uint64_t(settings_.width) * settings_.height;
-      while (done < settings_.samples && !cancel_ && active > 0) {
-        uint32_t end = std::min({settings_.samples, done + pass, check});
+      uint32_t wanted = settings_.samples;  // with a target error: the samples it is predicted to need
+      bool reached = false;
+      while (done < settings_.samples && !cancel_ && active > 0 && !reached) {
+        uint32_t end = std::min({settings_.samples, done + pass, check, std::max(wanted, done + 1)});
         if (limit > 0.0 && done > 0) {
           double elapsed = seconds_since(start_time_), per_sample = elapsed / done;
           double fits = std::floor((limit - elapsed) / per_sample + 0.5);  // the nearest whole-sample end
@@ -228,6 +234,13 @@ void Renderer::run() {
           stats_.pixels_sampling = active;
           // What is left is the pixels still sampling, so progress reads true.
           stats_.samples_total = counters_.samples.load() + active * uint64_t(settings_.samples - done);
+        }
+        if (target > 0.0 && done >= kFirstErrorCheck && done < settings_.samples) {
+          backend_->download(*film_);  // a device backend's film, for the estimate
+          double error = film_->error_estimate();
+          reached = error <= target;
+          // relMSE falls as 1 / samples: the count predicted to reach the target.
+          wanted = uint32_t(std::min<double>(settings_.samples, std::ceil(done * error / target)));
         }
         TileUpdate update{TileRect{0, 0, settings_.width, settings_.height},
                           std::vector<float>(size_t(settings_.width) * settings_.height * 4), done};

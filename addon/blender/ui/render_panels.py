@@ -23,7 +23,8 @@ CUDAPT_RENDER_PT_sampling_viewport = setting_panel("CUDAPT_RENDER_PT_sampling_vi
                                                    "CUDAPT_RENDER_PT_sampling", "viewport_samples", "Samples")
 class CUDAPT_RENDER_PT_sampling_render(CudaptPanel, bpy.types.Panel):
     """Cycles' Render: Noise Threshold (adaptive sampling's checkbox and threshold), the samples (Max and
-    Min with adaptive sampling), the Time Limit; each follows Cycles' value until set here."""
+    Min with adaptive sampling), the Time Limit (each follows Cycles' value until set here), and beyond
+    Cycles the Target Error."""
     bl_label = "Render"
     bl_parent_id = "CUDAPT_RENDER_PT_sampling"
 
@@ -42,6 +43,7 @@ class CUDAPT_RENDER_PT_sampling_render(CudaptPanel, bpy.types.Panel):
         else:
             column.prop(props, "samples")
         column.prop(props, "time_limit")
+        column.prop(props, "target_error")
 
 
 class CUDAPT_RENDER_PT_sampling_render_denoise(CudaptPanel, bpy.types.Panel):

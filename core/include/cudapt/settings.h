@@ -107,6 +107,10 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
     "seconds of rendering (after the scene is built and uploaded) after which the render ends with the samples "     \
     "it has, as Cycles' Time Limit; renders in whole-frame passes sized to end on time; 0: off (Blender: "           \
     "scene.cycles' value)")                                                                                            \
+  X(float, target_error, 0.0f, 0, 3.4e38, "Target Error",                                                             \
+    "beyond Cycles: the render ends once the image's estimated relMSE (error_estimate, from its half buffers) is "  \
+    "under this, checked after each pass from 16 samples on, the next pass sized as the error falls with 1 / "     \
+    "samples; samples stay the cap; whole-frame passes; 0: off")                                                      \
   X(bool, adaptive_sampling, false, 0, 0, "Adaptive Sampling",                                                        \
     "Cycles' Noise Threshold checkbox: a pixel stops taking samples once its noise (its two half buffers' "         \
     "difference relative to its brightness) is under the threshold, checked every 16 samples after Min Samples; "  \
