@@ -167,6 +167,25 @@ def _render_one(args, native_scene, settings, output, pass_names=None, write_pre
     print("wrote " + ", ".join(written))
 
 
+def _command_line_settings(native, desc, overrides: dict, args):
+    """The scene's settings with the command line's on top. The file's own were checked as it loaded, so
+    an error here is an option's: it is named with the value given."""
+    try:
+        settings = native.settings_for(desc, **overrides)
+        if overrides.get("max_depth") == 0:
+            raise _core.SceneError("settings: max_depth 0 traces no path segment (the image would be black)")
+        return settings
+    except _core.SceneError as e:
+        message = str(e)
+        for s in SETTINGS:
+            value = overrides.get(s.name)
+            if value is not None and f"settings: {s.name} " in message:
+                given = f"--resolution {args.resolution[0]}x{args.resolution[1]}" if (
+                    s.name in ("width", "height") and args.resolution) else f"{s.flag} {value}"
+                raise _core.SceneError(f"{given}: {message}") from None
+        raise _core.SceneError(f"the command line's settings: {message}") from None
+
+
 def _render(args) -> int:
     from . import native, scene_json
     from .warnings import SceneWarning
@@ -184,10 +203,14 @@ def _render(args) -> int:
     overrides = _overrides(args)
     if overrides.get("device") is None:
         overrides["device"] = "auto"
-    settings = native.settings_for(desc, **overrides)
+    settings = _command_line_settings(native, desc, overrides, args)
     output = args.output or _default_output(desc)
     _check_output(output, desc.inputs)
-    _render_one(args, native.build(desc), settings, output)
+    try:
+        native_scene = native.build(desc)
+    except _core.SceneError as e:  # what the core refuses in the file's values: named with the file
+        raise _core.SceneError(str(e) if args.scene in str(e) else f"{args.scene}: {e}") from None
+    _render_one(args, native_scene, settings, output)
     return 0
 
 

@@ -15,11 +15,15 @@ from .shader_program import attribute_names, encode
 def material_args(m: Material, attribute_ids: dict | None = None) -> dict:
     """The keyword arguments of Scene.add_material / set_material for m (attribute_ids: the scene's, from
     attribute_ids())."""
+    try:
+        program = None if m.program is None else encode(m.program, attribute_ids)
+    except ValueError as e:
+        raise _core.SceneError(f"material '{m.name}': shader program: {e}") from None
     return dict(name=m.name, kind=m.kind, base_color=m.base_color, specular_color=m.specular_color,
                 emission=m.emission, ior=m.ior, roughness=m.roughness, metallic=m.metallic,
                 transmission=m.transmission, one_sided_emission=m.one_sided, multiscatter=m.multiscatter,
                 textures=dict(m.textures), normal_strength=m.normal_strength,
-                program=None if m.program is None else encode(m.program, attribute_ids))
+                program=program)
 
 
 def attribute_ids(desc: SceneDescription) -> dict:

@@ -28,7 +28,9 @@ from ._core import SceneError
 from .image_io import read_image, write_exr
 from .mesh_io import load_obj, write_obj
 from .scene import Camera, Instance, Light, Material, SceneDescription, Texture, World
-from .shader_program import TEXTURE_OPS, from_json as program_from_json, to_json as program_to_json
+from .settings import SETTINGS_BY_NAME
+from .shader_program import TEXTURE_OPS, attribute_names, encode, from_json as program_from_json, \
+    to_json as program_to_json
 from .warnings import warn
 
 MATERIAL_TYPES = {
@@ -96,6 +98,8 @@ class _Reader:
 
     def resolve(self, what: str, name: str) -> str:
         """FILE paths are relative to the JSON's folder; failing that, the basename beside the JSON."""
+        if not isinstance(name, str) or not name:
+            raise SceneError(f"{self.path}: {what}: expected a file name, got {name!r}")
         candidate = name if os.path.isabs(name) else os.path.join(self.folder, name)
         if os.path.isfile(candidate):
             self._check_inside(what, name, candidate)
@@ -163,6 +167,14 @@ def _flag(where: str, value) -> bool:
     return value
 
 
+def _type_name(where: str, data: dict, default: str) -> str:
+    """data's TYPE (a name); where: the file and object, for the error."""
+    value = data.get("TYPE", default)
+    if not isinstance(value, str):
+        raise SceneError(f"{where}: TYPE must be a name, got {value!r}")
+    return value
+
+
 def _texture(reader: _Reader, where: str, name: str, wrap: str, colour: bool) -> int:
     """The index of an image file's texture (read once per file, extension and colour decoding)."""
     file = reader.resolve(where, name)
@@ -181,8 +193,9 @@ def _texture(reader: _Reader, where: str, name: str, wrap: str, colour: bool) ->
 def _program(reader: _Reader, where: str, data: dict):
     try:
         program = program_from_json(data["PROGRAM"], where)
+        encode(program, {n: k for k, n in enumerate(attribute_names([program]))})  # every op, mode and operand
     except ValueError as e:
-        raise SceneError(f"{reader.path}: {e}") from None
+        raise SceneError(f"{reader.path}: {where}: {e}" if where not in str(e) else f"{reader.path}: {e}") from None
     files, wraps = data.get("PROGRAM_TEXTURES", []), data.get("PROGRAM_WRAPS", [])
     if not isinstance(files, list) or not isinstance(wraps, list) or len(wraps) != len(files) or \
             not all(isinstance(f, str) for f in files) or not all(w in WRAPS for w in wraps):
@@ -204,7 +217,7 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
     if not isinstance(data, dict):
         raise SceneError(f"{reader.path}: {where}: expected an object")
     reader.unknown_keys(where, data, MATERIAL_KEYS)
-    type_name = str(data.get("TYPE", "Diffuse"))
+    type_name = _type_name(f"{reader.path}: {where}", data, "Diffuse")
     kind = MATERIAL_TYPES.get(type_name.lower())
     if kind is None:
         warn(f"{reader.path}: {where}: unsupported TYPE '{type_name}', rendered as Diffuse")
@@ -237,8 +250,10 @@ def _material(reader: _Reader, name: str, data: dict) -> Material:
     for key, (slot, colour) in TEXTURE_KEYS.items():
         if key not in data:
             continue
+        if not isinstance(data[key], str) or not data[key]:  # a value of the wrong kind, not a missing image
+            raise SceneError(f"{reader.path}: {where}: {key}: expected a file name, got {data[key]!r}")
         try:
-            m.textures[slot] = _texture(reader, f"{where}: {key}", str(data[key]), wrap, colour)
+            m.textures[slot] = _texture(reader, f"{where}: {key}", data[key], wrap, colour)
         except SceneError as e:
             warn(f"{e}; {where} is rendered without it")
     m.normal_strength = _number(f"{where}: NORMAL_STRENGTH", data.get("NORMAL_STRENGTH", 1.0))
@@ -255,7 +270,7 @@ def _light(reader: _Reader, i: int, data, to_z_up: np.ndarray) -> Light:
     name = str(data.get("NAME", f"light{i}"))
     where = f"{reader.path}: light {i} ('{name}')"
     reader.unknown_keys("light", data, LIGHT_KEYS)
-    kind = str(data.get("TYPE", "point")).lower()
+    kind = _type_name(where, data, "point").lower()
     if kind not in LIGHT_TYPES:
         raise SceneError(f"{where}: TYPE must be one of {', '.join(LIGHT_TYPES)}, got {data.get('TYPE')!r}")
     if "TRANSFORM" in data:
@@ -271,6 +286,8 @@ def _light(reader: _Reader, i: int, data, to_z_up: np.ndarray) -> Light:
     light.color = _vec(f"{where}: COLOR", data.get("COLOR", (1.0, 1.0, 1.0)))
     light.power = _number(f"{where}: POWER", data.get("POWER", light.power))
     light.radius = _number(f"{where}: RADIUS", data.get("RADIUS", 0.0))
+    if light.radius < 0:
+        raise SceneError(f"{where}: RADIUS must be >= 0, got {light.radius}")
     light.soft_falloff = _flag(f"{where}: SOFT_FALLOFF", data.get("SOFT_FALLOFF", False))
     light.spot_angle = math.radians(_number(f"{where}: SPOT_ANGLE", data.get("SPOT_ANGLE", math.degrees(light.spot_angle))))
     light.spot_blend = _number(f"{where}: SPOT_BLEND", data.get("SPOT_BLEND", light.spot_blend))
@@ -292,20 +309,28 @@ def _camera(reader: _Reader, data: dict, to_z_up: np.ndarray, marker: dict) -> t
     settings = {}
     if "RES" in data:
         res = _vec("Camera: RES", data["RES"], 2)
-        if any(r < 1 or r != int(r) for r in res):
-            raise SceneError(f"{reader.path}: Camera: RES must be two positive integers, got {data['RES']!r}")
+        most = int(SETTINGS_BY_NAME["width"].maximum)
+        if any(r < 1 or r > most or r != int(r) for r in res):
+            raise SceneError(f"{reader.path}: Camera: RES must be two whole numbers from 1 to {most}, got "
+                             f"{data['RES']!r}")
         settings["width"], settings["height"] = int(res[0]), int(res[1])
     if "ITERATIONS" in data:
         settings["samples"] = _integer("Camera: ITERATIONS", data["ITERATIONS"])
-        if settings["samples"] < 1:
-            raise SceneError(f"{reader.path}: Camera: ITERATIONS must be at least 1, got {settings['samples']}")
+        most = int(SETTINGS_BY_NAME["samples"].maximum)
+        if not 1 <= settings["samples"] <= most:
+            raise SceneError(f"{reader.path}: Camera: ITERATIONS must be from 1 to {most}, got {settings['samples']}")
     if "DEPTH" in data:
         settings["max_depth"] = _integer("Camera: DEPTH", data["DEPTH"])
+        if settings["max_depth"] > SETTINGS_BY_NAME["max_depth"].maximum:
+            raise SceneError(f"{reader.path}: Camera: DEPTH must be at most {int(SETTINGS_BY_NAME['max_depth'].maximum)}, "
+                             f"got {settings['max_depth']}")
         if settings["max_depth"] < 1:
             raise SceneError(f"{reader.path}: Camera: DEPTH must be at least 1 (1 sees emitters only), got "
                              f"{settings['max_depth']}")
     if "FILE" in data:
-        settings["output"] = str(data["FILE"])
+        if not isinstance(data["FILE"], str) or not data["FILE"]:
+            raise SceneError(f"{reader.path}: Camera: FILE must be an output name, got {data['FILE']!r}")
+        settings["output"] = data["FILE"]
     exact = marker.get("camera")
     if exact:  # cudapt's own files keep the exact camera
         where = f"{reader.path}: cudapt.camera"
@@ -370,7 +395,21 @@ def _object_transform(reader: _Reader, where: str, data: dict, shape: str, to_z_
 
 def load(path: str, strict_paths: bool = False) -> SceneDescription:
     """Reads a scene file; errors are SceneError naming the file and the object, warnings SceneWarning.
-    A file the scene refers to outside its folder is a warning, or with strict_paths an error."""
+    A file the scene refers to outside its folder is a warning, or with strict_paths an error. The
+    file's render settings (RES, ITERATIONS, DEPTH, cudapt.settings) are checked here too, so that
+    every error of the file's own making names it."""
+    from .settings import make_settings
+    try:
+        desc = _load(path, strict_paths)
+        make_settings({k: v for k, v in desc.settings.items() if k in SETTINGS_BY_NAME})
+    except SceneError as e:
+        if path in str(e):
+            raise
+        raise SceneError(f"{path}: {e}") from None
+    return desc
+
+
+def _load(path: str, strict_paths: bool) -> SceneDescription:
     try:
         with open(path, encoding="utf-8") as f:
             data = json.load(f)
@@ -422,7 +461,7 @@ def load(path: str, strict_paths: bool = False) -> SceneDescription:
         name = str(obj.get("NAME", obj.get("name", f"object{i}")))
         where = f"object {i} ('{name}')"
         reader.unknown_keys("object", obj, OBJECT_KEYS)
-        type_name = str(obj.get("TYPE", ""))
+        type_name = _type_name(f"{path}: {where}", obj, "")
         shape = OBJECT_TYPES.get(type_name.lower())
         if shape is None:
             warn(f"{path}: {where}: unsupported TYPE '{type_name}'; object skipped")
@@ -437,7 +476,7 @@ def load(path: str, strict_paths: bool = False) -> SceneDescription:
         if shape == "mesh":
             if "FILE" not in obj:
                 raise SceneError(f"{path}: {where}: a mesh needs FILE")
-            file = reader.resolve(where, str(obj["FILE"]))
+            file = reader.resolve(where, obj["FILE"])
             if file not in mesh_cache:
                 mesh, _ = load_obj(file, name=os.path.splitext(os.path.basename(file))[0])
                 if len(names) == 1:

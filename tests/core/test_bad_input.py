@@ -222,9 +222,11 @@ def test_json_values_of_the_wrong_kind_are_errors_naming_them(tmp_path, change, 
     ({"progressive": "no"}, "progressive must be true or false"), ({"threads": 100000}, "threads must be at most 4096"),
 ])
 def test_json_settings_out_of_range_are_errors(tmp_path, settings, match):
-    desc = scene_json.load(write(tmp_path, minimal(cudapt={"settings": settings})))
-    with pytest.raises(cudapt.SceneError, match=match):
-        native.settings_for(desc, device="cpu")
+    """Refused as the file loads, naming it."""
+    path = write(tmp_path, minimal(cudapt={"settings": settings}))
+    with pytest.raises(cudapt.SceneError, match=match) as e:
+        scene_json.load(path)
+    assert str(e.value).startswith(path)
 
 
 def test_depth_zero_says_the_image_is_black():
@@ -262,7 +264,7 @@ def test_a_folder_given_as_the_scene_is_an_error(tmp_path):
 
 
 @pytest.mark.parametrize("camera, match", [({"DEPTH": 0}, "DEPTH must be at least 1"),
-                                           ({"ITERATIONS": 0}, "ITERATIONS must be at least 1"),
+                                           ({"ITERATIONS": 0}, "ITERATIONS must be from 1 to 16777216"),
                                            ({"EYE": [1e308, 0, 0], "LOOKAT": [-1e308, 0, 0]}, "too far apart")])
 def test_camera_values_that_render_nothing_are_errors(tmp_path, camera, match):
     d = minimal()
