@@ -23,7 +23,9 @@ FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "dif
                   ("denoise_quality", "denoising_quality", "denoise_quality"), ("time_limit", "time_limit", "time_limit"),
                   ("adaptive_sampling", "use_adaptive_sampling", "adaptive_sampling"),
                   ("adaptive_threshold", "adaptive_threshold", "adaptive_threshold"),
-                  ("adaptive_min_samples", "adaptive_min_samples", "adaptive_min_samples"))
+                  ("adaptive_min_samples", "adaptive_min_samples", "adaptive_min_samples"),
+                  ("caustics_reflective", "caustics_reflective", "caustics_reflective"),
+                  ("caustics_refractive", "caustics_refractive", "caustics_refractive"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}
 BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12,
                     "transparent_bounces": 8}

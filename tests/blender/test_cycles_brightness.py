@@ -264,3 +264,30 @@ def test_cycles_default_clamping_is_followed_and_matches(tmp_path):
     scene.cudapt.samples, scene.cudapt.device = 256, "CPU"
     ours = render_to_array(tmp_path, scene, name="cudapt")
     assert ours.mean() / reference.mean() == pytest.approx(1.0, abs=0.015)
+
+
+@pytest.mark.parametrize("reflective, refractive", [(False, True), (True, False), (False, False)])
+def test_caustics_switches_match_cycles(tmp_path, reflective, refractive):
+    """Light Paths > Caustics off, followed from scene.cycles: a glass ball's caustic and a metal ball's
+    reflection on the floor go in both engines, and the pictures agree within 2%. (Measured at 512 spp:
+    both off takes 5.5% of Cycles' light and 4.4% of cudapt's; the refractive caustic alone is 1.5% of
+    Cycles' picture but 0.4% of cudapt's, whose caustic through the glass ball is that much weaker with
+    caustics on too: its on-picture is 0.990 of Cycles'.)"""
+    means = {}
+    for on in (True, False):
+        scene = blender_scenes.glass_ball_caustics()
+        scene.render.resolution_x, scene.render.resolution_y = 48, 36
+        cycles_settings(scene, 256)
+        scene.cycles.caustics_reflective, scene.cycles.caustics_refractive = on or reflective, on or refractive
+        reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+        scene.cudapt.samples, scene.cudapt.device = 256, "CPU"
+        assert (scene.cudapt.caustics_reflective, scene.cudapt.caustics_refractive) == (
+            on or reflective, on or refractive)
+        ours = render_to_array(tmp_path, scene, name="cudapt")
+        means[on] = ours[..., :3].mean(), reference[..., :3].mean()
+    (ours_on, cycles_on), (ours_off, cycles_off) = means[True], means[False]
+    print(f"caustics off / on: cudapt {ours_off / ours_on:.4f}, Cycles {cycles_off / cycles_on:.4f}; "
+          f"off: cudapt / Cycles {ours_off / cycles_off:.4f}")
+    margin = 0.985 if not (reflective or refractive) else 1.0
+    assert ours_off < margin * ours_on and cycles_off < margin * cycles_on
+    assert abs(ours_off / cycles_off - 1) < 0.02

@@ -65,6 +65,13 @@ def test_adaptive_sampling_agrees_with_cpu(tmp_path):
     assert np.all(np.isfinite(gpu)) and abs(ratio - 1) < 0.01, ratio
 
 
+def test_caustics_switches_agree_with_cpu():
+    desc = scene_json.load(os.path.join(SCENES, "environment.json"))
+    assert_backends_agree(desc, width=64, height=64, samples=256, seed=2, caustics_reflective=False,
+                          caustics_refractive=False)
+    assert_backends_agree(desc, width=64, height=64, samples=256, seed=2, caustics_refractive=False)
+
+
 def test_transparent_film_agrees_with_cpu():
     """Alpha is the share of camera rays that hit: the same rays on both backends (up to rounding at
     silhouettes), and the world behind the objects left out on both, streamed passes included."""

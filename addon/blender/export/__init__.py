@@ -120,6 +120,8 @@ def export_scene(depsgraph, width: int, height: int, border=None, reuse: Export 
                                        random=object_random(inst)))
     if scene.render.use_motion_blur:
         warn("Motion Blur is not modelled: the frame is rendered at its own instant")
+    if getattr(getattr(scene, "cycles", None), "use_fast_gi", False):
+        warn("Fast GI Approximation is not modelled: indirect light is path traced in full")
     desc.camera = camera.convert(scene, width, height, border, warn)
     desc.world = world.convert(scene.world, warn, texture_cache)
     return Export(desc, warn.messages, {k: v for k, v in mesh_index.items() if v is not None})

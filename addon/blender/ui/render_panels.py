@@ -140,6 +140,18 @@ class CUDAPT_RENDER_PT_light_paths_clamping(CudaptPanel, bpy.types.Panel):
         column.prop(props, "sample_clamp", text="All Light")
 
 
+class CUDAPT_RENDER_PT_light_paths_caustics(CudaptPanel, bpy.types.Panel):
+    """Cycles' Caustics: Reflective and Refractive (each shows Cycles' value until set here)."""
+    bl_label = "Caustics"
+    bl_parent_id = "CUDAPT_RENDER_PT_light_paths"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        column = split_layout(self).column(heading="Caustics", align=True)
+        column.prop(context.scene.cudapt, "caustics_reflective", text="Reflective")
+        column.prop(context.scene.cudapt, "caustics_refractive", text="Refractive")
+
+
 class CUDAPT_RENDER_PT_film(CudaptPanel, bpy.types.Panel):
     bl_label = "Film"
     bl_options = {"DEFAULT_CLOSED"}
@@ -225,6 +237,7 @@ class CUDAPT_RENDER_PT_passes_data(CudaptPanel, bpy.types.Panel):
 classes = (CUDAPT_RENDER_PT_sampling, CUDAPT_RENDER_PT_sampling_viewport, CUDAPT_RENDER_PT_sampling_render,
            CUDAPT_RENDER_PT_sampling_render_denoise,
            CUDAPT_RENDER_PT_sampling_tradeoffs, CUDAPT_RENDER_PT_sampling_tradeoffs_cuda, CUDAPT_RENDER_PT_light_paths,
-           CUDAPT_RENDER_PT_light_paths_max_bounces, CUDAPT_RENDER_PT_light_paths_clamping, CUDAPT_RENDER_PT_film,
+           CUDAPT_RENDER_PT_light_paths_max_bounces, CUDAPT_RENDER_PT_light_paths_clamping,
+           CUDAPT_RENDER_PT_light_paths_caustics, CUDAPT_RENDER_PT_film,
            CUDAPT_RENDER_PT_film_transparency, CUDAPT_RENDER_PT_performance, CUDAPT_RENDER_PT_performance_threads,
            CUDAPT_RENDER_PT_performance_final_render, CUDAPT_RENDER_PT_passes, CUDAPT_RENDER_PT_passes_data)

@@ -76,6 +76,8 @@ struct Lobes {
   // The same on the metal lobe, tinted by its average Fresnel (the mirror tint, or Principled's
   // Schlick average f0 + (1 - f0) / 21): Cycles' compensation, not reciprocal, sampled as single scattering.
   vec3 metal_energy;
+  // The glass lobe's reflection and refraction, 1 or 0 (Caustics: drop_caustic_lobes).
+  float glass_reflection, glass_refraction;
 };
 
 // 1 + F_ms (1 - E(mu_o)) / E(mu_o) for a GGX lobe whose average Fresnel is f_ss (Kulla and Conty's
@@ -138,6 +140,22 @@ CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, floa
   return layer;
 }
 
+// The lobes' choice probabilities and total from their weights (each lobe's estimated albedo).
+CUDAPT_HD inline void choose_lobes(Lobes& l) {
+  float wd = glm::max(average(l.diffuse), 0.0f) * l.base_weight, ws = l.specular * average(l.layer.albedo);
+  float wm = l.metal, wg = l.glass;
+  float total = wd + ws + wm + wg;
+  l.total = total;
+  if (!(total > 0.0f)) {
+    l.p_diffuse = l.p_specular = l.p_metal = l.p_glass = 0.0f;
+    return;
+  }
+  l.p_diffuse = wd / total;
+  l.p_specular = ws / total;
+  l.p_metal = wm / total;
+  l.p_glass = wg / total;
+}
+
 // Without kFeatureSpecular in F (and in the functions below) a scene has only diffuse and emissive
 // materials: the other kinds' code is not compiled.
 template <uint32_t F = kFeatureAll>
@@ -145,6 +163,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
   Lobes l;
   l.diffuse = vec3(0.0f);
   l.specular = l.metal = l.glass = 0.0f;
+  l.glass_reflection = l.glass_refraction = 1.0f;
   l.layer_eta = 0.0f;
   l.layer.albedo = vec3(0.0f);
   l.layer.energy = vec3(1.0f);
@@ -178,19 +197,22 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
                                                                       f82_tint_b(f0, m.specular_color) * (1.0f / 126.0f)
                                                                 : f0);
   }
-  float wd = glm::max(average(l.diffuse), 0.0f) * l.base_weight, ws = l.specular * average(l.layer.albedo);
-  float wm = l.metal, wg = l.glass;
-  float total = wd + ws + wm + wg;
-  l.total = total;
-  if (!(total > 0.0f)) {
-    l.p_diffuse = l.p_specular = l.p_metal = l.p_glass = 0.0f;
-    return l;
-  }
-  l.p_diffuse = wd / total;
-  l.p_specular = ws / total;
-  l.p_metal = wm / total;
-  l.p_glass = wg / total;
+  choose_lobes(l);
   return l;
+}
+
+// Cycles' Caustics switches at a vertex a diffuse bounce leads to: without reflective caustics the
+// glossy reflections go (the specular layer, whose diffuse base then gets all its weight, as Cycles
+// leaves the layer out; metal; the glass's reflection), without refractive ones the glass's refraction.
+CUDAPT_HD inline void drop_caustic_lobes(Lobes& l, bool reflective, bool refractive) {
+  if (!reflective) {
+    l.specular = l.metal = 0.0f;
+    l.base_weight = 1.0f;
+    l.glass_reflection = 0.0f;
+  }
+  if (!refractive) l.glass_refraction = 0.0f;
+  if (l.glass_reflection == 0.0f && l.glass_refraction == 0.0f) l.glass = 0.0f;
+  choose_lobes(l);
 }
 
 // Whether every lobe of m is a delta (no light sampling at its vertices).
@@ -242,7 +264,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   if (l.p_glass > 0.0f) {
     float lobe_pdf;
     float value = rough_dielectric_eval(wo, wi, alpha, eta, settings.fresnel, lobe_pdf);
-    vec3 tint = wi.z > 0.0f ? m.specular_color : m.base_color;
+    vec3 tint = wi.z > 0.0f ? m.specular_color * l.glass_reflection : m.base_color * l.glass_refraction;
     // Multiple scattering inside rough glass loses no energy: scaling by 1 / E(mu_o) gives the white
     // lobe albedo 1 at every angle (Turquin 2019; Cycles' Multiscatter GGX glass does the same). The
     // scale depends on wo only, so sampling and pdf are unchanged.
@@ -344,9 +366,9 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
       float reflectance = fresnel_dielectric(glm::min(wo_l.z, 1.0f), eta, settings.fresnel);
       if (u_rest < reflectance || !refract_local(wo_l, normal, eta, wi_l)) {
         wi_l = reflect_local(wo_l, normal);
-        s.weight = m.specular_color;
+        s.weight = m.specular_color * l.glass_reflection;
       } else {
-        s.weight = m.base_color;
+        s.weight = m.base_color * l.glass_refraction;
         s.transmitted = true;
       }
     } else {

@@ -54,23 +54,18 @@ CUDAPT_HD inline bool closures_all_delta(const ClosureSet& set) {
   return true;
 }
 
-// Each closure's frame and lobes for wo, and the probabilities of choosing them. A set that reflects
-// nothing is emptied.
-template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline void prepare_closures(ClosureSet& set, vec3 wo, const RenderSettings& settings) {
+// The probabilities of choosing each closure of a prepared set: its weight times its lobes' estimated
+// albedo. A set that reflects nothing is emptied.
+CUDAPT_HD inline void choose_closures(ClosureSet& set) {
   float total = 0.0f;
   for (uint32_t i = 0; i < set.count; ++i) {
     Closure& c = set.closures[i];
     float albedo = 1.0f;
     if (c.kind == ClosureKind::kBsdf) {
-      c.sp = shading_point<F>(c.material, wo, c.normal, settings);
       albedo = c.sp.lobes.total;
       if (c.material.kind == MaterialKind::kMirror) albedo *= average(c.material.specular_color);
       if (c.material.kind == MaterialKind::kDielectric)
         albedo *= 0.5f * (average(c.material.specular_color) + average(c.material.base_color));
-    } else {
-      c.sp.frame = Frame::from_normal(c.normal);
-      c.sp.wo_local = c.sp.frame.to_local(wo);
     }
     c.pick = glm::max(average(c.weight) * albedo, 0.0f);
     total += c.pick;
@@ -80,6 +75,28 @@ CUDAPT_HD inline void prepare_closures(ClosureSet& set, vec3 wo, const RenderSet
     return;
   }
   for (uint32_t i = 0; i < set.count; ++i) set.closures[i].pick /= total;
+}
+
+// Each closure's frame and lobes for wo, and the probabilities of choosing them.
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline void prepare_closures(ClosureSet& set, vec3 wo, const RenderSettings& settings) {
+  for (uint32_t i = 0; i < set.count; ++i) {
+    Closure& c = set.closures[i];
+    if (c.kind == ClosureKind::kBsdf) {
+      c.sp = shading_point<F>(c.material, wo, c.normal, settings);
+    } else {
+      c.sp.frame = Frame::from_normal(c.normal);
+      c.sp.wo_local = c.sp.frame.to_local(wo);
+    }
+  }
+  choose_closures(set);
+}
+
+// Caustics (drop_caustic_lobes) on every BSDF closure of a prepared set, which is chosen from anew.
+CUDAPT_HD inline void drop_caustic_closures(ClosureSet& set, bool reflective, bool refractive) {
+  for (uint32_t i = 0; i < set.count; ++i)
+    if (set.closures[i].kind == ClosureKind::kBsdf) drop_caustic_lobes(set.closures[i].sp.lobes, reflective, refractive);
+  choose_closures(set);
 }
 
 // The sum of the closures' f |cos| towards wi (world) and the pdf with which sample_closures gives wi.

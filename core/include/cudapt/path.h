@@ -196,6 +196,7 @@ struct MaterialShader {
   CUDAPT_HD void prepare(vec3 wo, const SurfaceInteraction& si, const RenderSettings& settings) {
     sp = shading_point<F>(m, wo, si.shading_normal, settings);
   }
+  CUDAPT_HD void drop_caustics(bool reflective, bool refractive) { drop_caustic_lobes(sp.lobes, reflective, refractive); }
   template <uint32_t F>
   CUDAPT_HD vec3 eval(vec3 wi, const SurfaceInteraction& si, const RenderSettings& settings, float& pdf) const {
     return eval_bsdf<F>(m, sp, wi, si.geometric_normal, si.front_face, settings, pdf);
@@ -218,6 +219,7 @@ struct ProgramShader {
   CUDAPT_HD void prepare(vec3 wo, const SurfaceInteraction&, const RenderSettings& settings) {
     prepare_closures<F>(set, wo, settings);
   }
+  CUDAPT_HD void drop_caustics(bool reflective, bool refractive) { drop_caustic_closures(set, reflective, refractive); }
   template <uint32_t F>
   CUDAPT_HD vec3 eval(vec3 wi, const SurfaceInteraction& si, const RenderSettings& settings, float& pdf) const {
     return eval_closures<F>(set, wi, si.geometric_normal, si.front_face, settings, pdf);
@@ -342,6 +344,9 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   vec3 wo = -s.ray.direction;
   // One frame and one set of lobes for the light sample's evaluation and the BSDF sample.
   shader.template prepare<F>(wo, si, settings);
+  // Cycles' Caustics: where a diffuse bounce led, the glossy reflections or refractions switched off.
+  if ((s.flags & kPathDiffuseRay) && !(settings.caustics_reflective && settings.caustics_refractive))
+    shader.drop_caustics(settings.caustics_reflective, settings.caustics_refractive);
   if (settings.next_event_estimation && scene.lights.count > 0 && !shader.all_delta())
     sample_direct_light<F>(scene, settings, s, si, shader, shadow);
   vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),

@@ -101,6 +101,11 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
   X(float, clamp_indirect, 0.0f, 0, 3.4e38, "Indirect Light",                                                         \
     "Cycles' Clamping > Indirect Light: the same for light after more bounces (Blender: scene.cycles' value, 10 by " \
     "default); 0: off")                                                                                                \
+  X(bool, caustics_reflective, true, 0, 0, "Reflective Caustics",                                                     \
+    "Cycles' Caustics > Reflective: off, a surface a diffuse bounce reaches reflects no glossy light (metal, "     \
+    "specular layers, glass reflection), fewer fireflies, darker (Blender: scene.cycles' value)")                   \
+  X(bool, caustics_refractive, true, 0, 0, "Refractive Caustics",                                                     \
+    "Cycles' Caustics > Refractive: off, no refraction where a diffuse bounce leads (Blender: scene.cycles' value)") \
   X(float, sample_clamp, 0.0f, 0, 3.4e38, "Sample Clamp",                                                              \
     "largest value a whole sample may add (fewer fireflies, biased darker); 0: off")                                   \
   X(float, time_limit, 0.0f, 0, 3.4e38, "Time Limit",                                                                 \
