@@ -24,6 +24,7 @@ FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "dif
                   ("adaptive_sampling", "use_adaptive_sampling", "adaptive_sampling"),
                   ("adaptive_threshold", "adaptive_threshold", "adaptive_threshold"),
                   ("adaptive_min_samples", "adaptive_min_samples", "adaptive_min_samples"),
+                  ("filter_glossy", "blur_glossy", "filter_glossy"),
                   ("caustics_reflective", "caustics_reflective", "caustics_reflective"),
                   ("caustics_refractive", "caustics_refractive", "caustics_refractive"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}

@@ -291,3 +291,34 @@ def test_caustics_switches_match_cycles(tmp_path, reflective, refractive):
     margin = 0.985 if not (reflective or refractive) else 1.0
     assert ours_off < margin * ours_on and cycles_off < margin * cycles_on
     assert abs(ours_off / cycles_off - 1) < 0.02
+
+
+def test_filter_glossy_matches_cycles_and_lowers_the_noise(tmp_path):
+    """Cycles' Filter Glossy at its default (1), followed from scene.cycles: the glass ball's caustic and
+    the metal ball's highlight seen through the floor's bounce are blurred as in Cycles, whose blurred
+    lobes keep their own (none, when smooth) multiple-scattering compensation (measured at 4096 spp:
+    0.997 of Cycles' brightness; 1.034 with the compensation of the blurred roughness), and the picture
+    is less noisy than without (the RMS difference of two seeds)."""
+    def scene_for(seed, samples):
+        scene = blender_scenes.glass_ball_caustics()
+        scene.render.resolution_x, scene.render.resolution_y = 24, 18
+        cycles_settings(scene, samples)
+        scene.cycles.blur_glossy, scene.cycles.seed = 1.0, seed
+        scene.cudapt.samples, scene.cudapt.device, scene.cudapt.seed = samples, "CPU", seed
+        return scene
+    # the caustic's fireflies make a mean of fewer samples vary by a few percent
+    reference = render_to_array(tmp_path, scene_for(3, 4096), engine="CYCLES", name="cycles")[..., :3]
+    noise, mean = {}, {}
+    for blur in (1.0, 0.0):
+        images = []
+        for seed in (1, 2):
+            scene = scene_for(seed, 2048)
+            assert scene.cudapt.filter_glossy == 1.0
+            scene.cudapt.filter_glossy = blur
+            images.append(render_to_array(tmp_path, scene, name="cudapt")[..., :3])
+        noise[blur] = float(np.sqrt(np.mean((images[0] - images[1]) ** 2) / 2))
+        mean[blur] = float(np.mean(images))
+    print(f"filter glossy: cudapt / Cycles {mean[1.0] / reference.mean():.4f}; noise {noise[1.0]:.3f} "
+          f"(off: {noise[0.0]:.3f})")
+    assert abs(mean[1.0] / reference.mean() - 1) < 0.02
+    assert noise[1.0] < 0.9 * noise[0.0]

@@ -70,6 +70,7 @@ def test_caustics_switches_agree_with_cpu():
     assert_backends_agree(desc, width=64, height=64, samples=256, seed=2, caustics_reflective=False,
                           caustics_refractive=False)
     assert_backends_agree(desc, width=64, height=64, samples=256, seed=2, caustics_refractive=False)
+    assert_backends_agree(desc, width=64, height=64, samples=256, seed=2, filter_glossy=1.0)
 
 
 def test_transparent_film_agrees_with_cpu():

@@ -141,13 +141,15 @@ class CUDAPT_RENDER_PT_light_paths_clamping(CudaptPanel, bpy.types.Panel):
 
 
 class CUDAPT_RENDER_PT_light_paths_caustics(CudaptPanel, bpy.types.Panel):
-    """Cycles' Caustics: Reflective and Refractive (each shows Cycles' value until set here)."""
+    """Cycles' Caustics: Filter Glossy, Reflective and Refractive (each shows Cycles' value until set here)."""
     bl_label = "Caustics"
     bl_parent_id = "CUDAPT_RENDER_PT_light_paths"
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
-        column = split_layout(self).column(heading="Caustics", align=True)
+        layout = split_layout(self)
+        layout.prop(context.scene.cudapt, "filter_glossy")
+        column = layout.column(heading="Caustics", align=True)
         column.prop(context.scene.cudapt, "caustics_reflective", text="Reflective")
         column.prop(context.scene.cudapt, "caustics_refractive", text="Refractive")
 

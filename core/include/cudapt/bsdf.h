@@ -215,6 +215,19 @@ CUDAPT_HD inline void drop_caustic_lobes(Lobes& l, bool reflective, bool refract
   choose_lobes(l);
 }
 
+// Filter Glossy: the Blender roughness a path's microfacet lobes are raised to, from filter_glossy times
+// its smallest BSDF pdf (below 1): Cycles' blur, sqrt(1 - blur_pdf) / 2, is in GGX alpha = roughness^2.
+CUDAPT_HD inline float filter_glossy_roughness(float blur_pdf) { return glm::sqrt(0.5f * glm::sqrt(1.0f - blur_pdf)); }
+
+// Raises m's microfacet roughness to at least roughness (Filter Glossy); diffuse and emission have none.
+// As in Cycles, which blurs a closure after setting it up, a blurred lobe keeps the multiple-scattering
+// compensation of its own roughness: none for the smooth mirrors and glass blurring is mostly for.
+CUDAPT_HD inline void blur_material(Material& m, float roughness) {
+  if (m.kind == MaterialKind::kDiffuse || m.kind == MaterialKind::kEmission || !(roughness > m.roughness)) return;
+  m.roughness = roughness;
+  m.flags |= kMaterialSingleScatter;
+}
+
 // Whether every lobe of m is a delta (no light sampling at its vertices).
 CUDAPT_HD inline bool is_delta(const Material& m) {
   switch (m.kind) {

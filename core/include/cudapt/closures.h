@@ -92,6 +92,12 @@ CUDAPT_HD inline void prepare_closures(ClosureSet& set, vec3 wo, const RenderSet
   choose_closures(set);
 }
 
+// Filter Glossy (blur_material) on every BSDF closure of a set before it is prepared.
+CUDAPT_HD inline void blur_closures(ClosureSet& set, float roughness) {
+  for (uint32_t i = 0; i < set.count; ++i)
+    if (set.closures[i].kind == ClosureKind::kBsdf) blur_material(set.closures[i].material, roughness);
+}
+
 // Caustics (drop_caustic_lobes) on every BSDF closure of a prepared set, which is chosen from anew.
 CUDAPT_HD inline void drop_caustic_closures(ClosureSet& set, bool reflective, bool refractive) {
   for (uint32_t i = 0; i < set.count; ++i)

@@ -30,6 +30,9 @@ struct PathState {
   float mis_offset;
   BounceCounts bounces;
   uint16_t flags;  // PathFlags (shader/globals.h)
+  // The smallest pdf of the path's BSDF samples so far (a delta lobe's counts as very large; infinity
+  // before the first): how unlikely the path is, for Filter Glossy (Cycles' min_ray_pdf).
+  float min_ray_pdf;
 };
 
 // Next-event estimation's shadow ray: when the ray reaches its end unoccluded, `contribution` is added
@@ -60,6 +63,7 @@ CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettin
   s.mis_offset = 0.0f;
   s.bounces = BounceCounts{0, 0, 0, 0};
   s.flags = 0;
+  s.min_ray_pdf = kInfinity;
   return s;
 }
 
@@ -197,6 +201,7 @@ struct MaterialShader {
     sp = shading_point<F>(m, wo, si.shading_normal, settings);
   }
   CUDAPT_HD void drop_caustics(bool reflective, bool refractive) { drop_caustic_lobes(sp.lobes, reflective, refractive); }
+  CUDAPT_HD void blur(float roughness) { blur_material(m, roughness); }
   template <uint32_t F>
   CUDAPT_HD vec3 eval(vec3 wi, const SurfaceInteraction& si, const RenderSettings& settings, float& pdf) const {
     return eval_bsdf<F>(m, sp, wi, si.geometric_normal, si.front_face, settings, pdf);
@@ -220,6 +225,7 @@ struct ProgramShader {
     prepare_closures<F>(set, wo, settings);
   }
   CUDAPT_HD void drop_caustics(bool reflective, bool refractive) { drop_caustic_closures(set, reflective, refractive); }
+  CUDAPT_HD void blur(float roughness) { blur_closures(set, roughness); }
   template <uint32_t F>
   CUDAPT_HD vec3 eval(vec3 wi, const SurfaceInteraction& si, const RenderSettings& settings, float& pdf) const {
     return eval_closures<F>(set, wi, si.geometric_normal, si.front_face, settings, pdf);
@@ -342,6 +348,10 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
 
   uint32_t bounce = s.depth;
   vec3 wo = -s.ray.direction;
+  // Cycles' Filter Glossy: a path that has become unlikely (a diffuse or rough bounce) sees glossy
+  // surfaces blurred, so that it finds light they focus less rarely; the less likely, the rougher.
+  float blur_pdf = settings.filter_glossy * s.min_ray_pdf;
+  if (settings.filter_glossy > 0.0f && blur_pdf < 1.0f) shader.blur(filter_glossy_roughness(blur_pdf));
   // One frame and one set of lobes for the light sample's evaluation and the BSDF sample.
   shader.template prepare<F>(wo, si, settings);
   // Cycles' Caustics: where a diffuse bounce led, the glossy reflections or refractions switched off.
@@ -368,6 +378,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
     return true;
   }
   s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
+  if (!bs.delta) s.min_ray_pdf = glm::min(s.min_ray_pdf, bs.pdf);
   s.mis_offset = 0.0f;
   s.ray.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, bs.direction);
   s.ray.direction = bs.direction;

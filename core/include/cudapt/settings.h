@@ -101,6 +101,10 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
   X(float, clamp_indirect, 0.0f, 0, 3.4e38, "Indirect Light",                                                         \
     "Cycles' Clamping > Indirect Light: the same for light after more bounces (Blender: scene.cycles' value, 10 by " \
     "default); 0: off")                                                                                                \
+  X(float, filter_glossy, 0.0f, 0, 3.4e38, "Filter Glossy",                                                          \
+    "Cycles' Caustics > Filter Glossy: glossy surfaces an unlikely path (after diffuse or rough bounces) reaches "  \
+    "are blurred towards roughness 0.7, the more the unlikelier, trading caustic noise for blur; 0: off "          \
+    "(Blender: scene.cycles' value, 1 by default there)")                                                             \
   X(bool, caustics_reflective, true, 0, 0, "Reflective Caustics",                                                     \
     "Cycles' Caustics > Reflective: off, a surface a diffuse bounce reaches reflects no glossy light (metal, "     \
     "specular layers, glass reflection), fewer fireflies, darker (Blender: scene.cycles' value)")                   \
