@@ -1,8 +1,8 @@
 // The accumulation film: per pixel a double-precision sum of sample radiance and a sample count, so a
 // million samples add without drift and every pixel's sum is formed in sample order (deterministic).
 // Samples that are NaN or Inf are dropped and counted, never accumulated. Beside them, the sum and count
-// of every other sample (a pixel's 1st, 3rd, ...: Cycles' half buffer), whose difference from the rest
-// estimates the error (error_estimate()).
+// of half of them (Cycles' half buffer, in_half_buffer), whose difference from the rest estimates the
+// error (error_estimate()).
 #pragma once
 #include <cudapt/math.h>
 #include <cudapt/passes.h>
@@ -36,7 +36,7 @@ class Film {
     sum_[3 * i + 0] += radiance.x;
     sum_[3 * i + 1] += radiance.y;
     sum_[3 * i + 2] += radiance.z;
-    if ((count_[i] & 1u) == 0) add_half(i, radiance);
+    if (in_half_buffer(count_[i])) add_half(i, radiance);
     count_[i] += 1;
     if (passes) {
       float values[kPassFloats];

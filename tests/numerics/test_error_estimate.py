@@ -1,8 +1,9 @@
-"""The film's error estimate (its half buffer: every other sample of each pixel) against the true
-relative MSE of the image to a converged reference. Measured (bench/NOTES.md v0.4.2): within 1.5x on
-the Cornell box and the glass scene from 16 spp with independent samples; it misses on the lamp room
-(0.06-0.4: its error is in rare bright samples both halves miss), somewhat on the HDRI scene, and with
-Sobol points (which the halves, each a Sobol set of its own, do not describe) by up to 1.5x."""
+"""The film's error estimate (its half buffer: Cycles' class-A half of each pixel's samples) against the
+true relative MSE of the image to a converged reference. Measured (bench/NOTES.md v0.4.2, v0.4.3): within
+1.5x on the Cornell box and the glass scene from 16 spp with independent samples, and from 64 spp with
+Sobol points (1.22-1.38x: the halves, each stratified, still see more error than the whole set has);
+it misses on the lamp room (0.06-0.4 with independent samples: its error is in rare bright samples both
+halves miss) and somewhat on the HDRI scene."""
 import numpy as np
 import pytest
 
@@ -10,14 +11,18 @@ from cudapt import native, scene_json
 from tests.conftest import SCENES
 
 
-@pytest.mark.parametrize("name", ["cornell", "glass"])
-def test_estimate_tracks_the_true_error_across_the_spp_ladder(name):
+@pytest.mark.parametrize("name, sampler, ladder", [("cornell", "independent", (16, 64, 256)),
+                                                   ("glass", "independent", (16, 64, 256)),
+                                                   ("cornell", "sobol", (64, 256)), ("glass", "sobol", (64, 256))])
+def test_estimate_tracks_the_true_error_across_the_spp_ladder(name, sampler, ladder):
     desc = scene_json.load(f"{SCENES}/{name}.json")
     scene = native.build(desc)
-    settings = lambda spp, seed: native.settings_for(desc, device="cpu", width=48, height=48, samples=spp, seed=seed)
-    reference, _ = native.render(scene, settings(4096, 99))
+    settings = lambda spp, seed: native.settings_for(desc, device="cpu", width=48, height=48, samples=spp, seed=seed,
+                                                     sampler=sampler)
+    reference, _ = native.render(scene, native.settings_for(desc, device="cpu", width=48, height=48, samples=4096,
+                                                            seed=99))
     ratios = []
-    for spp in (16, 64, 256):
+    for spp in ladder:
         image, stats = native.render(scene, settings(spp, 1))
         true = float(np.mean((image[..., :3] - reference[..., :3]) ** 2 / (reference[..., :3] ** 2 + 0.01)))
         ratios.append(stats["error_estimate"] / true)

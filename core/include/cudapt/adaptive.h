@@ -1,5 +1,5 @@
 // Adaptive sampling as Cycles does it: a pixel stops taking samples once the difference between the mean
-// of all its samples and the mean of every other one (the film's half buffer), relative to the square
+// of all its samples and the mean of half of them (the film's half buffer), relative to the square
 // root of its brightness, is under the noise threshold. The check runs every kAdaptiveStep samples after
 // a minimum, and a pixel next to one that still needs samples keeps sampling too (a 3x3 dilation: Cycles'
 // two box-filter passes). The host film and the CUDA backend's kernels both call these.

@@ -8,6 +8,20 @@
 
 namespace cudapt {
 
+// Whether a pixel's sample, the count-th it keeps (its sample index while none is dropped), goes into the
+// film's half buffer as well: Cycles' class A (Christensen et al.'s split of progressive multi-jittered
+// sequences, the parity of the index's odd bits), so that with Sobol points each half is itself well
+// stratified and the halves' difference still measures the error; any split suits independent samples.
+CUDAPT_HD inline bool in_half_buffer(uint32_t count) {
+  uint32_t x = count & 0xaaaaaaaau;
+  x ^= x >> 16;
+  x ^= x >> 8;
+  x ^= x >> 4;
+  x ^= x >> 2;
+  x ^= x >> 1;
+  return (x & 1u) != 0;
+}
+
 // pass_sums: the pixel's kPassFloats pass sums on a transparent film, else null.
 CUDAPT_HD inline void pixel_mean(const double* sum3, uint32_t count, const double* pass_sums, float exposure,
                                  float* rgba) {

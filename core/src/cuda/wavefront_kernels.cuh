@@ -221,7 +221,7 @@ __global__ void accumulate_kernel(RenderSettings settings, uint32_t pixel_count,
       pass_values(passes[job], values);
       for (uint32_t k = 0; k < kPassFloats; ++k) pass_acc[k] += values[k];
     }
-    if ((n & 1u) == 0) {  // as Film::add: the pixel's 1st, 3rd, ... sample into the half buffer
+    if (in_half_buffer(n)) {  // as Film::add
       hr += L.x;
       hg += L.y;
       hb += L.z;
