@@ -8,6 +8,7 @@ import re
 import bpy
 import numpy as np
 
+from .._core import SceneError
 from .frame import prepare_frame
 
 
@@ -25,7 +26,11 @@ def open_blend(path: str):
     if not hasattr(bpy.types.Scene, "cudapt"):
         import cudapt
         cudapt.register()
-    bpy.ops.wm.open_mainfile(filepath=path)
+    try:
+        bpy.ops.wm.open_mainfile(filepath=path)
+    except RuntimeError as e:  # not a .blend, a truncated one, one from a newer Blender
+        why = str(e).strip().splitlines()[0].removeprefix("Error: ")
+        raise SceneError(f"{path}: Blender cannot open it ({why})") from None
     return bpy.context.scene
 
 

@@ -287,3 +287,31 @@ def test_a_missing_or_unreadable_texture_warns_and_renders_without_it(capsys, sc
     assert code == 0 and out.exists() and len(warnings) == 1, err
     assert must_say in warnings[0] and "material 'white'" in warnings[0]
     assert _hashes(scene_folder) == before
+
+
+@pytest.mark.parametrize("content, args, must_say", [
+    (b"just some text, not Blender's\n", [], "blend"),
+    (b"BLENDER-v500RENDH" + bytes(40), [], "blend"),          # a truncated .blend
+    (None, ["--frames", "99999999999999999999"], "--frames"),
+    (None, ["--frames", "3-1"], "--frames"),
+    (None, ["--frames", "a-b"], "--frames"),
+], ids=["text_file", "truncated", "frame_past_blender", "frames_backwards", "frames_words"])
+def test_a_bad_blend_file_or_frame_range_is_one_error(capsys, tmp_path, content, args, must_say):
+    pytest.importorskip("bpy", reason="Blender's bpy module is not installed (pip install bpy==5.0.1)")
+    folder = tmp_path / "in"
+    folder.mkdir()
+    scene = folder / "scene.blend"
+    if content is None:
+        import bpy
+        bpy.ops.wm.read_factory_settings(use_empty=False)
+        bpy.ops.wm.save_as_mainfile(filepath=str(scene))
+    else:
+        scene.write_bytes(content)
+    before = _hashes(folder)
+    out = tmp_path / "out"
+    out.mkdir()
+    code = cli.main(["render", str(scene), "-o", str(out / "f.exr"), "--device", "cpu", "--quiet"] + args)
+    err = capsys.readouterr().err
+    errors = [line for line in err.splitlines() if line.startswith("error:")]
+    assert code == 2 and len(errors) == 1 and must_say in errors[0], err
+    assert os.listdir(out) == [] and _hashes(folder) == before
