@@ -95,7 +95,7 @@ def _replace_atomically(path: str, write) -> None:
 
 # Blender's channel names of the render passes beside Combined.
 PASS_CHANNELS = {"Depth": "Z", "Normal": "XYZ", "Denoising Albedo": "RGB", "Denoising Normal": "XYZ",
-                 "Noisy Image": "RGBA", "Debug Sample Count": "X"}
+                 "Noisy Image": "RGBA", "Debug Sample Count": "X", "Noise": "X"}
 
 
 def write_exr(path: str, rgba: np.ndarray, passes: dict | None = None) -> None:

@@ -119,9 +119,10 @@ def render(scene: _core.Scene, settings: _core.RenderSettings,
 
 
 def samples_text(stats: dict, settings: _core.RenderSettings, unit: str = "samples") -> str:
-    """The samples an ended render took, for a summary line: with adaptive sampling, per pixel on average."""
+    """The samples an ended render took, for a summary line: where adaptive sampling stopped pixels early,
+    per pixel on average."""
     mean = stats["samples_done"] / max(1, settings.width * settings.height)
-    if settings.adaptive_sampling:
+    if settings.adaptive_sampling and stats["pixels_sampling"] < settings.width * settings.height:
         return f"{settings.samples} {unit}, adaptive: {mean:.1f} a pixel on average"
     return f"{int(mean)} {unit}"
 
@@ -136,6 +137,7 @@ def finished_output(renderer: _core.Renderer, settings: _core.RenderSettings) ->
     if settings.render_passes:  # Cycles' Debug Sample Count: the samples a pixel took over the render's samples
         counts = renderer.sample_counts()
         passes["Debug Sample Count"] = (counts / np.float32(max(settings.samples, 1))).astype(np.float32)[..., None]
+        passes["Noise"] = renderer.noise()[..., None]  # the pixel's estimated relMSE (its half buffers)
     if renderer.statistics()["finished"]:
         image, passes = denoise.finish(image, passes, settings)
     return image, passes

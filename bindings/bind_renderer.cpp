@@ -47,6 +47,15 @@ void bind_renderer(py::module_& m) {
         std::copy(counts.begin(), counts.end(), a.mutable_data());
         return a;
       })
+      .def("noise", [](const Renderer& r) {
+        // Each pixel's estimated relative MSE, float32 (height, width), row 0 at the top.
+        std::vector<float> noise = r.noise();
+        const RenderSettings& s = r.settings();
+        bool empty = noise.empty();
+        py::array_t<float> a({py::ssize_t(empty ? 0 : s.height), py::ssize_t(empty ? 0 : s.width)});
+        std::copy(noise.begin(), noise.end(), a.mutable_data());
+        return a;
+      })
       .def("passes", [](const Renderer& r) {
         // Cycles' pass names -> float32 (height, width, channels), row 0 at the top; empty without passes.
         std::vector<float> all = r.passes();

@@ -13,7 +13,8 @@ from . import export, properties
 PASSES = [(name, len(PASS_CHANNELS[name]), PASS_CHANNELS[name], kind, flag) for name, kind, flag in
           (("Depth", "VALUE", "use_pass_z"), ("Normal", "VECTOR", "use_pass_normal"),
            ("Denoising Albedo", "COLOR", "denoising"), ("Denoising Normal", "VECTOR", "denoising"),
-           ("Noisy Image", "COLOR", "noisy"), ("Debug Sample Count", "VALUE", "pass_debug_sample_count"))]
+           ("Noisy Image", "COLOR", "noisy"), ("Debug Sample Count", "VALUE", "pass_debug_sample_count"),
+           ("Noise", "VALUE", "pass_debug_sample_count"))]  # cudapt's own, beside Cycles' debug pass
 
 
 @dataclass

@@ -53,26 +53,42 @@ void Film::sum_of(const std::vector<const Film*>& parts) {
   dropped_ = dropped;
 }
 
-double Film::error_estimate() const {
+bool Film::pixel_error(size_t p, double& error) const {
+  uint32_t n = count_[p], a = half_count_[p];
+  if (a == 0 || a == n) return false;  // fewer than two samples: no estimate here
   double total = 0.0;
-  size_t pixels = 0;
-  for (size_t p = 0; p < count_.size(); ++p) {
-    uint32_t n = count_[p], a = half_count_[p];
-    if (a == 0 || a == n) continue;  // fewer than two samples: no estimate here
-    ++pixels;
-    for (int c = 0; c < 3; ++c) {
-      double half_a = half_sum_[3 * p + c] / a;
-      double half_b = (sum_[3 * p + c] - half_sum_[3 * p + c]) / (n - a);
-      double d = half_a - half_b;
-      // Var(mean) = d^2 / 4 for halves of n / 2 samples each (the general weights for unequal ones).
-      double variance = d * d * (double(a) * (n - a)) / (double(n) * n);
-      // Relative to the true value squared, estimated without bias as mean^2 - Var(mean): the noisy mean's
-      // own square would grow with the noise and call a firefly's pixel fine.
-      double mean = sum_[3 * p + c] / n;
-      total += variance / (std::max(mean * mean - variance, 0.0) + 0.01);
-    }
+  for (int c = 0; c < 3; ++c) {
+    double half_a = half_sum_[3 * p + c] / a;
+    double half_b = (sum_[3 * p + c] - half_sum_[3 * p + c]) / (n - a);
+    double d = half_a - half_b;
+    // Var(mean) = d^2 / 4 for halves of n / 2 samples each (the general weights for unequal ones).
+    double variance = d * d * (double(a) * (n - a)) / (double(n) * n);
+    // Relative to the true value squared, estimated without bias as mean^2 - Var(mean): the noisy mean's
+    // own square would grow with the noise and call a firefly's pixel fine.
+    double mean = sum_[3 * p + c] / n;
+    total += variance / (std::max(mean * mean - variance, 0.0) + 0.01);
   }
-  return pixels ? total / (3.0 * pixels) : 0.0;
+  error = total / 3.0;
+  return true;
+}
+
+double Film::error_estimate() const {
+  double total = 0.0, error;
+  size_t pixels = 0;
+  for (size_t p = 0; p < count_.size(); ++p)
+    if (pixel_error(p, error)) {
+      total += error;
+      ++pixels;
+    }
+  return pixels ? total / pixels : 0.0;
+}
+
+std::vector<float> Film::pixel_errors() const {
+  std::vector<float> out(count_.size(), 0.0f);
+  double error;
+  for (size_t p = 0; p < count_.size(); ++p)
+    if (pixel_error(p, error)) out[p] = float(error);
+  return out;
 }
 
 uint64_t Film::update_convergence(float threshold) {

@@ -62,6 +62,9 @@ class Film {
   // difference ((half A - half B)^2 / 4 for equal halves): the same measure (and offset) as
   // bench/tradeoff.py's relMSE against a reference. 0 before two samples a pixel.
   double error_estimate() const;
+  // Each pixel's own estimate of the same (row-major, row 0 at the top; 0 before two samples): the Noise
+  // pass.
+  std::vector<float> pixel_errors() const;
 
   // Adaptive sampling (adaptive.h): re-checks every pixel not yet converged against threshold, then keeps
   // sampling the neighbours of those that have not, and returns how many pixels still need samples.
@@ -103,6 +106,8 @@ class Film {
   uint64_t dropped() const { return dropped_.load(); }
 
  private:
+  // Pixel p's relative MSE estimate into error; false before it has two samples.
+  bool pixel_error(size_t p, double& error) const;
   void add_half(size_t i, vec3 radiance) {
     half_sum_[3 * i + 0] += radiance.x;
     half_sum_[3 * i + 1] += radiance.y;

@@ -332,6 +332,8 @@ std::vector<float> Renderer::passes() const {
 
 std::vector<uint32_t> Renderer::sample_counts() const { return film_ ? film_->sample_counts() : std::vector<uint32_t>{}; }
 
+std::vector<float> Renderer::noise() const { return film_ ? film_->pixel_errors() : std::vector<float>{}; }
+
 std::vector<float> Renderer::image() const {
   if (!film_) return {};
   std::vector<float> out(size_t(film_->width()) * film_->height() * 4);

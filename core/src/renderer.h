@@ -72,6 +72,8 @@ class Renderer {
   std::vector<float> image() const;
   // Samples each pixel took (Film::sample_counts), once the render has ended.
   std::vector<uint32_t> sample_counts() const;
+  // Each pixel's estimated relative MSE (Film::pixel_errors), once the render has ended.
+  std::vector<float> noise() const;
   // The render passes (passes.h), kPassFloats floats a pixel; empty unless settings.render_passes.
   std::vector<float> passes() const;
   const RenderSettings& settings() const { return settings_; }

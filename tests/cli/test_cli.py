@@ -43,8 +43,10 @@ def test_render_passes_go_into_the_exr_as_layers(tmp_path):
     channels = OpenEXR.File(str(out), separate_channels=True).channels()
     assert set(channels) == {"R", "G", "B", "A", "Depth.Z", "Normal.X", "Normal.Y", "Normal.Z", "Denoising Albedo.R",
                              "Denoising Albedo.G", "Denoising Albedo.B", "Denoising Normal.X", "Denoising Normal.Y",
-                             "Denoising Normal.Z", "Debug Sample Count.X"}
+                             "Denoising Normal.Z", "Debug Sample Count.X", "Noise.X"}
     assert np.all(channels["Debug Sample Count.X"].pixels == 1.0)  # every pixel took both samples
+    noise = channels["Noise.X"].pixels  # (two samples are both outside the half buffer: no estimate yet)
+    assert noise.shape == (16, 24) and np.all(noise == 0.0)
     depth = channels["Depth.Z"].pixels
     assert depth.shape == (16, 24) and np.all(np.isfinite(depth)) and 0.0 < depth.min() < 1e9
     normal = np.stack([channels[f"Normal.{c}"].pixels for c in "XYZ"], axis=-1)

@@ -37,3 +37,22 @@ def test_no_estimate_before_two_samples():
     assert one["error_estimate"] == 0.0
     _, many = native.render(scene, native.settings_for(desc, device="cpu", width=16, height=16, samples=8))
     assert many["error_estimate"] > 0.0
+
+
+def test_the_noise_pass_is_each_pixels_estimate():
+    """The Noise pass: each pixel's estimated relMSE, whose mean is the image's estimate, and which is
+    high where the true error is (the noisiest quarter of the pixels by the pass has the larger true error)."""
+    from cudapt import _core
+    desc = scene_json.load(f"{SCENES}/cornell.json")
+    scene = native.build(desc)
+    reference, _ = native.render(scene, native.settings_for(desc, device="cpu", width=48, height=48, samples=4096,
+                                                            seed=99))
+    renderer = _core.Renderer()
+    renderer.start(scene, native.settings_for(desc, device="cpu", width=48, height=48, samples=64, seed=1))
+    renderer.wait()
+    noise, image = renderer.noise(), renderer.image()
+    assert noise.shape == (48, 48) and np.all(np.isfinite(noise)) and noise.min() >= 0
+    assert noise.mean() == pytest.approx(renderer.statistics()["error_estimate"], rel=1e-5)
+    true = np.mean((image[..., :3] - reference[..., :3]) ** 2 / (reference[..., :3] ** 2 + 0.01), axis=-1)
+    low, high = np.quantile(noise, [0.25, 0.75])
+    assert true[noise >= high].mean() > 2 * true[noise <= low].mean()
