@@ -8,6 +8,19 @@
 
 namespace cudapt::bindings {
 
+namespace {
+
+// One value a pixel of an ended render as a (height, width) array; (0, 0) before a render.
+template <typename T>
+py::array_t<T> per_pixel(const std::vector<T>& values, const RenderSettings& s) {
+  bool empty = values.empty();
+  py::array_t<T> a({py::ssize_t(empty ? 0 : s.height), py::ssize_t(empty ? 0 : s.width)});
+  std::copy(values.begin(), values.end(), a.mutable_data());
+  return a;
+}
+
+}  // namespace
+
 void bind_renderer(py::module_& m) {
   py::class_<Renderer>(m, "Renderer")
       .def(py::init<>())
@@ -38,24 +51,10 @@ void bind_renderer(py::module_& m) {
         if (img.empty()) return rgba_array({}, 0, 0);
         return rgba_array(std::move(img), s.width, s.height);
       })
-      .def("sample_counts", [](const Renderer& r) {
-        // Samples per pixel, uint32 (height, width), row 0 at the top: fewer where adaptive sampling stopped.
-        std::vector<uint32_t> counts = r.sample_counts();
-        const RenderSettings& s = r.settings();
-        bool empty = counts.empty();
-        py::array_t<uint32_t> a({py::ssize_t(empty ? 0 : s.height), py::ssize_t(empty ? 0 : s.width)});
-        std::copy(counts.begin(), counts.end(), a.mutable_data());
-        return a;
-      })
-      .def("noise", [](const Renderer& r) {
-        // Each pixel's estimated relative MSE, float32 (height, width), row 0 at the top.
-        std::vector<float> noise = r.noise();
-        const RenderSettings& s = r.settings();
-        bool empty = noise.empty();
-        py::array_t<float> a({py::ssize_t(empty ? 0 : s.height), py::ssize_t(empty ? 0 : s.width)});
-        std::copy(noise.begin(), noise.end(), a.mutable_data());
-        return a;
-      })
+      .def("sample_counts", [](const Renderer& r) { return per_pixel(r.sample_counts(), r.settings()); },
+           "Samples per pixel, uint32 (height, width), row 0 at the top: fewer where adaptive sampling stopped.")
+      .def("noise", [](const Renderer& r) { return per_pixel(r.noise(), r.settings()); },
+           "Each pixel's estimated relative MSE, float32 (height, width), row 0 at the top.")
       .def("passes", [](const Renderer& r) {
         // Cycles' pass names -> float32 (height, width, channels), row 0 at the top; empty without passes.
         std::vector<float> all = r.passes();
