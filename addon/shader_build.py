@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 from .scene import Material
 from .shader_program import Instruction, ShaderProgram, constant4, encode, tables
 
-CLOSURES = {"principled", "coat", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"}
+CLOSURES = {"principled", "coat", "sheen", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"}
 ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
 # Instructions whose result depends on the shading point: never folded.
 VARYING = {"image", "image_box", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",

@@ -31,7 +31,7 @@ SWITCHES = [
     ("default", {}),
     ("no NEE", {"next_event_estimation": False}),
     ("uniform world", {"environment_sampling": False}),
-    ("independent sampler", {"sampler": "independent"}),  # the default is Sobol since 0.4.3
+    ("sobol sampler", {"sampler": "sobol"}),
     ("CIS 565 LCG", {"sampler": "cis565"}),
     ("CIS 565 packed hash", {"sampler": "cis565_fasthash"}),
     ("depth 3", {"max_depth": 3}),

@@ -6,6 +6,7 @@ import os
 import tempfile
 
 import bpy
+from cycles_render import cycles_scene, ortho_camera, render
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OUT = os.path.join(ROOT, "addon", "wavelength_table.py")
@@ -16,13 +17,7 @@ SIZE = HIGH - LOW + 1
 
 
 def strip_scene():
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.render.engine = "CYCLES"
-    scene.cycles.device, scene.cycles.samples, scene.cycles.filter_width = "CPU", 1, 0.01
-    scene.cycles.use_denoising = False
-    scene.view_settings.view_transform = "Standard"
-    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = SIZE, 1, 100
+    scene = cycles_scene(SIZE, 1, 1)
     bpy.ops.mesh.primitive_plane_add(size=4.0)
     mat = bpy.data.materials.new("wavelength strip")
     mat.use_nodes = True
@@ -42,22 +37,13 @@ def strip_scene():
     tree.links.new(node.outputs["Color"], emission.inputs["Color"])
     tree.links.new(emission.outputs[0], output.inputs["Surface"])
     bpy.context.active_object.data.materials.append(mat)
-    cam = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
-    cam.data.type, cam.data.ortho_scale = "ORTHO", 1.0
-    cam.location = (0.0, 0.0, 2.0)
-    scene.collection.objects.link(cam)
-    scene.camera = cam
+    ortho_camera(scene, 1.0, 2.0)
     return scene
 
 
 def main():
-    from cudapt.image_io import read_image
-    scene = strip_scene()
-    scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
     with tempfile.TemporaryDirectory() as tmp:
-        scene.render.filepath = os.path.join(tmp, "strip.exr")
-        bpy.ops.render.render(write_still=True)
-        rows = read_image(scene.render.filepath)[0, :, :3]
+        rows = render(strip_scene(), os.path.join(tmp, "strip.exr"))[0]
     assert rows.shape[0] == SIZE and not rows[0].any() and not rows[-1].any(), "the table's ends must be black"
     body = ",\n".join(f"    ({r:.7g}, {g:.7g}, {b:.7g})" for r, g, b in rows)
     with open(OUT, "w") as f:

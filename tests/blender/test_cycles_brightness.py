@@ -48,14 +48,27 @@ def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
     ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.5, 0.5, 1), "Roughness": 0.3, "Specular IOR Level": 0.0}),
     ("BSDF_PRINCIPLED", {"Base Color": (0.3, 0.3, 0.3, 1), "Roughness": 0.3, "Specular Tint": (1.0, 0.4, 0.1, 1)}),
     ("BSDF_PRINCIPLED", {"Base Color": (0.6, 0.6, 0.6, 1), "Roughness": 0.5, "Diffuse Roughness": 1.0}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.1, 0.1, 0.1, 1), "Roughness": 0.5, "Sheen Weight": 1.0,
+                         "Sheen Roughness": 0.5}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.2, 0.2, 1), "Roughness": 0.5, "Sheen Weight": 1.0,
+                         "Sheen Roughness": 0.3, "Sheen Tint": (0.5, 0.8, 1.0, 1)}),
 ], ids=["plastic_0.2", "plastic_0.5", "white_plastic_1.0", "gold_0.5", "glossy_1.0", "tinted_coat", "coated_gold",
-        "ior_level_1", "ior_level_0", "specular_tint", "diffuse_roughness"])
+        "ior_level_1", "ior_level_0", "specular_tint", "diffuse_roughness", "sheen_on_black", "tinted_sheen"])
 def test_lamp_lit_layers_match_cycles(tmp_path, shader, inputs):
     """Principled's diffuse base weighed by what its specular layer reflects at wo, Multiscatter GGX's
     compensation, and the Coat over it all (emission included, tinted along the refracted view ray), as
     Cycles does them: measured within 0.3% (the reciprocal layering before was 4.7% bright for the grey
     plastic at roughness 0.5; the reciprocal metal lobe 1.2%)."""
     assert_brightness_matches_cycles(tmp_path, blender_scenes.lamp_lit_plane(shader, inputs), 0.01)
+
+
+@pytest.mark.parametrize("roughness", [0.2, 0.5, 1.0])
+def test_sheen_bsdf_matches_cycles(tmp_path, roughness):
+    """The Sheen BSDF alone (Microfiber): its albedo and its LTC shape are both measured from Cycles
+    (scripts/make_sheen_albedo.py, make_sheen_ltc.py), so a lamp-lit sheen plane is as bright as Cycles'
+    (measured 1.017 at roughness 0.5; a separable, reciprocal lobe with the same albedo gave 0.83)."""
+    scene = blender_scenes.lamp_lit_plane("BSDF_SHEEN", {"Color": (0.9, 0.9, 0.9, 1), "Roughness": roughness})
+    assert_brightness_matches_cycles(tmp_path, scene, 0.03)
 
 
 def test_closed_principled_box_matches_cycles(tmp_path):

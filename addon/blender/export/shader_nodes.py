@@ -586,6 +586,12 @@ def _principled(c, node, ctx, weight):
         rest = c.builder.emit("math", [ONE, alpha, None], ["float"], "SUBTRACT")[0]
         c.builder.closure("transparent", c.scale(weight, rest), [constant((1, 1, 1), "color")])
         weight = c.scale(weight, alpha)
+    sheen = c.input(node, "Sheen Weight", ctx, "float")
+    if not sheen.constant or sheen.value[0] > 0.0:  # the top layer, over the coat (as Cycles)
+        (attenuation,) = c.builder.emit("sheen", [weight, sheen, c.input(node, "Sheen Roughness", ctx, "float"),
+                                                  c.input(node, "Sheen Tint", ctx, "color"),
+                                                  c.normal(node, "Normal", ctx)], ["color"])
+        weight = c.builder.emit("vector_math", [attenuation, None, None, weight], ["color", "float"], "SCALE")[0]
     coat = c.input(node, "Coat Weight", ctx, "float")
     if not coat.constant or coat.value[0] > 0.0:  # over everything below, emission included (as Cycles)
         (attenuation,) = c.builder.emit("coat", [weight, coat, c.input(node, "Coat Roughness", ctx, "float"),
@@ -603,7 +609,7 @@ def _principled(c, node, ctx, weight):
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
-    for layer in ("Sheen Weight", "Subsurface Weight", "Anisotropic", "Thin Film Thickness"):
+    for layer in ("Subsurface Weight", "Anisotropic", "Thin Film Thickness"):
         v = c.input(node, layer, ctx, "float") if layer in node.inputs else ZERO
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
@@ -658,6 +664,14 @@ def _translucent(c, node, ctx, weight):
     c.builder.closure("translucent", weight, [c.input(node, "Color", ctx, "color"), c.normal(node, "Normal", ctx)])
 
 
+def _sheen(c, node, ctx, weight):
+    """The Sheen BSDF: Microfiber's albedo (lobe_sheen.h); Ashikhmin's velvet is drawn as Microfiber."""
+    if getattr(node, "distribution", "MICROFIBER") != "MICROFIBER":
+        c.warn(f"{c.at(node)}: the {node.distribution.title()} sheen is rendered as Microfiber")
+    c.builder.emit("sheen", [weight, ONE, c.input(node, "Roughness", ctx, "float"), c.input(node, "Color", ctx, "color"),
+                             c.normal(node, "Normal", ctx)], ["color"])  # (its attenuation is unused)
+
+
 def _emission(c, node, ctx, weight):
     c.builder.closure("emission", weight, [c.input(node, "Color", ctx, "color"),
                                            c.input(node, "Strength", ctx, "float")])
@@ -678,7 +692,8 @@ def _add_shader(c, node, ctx, weight):
 
 SHADERS = {"BSDF_PRINCIPLED": _principled, "BSDF_DIFFUSE": _diffuse, "BSDF_GLOSSY": _glossy,
            "BSDF_ANISOTROPIC": _glossy, "BSDF_GLASS": _glass, "BSDF_REFRACTION": _glass,
-           "BSDF_TRANSPARENT": _transparent, "BSDF_TRANSLUCENT": _translucent, "EMISSION": _emission,
+           "BSDF_TRANSPARENT": _transparent, "BSDF_TRANSLUCENT": _translucent, "BSDF_SHEEN": _sheen,
+           "EMISSION": _emission,
            "BACKGROUND": _emission, "MIX_SHADER": _mix_shader, "ADD_SHADER": _add_shader}
 
 

@@ -6,17 +6,18 @@
 #pragma once
 #include "bsdf.h"
 #include "lobe_oren_nayar.h"
+#include "lobe_sheen.h"
 #include "lobe_translucent.h"
 #include "lobe_transparent.h"
 #include "passes.h"
 
 namespace cudapt {
 
-enum class ClosureKind : uint32_t { kBsdf = 0, kTransparent = 1, kTranslucent = 2, kOrenNayar = 3 };
+enum class ClosureKind : uint32_t { kBsdf = 0, kTransparent = 1, kTranslucent = 2, kOrenNayar = 3, kSheen = 4 };
 constexpr uint32_t kMaxClosures = 8;
 
 struct Closure {
-  Material material;  // kBsdf: the model, its colours included; kOrenNayar: base_color and roughness
+  Material material;  // kBsdf: the model, its colours included; kOrenNayar: base_color and roughness; kSheen: roughness
   vec3 weight;        // the Mix / Add Shader weight; times the colour for the other kinds
   vec3 normal;        // unit, on the incoming side
   ClosureKind kind;
@@ -66,6 +67,8 @@ CUDAPT_HD inline void choose_closures(ClosureSet& set) {
       if (c.material.kind == MaterialKind::kMirror) albedo *= average(c.material.specular_color);
       if (c.material.kind == MaterialKind::kDielectric)
         albedo *= 0.5f * (average(c.material.specular_color) + average(c.material.base_color));
+    } else if (c.kind == ClosureKind::kSheen) {
+      albedo = sheen_albedo(c.sp.wo_local.z, c.material.roughness);
     }
     c.pick = glm::max(average(c.weight) * albedo, 0.0f);
     total += c.pick;
@@ -122,6 +125,8 @@ CUDAPT_HD inline vec3 eval_closures(const ClosureSet& set, vec3 wi, vec3 ng, boo
     } else if (c.kind == ClosureKind::kOrenNayar && glm::dot(wi, ng) > 0.0f && c.sp.wo_local.z > 0.0f) {
       value = oren_nayar_eval(c.material.base_color, c.material.roughness, c.sp.wo_local, c.sp.frame.to_local(wi),
                               lobe_pdf);
+    } else if (c.kind == ClosureKind::kSheen && glm::dot(wi, ng) > 0.0f && c.sp.wo_local.z > 0.0f) {
+      value = vec3(sheen_eval(c.sp.wo_local, c.sp.frame.to_local(wi), c.material.roughness, lobe_pdf));
     }
     f += c.weight * value;
     pdf += c.pick * lobe_pdf;
@@ -159,6 +164,9 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
   } else if (c.kind == ClosureKind::kOrenNayar) {
     if (!(c.sp.wo_local.z > 0.0f)) return s;
     s = oren_nayar_sample(c.material.base_color, c.material.roughness, c.sp.frame, c.sp.wo_local, ng, vec2(u.y, u.z));
+  } else if (c.kind == ClosureKind::kSheen) {
+    if (!(c.sp.wo_local.z > 0.0f)) return s;
+    s = sheen_sample(c.sp.frame, c.sp.wo_local, ng, c.material.roughness, vec2(u.y, u.z));
   } else {
     s = scatter<F>(c.material, c.sp, ng, front_face, u, settings);
   }
@@ -193,7 +201,9 @@ CUDAPT_HD inline vec3 closures_albedo(const ClosureSet& set) {
   vec3 a(0.0f);
   for (uint32_t i = 0; i < set.count; ++i) {
     const Closure& c = set.closures[i];
-    a += c.weight * (c.kind == ClosureKind::kBsdf ? material_albedo(c.material) : vec3(1.0f));
+    a += c.weight * (c.kind == ClosureKind::kBsdf    ? material_albedo(c.material)
+                     : c.kind == ClosureKind::kSheen ? vec3(sheen_average_albedo(c.material.roughness))  // (before prepare)
+                                                     : vec3(1.0f));
   }
   return a;
 }

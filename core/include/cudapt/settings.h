@@ -73,10 +73,9 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
   X(uint32_t, max_transparent_bounces, 8, 0, 1024, "Transparent",                                                      \
     "see-through surfaces (Alpha, Transparent BSDF) a path or shadow ray passes before they block it, as Cycles' "     \
     "Transparent max bounces (not counted in max depth; Blender: scene.cycles' value)")                                \
-  X(Sampler, sampler, Sampler::kSobol, 0, 0, "Sampler",                                                                \
-    "random numbers: Owen-scrambled Sobol points (the default, as Cycles' Sobol-Burley: 0.7-0.85x the error of "     \
-    "independent numbers at equal time on both backends), independent hashes, or the CIS 565 seed's LCG seeded by "  \
-    "utilhash or by a hash of a packed sum (kept to be measured)")                                                     \
+  X(Sampler, sampler, Sampler::kIndependent, 0, 0, "Sampler",                                                          \
+    "random numbers: independent hashes, Owen-scrambled Sobol points (Cycles' Sobol-Burley; less noise at low "        \
+    "sample counts), or the CIS 565 seed's LCG seeded by utilhash or by a hash of a packed sum (kept to be measured)") \
   X(uint32_t, seed, 0, 0, 4294967295.0, "Seed", "seed of the hashed random numbers")                                   \
   X(bool, anti_aliasing, true, 0, 0, "Anti-Aliasing",                                                                  \
     "jitter samples inside the pixel (off: through its centre; aliased edges)")                                        \

@@ -398,6 +398,29 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         out3(0, attenuation);
         break;
       }
+      case ShaderOp::kSheen: {
+        // The Sheen BSDF (Weight, Color as the tint, Roughness, Normal), and Principled's sheen layer over
+        // the rest, which gets what the sheen does not reflect towards the viewer (Cycles: 1 - the
+        // largest channel of its albedo, the layer's weight and tint included).
+        vec3 tinted = glm::max(f(1), 0.0f) * clamp_color(v(3)), w = clamp_color(v(0)) * tinted;
+        vec3 attenuation(1.0f);
+        if (max_component(w) > 0.0f) {
+          vec3 n = normal_or_default(g, v(4));
+          if (!(glm::dot(n, g.true_normal) > 0.0f)) n = g.normal;
+          float roughness = glm::clamp(f(2), 1e-3f, 1.0f);  // as Cycles clamps it
+          float albedo = sheen_albedo(glm::clamp(glm::dot(g.incoming, n), 0.0f, 1.0f), roughness);
+          attenuation = vec3(unit(1.0f - max_component(tinted) * albedo));
+          if (Closure* c = add_closure(set, average(w) * albedo)) {
+            c->kind = ClosureKind::kSheen;
+            c->material = closure_material(MaterialKind::kDiffuse, param);
+            c->material.roughness = roughness;
+            c->weight = w;
+            c->normal = n;
+          }
+        }
+        out3(0, attenuation);
+        break;
+      }
       default: {  // the closures: the weight (a float, or a colour under a coat) first, then the node's inputs
         vec3 wc = clamp_color(v(0));
         float w = glm::max(wc.x, glm::max(wc.y, wc.z));

@@ -61,6 +61,7 @@ namespace cudapt {
   X(kObjectInfo, "object_info", 0, 5)          \
   X(kPrincipled, "principled", 9, 0)           \
   X(kCoat, "coat", 6, 1)                       \
+  X(kSheen, "sheen", 5, 1)                      \
   X(kDiffuse, "diffuse", 3, 0)                 \
   X(kOrenNayar, "oren_nayar", 4, 0)            \
   X(kGlossy, "glossy", 4, 0)                   \
