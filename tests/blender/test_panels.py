@@ -183,7 +183,7 @@ def test_camera_object_and_view_layer_panels(scene):
             "visible_shadow"} <= names(log, mesh.object)
     log = [entry for c in panels("view_layer") for entry in shown(c, mesh)]
     assert {"use_pass_combined", "use_pass_z", "use_pass_normal"} <= names(log, mesh.view_layer)
-    assert "denoising_store_passes" in names(log)
+    assert {"denoising_store_passes", "pass_debug_sample_count"} <= names(log)  # every pass frame.PASSES renders
 
 
 def test_material_and_world_panels_draw_the_node_tree_cudapt_renders(scene):

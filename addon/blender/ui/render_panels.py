@@ -234,6 +234,8 @@ class CUDAPT_RENDER_PT_passes_data(CudaptPanel, bpy.types.Panel):
         cycles = getattr(view_layer, "cycles", None)
         if cycles is not None:  # Denoising Data is Cycles' view-layer setting: there only with Cycles' add-on
             col.prop(cycles, "denoising_store_passes", text="Denoising Data")
+            # Cycles' debug pass of adaptive sampling; cudapt writes its Noise pass with it
+            col.prop(cycles, "pass_debug_sample_count", text="Sample Count and Noise")
 
 
 classes = (CUDAPT_RENDER_PT_sampling, CUDAPT_RENDER_PT_sampling_viewport, CUDAPT_RENDER_PT_sampling_render,
