@@ -209,7 +209,7 @@ def _render(args) -> int:
     try:
         native_scene = native.build(desc)
     except _core.SceneError as e:  # what the core refuses in the file's values: named with the file
-        raise _core.SceneError(str(e) if args.scene in str(e) else f"{args.scene}: {e}") from None
+        raise scene_json.naming(args.scene, e) from None
     _render_one(args, native_scene, settings, output)
     return 0
 

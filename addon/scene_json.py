@@ -403,10 +403,13 @@ def load(path: str, strict_paths: bool = False) -> SceneDescription:
         desc = _load(path, strict_paths)
         make_settings({k: v for k, v in desc.settings.items() if k in SETTINGS_BY_NAME})
     except SceneError as e:
-        if path in str(e):
-            raise
-        raise SceneError(f"{path}: {e}") from None
+        raise naming(path, e) from None
     return desc
+
+
+def naming(path: str, error: SceneError) -> SceneError:
+    """error as one that names the scene file at path (itself where it does already)."""
+    return error if path in str(error) else SceneError(f"{path}: {error}")
 
 
 def _load(path: str, strict_paths: bool) -> SceneDescription:

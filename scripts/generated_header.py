@@ -14,3 +14,8 @@ def write_header(name: str, script: str, summary: str, body: str) -> str:
     with open(path, "w") as f:
         f.write(text)
     return path
+
+
+def float_rows(table, indent: str = "      ") -> str:
+    """A table's rows as C float literals, one row a line, the rows separated by commas (for an initializer)."""
+    return ",\n".join(indent + ", ".join(f"{e:.6f}f" for e in row) for row in table)

@@ -11,7 +11,7 @@ lobes, measured with cudapt's own BSDF sampling (cudapt._core.probes, multiple s
 from multiprocessing import Pool
 
 import numpy as np
-from generated_header import write_header
+from generated_header import float_rows, write_header
 
 from cudapt._core import probes
 
@@ -34,10 +34,6 @@ def albedo(material, mu, rng, samples, front_face=True):
     e = float(np.where(flags > 0, weights[:, 0], 0.0).mean())
     assert np.isfinite(e) and e > 0, (material, mu, e)
     return min(e, 1.0)
-
-
-def rows(table, indent="      "):
-    return ",\n".join(indent + ", ".join(f"{e:.6f}f" for e in row) for row in table)
 
 
 def glass_ior(k):
@@ -65,14 +61,14 @@ def main():
     with Pool() as pool:
         glass = pool.map(glass_row, [(side, k, j) for side in range(2) for k in range(GLASS_IOR_SIZE)
                                      for j in range(SIZE)])
-    average_row = ", ".join(f"{e:.6f}f" for e in averages)
+    average_row = float_rows([averages], indent="")
     body = f"""constexpr int kGgxAlbedoSize = {SIZE};
 constexpr int kGlassAlbedoIorSize = {GLASS_IOR_SIZE};
 constexpr float kGlassAlbedoZMax = {GLASS_Z_MAX}f;
 
 CUDAPT_HD inline float ggx_albedo_entry(int roughness_index, int mu_index) {{
   static const float table[kGgxAlbedoSize * kGgxAlbedoSize] = {{
-{rows(metal)}}};
+{float_rows(metal)}}};
   return table[roughness_index * kGgxAlbedoSize + mu_index];
 }}
 
@@ -85,7 +81,7 @@ CUDAPT_HD inline float ggx_average_albedo_entry(int roughness_index) {{
 // side 0: light arrives from outside (n_t / n_i = ior); side 1: from inside (1 / ior).
 CUDAPT_HD inline float ggx_glass_albedo_entry(int side, int ior_index, int roughness_index, int mu_index) {{
   static const float table[2 * kGlassAlbedoIorSize * kGgxAlbedoSize * kGgxAlbedoSize] = {{
-{rows(glass)}}};
+{float_rows(glass)}}};
   return table[((side * kGlassAlbedoIorSize + ior_index) * kGgxAlbedoSize + roughness_index) * kGgxAlbedoSize + mu_index];
 }}
 """

@@ -12,7 +12,7 @@ import tempfile
 
 import numpy as np
 from cycles_render import cycles_scene, ortho_camera, render, sheen_sphere, world
-from generated_header import write_header
+from generated_header import float_rows, write_header
 
 SIZE = 16
 RES = 192
@@ -56,11 +56,11 @@ def main():
     body = f"constexpr int kSheenAlbedoSize = {SIZE};\n\n"
     body += "CUDAPT_HD inline float sheen_albedo_entry(int roughness_index, int mu_index) {\n"
     body += "  static const float table[kSheenAlbedoSize * kSheenAlbedoSize] = {\n"
-    body += "".join("      " + ", ".join(f"{v:.6f}f" for v in r) + ",\n" for r in table)
+    body += float_rows(table) + "\n"
     body += "  };\n  return table[roughness_index * kSheenAlbedoSize + mu_index];\n}\n\n"
     body += "// 2 int E(mu) mu dmu per roughness row.\n"
     body += "CUDAPT_HD inline float sheen_average_albedo_entry(int roughness_index) {\n"
-    body += "  static const float table[kSheenAlbedoSize] = {" + ", ".join(f"{v:.6f}f" for v in average) + "};\n"
+    body += "  static const float table[kSheenAlbedoSize] = {" + float_rows([average], indent="") + "};\n"
     body += "  return table[roughness_index];\n}\n"
     print(write_header("sheen_albedo.h", "make_sheen_albedo.py",
                        "Directional albedo of Cycles' Microfiber Sheen BSDF, measured from Cycles' own\n"

@@ -19,7 +19,7 @@ import bpy
 import mathutils
 import numpy as np
 from cycles_render import cycles_scene, ortho_camera, render, sheen_sphere, world
-from generated_header import INCLUDE, write_header
+from generated_header import INCLUDE, float_rows, write_header
 
 SIZE = 16
 RES = 160
@@ -117,12 +117,11 @@ def main():
                     a_table[j, i], b_table[j, i] = a_table[j, k], b_table[j, k]
             print(f"roughness {roughness:.3f}: a {np.round(a_table[j], 3)}\n  b {np.round(b_table[j], 3)}", flush=True)
     a_table[0], b_table[0] = a_table[1], b_table[1]
-    rows = lambda t: "".join("      " + ", ".join(f"{v:.6f}f" for v in r) + ",\n" for r in t)
     body = f"constexpr int kSheenLtcSize = {SIZE};\n\n"
     body += "// Rows by roughness j / 15, columns by mu_o = (i + 0.5) / 16: the transform's a, then its b.\n"
     body += "CUDAPT_HD inline float sheen_ltc_entry(int which, int roughness_index, int mu_index) {\n"
     body += "  static const float table[2 * kSheenLtcSize * kSheenLtcSize] = {\n"
-    body += rows(a_table) + rows(b_table)
+    body += float_rows(a_table) + ",\n" + float_rows(b_table) + "\n"
     body += "  };\n  return table[(which * kSheenLtcSize + roughness_index) * kSheenLtcSize + mu_index];\n}\n"
     print(write_header("sheen_ltc.h", "make_sheen_ltc.py",
                        "The shape of Cycles' Microfiber Sheen BSDF, fitted to Cycles' own renders of a sheen\n"

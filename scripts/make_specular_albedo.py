@@ -11,7 +11,7 @@ F0 + (1 - F0) s. Axes as Cycles' table of the same quantity: roughness i / 15, m
 from multiprocessing import Pool
 
 import numpy as np
-from generated_header import write_header
+from generated_header import float_rows, write_header
 
 from cudapt._core import probes
 
@@ -63,7 +63,7 @@ def main():
         assert abs(fresnel(np.array([c]), eta)[0] - probes.fresnel(c, eta, "exact")) < 1e-6
     with Pool() as pool:
         table = pool.map(row, [(k, i) for k in range(SIZE) for i in range(SIZE)])
-    rows = ",\n".join("      " + ", ".join(f"{e:.6f}f" for e in r) for r in table)
+    rows = float_rows(table)
     body = f"""constexpr int kSpecularAlbedoSize = {SIZE};
 
 // s of (ior index k, roughness index i, mu index j).

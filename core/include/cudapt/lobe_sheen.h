@@ -11,18 +11,22 @@
 
 namespace cudapt {
 
+// The cells of the sheen tables (the albedo's and the transform's share their axes): rows by roughness,
+// columns by mu_o at (i + 0.5) / size.
+CUDAPT_HD inline TableCell sheen_roughness_cell(float roughness) {
+  return table_cell(glm::clamp(roughness, 0.0f, 1.0f) * (kSheenAlbedoSize - 1), kSheenAlbedoSize);
+}
+CUDAPT_HD inline TableCell sheen_mu_cell(float mu) {
+  return table_cell(glm::clamp(mu, 0.0f, 1.0f) * kSheenAlbedoSize - 0.5f, kSheenAlbedoSize);
+}
+
 CUDAPT_HD inline float sheen_albedo(float mu, float roughness) {
-  TableCell x = table_cell(glm::clamp(mu, 0.0f, 1.0f) * kSheenAlbedoSize - 0.5f, kSheenAlbedoSize);
-  TableCell y = table_cell(glm::clamp(roughness, 0.0f, 1.0f) * (kSheenAlbedoSize - 1), kSheenAlbedoSize);
-  float top = (1.0f - x.t) * sheen_albedo_entry(y.i, x.i) + x.t * sheen_albedo_entry(y.i, x.i + 1);
-  float bottom = (1.0f - x.t) * sheen_albedo_entry(y.i + 1, x.i) + x.t * sheen_albedo_entry(y.i + 1, x.i + 1);
-  return (1.0f - y.t) * top + y.t * bottom;
+  return bilinear(sheen_roughness_cell(roughness), sheen_mu_cell(mu), [](int j, int i) { return sheen_albedo_entry(j, i); });
 }
 
 // 2 int E(mu) mu dmu: what the lobe reflects of uniform light (the denoising albedo).
 CUDAPT_HD inline float sheen_average_albedo(float roughness) {
-  TableCell y = table_cell(glm::clamp(roughness, 0.0f, 1.0f) * (kSheenAlbedoSize - 1), kSheenAlbedoSize);
-  return (1.0f - y.t) * sheen_average_albedo_entry(y.i) + y.t * sheen_average_albedo_entry(y.i + 1);
+  return linear(sheen_roughness_cell(roughness), [](int j) { return sheen_average_albedo_entry(j); });
 }
 
 // The lobe at mu_o: the transform's a and b, and the frame's tangent (towards the view) in the shading frame.
@@ -32,16 +36,11 @@ struct SheenLobe {
 };
 
 CUDAPT_HD inline SheenLobe sheen_lobe(vec3 wo, float roughness) {
-  TableCell x = table_cell(glm::clamp(wo.z, 0.0f, 1.0f) * kSheenLtcSize - 0.5f, kSheenLtcSize);
-  TableCell y = table_cell(glm::clamp(roughness, 0.0f, 1.0f) * (kSheenLtcSize - 1), kSheenLtcSize);
-  auto entry = [&](int which) {
-    float top = (1.0f - x.t) * sheen_ltc_entry(which, y.i, x.i) + x.t * sheen_ltc_entry(which, y.i, x.i + 1);
-    float bottom = (1.0f - x.t) * sheen_ltc_entry(which, y.i + 1, x.i) + x.t * sheen_ltc_entry(which, y.i + 1, x.i + 1);
-    return (1.0f - y.t) * top + y.t * bottom;
-  };
+  static_assert(kSheenLtcSize == kSheenAlbedoSize, "the sheen tables share their cells");
+  TableCell y = sheen_roughness_cell(roughness), x = sheen_mu_cell(wo.z);
   SheenLobe l;
-  l.a = glm::max(entry(0), 1e-3f);
-  l.b = entry(1);
+  l.a = glm::max(bilinear(y, x, [](int j, int i) { return sheen_ltc_entry(0, j, i); }), 1e-3f);
+  l.b = bilinear(y, x, [](int j, int i) { return sheen_ltc_entry(1, j, i); });
   float len = glm::sqrt(wo.x * wo.x + wo.y * wo.y);
   l.t = len > 1e-6f ? vec3(wo.x / len, wo.y / len, 0.0f) : vec3(1.0f, 0.0f, 0.0f);
   l.s = vec3(-l.t.y, l.t.x, 0.0f);  // normal x tangent

@@ -105,18 +105,29 @@ CUDAPT_HD inline TableCell table_cell(float x, int size) {
   return TableCell{i, c - float(i)};
 }
 
-// E(mu, roughness) of the single-scattering conductor with F = 1, bilinear in the generated table.
-CUDAPT_HD inline float ggx_albedo(float mu, float roughness) {
-  TableCell x = table_cell(mu * kGgxAlbedoSize - 0.5f, kGgxAlbedoSize);
-  TableCell y = table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize);
-  float top = (1.0f - x.t) * ggx_albedo_entry(y.i, x.i) + x.t * ggx_albedo_entry(y.i, x.i + 1);
-  float bottom = (1.0f - x.t) * ggx_albedo_entry(y.i + 1, x.i) + x.t * ggx_albedo_entry(y.i + 1, x.i + 1);
+// A generated table read between its samples: entry(row) linearly at row cell y, entry(row, column)
+// bilinearly at row cell y and column cell x.
+template <typename Entry>
+CUDAPT_HD inline float linear(TableCell y, Entry entry) {
+  return (1.0f - y.t) * entry(y.i) + y.t * entry(y.i + 1);
+}
+template <typename Entry>
+CUDAPT_HD inline float bilinear(TableCell y, TableCell x, Entry entry) {
+  float top = (1.0f - x.t) * entry(y.i, x.i) + x.t * entry(y.i, x.i + 1);
+  float bottom = (1.0f - x.t) * entry(y.i + 1, x.i) + x.t * entry(y.i + 1, x.i + 1);
   return (1.0f - y.t) * top + y.t * bottom;
 }
 
+// E(mu, roughness) of the single-scattering conductor with F = 1, bilinear in the generated table.
+CUDAPT_HD inline float ggx_albedo(float mu, float roughness) {
+  return bilinear(table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize),
+                  table_cell(mu * kGgxAlbedoSize - 0.5f, kGgxAlbedoSize),
+                  [](int j, int i) { return ggx_albedo_entry(j, i); });
+}
+
 CUDAPT_HD inline float ggx_average_albedo(float roughness) {
-  TableCell y = table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize);
-  return (1.0f - y.t) * ggx_average_albedo_entry(y.i) + y.t * ggx_average_albedo_entry(y.i + 1);
+  return linear(table_cell(roughness * (kGgxAlbedoSize - 1), kGgxAlbedoSize),
+                [](int j) { return ggx_average_albedo_entry(j); });
 }
 
 // How far a dielectric GGX specular layer's reflection towards mu = cos(theta_o) is from F0 to 1, as

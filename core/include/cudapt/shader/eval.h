@@ -371,8 +371,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         float w = f(0), cw = glm::max(f(1), 0.0f), ior = glm::max(f(3), 1.0001f);
         vec3 attenuation(1.0f);
         if (w > 0.0f && cw > 1e-5f) {
-          vec3 n = normal_or_default(g, v(5));
-          if (!(glm::dot(n, g.true_normal) > 0.0f)) n = g.normal;
+          vec3 n = closure_normal(g, v(5));
           if (n != g.normal) n = valid_reflection_normal(g.true_normal, g.incoming, n);
           Material coat = closure_material(MaterialKind::kPrincipled, param);
           coat.base_color = vec3(0.0f);
@@ -405,8 +404,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         vec3 tinted = glm::max(f(1), 0.0f) * clamp_color(v(3)), w = clamp_color(v(0)) * tinted;
         vec3 attenuation(1.0f);
         if (max_component(w) > 0.0f) {
-          vec3 n = normal_or_default(g, v(4));
-          if (!(glm::dot(n, g.true_normal) > 0.0f)) n = g.normal;
+          vec3 n = closure_normal(g, v(4));
           float roughness = glm::clamp(f(2), 1e-3f, 1.0f);  // as Cycles clamps it
           float albedo = sheen_albedo(glm::clamp(glm::dot(g.incoming, n), 0.0f, 1.0f), roughness);
           attenuation = vec3(unit(1.0f - max_component(tinted) * albedo));
@@ -479,10 +477,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             break;
           default: break;
         }
-        vec3 n = normal_input ? normal_or_default(g, v(normal_input)) : g.normal;
-        // A normal turned away from the viewer (a bent or flipped map) would shade nothing: the
-        // surface's own normal stands in.
-        if (!(glm::dot(n, g.true_normal) > 0.0f)) n = g.normal;
+        vec3 n = normal_input ? closure_normal(g, v(normal_input)) : g.normal;
         bool glossy = c->kind == ClosureKind::kBsdf && c->material.kind != MaterialKind::kDiffuse;
         if (glossy && n != g.normal) n = valid_reflection_normal(g.true_normal, g.incoming, n);
         c->normal = n;

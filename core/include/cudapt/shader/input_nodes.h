@@ -23,6 +23,13 @@ CUDAPT_HD inline vec3 normal_or_default(const ShaderGlobals& g, vec3 n) {
   return glm::dot(n, n) > 0.0f ? glm::normalize(n) : g.normal;
 }
 
+// A closure's Normal input: the default where unlinked, and where it is turned away from the viewer (a bent
+// or flipped map), which would shade nothing, the surface's own normal.
+CUDAPT_HD inline vec3 closure_normal(const ShaderGlobals& g, vec3 n) {
+  n = normal_or_default(g, n);
+  return glm::dot(n, g.true_normal) > 0.0f ? n : g.normal;
+}
+
 CUDAPT_HD inline float fresnel_node(const ShaderGlobals& g, float ior, vec3 n) {
   float eta = glm::max(ior, 1e-5f);
   return fresnel_node_reflectance(glm::dot(g.incoming, n), g.backfacing ? 1.0f / eta : eta);
