@@ -44,6 +44,7 @@ set(CUDAPT_CORE_SOURCES
   core/src/bvh_build.cpp
   core/src/environment_distribution.cpp
   core/src/film.cpp
+  core/src/light_tree_build.cpp
   core/src/multi_backend.cpp
   core/src/renderer.cpp
   core/src/scene.cpp

@@ -382,5 +382,59 @@ def shader_nodes():
     return scene
 
 
+def cornell_box():
+    """A Cornell box in Blender: white, red and green diffuse walls, a tall and a short block, an area lamp
+    under the ceiling and a black world; every pixel is lit by bounces between the walls."""
+    scene = _reset()
+    _world(scene, color=(0.0, 0.0, 0.0))
+    white = _material("white", "BSDF_DIFFUSE", {"Color": (0.73, 0.73, 0.73, 1)})
+    walls = [("Floor", (0, 0, 0), (0, 0, 0), white), ("Ceiling", (0, 0, 2), (math.pi, 0, 0), white),
+             ("Back", (0, 1, 1), (math.pi / 2, 0, 0), white),
+             ("Left", (-1, 0, 1), (0, math.pi / 2, 0), _material("red", "BSDF_DIFFUSE", {"Color": (0.63, 0.065, 0.05, 1)})),
+             ("Right", (1, 0, 1), (0, -math.pi / 2, 0), _material("green", "BSDF_DIFFUSE", {"Color": (0.14, 0.45, 0.09, 1)}))]
+    for name, location, rotation, material in walls:
+        _add("plane", name, material, size=2, location=location).rotation_euler = rotation
+    tall = _add("cube", "Tall", white, size=1, location=(-0.35, 0.3, 0.6))
+    tall.scale, tall.rotation_euler = (0.6, 0.6, 1.2), (0, 0, 0.3)
+    short = _add("cube", "Short", white, size=0.6, location=(0.35, -0.3, 0.3))
+    short.rotation_euler = (0, 0, -0.3)
+    _lamp(scene, "AREA", "Lamp", (0, 0, 1.98), shape="SQUARE", size=0.5, energy=60.0)
+    _camera(scene, (0, -3.9, 1), (0, 0, 1), lens=38.0)
+    return scene
+
+
+def depth_of_field():
+    """A row of diffuse and glossy balls receding from a thin-lens camera focused on the middle one
+    (f/1.4), under a grey world and a sun: the near and far balls are blurred discs."""
+    scene = _reset()
+    _world(scene, color=(0.5, 0.55, 0.6))
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.6, 0.6, 0.6, 1)}), size=30)
+    for k in range(5):
+        shader, inputs = (("BSDF_DIFFUSE", {"Color": (0.8, 0.3 + 0.1 * k, 0.2, 1)}) if k % 2 == 0 else
+                          ("BSDF_PRINCIPLED", {"Base Color": (0.9, 0.9, 0.9, 1), "Metallic": 1.0, "Roughness": 0.2}))
+        _add("uv_sphere", f"Ball{k}", _material(f"ball{k}", shader, inputs), radius=0.5, location=(0.7 * k - 1.4, 2.0 * k - 2.0, 0.5))
+    _lamp(scene, "SUN", "Sun", (0, 0, 5), rotation=(0.6, 0.2, 0.8), energy=3.0, angle=0.05)
+    cam = _camera(scene, (0, -7, 1.2), (0, 0, 0.5))
+    cam.data.dof.use_dof, cam.data.dof.aperture_fstop = True, 1.4
+    cam.data.dof.focus_distance = 7.0
+    return scene
+
+
+def million_triangles():
+    """A 1M-triangle rippled grid (a subdivided grid under a Wave modifier) under a world and a sun, seen at a
+    low angle: traversal-bound."""
+    scene = _reset()
+    _world(scene, color=(0.4, 0.45, 0.5))
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=708, y_subdivisions=708, size=4)  # 707^2 * 2 = 1.0M triangles
+    grid = bpy.context.active_object
+    grid.name = "Grid"
+    grid.data.materials.append(_material("ground", "BSDF_DIFFUSE", {"Color": (0.7, 0.6, 0.5, 1)}))
+    wave = grid.modifiers.new("wave", "WAVE")
+    wave.height, wave.width, wave.narrowness = 0.15, 0.4, 1.0
+    _lamp(scene, "SUN", "Sun", (0, 0, 5), rotation=(0.9, 0.0, 0.6), energy=3.0, angle=0.05)
+    _camera(scene, (0, -3.5, 1.2), (0, 0, 0))
+    return scene
+
+
 def save(path):
     bpy.ops.wm.save_as_mainfile(filepath=path)

@@ -26,7 +26,8 @@ FOLLOWS_CYCLES = (("max_bounces", "max_bounces", None), ("diffuse_bounces", "dif
                   ("adaptive_min_samples", "adaptive_min_samples", "adaptive_min_samples"),
                   ("filter_glossy", "blur_glossy", "filter_glossy"),
                   ("caustics_reflective", "caustics_reflective", "caustics_reflective"),
-                  ("caustics_refractive", "caustics_refractive", "caustics_refractive"))
+                  ("caustics_refractive", "caustics_refractive", "caustics_refractive"),
+                  ("light_tree", "use_light_tree", "light_tree"))
 FOLLOWS = {ours: cycles for ours, cycles, _ in FOLLOWS_CYCLES}
 BLENDER_DEFAULTS = {"max_bounces": 12, "diffuse_bounces": 4, "glossy_bounces": 4, "transmission_bounces": 12,
                     "transparent_bounces": 8}

@@ -483,15 +483,16 @@ const SceneView& Scene::prepare() {
   v.instances = instance_views_.data();
   v.lights.lights = lights_.data();
   v.lights.alias = light_table_.data();
+  v.lights.tree = light_tree_.nodes.data();
+  v.lights.tree_paths = light_tree_.paths.data();
+  v.lights.triangle_lights = triangle_lights_.data();
   v.lights.count = uint32_t(lights_.size());
   v.lights.environment = kNoLight;
-  v.lights.power_scale = 0.0f;
   v.lights.lamp_count = 0;
   for (uint32_t i = 0; i < lights_.size(); ++i) {
     if (lights_[i].kind == LightKind::kEnvironment) v.lights.environment = i;
     if (is_lamp(lights_[i].kind)) v.lights.lamp_count = i + 1;  // build_lights puts them first
   }
-  if (!lights_.empty()) v.lights.power_scale = light_power_scale_;
   CameraView& cam = v.camera;
   Matrix4d ct = camera_.to_world;
   cam.origin = vec3(glm::dvec3(ct[3]) - origin_);

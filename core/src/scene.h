@@ -12,6 +12,7 @@
 
 #include "bvh_build.h"
 #include "environment_distribution.h"
+#include "light_tree_build.h"
 #include "shader_programs.h"
 
 namespace cudapt {
@@ -159,6 +160,8 @@ class Scene {
   // What next-event estimation samples, rebuilt by prepare(); the alias table matches lights().
   const std::vector<Light>& lights() const { return lights_; }
   const std::vector<AliasEntry>& light_table() const { return light_table_; }
+  const LightTree& light_tree() const { return light_tree_; }
+  const std::vector<uint32_t>& triangle_lights() const { return triangle_lights_; }
   const EnvironmentDistribution& environment_distribution() const { return environment_distribution_; }
   const std::vector<BvhNode>& top_level_nodes() const { return tlas_nodes_; }
   const std::vector<uint32_t>& material_slot_table() const { return slot_table_; }
@@ -190,7 +193,8 @@ class Scene {
   std::vector<LightData> lamps_;
   std::vector<Light> lights_;
   std::vector<AliasEntry> light_table_;
-  float light_power_scale_ = 0.0f;
+  LightTree light_tree_;
+  std::vector<uint32_t> triangle_lights_;  // LightsView::triangle_lights
 
   bool top_level_dirty_ = true;
   glm::dvec3 origin_ = glm::dvec3(0.0);

@@ -1,8 +1,10 @@
-// Scene::build_lights: everything next-event estimation samples, in render space, with each light's
-// selection probability proportional to its power (Cycles' units: see DESIGN.md and LightData).
+// Scene::build_lights: everything next-event estimation samples, in render space, with the light tree
+// over them and each light's selection probability by power alone (Cycles' units: see DESIGN.md and
+// LightData).
 #include <cmath>
 
 #include "alias_table.h"
+#include "light_tree_build.h"
 #include "scene.h"
 
 namespace cudapt {
@@ -90,19 +92,78 @@ glm::mat3 linear_part(const Affine3& a) {
   return m;
 }
 
+// How the light tree sees light l of the given power (as build_lights counts it).
+LightTreeItem tree_item(const Light& l, double power, float scene_radius, const std::vector<InstanceView>& instances) {
+  LightTreeItem t{};
+  t.power = float(power);
+  t.axis = vec3(0.0f, 0.0f, 1.0f);
+  t.theta_o = kPi;  // facing every way
+  t.theta_e = 0.5f * kPi;
+  t.bounds_min = vec3(kInfinity);
+  t.bounds_max = vec3(-kInfinity);
+  auto grow = [&](vec3 p) {
+    t.bounds_min = glm::min(t.bounds_min, p);
+    t.bounds_max = glm::max(t.bounds_max, p);
+  };
+  switch (l.kind) {
+    case LightKind::kPoint:
+    case LightKind::kSpot:
+      grow(l.position - vec3(l.radius));
+      grow(l.position + vec3(l.radius));
+      if (l.kind == LightKind::kSpot) {
+        t.axis = l.direction;
+        t.theta_o = 0.0f;
+        t.theta_e = std::acos(glm::clamp(l.spot_cos_half_angle, -1.0f, 1.0f));
+      }
+      break;
+    case LightKind::kRectangle:
+    case LightKind::kEllipse:
+      for (float su : {-1.0f, 1.0f})
+        for (float sv : {-1.0f, 1.0f}) grow(l.position + su * l.axis_u + sv * l.axis_v);
+      t.axis = l.direction;
+      t.theta_o = 0.0f;
+      break;
+    case LightKind::kTriangle: {
+      grow(l.position);
+      grow(l.position + l.axis_u);
+      grow(l.position + l.axis_v);
+      vec3 n = glm::cross(l.axis_u, l.axis_v);
+      t.axis = n / glm::length(n);  // the area, and so the power, is not zero
+      if (!(l.flags & kLightTwoSided)) t.theta_o = 0.0f;
+      break;
+    }
+    case LightKind::kShape: {
+      const InstanceView& inst = instances[l.instance];
+      for (int corner = 0; corner < 8; ++corner)
+        grow(inst.to_render.point(vec3(corner & 1 ? 0.5f : -0.5f, corner & 2 ? 0.5f : -0.5f, corner & 4 ? 0.5f : -0.5f)));
+      break;
+    }
+    case LightKind::kSun:
+    case LightKind::kEnvironment:
+      // Their power is their irradiance over a disk of the scene's radius.
+      t.distant = true;
+      t.power = float(power / (M_PI * double(scene_radius) * scene_radius));
+      t.bounds_min = t.bounds_max = vec3(0.0f);
+      break;
+  }
+  return t;
+}
+
+// Whether the world's map holds more than one colour.
+bool world_varies(const WorldData& world) {
+  for (const vec4& p : world.pixels)
+    if (vec3(p) != vec3(world.pixels[0])) return true;
+  return false;
+}
+
 }  // namespace
 
 void Scene::build_lights() {
   lights_.clear();
   light_table_.clear();
-  light_power_scale_ = 0.0f;
+  triangle_lights_.clear();
   std::vector<double> powers;
-  auto add = [&](const Light& l, double power) {
-    if (!(power > 0.0) || !std::isfinite(power)) return kNoLight;
-    lights_.push_back(l);
-    powers.push_back(power);
-    return uint32_t(lights_.size() - 1);
-  };
+  std::vector<LightTreeItem> tree_items;
   // The scene's extent sizes the power of the sun and the world, which light all of it.
   float scene_radius = 1.0f;
   if (!tlas_nodes_.empty()) {
@@ -110,6 +171,13 @@ void Scene::build_lights() {
     float r = 0.5f * glm::length(extent);
     if (r > 0.0f && std::isfinite(r)) scene_radius = r;
   }
+  auto add = [&](const Light& l, double power) {
+    if (!(power > 0.0) || !std::isfinite(power)) return kNoLight;
+    lights_.push_back(l);
+    powers.push_back(power);
+    tree_items.push_back(tree_item(l, power, scene_radius, instance_views_));
+    return uint32_t(lights_.size() - 1);
+  };
   for (const LightData& d : lamps_) {
     double power;
     Light l = lamp_light(d, origin_, scene_radius, power);
@@ -138,12 +206,13 @@ void Scene::build_lights() {
       continue;
     }
     const MeshData& mesh = meshes_[inst.mesh];
+    inst.light = uint32_t(triangle_lights_.size());
+    triangle_lights_.resize(triangle_lights_.size() + mesh.slots.size(), kNoLight);
     for (uint32_t k = 0; k < mesh.slots.size(); ++k) {
       uint32_t slot = mesh.slots[k] < inst.material_count ? mesh.slots[k] : 0;
       const Material& m = materials_[slot_table_[inst.material_base + slot]];
       if (!has_emission(m)) continue;
       const vec3* v = mesh.vertices.data() + 3 * size_t(k);
-      // The same float arithmetic as emitter_hit_pdf, so both sides of MIS agree.
       Light l{};
       l.kind = LightKind::kTriangle;
       l.flags = (m.flags & kMaterialOneSidedEmission) ? 0u : kLightTwoSided;
@@ -153,12 +222,13 @@ void Scene::build_lights() {
       l.axis_v = inst.to_render.vector(v[2] - v[0]);
       l.area = 0.5f * glm::length(glm::cross(l.axis_u, l.axis_v));
       l.radiance = m.emission;
-      add(l, emitter_power(m.emission, l.area, l.flags & kLightTwoSided));
+      triangle_lights_[inst.light + k] = add(l, emitter_power(m.emission, l.area, l.flags & kLightTwoSided));
     }
   }
-  vec3 world = world_.color * world_.strength;
-  double world_luminance = world_.pixels.empty() ? average(world)
-                                                 : environment_distribution_.average_luminance * world_.strength;
+  // As Cycles, the world is a light only where its radiance varies with direction: a constant world is
+  // found by BSDF samples alone, which for a diffuse surface under it have no variance at all, where
+  // choosing between it and the lamps would add the choice's.
+  double world_luminance = world_varies(world_) ? environment_distribution_.average_luminance * world_.strength : 0.0;
   if (world_luminance > 0.0) {
     Light l{};
     l.kind = LightKind::kEnvironment;
@@ -170,8 +240,8 @@ void Scene::build_lights() {
   double total = 0.0;
   for (double p : powers) total += p;
   for (size_t i = 0; i < lights_.size(); ++i) lights_[i].select_pdf = float(powers[i] / total);
-  light_power_scale_ = float(1.0 / total);
   light_table_ = build_alias_table(powers);
+  light_tree_ = build_light_tree(tree_items);
 }
 
 }  // namespace cudapt

@@ -285,25 +285,36 @@ def test_caustics_switches_match_cycles(tmp_path, reflective, refractive):
     reflection on the floor go in both engines, and the pictures agree within 2%. (Measured at 512 spp:
     both off takes 5.5% of Cycles' light and 4.4% of cudapt's; the refractive caustic alone is 1.5% of
     Cycles' picture but 0.4% of cudapt's, whose caustic through the glass ball is that much weaker with
-    caustics on too: its on-picture is 0.990 of Cycles'.)"""
-    means = {}
+    caustics on too: its on-picture is 0.990 of Cycles'.) The caustic paths are rare and bright, so one
+    256-sample picture's mean is spread by 2-3% in either engine (with Sobol points cudapt's seed 0 is 5%
+    above its seeds 1-7): each side is the mean of independent renders, cudapt's four seeds of 256
+    samples and Cycles' two of 512, and the pictures must agree within 2% plus twice the standard error
+    of that difference, measured from the renders' own spread."""
+    means, errors = {}, {}
     for on in (True, False):
         scene = blender_scenes.glass_ball_caustics()
         scene.render.resolution_x, scene.render.resolution_y = 48, 36
-        cycles_settings(scene, 256)
+        cycles_settings(scene, 512)
         scene.cycles.caustics_reflective, scene.cycles.caustics_refractive = on or reflective, on or refractive
-        reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")
+        references = []
+        for seed in range(2):
+            scene.cycles.seed = seed
+            references.append(render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3].mean())
         scene.cudapt.samples, scene.cudapt.device = 256, "CPU"
         assert (scene.cudapt.caustics_reflective, scene.cudapt.caustics_refractive) == (
             on or reflective, on or refractive)
-        ours = render_to_array(tmp_path, scene, name="cudapt")
-        means[on] = ours[..., :3].mean(), reference[..., :3].mean()
+        ours = []
+        for seed in range(4):
+            scene.cudapt.seed = seed
+            ours.append(render_to_array(tmp_path, scene, name="cudapt")[..., :3].mean())
+        means[on] = np.mean(ours), np.mean(references)
+        errors[on] = np.hypot(np.std(ours, ddof=1) / 2, np.std(references, ddof=1) / np.sqrt(2)) / np.mean(references)
     (ours_on, cycles_on), (ours_off, cycles_off) = means[True], means[False]
     print(f"caustics off / on: cudapt {ours_off / ours_on:.4f}, Cycles {cycles_off / cycles_on:.4f}; "
-          f"off: cudapt / Cycles {ours_off / cycles_off:.4f}")
+          f"off: cudapt / Cycles {ours_off / cycles_off:.4f} (standard error {errors[False]:.4f})")
     margin = 0.985 if not (reflective or refractive) else 1.0
     assert ours_off < margin * ours_on and cycles_off < margin * cycles_on
-    assert abs(ours_off / cycles_off - 1) < 0.02
+    assert abs(ours_off / cycles_off - 1) < 0.02 + 2 * errors[False]
 
 
 def test_filter_glossy_matches_cycles_and_lowers_the_noise(tmp_path):

@@ -267,7 +267,7 @@ def test_denoise_follows_cycles_and_keeps_the_noisy_image(monkeypatch):
     """Cycles' Denoise checkbox (and prefilter) is what F12 renders with until set here; the Combined
     pass is denoised, and with Denoising Data on the render keeps Cycles' Noisy Image pass."""
     pytest.importorskip("pyoidn", reason="pyoidn (Intel Open Image Denoise) is not installed: pip install pyoidn")
-    scene = blender_scenes.world_lit()
+    scene = blender_scenes.emitter_glass_mirror()  # lit by a panel: noisy at 4 samples (a uniform world is not)
     scene.render.resolution_x, scene.render.resolution_y = 32, 24
     scene.cycles.use_denoising, scene.cycles.denoising_prefilter = True, "FAST"
     assert scene.cudapt.denoise and scene.cudapt.denoise_prefilter == "fast"

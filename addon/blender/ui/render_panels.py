@@ -7,7 +7,7 @@ from .base import CudaptPanel, draw_props, renders_on_cuda, setting_panel, split
 
 # The speed/accuracy switches every backend honours, in groups (the CUDA schedule's have their own panel).
 SAMPLING_SWITCHES = ("sampler", "seed", "anti_aliasing", "depth_of_field")
-LIGHT_SWITCHES = ("next_event_estimation", "environment_sampling")
+LIGHT_SWITCHES = ("next_event_estimation", "light_tree", "environment_sampling")
 ROULETTE_SWITCHES = ("rr_start_depth", "rr_survival")
 MATERIAL_SWITCHES = ("fresnel", "multiscatter_ggx")
 

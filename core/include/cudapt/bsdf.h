@@ -365,7 +365,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     lobe_p = l.p_glass;
   }
   if (!(lobe_p > 0.0f)) return s;
-  float u_rest = glm::min(pick / lobe_p, 0.99999994f);
+  float u_rest = glm::min(pick / lobe_p, kOneMinusEpsilon);
   float eta = relative_eta(m, front_face);
   if (lobe == kDiffuse) {
     wi_l = sample_cosine_hemisphere(vec2(u.y, u.z));

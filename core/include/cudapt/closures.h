@@ -155,7 +155,7 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
   }
   const Closure& c = set.closures[chosen];
   if (!(c.pick > 0.0f)) return s;
-  u.x = glm::clamp(pick / c.pick, 0.0f, 0.99999994f);
+  u.x = glm::clamp(pick / c.pick, 0.0f, kOneMinusEpsilon);
   if (c.kind == ClosureKind::kTransparent) {
     s = transparent_sample(glm::normalize(wo));
   } else if (c.kind == ClosureKind::kTranslucent) {

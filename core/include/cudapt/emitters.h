@@ -52,18 +52,32 @@ CUDAPT_HD inline bool samples_environment_map(const SceneView& scene, const Rend
   return (F & kFeatureEnvironmentMap) && settings.environment_sampling && scene.environment.marginal_cdf;
 }
 
-CUDAPT_HD inline uint32_t choose_light(const LightsView& lights, float u) {
+// Chooses the light that lights receiver p, by the light tree or by power alone; pdf: the probability
+// of the choice. kNoLight where no light can reach p.
+CUDAPT_HD inline uint32_t choose_light(const LightsView& lights, const RenderSettings& settings, vec3 p, float u,
+                                       float& pdf) {
+  if (settings.light_tree) return light_tree_choose(lights.tree, p, u, pdf);
   float scaled = u * float(lights.count);
   uint32_t i = glm::min(uint32_t(scaled), lights.count - 1);
-  return scaled - float(i) < lights.alias[i].threshold ? i : lights.alias[i].alias;
+  i = scaled - float(i) < lights.alias[i].threshold ? i : lights.alias[i].alias;
+  pdf = lights.lights[i].select_pdf;
+  return i;
+}
+
+// The probability that choose_light picks `light` for receiver p.
+CUDAPT_HD inline float light_choice_pdf(const LightsView& lights, const RenderSettings& settings, vec3 p,
+                                        uint32_t light) {
+  return settings.light_tree ? light_tree_pdf(lights.tree, p, lights.tree_paths[light]) : lights.lights[light].select_pdf;
 }
 
 // Picks a light and samples it from receiver point p. Returns false when it adds nothing.
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings& settings, vec3 p,
                                    const PathRng& rng, uint32_t bounce, LightSample& ls) {
-  const LightsView& lights = scene.lights;
-  const Light& l = lights.lights[choose_light(lights, rng.uniform(bounce, kDimLightSelect))];
+  float select_pdf;
+  uint32_t chosen = choose_light(scene.lights, settings, p, rng.uniform(bounce, kDimLightSelect), select_pdf);
+  if (chosen == kNoLight) return false;
+  const Light& l = scene.lights.lights[chosen];
   vec2 u(rng.uniform(bounce, kDimLightU), rng.uniform(bounce, kDimLightV));
   bool ok = false;
   switch (l.kind) {
@@ -113,40 +127,42 @@ CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings&
     }
   }
   if (!ok || !(ls.pdf > 0.0f)) return false;
-  ls.pdf *= l.select_pdf;
+  ls.pdf *= select_pdf;
   ls.light_only = is_lamp(l.kind) && !lamp_is_hittable(l);
   ls.unshadowed = (l.flags & kLightNoShadow) != 0;
   return true;
 }
 
-// The solid-angle pdf with which sample_light picks `direction` towards the world.
+// The solid-angle pdf with which sample_light, from receiver p, picks `direction` towards the world.
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline float environment_light_pdf(const SceneView& scene, const RenderSettings& settings, vec3 direction) {
+CUDAPT_HD inline float environment_light_pdf(const SceneView& scene, const RenderSettings& settings, vec3 p,
+                                             vec3 direction) {
   const LightsView& lights = scene.lights;
   if (lights.environment == kNoLight) return 0.0f;
   float pdf = samples_environment_map<F>(scene, settings) ? environment_map_pdf(scene.environment, direction)
                                                          : 0.25f * kInvPi;
-  return pdf * lights.lights[lights.environment].select_pdf;
+  return pdf * light_choice_pdf(lights, settings, p, lights.environment);
 }
 
 // The solid-angle pdf with which sample_light picks the emitter point a ray hit (0: not a light), from
 // the vertex mis_offset behind the ray's origin.
-CUDAPT_HD inline float emitter_hit_pdf(const SceneView& scene, const Ray& ray, float mis_offset, const Hit& hit,
-                                       const Material& m) {
+CUDAPT_HD inline float emitter_hit_pdf(const SceneView& scene, const RenderSettings& settings, const Ray& ray,
+                                       float mis_offset, const Hit& hit) {
   const InstanceView& inst = scene.instances[hit.instance];
-  float distance = mis_offset + hit.t * glm::length(ray.direction);
-  vec3 d = glm::normalize(ray.direction);
-  if (inst.shape == ShapeKind::kMesh) {
-    const vec3* v = scene.meshes[inst.mesh].vertices + 3 * hit.primitive;
-    vec3 n = glm::cross(inst.to_render.vector(v[1] - v[0]), inst.to_render.vector(v[2] - v[0]));
-    float length = glm::length(n);
-    float area = 0.5f * length;
-    float cos_light = glm::abs(glm::dot(d, n)) / length;
-    bool two_sided = !(m.flags & kMaterialOneSidedEmission);
-    float select = emitter_power(m.emission, area, two_sided) * scene.lights.power_scale;
-    return cos_light > 0.0f ? select * distance * distance / (cos_light * area) : 0.0f;
-  }
   if (inst.light == kNoLight) return 0.0f;
+  float length = glm::length(ray.direction);
+  vec3 d = ray.direction / length;
+  float distance = mis_offset + hit.t * length;
+  vec3 vertex = ray.origin - mis_offset * d;
+  if (inst.shape == ShapeKind::kMesh) {
+    uint32_t light = scene.lights.triangle_lights[inst.light + hit.primitive];
+    if (light == kNoLight) return 0.0f;
+    const Light& l = scene.lights.lights[light];
+    vec3 n = glm::cross(l.axis_u, l.axis_v);
+    float cos_light = glm::abs(glm::dot(d, n)) / glm::length(n);
+    float select = light_choice_pdf(scene.lights, settings, vertex, light);
+    return cos_light > 0.0f ? select * distance * distance / (cos_light * l.area) : 0.0f;
+  }
   const Light& l = scene.lights.lights[inst.light];
   vec3 p = inst.to_object.point(ray.origin) + hit.t * inst.to_object.vector(ray.direction);
   vec3 object_normal;
@@ -161,7 +177,8 @@ CUDAPT_HD inline float emitter_hit_pdf(const SceneView& scene, const Ray& ray, f
   vec3 render_normal;
   float area_pdf = shape_area_pdf(l, inst, object_normal, render_normal);
   float cos_light = glm::abs(glm::dot(d, render_normal));
-  return cos_light > 0.0f ? l.select_pdf * area_pdf * distance * distance / cos_light : 0.0f;
+  float select = light_choice_pdf(scene.lights, settings, vertex, inst.light);
+  return cos_light > 0.0f ? select * area_pdf * distance * distance / cos_light : 0.0f;
 }
 
 }  // namespace cudapt

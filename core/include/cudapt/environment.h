@@ -46,7 +46,7 @@ CUDAPT_HD inline vec3 sample_environment_map(const EnvironmentView& env, vec2 u,
   float column_width = row[x + 1] - row[x];
   float dy = (u.x - env.marginal_cdf[y]) / row_width;
   float dx = (u.y - row[x]) / column_width;
-  vec2 uv((float(x) + glm::min(dx, 0.99999994f)) / float(w), 1.0f - (float(y) + glm::min(dy, 0.99999994f)) / float(h));
+  vec2 uv((float(x) + glm::min(dx, kOneMinusEpsilon)) / float(w), 1.0f - (float(y) + glm::min(dy, kOneMinusEpsilon)) / float(h));
   float sin_theta;
   vec3 d = environment_map_direction(uv, sin_theta);
   // pdf over (u, v) is row_width * column_width * w * h; dA(u, v) = dw / (2 pi^2 sin(theta)).

@@ -1,7 +1,9 @@
 // Lights for next-event estimation, shared by both backends: Blender's lamps (point, spot, sun, area)
-// in Cycles' units, emissive triangles and shapes, and the world. A light is chosen in proportion to
-// its power through an alias table (O(1) per sample), then sampled for a direction towards it.
+// in Cycles' units, emissive triangles and shapes, and the world. A light is chosen by the light tree
+// (light_tree.h: near and facing lights first) or in proportion to its power alone through an alias
+// table, then sampled for a direction towards it.
 #pragma once
+#include "light_tree.h"
 #include "sampling.h"
 
 namespace cudapt {
@@ -31,7 +33,7 @@ constexpr uint32_t kNoLight = 0xffffffffu;
 struct Light {
   LightKind kind;
   uint32_t flags;
-  float select_pdf;   // probability of being chosen: its power over the total
+  float select_pdf;   // light_tree off: the probability of being chosen, its power over the total
   uint32_t instance;  // kTriangle, kShape: the instance (top-level leaf order); kTriangle: primitive in `axis_w.x`
   vec3 position;      // point/spot centre; area light centre; triangle vertex 0
   float radius;       // point/spot radius
@@ -52,10 +54,13 @@ struct AliasEntry {
 
 struct LightsView {
   const Light* lights;
-  const AliasEntry* alias;
+  const AliasEntry* alias;   // light_tree off: the choice by power alone
+  const LightTreeNode* tree;  // light_tree on: the root first (light_tree.h)
+  const uint32_t* tree_paths;  // per light: its path from the tree's root
+  // Emissive mesh instances: from InstanceView::light on, per triangle its light (kNoLight: not emissive).
+  const uint32_t* triangle_lights;
   uint32_t count;
   uint32_t environment;  // index of the world light, or kNoLight
-  float power_scale;     // 1 / total power: the selection pdf of an emissive triangle from its power
   uint32_t lamp_count;   // the lamps come first in `lights`
 };
 

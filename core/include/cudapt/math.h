@@ -17,6 +17,7 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 constexpr float kMachineEpsilon = 5.96046448e-08f;  // 2^-24: half an ulp of 1
+constexpr float kOneMinusEpsilon = 0.99999994f;     // the largest float below 1
 
 CUDAPT_HD inline uint32_t float_to_bits(float f) {
 #if defined(__CUDA_ARCH__)

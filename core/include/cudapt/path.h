@@ -164,7 +164,7 @@ CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings
     vec3 radiance;
     float pdf;
     if (!intersect_lamp(l, vertex, d, s.mis_offset, t_max, radiance, pdf)) continue;
-    float w = weighted ? power_heuristic(s.mis_pdf, pdf * l.select_pdf) : 1.0f;
+    float w = weighted ? power_heuristic(s.mis_pdf, pdf * light_choice_pdf(lights, settings, vertex, i)) : 1.0f;
     add_found_light(s, s.throughput * radiance * w, settings);
   }
 }
@@ -178,9 +178,11 @@ CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& s
   if (settings.film_transparent && is_camera_ray(s)) return;  // the world behind the objects is left out
   vec3 emitted = environment_radiance<F>(scene, s.ray.direction);
   if (max_component(emitted) <= 0.0f) return;
-  float w = mis_weighted(s, settings)
-                ? power_heuristic(s.mis_pdf, environment_light_pdf<F>(scene, settings, s.ray.direction))
-                : 1.0f;
+  float w = 1.0f;
+  if (mis_weighted(s, settings)) {
+    vec3 vertex = s.ray.origin - s.mis_offset * glm::normalize(s.ray.direction);
+    w = power_heuristic(s.mis_pdf, environment_light_pdf<F>(scene, settings, vertex, s.ray.direction));
+  }
   add_found_light(s, s.throughput * emitted * w, settings);
 }
 
@@ -339,7 +341,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   if (passes) record_hit_passes(scene.camera, s.depth, s.throughput, si, shader.all_delta(), shader.albedo(), *passes);
   vec3 emitted = shader.emission();
   if (max_component(emitted) > 0.0f && (si.front_face || !(base.flags & kMaterialOneSidedEmission))) {
-    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, s.ray, s.mis_offset, hit, base)) : 1.0f;
+    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, settings, s.ray, s.mis_offset, hit)) : 1.0f;
     add_found_light(s, s.throughput * emitted * w, settings);
   }
   if (shader.absorbs()) return false;

@@ -38,7 +38,7 @@ CUDAPT_HD inline float minstd_uniform(uint32_t s, uint32_t n) {
   uint64_t x = s % kModulus;
   if (x == 0) x = 1;
   for (uint32_t i = 0; i < n; ++i) x = x * 48271u % kModulus;
-  return glm::min(float(double(x - 1) / double(kModulus - 1)), 0.99999994f);
+  return glm::min(float(double(x - 1) / double(kModulus - 1)), kOneMinusEpsilon);
 }
 
 CUDAPT_HD inline uint32_t reverse_bits(uint32_t v) {

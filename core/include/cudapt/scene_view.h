@@ -45,7 +45,7 @@ struct InstanceView {
   uint32_t visibility;     // the RayKinds that see it (ray.h); beside shape and mesh, which traversal reads too
   uint32_t material_base;  // first entry of this instance's slots in SceneView::material_slots
   uint32_t material_count;
-  uint32_t light;          // an emissive sphere, box or quad: its entry in LightsView (else kNoLight)
+  uint32_t light;  // an emissive sphere, box or quad: its light; a mesh: where LightsView::triangle_lights has its own (else kNoLight)
 };
 
 // What Blender's Object Info node reads of an object: its colour and alpha (Object > Viewport Display),

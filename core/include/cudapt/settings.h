@@ -73,9 +73,10 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
   X(uint32_t, max_transparent_bounces, 8, 0, 1024, "Transparent",                                                      \
     "see-through surfaces (Alpha, Transparent BSDF) a path or shadow ray passes before they block it, as Cycles' "     \
     "Transparent max bounces (not counted in max depth; Blender: scene.cycles' value)")                                \
-  X(Sampler, sampler, Sampler::kIndependent, 0, 0, "Sampler",                                                          \
-    "random numbers: independent hashes, Owen-scrambled Sobol points (Cycles' Sobol-Burley; less noise at low "        \
-    "sample counts), or the CIS 565 seed's LCG seeded by utilhash or by a hash of a packed sum (kept to be measured)") \
+  X(Sampler, sampler, Sampler::kSobol, 0, 0, "Sampler",                                                                \
+    "random numbers: independent hashes, Owen-scrambled Sobol points (Cycles' Sobol-Burley, the default: less noise, " \
+    "most where the integrand is smooth, as lens blur or a sun's penumbra), or the CIS 565 seed's LCG seeded by "      \
+    "utilhash or by a hash of a packed sum (kept to be measured)")                                                     \
   X(uint32_t, seed, 0, 0, 4294967295.0, "Seed", "seed of the hashed random numbers")                                   \
   X(bool, anti_aliasing, true, 0, 0, "Anti-Aliasing",                                                                  \
     "jitter samples inside the pixel (off: through its centre; aliased edges)")                                        \
@@ -93,6 +94,9 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
   X(bool, next_event_estimation, true, 0, 0, "Light Sampling",                                                         \
     "sample a light at every non-specular bounce, weighted by MIS (off: light only when a path hits an emitter; "      \
     "lamps then go dark)")                                                                                             \
+  X(bool, light_tree, true, 0, 0, "Light Tree",                                                                       \
+    "choose the light to sample by a tree that favours near lights facing the receiver, as Cycles' Light Tree (off: " \
+    "by power alone; Blender: scene.cycles' value)")                                                                   \
   X(bool, environment_sampling, true, 0, 0, "World Importance Sampling",                                               \
     "sample the world map in proportion to its brightness (off: uniformly)")                                           \
   X(float, clamp_direct, 0.0f, 0, 3.4e38, "Direct Light",                                                             \

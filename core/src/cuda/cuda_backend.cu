@@ -126,8 +126,14 @@ class CudaBackend : public Backend {
     }
     lights_.upload(scene.lights());
     light_table_.upload(scene.light_table());
+    light_tree_.upload(scene.light_tree().nodes);
+    light_tree_paths_.upload(scene.light_tree().paths);
+    triangle_lights_.upload(scene.triangle_lights());
     view_.lights.lights = lights_.data();
     view_.lights.alias = light_table_.data();
+    view_.lights.tree = light_tree_.data();
+    view_.lights.tree_paths = light_tree_paths_.data();
+    view_.lights.triangle_lights = triangle_lights_.data();
   }
 
   // Traversal alone, for the micro-benchmark: rays in render space, timed with events over repeats.
@@ -561,6 +567,9 @@ class CudaBackend : public Backend {
   DeviceBuffer<float> env_marginal_, env_conditional_;
   DeviceBuffer<Light> lights_;
   DeviceBuffer<AliasEntry> light_table_;
+  DeviceBuffer<LightTreeNode> light_tree_;
+  DeviceBuffer<uint32_t> light_tree_paths_;
+  DeviceBuffer<uint32_t> triangle_lights_;
 
   uint32_t film_width_ = 0, film_height_ = 0;
   DeviceBuffer<double> sums_;

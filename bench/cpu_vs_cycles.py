@@ -1,0 +1,134 @@
+"""Equal-error time of cudapt's CPU backend against Cycles' CPU renderer, through bpy, on the same .blend
+scenes (scenes/blender_scenes.py), adaptive sampling and denoising off on both, every other setting
+Blender's default (both follow scene.cycles: bounces, clamping, Filter Glossy).
+
+  python3 bench/cpu_vs_cycles.py [--res 160] [--spp 64] [--scenes cornell lamp_room ...]
+
+Cycles renders each scene twice at --spp samples with two seeds; half the mean squared difference of
+the two is the error of one render (no converged reference needed: both renderers are unbiased), taken
+relative as relMSE = mean(var / (r^2 + 0.01)) with r the mean of the renders. cudapt then renders pairs
+at doubling or halving sample counts until its error brackets Cycles'; its time at Cycles' error is
+interpolated between the two (log time against log error: Sobol points converge faster than 1/N, so
+error times time is not a constant). Times are wall seconds of bpy.ops.render.render, sync and BVH
+included, as an F12 render pays them. The ratio of the two times is cudapt's equal-error time over
+Cycles' (below 1: cudapt gets there first); the mean-brightness ratio checks both render the same image.
+"""
+import argparse
+import functools
+import os
+import sys
+import tempfile
+import time
+
+import bpy
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scenes"))
+import blender_scenes  # noqa: E402
+
+SCENES = {
+    "cornell": blender_scenes.cornell_box,
+    "glass_mirror": blender_scenes.emitter_glass_mirror,
+    "depth_of_field": blender_scenes.depth_of_field,
+    "hdri": functools.partial(blender_scenes.hdri_lit, os.path.join(ROOT, "scenes", "sky.exr")),
+    "lamp_room": blender_scenes.lamp_room,
+    "million_triangles": blender_scenes.million_triangles,
+}
+
+
+def render(scene, engine: str, seed: int, samples: int, path: str):
+    """One F12 render: (linear RGB image, wall seconds of bpy.ops.render.render)."""
+    from cudapt.image_io import read_image
+    scene.render.engine = engine
+    if engine == "CYCLES":
+        scene.cycles.samples, scene.cycles.seed = samples, seed
+    else:
+        scene.cudapt.samples, scene.cudapt.seed = samples, seed
+    scene.render.filepath = path
+    t0 = time.perf_counter()
+    bpy.ops.render.render(write_still=True)
+    seconds = time.perf_counter() - t0
+    return read_image(path)[..., :3].astype(np.float64), seconds
+
+
+def error_and_time(scene, engine: str, samples: int, workdir: str):
+    """Two renders (seeds 1 and 2): (their images, mean wall seconds)."""
+    runs = [render(scene, engine, seed, samples, os.path.join(workdir, f"{engine}_{samples}_{seed}.exr"))
+            for seed in (1, 2)]
+    return [image for image, _ in runs], float(np.mean([t for _, t in runs]))
+
+
+def rel_mse(pair, reference) -> float:
+    a, b = pair
+    return float(np.mean(0.5 * (a - b) ** 2 / (reference ** 2 + 0.01)))
+
+
+def measure(name: str, build, res: int, samples: int, workdir: str, sampler: str | None,
+            max_doublings: int = 6) -> dict:
+    scene = build()
+    if sampler:
+        scene.cudapt.sampler = sampler
+    scene.render.resolution_x, scene.render.resolution_y = res, res * 3 // 4
+    scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
+    scene.cycles.device = "CPU"
+    scene.cycles.use_denoising = scene.cycles.use_adaptive_sampling = False
+    scene.cudapt.device = "CPU"
+    cycles_pair, cycles_seconds = error_and_time(scene, "CYCLES", samples, workdir)
+    reference = np.mean(cycles_pair, axis=0)
+    target = rel_mse(cycles_pair, reference)
+    # cudapt's (samples, relMSE, seconds, mean) until two counts bracket Cycles' error.
+    tried = []
+    count = samples
+    for _ in range(2 * max_doublings):
+        pair, seconds = error_and_time(scene, "CUDAPT", count, workdir)
+        tried.append((count, rel_mse(pair, reference), seconds, float(np.mean(pair))))
+        above = [t for t in tried if t[1] > target]
+        below = [t for t in tried if t[1] <= target]
+        if above and below:
+            break
+        count = count * 2 if not below else max(1, count // 2)
+        if count == tried[-1][0]:
+            break
+    above = max((t for t in tried if t[1] > target), key=lambda t: t[0], default=None)
+    below = min((t for t in tried if t[1] <= target), key=lambda t: t[0], default=None)
+    if above and below:
+        f = (np.log(target) - np.log(above[1])) / (np.log(below[1]) - np.log(above[1]))
+        seconds_at_target = float(np.exp(np.log(above[2]) + f * (np.log(below[2]) - np.log(above[2]))))
+    else:  # not bracketed (at 1 spp still below, or too many doublings): an upper bound or nan
+        seconds_at_target = below[2] if below else float("nan")
+    largest = max(tried, key=lambda t: t[0])
+    return {"scene": name, "samples": samples, "cycles_seconds": cycles_seconds, "cycles_rel_mse": target,
+            "cudapt": tried, "cudapt_seconds": seconds_at_target, "ratio": seconds_at_target / cycles_seconds,
+            "brightness": largest[3] / float(np.mean(reference))}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--res", type=int, default=160, help="image width (height: 3/4 of it)")
+    parser.add_argument("--spp", type=int, default=64, help="samples per pixel of every render")
+    parser.add_argument("--sampler", choices=["independent", "sobol"], help="cudapt's (default: its default)")
+    parser.add_argument("--scenes", nargs="*", default=list(SCENES), choices=list(SCENES))
+    args = parser.parse_args()
+    import cudapt
+    cudapt.register()
+    rows = []
+    with tempfile.TemporaryDirectory() as workdir:
+        for name in args.scenes:
+            r = measure(name, SCENES[name], args.res, args.spp, workdir, args.sampler)
+            rows.append(r)
+            tried = ", ".join(f"{n} spp {e:.4g} in {t:.2f} s" for n, e, t, _ in r["cudapt"])
+            print(f"{name}: Cycles {r['samples']} spp relMSE {r['cycles_rel_mse']:.4g} in {r['cycles_seconds']:.2f} s; "
+                  f"cudapt {tried}", flush=True)
+    cudapt.unregister()
+    print(f"\n{args.res}x{args.res * 3 // 4}, Cycles at {args.spp} spp, 2 renders each (seeds 1, 2), "
+          f"{os.cpu_count()} cores, cudapt sampler {args.sampler or 'default'}\n")
+    print("| scene | Cycles relMSE | Cycles s | cudapt s at that relMSE | equal-error time cudapt/Cycles | brightness cudapt/Cycles |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['scene']} | {r['cycles_rel_mse']:.4g} | {r['cycles_seconds']:.2f} | {r['cudapt_seconds']:.2f} | "
+              f"{r['ratio']:.2f} | {r['brightness']:.3f} |")
+
+
+if __name__ == "__main__":
+    main()
