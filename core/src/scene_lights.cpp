@@ -92,7 +92,10 @@ glm::mat3 linear_part(const Affine3& a) {
   return m;
 }
 
-// How the light tree sees light l of the given power (as build_lights counts it).
+// How the light tree sees light l of the given power (as build_lights counts it). The tree weighs a
+// light by its brightest intensity I, as the power 4 pi I of an isotropic emitter that bright: a spot's
+// whole lamp power (not its cone's share), 4x a one-sided area's power (I = P / pi along its normal), 2x
+// a two-sided triangle's.
 LightTreeItem tree_item(const Light& l, double power, float scene_radius, const std::vector<InstanceView>& instances) {
   LightTreeItem t{};
   t.power = float(power);
@@ -110,6 +113,7 @@ LightTreeItem tree_item(const Light& l, double power, float scene_radius, const 
     case LightKind::kSpot:
       grow(l.position - vec3(l.radius));
       grow(l.position + vec3(l.radius));
+      t.power = 4.0f * kPi * average(l.radiance) * (l.radius > 0.0f ? kPi * l.radius * l.radius : 1.0f);
       if (l.kind == LightKind::kSpot) {
         t.axis = l.direction;
         t.theta_o = 0.0f;
@@ -122,6 +126,7 @@ LightTreeItem tree_item(const Light& l, double power, float scene_radius, const 
         for (float sv : {-1.0f, 1.0f}) grow(l.position + su * l.axis_u + sv * l.axis_v);
       t.axis = l.direction;
       t.theta_o = 0.0f;
+      t.power = float(4.0 * power);
       break;
     case LightKind::kTriangle: {
       grow(l.position);
@@ -130,6 +135,7 @@ LightTreeItem tree_item(const Light& l, double power, float scene_radius, const 
       vec3 n = glm::cross(l.axis_u, l.axis_v);
       t.axis = n / glm::length(n);  // the area, and so the power, is not zero
       if (!(l.flags & kLightTwoSided)) t.theta_o = 0.0f;
+      t.power = float((l.flags & kLightTwoSided ? 2.0 : 4.0) * power);
       break;
     }
     case LightKind::kShape: {

@@ -64,7 +64,7 @@ def test_light_tree_renders_the_image_of_power_sampling_with_less_noise():
     tree_mean, power_mean = np.mean(tree), np.mean(power)
     spread = math.sqrt((rel_mse(tree) + rel_mse(power)) / tree[0].size)
     assert abs(tree_mean / power_mean - 1) < 4 * spread + 0.005, (tree_mean, power_mean, spread)
-    # Measured 0.019 against 0.176: nearby lamps are chosen, the far ones rarely.
+    # Measured 0.015 against 0.175: nearby lamps are chosen, the far ones rarely.
     assert rel_mse(tree) < 0.5 * rel_mse(power), (rel_mse(tree), rel_mse(power))
 
 
