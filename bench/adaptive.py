@@ -11,7 +11,8 @@ import argparse
 
 import numpy as np
 
-from tradeoff import SCENES, reference, rel_mse, render
+from errors import rel_mse
+from tradeoff import SCENES, reference, render
 
 
 def time_to(points, target):

@@ -22,6 +22,7 @@ from cudapt import _core, native, scene_json
 from cudapt.image_io import read_image
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from errors import rel_mse  # noqa: E402
 from meshes import heightfield, soup  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -49,10 +50,6 @@ def mitsuba(res, spp, depth, exr):
             break
         time.sleep(0.05)
     return seconds, read_image(exr)
-
-
-def rel_mse(image, reference):
-    return float(np.mean((image - reference) ** 2 / (reference ** 2 + 1e-2)))
 
 
 def bvh_build(kind):

@@ -26,6 +26,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scenes"))
 import blender_scenes  # noqa: E402
+from errors import seed_pair_rel_mse  # noqa: E402
 
 SCENES = {
     "cornell": blender_scenes.cornell_box,
@@ -59,11 +60,6 @@ def error_and_time(scene, engine: str, samples: int, workdir: str):
     return [image for image, _ in runs], float(np.mean([t for _, t in runs]))
 
 
-def rel_mse(pair, reference) -> float:
-    a, b = pair
-    return float(np.mean(0.5 * (a - b) ** 2 / (reference ** 2 + 0.01)))
-
-
 def measure(name: str, build, res: int, samples: int, workdir: str, sampler: str | None,
             max_doublings: int = 6) -> dict:
     scene = build()
@@ -76,13 +72,13 @@ def measure(name: str, build, res: int, samples: int, workdir: str, sampler: str
     scene.cudapt.device = "CPU"
     cycles_pair, cycles_seconds = error_and_time(scene, "CYCLES", samples, workdir)
     reference = np.mean(cycles_pair, axis=0)
-    target = rel_mse(cycles_pair, reference)
+    target = seed_pair_rel_mse(*cycles_pair, reference)
     # cudapt's (samples, relMSE, seconds, mean) until two counts bracket Cycles' error.
     tried = []
     count = samples
     for _ in range(2 * max_doublings):
         pair, seconds = error_and_time(scene, "CUDAPT", count, workdir)
-        tried.append((count, rel_mse(pair, reference), seconds, float(np.mean(pair))))
+        tried.append((count, seed_pair_rel_mse(*pair, reference), seconds, float(np.mean(pair))))
         above = [t for t in tried if t[1] > target]
         below = [t for t in tried if t[1] <= target]
         if above and below:

@@ -15,6 +15,7 @@ import numpy as np
 
 from cudapt import native, scene_json, transforms
 from cudapt.scene import Camera, Instance, Light, Material, SceneDescription, World
+from errors import seed_pair_rel_mse
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -60,8 +61,7 @@ def main():
             runs[tree] = images, float(np.mean(seconds))
         reference = np.mean([image for images, _ in runs.values() for image in images], axis=0)
         for tree, (images, seconds) in runs.items():
-            rel_mse = float(np.mean(0.5 * (images[0] - images[1]) ** 2 / (reference ** 2 + 0.01)))
-            rows.append((name, tree, seconds, rel_mse, float(np.mean(images))))
+            rows.append((name, tree, seconds, seed_pair_rel_mse(*images, reference), float(np.mean(images))))
     print(f"\n{args.device}, {args.res}x{args.res}, {args.spp} spp, 2 renders each\n")
     print("| scene | light tree | s | relMSE | mean | equal-time error, tree / power |")
     print("|---|---|---|---|---|---|")

@@ -23,6 +23,7 @@ import numpy as np
 import cudapt
 from cudapt import native, scene_json
 from cudapt.image_io import read_image, to_srgb8, write_exr
+from errors import rel_mse
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENES = ["cornell.json", "lamp_room.json", "glass.json", "environment.json"]
@@ -45,10 +46,6 @@ CUDA_SWITCHES = [
     ("sort by material", {"sort_by_material": True}),
     ("generic kernels", {"kernel_specialization": False}),
 ]
-
-
-def rel_mse(image, reference):
-    return float(np.mean((image - reference) ** 2 / (reference ** 2 + 1e-2)))
 
 
 def flip_error(image, reference):

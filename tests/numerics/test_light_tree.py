@@ -12,9 +12,10 @@ from tests.conftest import camera_looking_at, render
 
 
 def many_lamps_scene(radius: float = 0.05) -> SceneDescription:
-    """A 16 m floor seen from above, lit by 64 small point lamps (of the given radius) in a grid half a metre over it, four
-    spots and four one-sided area lamps (two of them facing up, away from the floor), a ring of emissive
-    triangles (one-sided, half of them facing up), a ball whose sides face every lamp, and a sun."""
+    """A 16 m floor seen from above, lit by 64 small point lamps (of the given radius) in a grid half a
+    metre over it, four spots and four one-sided area lamps (two of them facing up, away from the floor),
+    a ring of emissive triangles (one-sided, half of them facing up), a ball whose sides face every lamp,
+    and a sun."""
     lights = [Light(name=f"p{i}", kind="point", power=20.0 + 10.0 * (i % 3), radius=radius,
                     to_world=transforms.translate((-7 + 2 * (i % 8), -7 + 2 * (i // 8), 0.5))) for i in range(64)]
     for k in range(4):
@@ -60,7 +61,7 @@ def test_light_tree_renders_the_image_of_power_sampling_with_less_noise():
     def rel_mse(pair):
         return float(np.mean(0.5 * (pair[0] - pair[1]) ** 2 / (reference ** 2 + 0.01)))
 
-    # Each image's mean over its 2304 pixels has a relative spread of about sqrt(relMSE / 2304).
+    # Each image's mean over its 48 x 48 x 3 values has a relative spread of about sqrt(relMSE / 6912).
     tree_mean, power_mean = np.mean(tree), np.mean(power)
     spread = math.sqrt((rel_mse(tree) + rel_mse(power)) / tree[0].size)
     assert abs(tree_mean / power_mean - 1) < 4 * spread + 0.005, (tree_mean, power_mean, spread)
