@@ -61,7 +61,7 @@ def error_and_time(scene, engine: str, samples: int, workdir: str):
 
 
 def measure(name: str, build, res: int, samples: int, workdir: str, sampler: str | None,
-            max_doublings: int = 6) -> dict:
+            max_renders: int = 12) -> dict:
     scene = build()
     if sampler:
         scene.cudapt.sampler = sampler
@@ -73,26 +73,26 @@ def measure(name: str, build, res: int, samples: int, workdir: str, sampler: str
     cycles_pair, cycles_seconds = error_and_time(scene, "CYCLES", samples, workdir)
     reference = np.mean(cycles_pair, axis=0)
     target = seed_pair_rel_mse(*cycles_pair, reference)
-    # cudapt's (samples, relMSE, seconds, mean) until two counts bracket Cycles' error.
-    tried = []
-    count = samples
-    for _ in range(2 * max_doublings):
+
+    def cudapt_at(count: int):
+        """(samples, relMSE, seconds, mean) of a pair of cudapt renders."""
         pair, seconds = error_and_time(scene, "CUDAPT", count, workdir)
-        tried.append((count, seed_pair_rel_mse(*pair, reference), seconds, float(np.mean(pair))))
-        above = [t for t in tried if t[1] > target]
-        below = [t for t in tried if t[1] <= target]
-        if above and below:
+        return count, seed_pair_rel_mse(*pair, reference), seconds, float(np.mean(pair))
+
+    # Doubling the count while the error is above Cycles', halving it while below, until it crosses.
+    tried = [cudapt_at(samples)]
+    rising = tried[0][1] > target
+    while (tried[-1][1] > target) == rising and len(tried) < max_renders:
+        count = tried[-1][0] * 2 if rising else tried[-1][0] // 2
+        if count < 1:
             break
-        count = count * 2 if not below else max(1, count // 2)
-        if count == tried[-1][0]:
-            break
-    above = max((t for t in tried if t[1] > target), key=lambda t: t[0], default=None)
-    below = min((t for t in tried if t[1] <= target), key=lambda t: t[0], default=None)
-    if above and below:
-        f = (np.log(target) - np.log(above[1])) / (np.log(below[1]) - np.log(above[1]))
-        seconds_at_target = float(np.exp(np.log(above[2]) + f * (np.log(below[2]) - np.log(above[2]))))
-    else:  # not bracketed (at 1 spp still below, or too many doublings): an upper bound or nan
-        seconds_at_target = below[2] if below else float("nan")
+        tried.append(cudapt_at(count))
+    if (tried[-1][1] > target) != rising:  # the last two bracket Cycles' error
+        (_, e0, t0, _), (_, e1, t1, _) = tried[-2], tried[-1]
+        f = (np.log(target) - np.log(e0)) / (np.log(e1) - np.log(e0))
+        seconds_at_target = float(np.exp(np.log(t0) + f * (np.log(t1) - np.log(t0))))
+    else:  # at 1 spp still below Cycles' error (its time an upper bound), or never reached it
+        seconds_at_target = float("nan") if rising else tried[-1][2]
     largest = max(tried, key=lambda t: t[0])
     return {"scene": name, "samples": samples, "cycles_seconds": cycles_seconds, "cycles_rel_mse": target,
             "cudapt": tried, "cudapt_seconds": seconds_at_target, "ratio": seconds_at_target / cycles_seconds,
