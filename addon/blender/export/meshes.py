@@ -3,6 +3,8 @@ material indices, read with foreach_get into numpy arrays (no per-vertex Python)
 that Generated coordinates span."""
 from __future__ import annotations
 
+import ctypes
+
 import numpy as np
 
 from ...scene import Mesh
@@ -14,11 +16,43 @@ def _read(collection, attribute, dtype, shape):
     return out.reshape(shape)
 
 
-def texture_space(positions: np.ndarray, mesh) -> np.ndarray:
+def _triangle_corners(mesh, count: int) -> np.ndarray:
+    """Each loop triangle's three corner (loop) indices, (count, 3) int32. Blender keeps them as one
+    contiguous int[3] array, but RNA's foreach_get walks it element by element (0.2 s per million
+    triangles), so the array is read in place where the elements' addresses show that layout and a sample
+    of them agrees with RNA; anything else (another Blender's layout) takes foreach_get."""
+    tris = mesh.loop_triangles
+    first, last = tris[0].as_pointer(), tris[count - 1].as_pointer()
+    if count > 1 and tris[1].as_pointer() - first == 12 and last - first == 12 * (count - 1):
+        corners = np.ctypeslib.as_array((ctypes.c_int32 * (3 * count)).from_address(first)).reshape(count, 3).copy()
+        sample = np.unique(np.linspace(0, count - 1, min(count, 17)).astype(np.int64))
+        if all(tuple(corners[i]) == tuple(tris[int(i)].loops) for i in sample):
+            return corners
+    return _read(tris, "loops", np.int32, (count, 3))
+
+
+def _face_values(mesh, name: str, count: int) -> np.ndarray | None:
+    """An integer face attribute (material_index) per face, or None where the mesh has none (all 0)."""
+    attr = mesh.attributes.get(name)
+    if attr is None or attr.domain != "FACE" or attr.data_type != "INT":
+        return None
+    return _read(attr.data, "value", np.int32, (count,))
+
+
+def _corner_vertices(mesh) -> np.ndarray:
+    """The vertex of each corner (loop). Blender's own attribute reads in one copy; Mesh.loops' RNA
+    walks the corners one at a time."""
+    attr = mesh.attributes.get(".corner_vert")
+    if attr is not None and attr.domain == "CORNER" and attr.data_type == "INT" and len(attr.data) == len(mesh.loops):
+        return _read(attr.data, "value", np.int32, (len(mesh.loops),))
+    return _read(mesh.loops, "vertex_index", np.int32, (len(mesh.loops),))
+
+
+def texture_space(finite: np.ndarray, mesh) -> np.ndarray:
     """The mesh's texture space as float32 (lowest corner, extent): the bounding box of its finite
-    vertices when automatic, as Blender makes it (a flat axis is given the extent 2), else the mesh's own."""
+    vertices `finite` when automatic, as Blender makes it (a flat axis is given the extent 2), else the
+    mesh's own."""
     if mesh.use_auto_texspace:
-        finite = positions[np.all(np.isfinite(positions), axis=1)]
         low, high = (finite.min(axis=0), finite.max(axis=0)) if len(finite) else (np.zeros(3), np.zeros(3))
         centre, half = (low + high) / 2.0, (high - low) / 2.0
     else:
@@ -85,19 +119,20 @@ def convert(obj, warn, attributes=()) -> Mesh | None:
                 warn(f"object '{obj.name}': mesh '{mesh.name}' has no faces; skipped")
             return None
         positions = _read(mesh.vertices, "co", np.float32, (v, 3))
-        indices = _read(mesh.loop_triangles, "vertices", np.int32, (t, 3))
-        loops = _read(mesh.loop_triangles, "loops", np.int32, (t, 3))
-        material_ids = _read(mesh.loop_triangles, "material_index", np.int32, (t,))
+        loops = _triangle_corners(mesh, t)
+        indices = _corner_vertices(mesh)[loops]
+        polygons = _read(mesh.loop_triangle_polygons, "value", np.int32, (t,))
+        face_materials = _face_values(mesh, "material_index", len(mesh.polygons))
+        material_ids = face_materials[polygons] if face_materials is not None else np.zeros(t, np.int32)
         corner_normals = _read(mesh.corner_normals, "vector", np.float32, (len(mesh.loops), 3))
         normals = corner_normals[loops]
         layer = next((layer for layer in mesh.uv_layers if layer.active_render), mesh.uv_layers.active)
         uvs = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2))[loops] if layer is not None else None
-        texspace = texture_space(positions, mesh)
-        polygons = _read(mesh.loop_triangles, "polygon_index", np.int32, (t,))
+        bad = ~np.all(np.isfinite(positions), axis=1)
+        texspace = texture_space(positions[~bad] if bad.any() else positions, mesh)
         read = {name: _attribute(obj, mesh, name, loops, indices, polygons, warn) for name in attributes}
         read = {name: corners for name, corners in read.items() if corners is not None}
         # Non-finite vertices: drop the triangles that touch them and say how many.
-        bad = ~np.all(np.isfinite(positions), axis=1)
         if bad.any():
             keep = ~bad[indices].any(axis=1)
             warn(f"object '{obj.name}': dropped {int((~keep).sum())} triangles touching {int(bad.sum())} "
@@ -108,7 +143,7 @@ def convert(obj, warn, attributes=()) -> Mesh | None:
             read = {name: corners[keep] for name, corners in read.items()}
             if len(indices) == 0:
                 return None
-        normals = np.where(np.isfinite(normals), normals, 0.0).astype(np.float32)
+        normals[~np.isfinite(normals)] = 0.0  # a fresh gathered copy: zeroed in place
         return Mesh(name=obj.name, positions=positions, indices=indices, normals=normals, uvs=uvs,
                     material_ids=np.maximum(material_ids, 0) if material_ids.any() else None, texspace=texspace,
                     attributes=read)
