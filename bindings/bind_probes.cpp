@@ -224,7 +224,8 @@ void bind_probes(py::module_& m) {
   }, "World-space (origin, direction) of camera rays through pixel (x, y) for samples 0..n-1.");
   probes.def("rng_uniform", [](uint32_t x, uint32_t y, uint32_t sample, uint32_t seed, uint32_t bounce,
                                uint32_t dim, const std::string& sampler, uint32_t width) {
-    return PathRng::make(x, y, sample, seed, choice_from<Sampler>("sampler", sampler), width).uniform(bounce, dim);
+    return PathRng::make(x, y, sample, seed, choice_from<Sampler>("sampler", sampler), width)
+        .uniform(bounce, RngDimension(dim));
   }, py::arg("x"), py::arg("y"), py::arg("sample"), py::arg("seed"), py::arg("bounce"), py::arg("dim"),
      py::arg("sampler") = "independent", py::arg("width") = 0);
 }

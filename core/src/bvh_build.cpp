@@ -18,7 +18,7 @@ int bucket_of(float coordinate, float lo, float scale, int buckets) {
 }
 
 // A primitive's box and index, moved by the partitions so that every pass over a node reads memory in
-// order (an index array into the boxes made each pass a gather: twice the build time).
+// order (through an index array into the boxes each pass was a gather).
 struct PrimitiveRef {
   Aabb box;
   uint32_t primitive;

@@ -14,11 +14,10 @@ namespace cudapt {
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSettings& settings,
                                          uint32_t x, uint32_t y, const PathRng& rng) {
-  float jx = 0.5f, jy = 0.5f;
-  if (settings.anti_aliasing) {
-    jx = rng.uniform(0, kDimPixelX);
-    jy = rng.uniform(0, kDimPixelY);
-  }
+  const bool lens_sampled = (F & kFeatureDepthOfField) && settings.depth_of_field && cam.lens_radius > 0.0f;
+  RngGroup r{vec4(0.5f)};
+  if (settings.anti_aliasing || lens_sampled) r = rng.group(0, kDimPixelX);
+  float jx = settings.anti_aliasing ? r[kDimPixelX] : 0.5f, jy = settings.anti_aliasing ? r[kDimPixelY] : 0.5f;
   float u = (float(x) + jx) / float(settings.width);
   float v = (float(y) + jy) / float(settings.height);
   // The pixel's point of the window in camera space (the camera looks down -z): perspective rays leave
@@ -27,8 +26,8 @@ CUDAPT_HD inline Ray generate_camera_ray(const CameraView& cam, const RenderSett
   vec2 start = cam.orthographic ? window : vec2(0.0f);
   vec3 dir = cam.orthographic ? vec3(0.0f, 0.0f, -1.0f) : vec3(window.x, window.y, -1.0f);
   vec3 lens(0.0f);
-  if ((F & kFeatureDepthOfField) && settings.depth_of_field && cam.lens_radius > 0.0f) {
-    vec2 d = cam.lens_radius * sample_uniform_disk(vec2(rng.uniform(0, kDimLensU), rng.uniform(0, kDimLensV)));
+  if (lens_sampled) {
+    vec2 d = cam.lens_radius * sample_uniform_disk(vec2(r[kDimLensU], r[kDimLensV]));
     lens = vec3(d.x, d.y, 0.0f);
     // Points at the focus distance along the axis stay sharp: aim at them from the lens sample.
     dir = dir * cam.focus_distance - lens;

@@ -75,10 +75,11 @@ template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings& settings, vec3 p,
                                    const PathRng& rng, uint32_t bounce, LightSample& ls) {
   float select_pdf;
-  uint32_t chosen = choose_light(scene.lights, settings, p, rng.uniform(bounce, kDimLightSelect), select_pdf);
+  RngGroup r = rng.group(bounce, kDimLightU);
+  uint32_t chosen = choose_light(scene.lights, settings, p, r[kDimLightSelect], select_pdf);
   if (chosen == kNoLight) return false;
   const Light& l = scene.lights.lights[chosen];
-  vec2 u(rng.uniform(bounce, kDimLightU), rng.uniform(bounce, kDimLightV));
+  vec2 u(r[kDimLightU], r[kDimLightV]);
   bool ok = false;
   switch (l.kind) {
     case LightKind::kPoint:
@@ -105,7 +106,7 @@ CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings&
     case LightKind::kShape: {
       const InstanceView& inst = scene.instances[l.instance];
       vec3 object_normal, render_normal;
-      vec3 q = inst.to_render.point(sample_unit_shape(inst.shape, u, rng.uniform(bounce, kDimLightFace), object_normal));
+      vec3 q = inst.to_render.point(sample_unit_shape(inst.shape, u, r[kDimLightFace], object_normal));
       float area_pdf = shape_area_pdf(l, inst, object_normal, render_normal);
       ok = area_to_solid_angle(p, q, render_normal, 1.0f / area_pdf, l.flags & kLightTwoSided, l.radiance, ls);
       break;

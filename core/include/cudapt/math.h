@@ -12,6 +12,7 @@ using glm::vec2;
 using glm::vec3;
 using glm::vec4;
 using glm::uvec2;
+using glm::uvec4;
 
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;

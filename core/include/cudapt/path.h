@@ -361,8 +361,8 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
     shader.drop_caustics(settings.caustics_reflective, settings.caustics_refractive);
   if (settings.next_event_estimation && scene.lights.count > 0 && !shader.all_delta())
     sample_direct_light<F>(scene, settings, s, si, shader, shadow);
-  vec3 u(s.rng.uniform(bounce, kDimBsdfLobe), s.rng.uniform(bounce, kDimBsdfU),
-         s.rng.uniform(bounce, kDimBsdfV));
+  RngGroup r = s.rng.group(bounce, kDimBsdfU);
+  vec3 u(r[kDimBsdfLobe], r[kDimBsdfU], r[kDimBsdfV]);
   BsdfSample bs = shader.template sample<F>(wo, si, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
@@ -370,7 +370,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
 
   if (settings.russian_roulette && s.depth >= settings.rr_start_depth) {
     float survive = glm::min(settings.rr_survival, max_component(s.throughput));
-    if (!(s.rng.uniform(bounce, kDimRoulette) < survive)) return false;
+    if (!(r[kDimRoulette] < survive)) return false;
     s.throughput /= survive;
   }
   if (max_component(s.throughput) <= 0.0f) return false;

@@ -5,9 +5,12 @@
 // shuffled and the digits scrambled per pixel and group; and, to measure against, the CIS 565 seed's
 // two ways: a minstd LCG (thrust::default_random_engine) seeded per vertex by
 // utilhash((1 << 31) | (depth << 22) | iter) ^ utilhash(index), or by a hash of the packed sum
-// index + (iter << 16) + (depth << 8), each dimension the next number the engine draws.
+// index + (iter << 16) + (depth << 8), each dimension the next number the engine draws. The renderer
+// takes the numbers a group at a time (PathRng::group), so that Sobol's shuffle and point are computed
+// once for the four.
 #pragma once
 #include "config.h"
+#include "math.h"
 #include "settings.h"
 #include "sobol_matrices.h"
 
@@ -32,13 +35,18 @@ CUDAPT_HD inline uint32_t utilhash(uint32_t a) {
   return a;
 }
 
-// The n-th number (n >= 1) of minstd_rand seeded with s (x <- 48271 x mod 2^31 - 1), in [0, 1).
-CUDAPT_HD inline float minstd_uniform(uint32_t s, uint32_t n) {
+// Numbers n to n + 3 (n >= 1) of minstd_rand seeded with s (x <- 48271 x mod 2^31 - 1), in [0, 1).
+CUDAPT_HD inline vec4 minstd_uniform4(uint32_t s, uint32_t n) {
   constexpr uint64_t kModulus = 2147483647u;
   uint64_t x = s % kModulus;
   if (x == 0) x = 1;
-  for (uint32_t i = 0; i < n; ++i) x = x * 48271u % kModulus;
-  return glm::min(float(double(x - 1) / double(kModulus - 1)), kOneMinusEpsilon);
+  for (uint32_t i = 1; i < n; ++i) x = x * 48271u % kModulus;
+  vec4 u;
+  for (uint32_t c = 0; c < 4; ++c) {
+    x = x * 48271u % kModulus;
+    u[c] = glm::min(float(double(x - 1) / double(kModulus - 1)), kOneMinusEpsilon);
+  }
+  return u;
 }
 
 CUDAPT_HD inline uint32_t reverse_bits(uint32_t v) {
@@ -77,14 +85,44 @@ CUDAPT_HD inline uint32_t lowest_set_bit(uint32_t v) {
 #endif
 }
 
-// The shuffled index is a random 32-bit word: visit only its set bits (about 16), and use that Sobol's
-// first dimension is van der Corput's radical inverse, the bits reversed.
-CUDAPT_HD inline uint32_t sobol(uint32_t index, uint32_t dimension) {
-  if (dimension == 0) return reverse_bits(index);
-  uint32_t x = 0;
-  for (; index != 0; index &= index - 1) x ^= sobol_direction(dimension, lowest_set_bit(index));
+// Sobol's dimensions 0-3 of point `index`, each bit-reversed (the form the Owen scramble takes):
+// one pass over the index's set bits for all four. The index is a shuffled, random word, so about 16
+// bits are set; dimension 0, van der Corput's radical inverse, reversed is the index itself.
+CUDAPT_HD inline uvec4 sobol_reversed4(uint32_t index) {
+  uvec4 x(index, 0u, 0u, 0u);
+  for (; index != 0; index &= index - 1) {
+    uint32_t bit = lowest_set_bit(index);
+    x.y ^= sobol_reversed_direction(1, bit);
+    x.z ^= sobol_reversed_direction(2, bit);
+    x.w ^= sobol_reversed_direction(3, bit);
+  }
   return x;
 }
+
+CUDAPT_HD inline float unit_float(uint32_t bits) { return float(bits >> 8) * (1.0f / 16777216.0f); }
+
+// Dimensions used per bounce; bounce 0 is the camera ray. Each 4D group puts its most important 2D
+// pair first: Sobol's first two dimensions are the best stratified together.
+enum RngDimension : uint32_t {
+  kDimPixelX = 0,
+  kDimPixelY = 1,
+  kDimLensU = 2,
+  kDimLensV = 3,
+  kDimBsdfU = 4,
+  kDimBsdfV = 5,
+  kDimBsdfLobe = 6,
+  kDimRoulette = 7,
+  kDimLightU = 8,
+  kDimLightV = 9,
+  kDimLightSelect = 10,
+  kDimLightFace = 11,
+};
+
+// The four numbers of one bounce's 4D group, read by dimension.
+struct RngGroup {
+  vec4 u;
+  CUDAPT_HD float operator[](RngDimension d) const { return u[d & 3u]; }
+};
 
 // The per-path key: hashing each coordinate in turn keeps distinct tuples from colliding the way a
 // packed sum such as index + (iter << 16) does once images exceed 65536 pixels.
@@ -103,39 +141,33 @@ struct PathRng {
     return PathRng{pcg_hash(x ^ pcg_hash(y ^ pcg_hash(sample ^ pcg_hash(seed)))), sample, kind};
   }
 
-  // A uniform float in [0, 1) for one dimension of one bounce.
-  CUDAPT_HD float uniform(uint32_t bounce, uint32_t dimension) const {
+  // The uniform floats in [0, 1) of the 4D group holding dimension `first` of one bounce. Call sites take
+  // a whole group at once: Sobol's index shuffle and point are then computed once for four numbers.
+  CUDAPT_HD RngGroup group(uint32_t bounce, RngDimension first) const {
+    const uint32_t group_index = first >> 2;
+    RngGroup g;
     if (kind == Sampler::kSobol) {
-      uint32_t group_seed = pcg_hash(key ^ pcg_hash((bounce << 3) ^ (dimension >> 2)));
-      uint32_t index = nested_uniform_scramble(sample, group_seed);  // one shuffle for the whole 4D group
-      uint32_t component = dimension & 3u;
-      uint32_t x = nested_uniform_scramble(sobol(index, component), pcg_hash(group_seed ^ (component + 1u)));
-      return float(x >> 8) * (1.0f / 16777216.0f);
+      uint32_t group_seed = pcg_hash(key ^ pcg_hash((bounce << 3) ^ group_index));
+      uint32_t index = nested_uniform_scramble(sample, group_seed);  // one shuffle for the whole group
+      uvec4 x = sobol_reversed4(index);
+      for (uint32_t c = 0; c < 4; ++c)
+        g.u[c] = unit_float(reverse_bits(laine_karras_permutation(x[c], pcg_hash(group_seed ^ (c + 1u)))));
+      return g;
     }
-    if (kind == Sampler::kCis565)
-      return minstd_uniform(utilhash((1u << 31) | (bounce << 22) | sample) ^ utilhash(key), dimension + 1);
-    if (kind == Sampler::kCis565FastHash)
-      return minstd_uniform(pcg_hash(key + (sample << 16) + (bounce << 8)), dimension + 1);
-    uint32_t h = pcg_hash(key ^ pcg_hash((bounce << 5) ^ dimension));
-    return float(h >> 8) * (1.0f / 16777216.0f);
+    // The CIS 565 samplers: dimension d is the engine's number d + 1.
+    if (kind == Sampler::kCis565) {
+      g.u = minstd_uniform4(utilhash((1u << 31) | (bounce << 22) | sample) ^ utilhash(key), 4 * group_index + 1);
+    } else if (kind == Sampler::kCis565FastHash) {
+      g.u = minstd_uniform4(pcg_hash(key + (sample << 16) + (bounce << 8)), 4 * group_index + 1);
+    } else {
+      for (uint32_t c = 0; c < 4; ++c) g.u[c] = unit_float(pcg_hash(key ^ pcg_hash((bounce << 5) ^ (4 * group_index + c))));
+    }
+    return g;
   }
+
+  // One number (tests and probes; the renderer takes groups).
+  CUDAPT_HD float uniform(uint32_t bounce, RngDimension dimension) const { return group(bounce, dimension)[dimension]; }
 };
 
-// Dimensions used per bounce; bounce 0 is the camera ray. Each 4D group puts its most important 2D
-// pair first: Sobol's first two dimensions are the best stratified together.
-enum RngDimension : uint32_t {
-  kDimPixelX = 0,
-  kDimPixelY = 1,
-  kDimLensU = 2,
-  kDimLensV = 3,
-  kDimBsdfU = 4,
-  kDimBsdfV = 5,
-  kDimBsdfLobe = 6,
-  kDimRoulette = 7,
-  kDimLightU = 8,
-  kDimLightV = 9,
-  kDimLightSelect = 10,
-  kDimLightFace = 11,
-};
 
 }  // namespace cudapt
