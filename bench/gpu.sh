@@ -3,6 +3,8 @@
 # each inside what is left of a time budget (default 540 s, under one 10-minute device call), and
 # prints a table of the parts last.
 #   bash bench/gpu.sh tests bench peer            # or: --part tests,bench,peer [--budget 300]
+# Parts: build tests gpu-tests bench bench-box bench-default agreement light-tree adaptive peer traversal viewport
+# tradeoff sanitizer; each part's output is also written to $OUT/PART.log.
 # Carry .deps (GLM headers, ../shared/tools/mitsuba_cornell.py) and .whl (cp312 wheels): made here by
 #   bash ../shared/tools/device_prep.sh --peer && cp ../shared/tools/mitsuba_cornell.py .deps/ &&
 #   pip download ... tinyobjloader==2.0.0rc13 (see bench/NOTES.md)
@@ -35,8 +37,8 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 python3 -m cudapt info
 pytest_part() {
   local rc=0
-  python3 -m pytest -q -p no:cacheprovider "$@" > /tmp/pytest.log 2>&1 || rc=$?
-  tail -25 /tmp/pytest.log
+  python3 -m pytest -q -rf -p no:cacheprovider "$@" > "${OUT:-/tmp}/pytest.log" 2>&1 || rc=$?
+  tail -25 "${OUT:-/tmp}/pytest.log"
   return $rc
 }
 run_part() {
@@ -46,6 +48,10 @@ run_part() {
     gpu-tests) pytest_part tests/gpu ;;
     bench) python3 bench/gpu_bench.py ;;
     bench-box) python3 bench/gpu_bench.py --only mitsuba_cornell.json ;;
+    bench-default) python3 bench/gpu_bench.py --switch default ;;
+    agreement) python3 bench/backend_agreement.py --random-programs 3 scenes/*.json ;;
+    light-tree) (cd bench && python3 light_tree.py --device cuda --res 1024 --spp 64) ;;
+    adaptive) python3 bench/adaptive.py --device cuda --res 1024 ;;
     peer) python3 bench/gpu_bench.py --peer ;;
     traversal) python3 bench/traversal_bench.py ;;
     viewport) python3 bench/viewport_native.py --device cuda ;;
@@ -70,7 +76,12 @@ for part in "${parts[@]}"; do
   t0=$(date +%s)
   export -f run_part pytest_part
   status=ok
-  timeout "$left" bash -c "run_part $part" || status="exit $?"
+  # Each part's whole output is kept under $OUT (the call's reply keeps only its last 12,000 characters).
+  set +e
+  timeout "$left" bash -c "run_part $part" 2>&1 | tee "${OUT:-/tmp}/$part.log" | tail -40
+  rc=${PIPESTATUS[0]}
+  set -e
+  [ "$rc" = 0 ] || status="exit $rc"
   [ "$status" = "exit 124" ] && status="stopped at the budget"
   summary+="\n| $part | $status | $(( $(date +%s) - t0 )) |"
 done
