@@ -4,6 +4,7 @@
 #include <chrono>
 #include <future>
 #include <stdexcept>
+#include <system_error>
 
 namespace cudapt {
 namespace {
@@ -57,8 +58,8 @@ struct Subtree {
 constexpr uint32_t kParallelDepth = 3;
 constexpr uint32_t kParallelMinimum = 16384;  // smaller subtrees build faster than a thread starts
 
-// An SAH bucket: its primitives' box and count. Trivially constructible, so that a node's bucket array
-// costs nothing until cleared (Aabb's initialisers filled all 36 for every node, of two primitives too).
+// An SAH bucket: its primitives' box and count. Trivially constructible: a node clears only the buckets
+// it uses.
 struct Bucket {
   vec3 min, max;
   uint32_t count;
@@ -130,9 +131,8 @@ struct Builder {
     // Near the depth limit, or when all centroids coincide, halve by count: depth stays bounded.
     if (degenerate || int(depth) + ceil_log2(count) >= kBvhMaxDepth - 1)
       return median_split(begin, end, axis, left, right);
-    // Binned SAH over the three axes, binned in one pass over the primitives. A node of few primitives
-    // takes as many buckets as it has primitives: most nodes are small, and preparing and sweeping twelve
-    // buckets on three axes was most of their cost.
+    // Binned SAH over the three axes, binned in one pass over the primitives; a node of fewer primitives
+    // than buckets takes one bucket per primitive.
     const int buckets = int(std::min<uint32_t>(kSahBuckets, count));
     Bucket bins[3][kSahBuckets];  // uninitialised: only the first `buckets` of each axis are cleared
     for (auto& axis_bins : bins)
@@ -199,9 +199,16 @@ struct Builder {
     uint32_t index = uint32_t(out.nodes.size());
     out.nodes.push_back(BvhNode{node.box.min, 0, node.box.max, 0});
     out.stats.sah_cost += double(node.box.surface_area()) / root_area;
+    Subtree second;
+    std::future<void> task;  // after `second`: on an exception its destructor waits for the thread first
     if (depth < kParallelDepth && end - begin >= kParallelMinimum) {
-      Subtree second;
-      auto task = std::async(std::launch::async, [&] { build(right, mid, end, depth + 1, second); });
+      try {
+        task = std::async(std::launch::async, [&, mid, end, depth] { build(right, mid, end, depth + 1, second); });
+      } catch (const std::system_error&) {
+        // No thread to be had (a process or memory limit): this thread builds both halves.
+      }
+    }
+    if (task.valid()) {
       build(left, begin, mid, depth + 1, out);
       task.get();  // rethrows what the other thread threw (bad_alloc)
       out.nodes[index].offset = uint32_t(out.nodes.size());

@@ -117,3 +117,37 @@ def test_a_ray_with_a_zero_or_non_finite_direction_is_an_error_not_a_nan_hit():
     for direction in ([0, 0, 0], [np.nan, 0, -1], [np.inf, 0, 0]):
         with pytest.raises(_core.SceneError, match="ray 0 has a zero or non-finite direction"):
             scene.trace(np.array([[0.0, 0.0, 1.0]]), np.array([direction], np.float32))
+
+
+_BUILD_UNDER_LIMIT = """
+import resource, sys
+import numpy as np
+from cudapt import _core
+rng = np.random.default_rng(3)
+positions = rng.uniform(-1, 1, (3 * 40000, 3)).astype(np.float32)
+indices = np.arange(3 * 40000, dtype=np.int32).reshape(-1, 3)
+if sys.argv[1] == "limited":
+    # Room for the build's arrays but not for a thread's 8 MB stack: the build's threads cannot start.
+    size = int(open("/proc/self/statm").read().split()[0]) * resource.getpagesize()
+    resource.setrlimit(resource.RLIMIT_AS, (size + (6 << 20), resource.RLIM_INFINITY))
+    import threading
+    try:
+        threading.Thread(target=lambda: None).start()
+        sys.exit("a thread could still start under the limit: the test shows nothing")
+    except RuntimeError:
+        pass
+scene = _core.Scene()
+scene.add_mesh("soup", positions, indices, None, None, None, None)
+stats = scene.bvh_statistics()["meshes"][0]
+print(stats["nodes"], stats["leaves"], stats["max_depth"], round(stats["sah_cost"], 6))
+"""
+
+
+def test_the_build_without_threads_builds_the_same_tree():
+    """Where the builder's threads cannot start (an address-space limit), one thread builds the same tree."""
+    import subprocess
+    import sys
+    runs = [subprocess.run([sys.executable, "-c", _BUILD_UNDER_LIMIT, which], capture_output=True, text=True, timeout=120)
+            for which in ("free", "limited")]
+    assert all(r.returncode == 0 for r in runs), [r.stderr[-2000:] for r in runs]
+    assert runs[0].stdout == runs[1].stdout
