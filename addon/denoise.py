@@ -20,20 +20,25 @@ def _pyoidn():
         return None
 
 
-def denoise(rgba: np.ndarray, passes: dict, prefilter: str = "accurate", quality: str = "high") -> np.ndarray | None:
+def denoise(rgba: np.ndarray, passes: dict, prefilter: str = "accurate", quality: str = "high",
+            guides: str = "rgb_albedo_normal") -> np.ndarray | None:
     """The denoised copy of rgba (alpha kept), or None where pyoidn is unavailable. passes: the render's
-    passes by Cycles' name, holding the albedo and normal guides."""
+    passes by Cycles' name, holding the albedo and normal guides; guides: which of them guide it (Cycles'
+    Denoising Input Passes: rgb, rgb_albedo, rgb_albedo_normal)."""
     oidn = _pyoidn()
     if oidn is None:
         return None
     color = np.ascontiguousarray(np.nan_to_num(rgba[..., :3], nan=0.0, posinf=0.0, neginf=0.0), np.float32)
-    albedo = np.ascontiguousarray(np.clip(passes[ALBEDO], 0.0, 1.0), np.float32)
-    normal = np.ascontiguousarray(np.clip(passes[NORMAL], -1.0, 1.0), np.float32)
+    albedo = normal = None
+    if guides != "rgb":
+        albedo = np.ascontiguousarray(np.clip(passes[ALBEDO], 0.0, 1.0), np.float32)
+    if guides == "rgb_albedo_normal":
+        normal = np.ascontiguousarray(np.clip(passes[NORMAL], -1.0, 1.0), np.float32)
     if prefilter == "accurate":  # each guide denoised first, on its own (OIDN's prefiltering)
-        albedo = oidn.denoise(albedo, quality=quality)
-        normal = oidn.denoise(normal, quality=quality)
-    out = oidn.denoise(np.maximum(color, 0.0), albedo, normal, hdr=True, clean_aux=prefilter != "fast",
-                       quality=quality)
+        albedo = oidn.denoise(albedo, quality=quality) if albedo is not None else None
+        normal = oidn.denoise(normal, quality=quality) if normal is not None else None
+    out = oidn.denoise(np.maximum(color, 0.0), albedo, normal, hdr=True,
+                       clean_aux=prefilter != "fast" and albedo is not None, quality=quality)
     result = rgba.copy()
     result[..., :3] = out
     return result

@@ -9,6 +9,7 @@ import numpy as np
 from . import _core, native
 from .scene import Camera, SceneDescription
 from .settings import make_settings
+from .viewport_denoise import ViewportDenoiser
 
 DIVIDERS = (4, 1)  # coarse stage first: 1/16 of the pixels at 1 spp
 COARSE_SAMPLES = 1
@@ -21,11 +22,13 @@ class ViewportSession:
         self.desc = desc
         self.scene = native.build(desc)
         self.renderer = _core.Renderer()
+        self.denoiser = ViewportDenoiser(self.values)
         self.stage = 0
         self.restarts = 0
         self.image = np.zeros((height, width, 4), np.float32)
         self.samples_shown = 0
         self.divider_shown = 0  # resolution divider of the picture in self.image
+        self.denoised_shown = False  # whether self.image is the denoised preview
         self.restart()
 
     # -- changes: each stops the render, applies the change, and starts again from the coarse stage.
@@ -59,6 +62,12 @@ class ViewportSession:
                 native.add_light(self.scene, light)
         self.restart()
 
+    def set_values(self, values: dict) -> None:
+        """Other settings (the panels changed): one restart with them."""
+        self._stop()
+        self.values.clear()
+        self.values.update(values)  # in place: the denoiser reads the same dict
+        self.restart()
 
     def replace_scene(self, desc: SceneDescription) -> None:
         """Geometry changed: a new native scene (mesh BVHs rebuilt)."""
@@ -70,6 +79,8 @@ class ViewportSession:
     # -- rendering
     def restart(self) -> None:
         self._stop()
+        self.denoiser.reset()
+        self.denoised_shown = False
         self.stage = 0
         self.restarts += 1
         self._start_stage()
@@ -78,7 +89,8 @@ class ViewportSession:
         divider = DIVIDERS[self.stage]
         samples = COARSE_SAMPLES if self.stage < len(DIVIDERS) - 1 else self.values.get("samples", 32)
         settings = make_settings(self.values, width=max(1, self.width // divider),
-                                 height=max(1, self.height // divider), samples=samples, progressive=True)
+                                 height=max(1, self.height // divider), samples=samples, progressive=True,
+                                 render_passes=self.values.get("render_passes") or self.denoiser.guided)
         self.renderer.start(self.scene, settings)
 
     def _stop(self) -> None:
@@ -87,7 +99,8 @@ class ViewportSession:
         self.renderer.wait()
 
     def update(self, timeout_s: float = 0.0) -> bool:
-        """Takes the newest pass into self.image; returns True when the picture changed."""
+        """Takes the newest pass (or its denoised picture, once ready) into self.image; returns True when
+        the picture changed."""
         updates = self.renderer.poll(timeout_s)
         changed = False
         if updates:
@@ -95,10 +108,14 @@ class ViewportSession:
             divider = DIVIDERS[self.stage]
             if divider > 1:  # coarse stage: each pixel stands for a divider x divider block
                 rgba = np.repeat(np.repeat(rgba, divider, axis=0), divider, axis=1)
-            hh, ww = min(self.height, rgba.shape[0]), min(self.width, rgba.shape[1])
-            self.image[:hh, :ww] = rgba[:hh, :ww]
-            self.samples_shown = spp
-            self.divider_shown = divider
+            elif self.denoiser.wants(spp):
+                self.denoiser.submit(rgba, self.renderer.passes() if self.denoiser.guided else {}, spp)
+            if not (divider == 1 and self.denoised_shown):  # a denoised picture stays until its successor
+                self._show(rgba, spp, divider, denoised=False)
+                changed = True
+        ready = self.denoiser.take()
+        if ready is not None:
+            self._show(ready[0], ready[1], 1, denoised=True)
             changed = True
         if not self.renderer.running and self.stage < len(DIVIDERS) - 1:
             self.renderer.wait()
@@ -106,9 +123,17 @@ class ViewportSession:
             self._start_stage()
         return changed
 
+    def _show(self, rgba: np.ndarray, samples: int, divider: int, denoised: bool) -> None:
+        hh, ww = min(self.height, rgba.shape[0]), min(self.width, rgba.shape[1])
+        self.image[:hh, :ww] = rgba[:hh, :ww]
+        self.samples_shown = samples
+        self.divider_shown = divider
+        self.denoised_shown = denoised
+
     @property
     def done(self) -> bool:
-        return self.stage == len(DIVIDERS) - 1 and not self.renderer.running
+        return self.stage == len(DIVIDERS) - 1 and not self.renderer.running and not self.denoiser.busy
 
     def close(self) -> None:
         self._stop()
+        self.denoiser.close()

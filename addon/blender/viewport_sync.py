@@ -32,6 +32,8 @@ class ViewportSync:
                 self.report({"WARNING"}, message)
             self.viewport = ViewportSession(self.exported.description, values, width, height)
             return
+        if values != self.viewport.values:  # a setting changed in the panels: the preview restarts with it
+            self.viewport.set_values(values)
         kinds = classify_updates(depsgraph) if kinds is None else kinds
         if not kinds:
             return

@@ -160,6 +160,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.clear();
+    passes_snapshot_.clear();
     error_ = nullptr;
     done_ = false;
     stats_ = RenderStatistics();
@@ -245,6 +246,7 @@ void Renderer::run() {
         TileUpdate update{TileRect{0, 0, settings_.width, settings_.height},
                           std::vector<float>(size_t(settings_.width) * settings_.height * 4), done};
         backend_->read_image(*film_, update.rgba.data());
+        if (settings_.progressive && film_->has_passes()) snapshot_passes();
         push(std::move(update));
         {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -323,8 +325,20 @@ RenderStatistics Renderer::statistics() const {
   return s;
 }
 
+void Renderer::snapshot_passes() {
+  std::vector<float> passes(size_t(film_->width()) * film_->height() * kPassFloats);
+  backend_->download(*film_);  // a device backend's film
+  film_->read_passes(TileRect{0, 0, film_->width(), film_->height()}, passes.data());
+  std::lock_guard<std::mutex> lock(mutex_);
+  passes_snapshot_ = std::move(passes);
+}
+
 std::vector<float> Renderer::passes() const {
   if (!film_ || !film_->has_passes()) return {};
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!done_) return passes_snapshot_;  // the film is being written: the newest pass's copy
+  }
   std::vector<float> out(size_t(film_->width()) * film_->height() * kPassFloats);
   film_->read_passes(TileRect{0, 0, film_->width(), film_->height()}, out.data());
   return out;

@@ -74,7 +74,8 @@ class Renderer {
   std::vector<uint32_t> sample_counts() const;
   // Each pixel's estimated relative MSE (Film::pixel_errors), once the render has ended.
   std::vector<float> noise() const;
-  // The render passes (passes.h), kPassFloats floats a pixel; empty unless settings.render_passes.
+  // The render passes (passes.h), kPassFloats floats a pixel; empty unless settings.render_passes. While
+  // a progressive render runs: those of its newest pass (what the viewport's denoiser is guided by).
   std::vector<float> passes() const;
   const RenderSettings& settings() const { return settings_; }
   std::string message() const { return message_; }
@@ -82,6 +83,8 @@ class Renderer {
  private:
   void run();
   void push(TileUpdate update);
+  // Copies the film's passes for passes() to hand out while the next pass renders.
+  void snapshot_passes();
   void finish_thread();
 
   std::shared_ptr<Scene> scene_;
@@ -96,6 +99,7 @@ class Renderer {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<TileUpdate> queue_;
+  std::vector<float> passes_snapshot_;  // progressive renders: the passes at the newest update
   bool done_ = true;
   std::exception_ptr error_;
   RenderStatistics stats_;

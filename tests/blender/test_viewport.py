@@ -140,3 +140,43 @@ def test_draw_image_offscreen():
     offscreen.free()
     # GL rows are bottom-up: the top of our image is the last row read.
     np.testing.assert_allclose(pixels[::-1], image, atol=2e-3)
+
+
+def test_viewport_denoising_follows_cycles():
+    """Cycles' viewport Denoise (its checkbox, input passes, prefilter, quality and start sample) is what the
+    viewport denoises with until set here; the final render's denoise settings stay apart."""
+    from cudapt.blender.properties import settings_values
+    scene = blender_scenes.cornell_box()
+    cycles = scene.cycles
+    cycles.use_preview_denoising, cycles.preview_denoising_input_passes = True, "RGB_ALBEDO_NORMAL"
+    cycles.preview_denoising_prefilter, cycles.preview_denoising_quality = "ACCURATE", "FAST"
+    cycles.preview_denoising_start_sample = 3
+    cycles.use_denoising = False
+    values = settings_values(scene, preview=True)
+    assert (values["viewport_denoise"], values["viewport_denoise_input"], values["viewport_denoise_prefilter"],
+            values["viewport_denoise_quality"], values["viewport_denoise_start_sample"]) == \
+        (True, "rgb_albedo_normal", "accurate", "fast", 3)
+    assert not values["denoise"]
+    scene.cudapt.viewport_denoise = False  # set here: Cycles' checkbox no longer counts
+    assert not settings_values(scene, preview=True)["viewport_denoise"] and cycles.use_preview_denoising
+
+
+def test_a_changed_setting_restarts_the_preview_with_it():
+    """A setting changed in the panels (a Scene update without geometry, transforms or materials) restarts
+    the preview once with the new value, as Cycles' does; an update that changes nothing does not."""
+    scene = blender_scenes.world_lit()
+    scene.cudapt.viewport_samples, scene.cudapt.device = 2, "CPU"
+    sync = ViewportSync(lambda kind, message: None)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    sync.update(depsgraph, 32, 24)
+    view = sync.draw_state(32, 24, sync.viewport.desc.camera)
+    settle(view)
+    restarts = view.restarts
+    scene.cudapt.viewport_samples = 3
+    sync.update(depsgraph, 32, 24, set())
+    assert view.restarts == restarts + 1 and view.values["samples"] == 3
+    settle(view)
+    assert view.samples_shown == 3
+    sync.update(depsgraph, 32, 24, set())
+    assert view.restarts == restarts + 1
+    sync.close()

@@ -51,6 +51,21 @@ def preview_panel(name: str, base, attribute: str):
     return type(name, (base, bpy.types.Panel), {"bl_label": "Preview", "bl_options": {"DEFAULT_CLOSED"}, "draw": draw})
 
 
+def toggled_panel(name: str, label: str, parent: str, toggle: str, props: tuple, doc: str):
+    """A closed subpanel with the scene.cudapt checkbox `toggle` in its header and the settings `props`
+    below, greyed while it is off (Cycles' Denoise panels)."""
+    def draw_header(self, ctx):
+        self.layout.prop(ctx.scene.cudapt, toggle, text="")
+
+    def draw(self, ctx):
+        layout = split_layout(self)
+        layout.active = getattr(ctx.scene.cudapt, toggle)
+        draw_props(layout.column(), ctx.scene.cudapt, props)
+    return type(name, (CudaptPanel, bpy.types.Panel),
+                {"__doc__": doc, "bl_label": label, "bl_parent_id": parent, "bl_options": {"DEFAULT_CLOSED"},
+                 "draw_header": draw_header, "draw": draw})
+
+
 def setting_panel(name: str, label: str, parent: str, prop: str, text: str | None = None, context: str = "render"):
     """A subpanel holding one scene.cudapt setting."""
     def draw(self, ctx):

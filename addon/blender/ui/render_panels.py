@@ -3,7 +3,7 @@ Accuracy switches), Light Paths, Film, Performance; the view layer's Passes."""
 import bpy
 
 from ... import _core
-from .base import CudaptPanel, draw_props, renders_on_cuda, setting_panel, split_layout
+from .base import CudaptPanel, draw_props, renders_on_cuda, setting_panel, split_layout, toggled_panel
 
 # The speed/accuracy switches every backend honours, in groups (the CUDA schedule's have their own panel).
 SAMPLING_SWITCHES = ("sampler", "seed", "anti_aliasing", "depth_of_field")
@@ -21,6 +21,13 @@ class CUDAPT_RENDER_PT_sampling(CudaptPanel, bpy.types.Panel):
 
 CUDAPT_RENDER_PT_sampling_viewport = setting_panel("CUDAPT_RENDER_PT_sampling_viewport", "Viewport",
                                                    "CUDAPT_RENDER_PT_sampling", "viewport_samples", "Samples")
+CUDAPT_RENDER_PT_sampling_viewport_denoise = toggled_panel(
+    "CUDAPT_RENDER_PT_sampling_viewport_denoise", "Denoise", "CUDAPT_RENDER_PT_sampling_viewport", "viewport_denoise",
+    ("viewport_denoise_input", "viewport_denoise_prefilter", "viewport_denoise_quality", "viewport_denoise_start_sample"),
+    "Cycles' Viewport > Denoise: the checkbox in the header; the guiding passes, prefilter, quality and start "
+    "sample below (each follows Cycles' value until set here).")
+
+
 class CUDAPT_RENDER_PT_sampling_render(CudaptPanel, bpy.types.Panel):
     """Cycles' Render: Noise Threshold (adaptive sampling's checkbox and threshold), the samples (Max and
     Min with adaptive sampling), the Time Limit (each follows Cycles' value until set here), and beyond
@@ -46,21 +53,11 @@ class CUDAPT_RENDER_PT_sampling_render(CudaptPanel, bpy.types.Panel):
         column.prop(props, "target_error")
 
 
-class CUDAPT_RENDER_PT_sampling_render_denoise(CudaptPanel, bpy.types.Panel):
-    """Cycles' Render > Denoise: the checkbox in the header, the prefilter and quality below (each follows
-    Cycles' value until set here)."""
-    bl_label = "Denoise"
-    bl_parent_id = "CUDAPT_RENDER_PT_sampling_render"
-    bl_options = {"DEFAULT_CLOSED"}
-
-    def draw_header(self, context):
-        self.layout.prop(context.scene.cudapt, "denoise", text="")
-
-    def draw(self, context):
-        props = context.scene.cudapt
-        layout = split_layout(self)
-        layout.active = props.denoise
-        draw_props(layout.column(), props, ("denoise_prefilter", "denoise_quality"))
+CUDAPT_RENDER_PT_sampling_render_denoise = toggled_panel(
+    "CUDAPT_RENDER_PT_sampling_render_denoise", "Denoise", "CUDAPT_RENDER_PT_sampling_render", "denoise",
+    ("denoise_prefilter", "denoise_quality"),
+    "Cycles' Render > Denoise: the checkbox in the header, the prefilter and quality below (each follows "
+    "Cycles' value until set here).")
 
 
 class CUDAPT_RENDER_PT_sampling_tradeoffs(CudaptPanel, bpy.types.Panel):
@@ -238,7 +235,8 @@ class CUDAPT_RENDER_PT_passes_data(CudaptPanel, bpy.types.Panel):
             col.prop(cycles, "pass_debug_sample_count", text="Sample Count and Noise")
 
 
-classes = (CUDAPT_RENDER_PT_sampling, CUDAPT_RENDER_PT_sampling_viewport, CUDAPT_RENDER_PT_sampling_render,
+classes = (CUDAPT_RENDER_PT_sampling, CUDAPT_RENDER_PT_sampling_viewport, CUDAPT_RENDER_PT_sampling_viewport_denoise,
+           CUDAPT_RENDER_PT_sampling_render,
            CUDAPT_RENDER_PT_sampling_render_denoise,
            CUDAPT_RENDER_PT_sampling_tradeoffs, CUDAPT_RENDER_PT_sampling_tradeoffs_cuda, CUDAPT_RENDER_PT_light_paths,
            CUDAPT_RENDER_PT_light_paths_max_bounces, CUDAPT_RENDER_PT_light_paths_clamping,

@@ -14,6 +14,8 @@ enum class Sampler : uint32_t { kIndependent = 0, kSobol = 1, kCis565 = 2, kCis5
 // and how hard it works: Cycles' Denoising Prefilter and Quality.
 enum class DenoisePrefilter : uint32_t { kNone = 0, kFast = 1, kAccurate = 2 };
 enum class DenoiseQuality : uint32_t { kHigh = 0, kBalanced = 1, kFast = 2 };
+// The passes that guide the viewport's denoiser: Cycles' Denoising Input Passes.
+enum class DenoiseInput : uint32_t { kRgb = 0, kRgbAlbedo = 1, kRgbAlbedoNormal = 2 };
 
 // The choices of an enum setting, in the enum's order: the name is what Python, the CLI and JSON say, the
 // label and help are what Blender shows.
@@ -47,7 +49,12 @@ inline constexpr SettingChoice kDenoiseQualityChoices[] = {
     {"high", "High", "The best quality"},
     {"balanced", "Balanced", "Between speed and quality"},
     {"fast", "Fast", "The fastest"}};
+inline constexpr SettingChoice kDenoiseInputChoices[] = {
+    {"rgb", "None", "The image alone"},
+    {"rgb_albedo", "Albedo", "The image guided by the albedo pass"},
+    {"rgb_albedo_normal", "Albedo and Normal", "The image guided by the albedo and normal passes"}};
 inline constexpr SettingChoices setting_choices(FresnelModel) { return {kFresnelChoices, 2}; }
+inline constexpr SettingChoices setting_choices(DenoiseInput) { return {kDenoiseInputChoices, 3}; }
 inline constexpr SettingChoices setting_choices(DenoisePrefilter) { return {kDenoisePrefilterChoices, 3}; }
 inline constexpr SettingChoices setting_choices(DenoiseQuality) { return {kDenoiseQualityChoices, 3}; }
 inline constexpr SettingChoices setting_choices(Sampler) { return {kSamplerChoices, 4}; }
@@ -161,6 +168,17 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
   X(DenoisePrefilter, denoise_prefilter, DenoisePrefilter::kAccurate, 0, 0, "Prefilter",                              \
     "what the denoiser does with the albedo and normal passes, as Cycles' Denoising Prefilter")                       \
   X(DenoiseQuality, denoise_quality, DenoiseQuality::kHigh, 0, 0, "Quality", "the denoiser's quality, as Cycles'")   \
+  X(bool, viewport_denoise, false, 0, 0, "Viewport Denoise",                                                           \
+    "denoise the viewport's preview once it has Start Sample samples, as Cycles' viewport denoising (Blender: "     \
+    "scene.cycles' value until set)")                                                                                  \
+  X(DenoiseInput, viewport_denoise_input, DenoiseInput::kRgbAlbedo, 0, 0, "Passes",                                   \
+    "the passes that guide the viewport's denoiser, as Cycles' Denoising Input Passes")                              \
+  X(DenoisePrefilter, viewport_denoise_prefilter, DenoisePrefilter::kFast, 0, 0, "Prefilter",                         \
+    "what the viewport's denoiser does with its guiding passes")                                                    \
+  X(DenoiseQuality, viewport_denoise_quality, DenoiseQuality::kBalanced, 0, 0, "Quality",                             \
+    "the viewport denoiser's quality")                                                                              \
+  X(uint32_t, viewport_denoise_start_sample, 1, 1, 1 << 24,  "Start Sample",                                           \
+    "the samples the viewport's preview takes before it is denoised")                                               \
   X(bool, film_transparent, false, 0, 0, "Transparent",                                                                \
     "Blender's Film > Transparent: the world is left out behind the objects and alpha is the share of camera rays "    \
     "that hit something (the world still lights the scene)")                                                           \
