@@ -377,3 +377,35 @@ def test_error_estimate_agrees_with_cpu():
     _, gpu = render(desc, "cuda", **kw)
     _, cpu = render(desc, "cpu", **kw)
     assert cpu["error_estimate"] > 0 and abs(gpu["error_estimate"] / cpu["error_estimate"] - 1) < 0.05
+
+
+def _layered_principled():
+    """Sheen over a rough coat over a red Principled base: the layered lobes of the shader programs."""
+    from cudapt.scene import Material
+    from cudapt.shader_build import ProgramBuilder, constant
+    b = ProgramBuilder()
+    one = constant(1.0, "float")
+    (sheen,) = b.emit("sheen", [one, constant(0.6, "float"), constant(0.4, "float"),
+                                constant((1.0, 1.0, 1.0), "color"), None], ["color"])
+    (coat,) = b.emit("coat", [sheen, one, constant(0.2, "float"), constant(1.5, "float"),
+                              constant((0.9, 0.9, 1.0), "color"), None], ["color"], flags=("multiscatter",))
+    b.closure("principled", coat, [constant((0.8, 0.2, 0.1), "color"), constant(0.0, "float"),
+                                   constant(0.4, "float"), constant(1.45, "float"), constant(0.0, "float"),
+                                   constant((1.0,) * 3, "color"), constant(0.0, "float"), None], ("multiscatter",))
+    material = Material("layered", kind="principled", base_color=(0.8, 0.2, 0.1))
+    material.program = b.finish()
+    return material
+
+
+def test_layered_principled_agrees_with_cpu():
+    """Sheen and coat (issue 17's layers) on both backends: a layered sphere in the furnace."""
+    assert_backends_agree(furnace_scene(_layered_principled()), width=64, height=64, samples=256, seed=4,
+                          max_depth=8)
+
+
+def test_clamping_agrees_with_cpu():
+    """Cycles' Clamp Direct / Indirect on both backends, where they change the image (the glass scene's
+    caustics and the lamp room's bright bounces)."""
+    for name in ("glass.json", "lamp_room.json"):
+        desc = scene_json.load(os.path.join(SCENES, name))
+        assert_backends_agree(desc, width=64, height=64, samples=256, seed=5, clamp_direct=2.0, clamp_indirect=0.5)
