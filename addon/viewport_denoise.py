@@ -9,6 +9,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 import numpy as np
 
 from . import denoise
+from .warnings import warn
 
 
 class ViewportDenoiser:
@@ -72,9 +73,16 @@ class ViewportDenoiser:
         self._waiting = None
         if self._executor is None:
             self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="cudapt-viewport-denoise")
-        v = self.values
         self._job_generation = self._generation
-        self._job = self._executor.submit(
-            lambda: (denoise.denoise(rgba, passes, v.get("viewport_denoise_prefilter", "fast"),
-                                     v.get("viewport_denoise_quality", "balanced"),
-                                     v.get("viewport_denoise_input", "rgb_albedo")), samples))
+        self._job = self._executor.submit(self._denoise, rgba, passes, samples)
+
+    def _denoise(self, rgba: np.ndarray, passes: dict, samples: int) -> tuple[np.ndarray | None, int]:
+        """On the worker: the denoised picture, or None (with a warning) where the denoiser failed."""
+        v = self.values
+        try:
+            return denoise.denoise(rgba, passes, v.get("viewport_denoise_prefilter", "fast"),
+                                   v.get("viewport_denoise_quality", "balanced"),
+                                   v.get("viewport_denoise_input", "rgb_albedo")), samples
+        except Exception as e:  # the library's own error: the preview stays as rendered, Blender keeps drawing
+            warn(f"viewport denoise: Intel Open Image Denoise failed ({e}); the preview is left undenoised")
+            return None, samples

@@ -134,3 +134,23 @@ def test_viewport_denoising_never_holds_up_the_caller():
     assert session.done and session.denoised_shown
     assert longest < one_denoise / 3, (longest, one_denoise)
     session.close()
+
+
+def test_a_failing_denoiser_leaves_the_preview_as_rendered(monkeypatch):
+    """An error inside Open Image Denoise (on the worker thread) is a warning, not a broken viewport."""
+    import numpy as np
+    from cudapt import denoise
+    from cudapt.warnings import SceneWarning
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("device lost")
+    monkeypatch.setattr(denoise, "denoise", broken)
+    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
+    with pytest.warns(SceneWarning, match="device lost"):
+        session, shown = _denoising_session(desc, "rgb", start=1, samples=2)
+    assert shown and not any(denoised for _, denoised in shown)
+    raw = ViewportSession(desc, {"samples": 2, "device": "cpu"}, 64, 48)
+    run_until_done(raw)
+    assert np.array_equal(session.image, raw.image)
+    session.close()
+    raw.close()
