@@ -93,22 +93,27 @@ def test_viewport_denoising_starts_at_its_start_sample_and_lowers_the_error():
     raw.close()
 
 
-def test_viewport_denoising_without_the_denoiser_shows_the_render(monkeypatch):
-    """Where Intel Open Image Denoise cannot be loaded the preview is the render as it is, with a warning."""
+def _assert_preview_undenoised_with_warning(guides, match):
+    """The denoising session shows, with a warning matching `match`, the very pictures of a plain session."""
     import numpy as np
-    from cudapt import denoise
     from cudapt.warnings import SceneWarning
-    monkeypatch.setattr(denoise, "_pyoidn", lambda: (denoise.warn("denoise: Intel Open Image Denoise is not "
-                                                                  "available (test); the image is left undenoised"), None)[1])
     desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
-    with pytest.warns(SceneWarning, match="not available"):
-        session, shown = _denoising_session(desc, "rgb_albedo", start=1, samples=2)
+    with pytest.warns(SceneWarning, match=match):
+        session, shown = _denoising_session(desc, guides, start=1, samples=2)
     assert shown and not any(denoised for _, denoised in shown)
     raw = ViewportSession(desc, {"samples": 2, "device": "cpu"}, 64, 48)
     run_until_done(raw)
     assert np.array_equal(session.image, raw.image)
     session.close()
     raw.close()
+
+
+def test_viewport_denoising_without_the_denoiser_shows_the_render(monkeypatch):
+    """Where Intel Open Image Denoise cannot be loaded the preview is the render as it is, with a warning."""
+    from cudapt import denoise
+    monkeypatch.setattr(denoise, "_pyoidn", lambda: (denoise.warn("denoise: Intel Open Image Denoise is not "
+                                                                  "available (test); the image is left undenoised"), None)[1])
+    _assert_preview_undenoised_with_warning("rgb_albedo", "not available")
 
 
 def test_viewport_denoising_never_holds_up_the_caller():
@@ -138,19 +143,9 @@ def test_viewport_denoising_never_holds_up_the_caller():
 
 def test_a_failing_denoiser_leaves_the_preview_as_rendered(monkeypatch):
     """An error inside Open Image Denoise (on the worker thread) is a warning, not a broken viewport."""
-    import numpy as np
     from cudapt import denoise
-    from cudapt.warnings import SceneWarning
 
     def broken(*args, **kwargs):
         raise RuntimeError("device lost")
     monkeypatch.setattr(denoise, "denoise", broken)
-    desc = scene_json.load(os.path.join(SCENES, "cornell.json"))
-    with pytest.warns(SceneWarning, match="device lost"):
-        session, shown = _denoising_session(desc, "rgb", start=1, samples=2)
-    assert shown and not any(denoised for _, denoised in shown)
-    raw = ViewportSession(desc, {"samples": 2, "device": "cpu"}, 64, 48)
-    run_until_done(raw)
-    assert np.array_equal(session.image, raw.image)
-    session.close()
-    raw.close()
+    _assert_preview_undenoised_with_warning("rgb", "device lost")
