@@ -76,6 +76,10 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
   for (size_t i = 0; i < p.constants.size(); ++i)
     if (!is_finite(vec3(p.constants[i])) || !std::isfinite(p.constants[i].w))
       throw SceneError(where + ": constant " + std::to_string(i) + " is not finite");
+  // Programs are straight-line code: a register is readable once an earlier instruction wrote it (the
+  // registers are scratch that is not cleared, so reading one before would read what the last shading
+  // left there).
+  bool written[kShaderRegisters] = {};
   for_each_instruction(where, p.code, [&](const std::string& at, ShaderOp op, uint32_t param, size_t first, uint32_t n_in,
                                           uint32_t n_out) {
     if (param_mode(param) >= mode_count(op))
@@ -108,6 +112,9 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
       } else if (o >= kShaderRegisters) {
         throw SceneError(at + ": input " + std::to_string(k) + " names register " + std::to_string(o) + " of " +
                          std::to_string(kShaderRegisters));
+      } else if (!written[o]) {
+        throw SceneError(at + ": input " + std::to_string(k) + " reads register " + std::to_string(o) +
+                         " before any instruction writes it");
       }
     }
     for (uint32_t k = 0; k < n_out; ++k) {
@@ -116,6 +123,8 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
         throw SceneError(at + ": output " + std::to_string(k) + " names register " + std::to_string(o) + " of " +
                          std::to_string(kShaderRegisters));
     }
+    for (uint32_t k = 0; k < n_out; ++k)
+      if (p.code[first + n_in + k] != kOperandNone) written[p.code[first + n_in + k]] = true;
   });
 }
 

@@ -56,6 +56,7 @@ def _material_with(code, constants, textures=0):
     (lambda c, k: (c[:2] + [40] + c[3:], k), "register 40"),
     (lambda c, k: (c[:2] + [0x80000000 | 9] + c[3:], k), "constant 9"),
     (lambda c, k: (c[:5] + [33], k), "output 0 names register 33"),
+    (lambda c, k: (c[:2] + [7] + c[3:], k), "reads register 7 before any instruction writes it"),
     (lambda c, k: (c[:1] + [200] + c[2:], k), "mode 200"),
     (lambda c, k: (c, [[np.nan, 0, 0, 0]] + k[1:]), "not finite"),
 ])
@@ -83,14 +84,23 @@ def test_random_words_never_crash_the_core():
     rendered = 0
     for trial in range(300):
         code, (op, n_in, n_out) = [], ops[rng.integers(len(ops))]
+        written = []  # registers earlier instructions wrote: what a valid program may read
+
+        def operand():
+            if written and rng.random() < 0.6:
+                return int(rng.choice(written))
+            if rng.random() < 0.05:  # any register, written or not
+                return int(rng.integers(0, 32))
+            return int(rng.choice([0x80000000 | int(rng.integers(0, 2)), 0xffffffff], p=[0.75, 0.25]))
         for _ in range(rng.integers(1, 4)):
             param = int(rng.choice([0, rng.integers(0, 6)])) | (int(rng.integers(0, 128)) << 8)  # texture 0
             if rng.random() < 0.05:
                 param = int(rng.integers(0, 1 << 32))
             code += [op | (n_in << 16) | (n_out << 24), param]
-            code += [int(rng.choice([rng.integers(0, 32), 0x80000000 | int(rng.integers(0, 2)), 0xffffffff],
-                                    p=[0.6, 0.3, 0.1])) for _ in range(n_in)]
-            code += [int(rng.choice([rng.integers(0, 32), 0xffffffff])) for _ in range(n_out)]
+            code += [operand() for _ in range(n_in)]
+            outs = [int(rng.choice([rng.integers(0, 32), 0xffffffff])) for _ in range(n_out)]
+            code += outs
+            written += [o for o in outs if o != 0xffffffff]
         if rng.random() < 0.1:  # now and then a word out of every range
             code[rng.integers(len(code))] = int(rng.integers(0, 1 << 32))
         if rng.random() < 0.2:

@@ -52,6 +52,10 @@ CUDAPT_HD inline vec4 sample_texture(const TextureView& t, vec2 uv) {
   int w = int(t.width), h = int(t.height);
   float fx = uv.x * float(w) - 0.5f;
   float fy = (1.0f - uv.y) * float(h) - 0.5f;  // row 0 at the top
+  // A shader program's NaN or infinite coordinate reads as 0: converting either to int is undefined (the
+  // clamp below lets NaN through).
+  if (!(glm::abs(fx) <= 3.0e38f)) fx = 0.0f;
+  if (!(glm::abs(fy) <= 3.0e38f)) fy = 0.0f;
   float x0f = glm::floor(fx), y0f = glm::floor(fy);
   float tx = fx - x0f, ty = fy - y0f;
   // Clamp before converting: a far-away coordinate must not overflow int.
