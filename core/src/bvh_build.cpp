@@ -58,28 +58,10 @@ struct Subtree {
 constexpr uint32_t kParallelDepth = 3;
 constexpr uint32_t kParallelMinimum = 16384;  // smaller subtrees build faster than a thread starts
 
-// An SAH bucket: its primitives' box and count. Trivially constructible: a node clears only the buckets
-// it uses.
+// An SAH bucket: its primitives' box and count.
 struct Bucket {
-  vec3 min, max;
-  uint32_t count;
-
-  void clear() {
-    min = vec3(kInfinity);
-    max = vec3(-kInfinity);
-    count = 0;
-  }
-  void add(const Aabb& b) {
-    min = glm::min(min, b.min);
-    max = glm::max(max, b.max);
-    count++;
-  }
-  Aabb box() const {
-    Aabb b;
-    b.min = min;
-    b.max = max;
-    return b;
-  }
+  Aabb box;
+  uint32_t count = 0;
 };
 
 struct NodeBounds {
@@ -134,15 +116,17 @@ struct Builder {
     // Binned SAH over the three axes, binned in one pass over the primitives; a node of fewer primitives
     // than buckets takes one bucket per primitive.
     const int buckets = int(std::min<uint32_t>(kSahBuckets, count));
-    Bucket bins[3][kSahBuckets];  // uninitialised: only the first `buckets` of each axis are cleared
-    for (auto& axis_bins : bins)
-      for (int b = 0; b < buckets; ++b) axis_bins[b].clear();
+    Bucket bins[3][kSahBuckets];
     vec3 scale;
     for (int a = 0; a < 3; ++a) scale[a] = extent[a] > 0.0f ? buckets / extent[a] : 0.0f;
     for (uint32_t i = begin; i < end; ++i) {
       const Aabb& b = refs[i].box;
       vec3 c = b.centroid();
-      for (int a = 0; a < 3; ++a) bins[a][bucket_of(c[a], centroid_box.min[a], scale[a], buckets)].add(b);
+      for (int a = 0; a < 3; ++a) {
+        Bucket& bin = bins[a][bucket_of(c[a], centroid_box.min[a], scale[a], buckets)];
+        bin.box.grow(b);
+        bin.count++;
+      }
     }
     float best_cost = kInfinity;
     int best_axis = -1, best_bucket = 0;
@@ -154,7 +138,7 @@ struct Builder {
       Aabb acc;
       uint32_t n = 0;
       for (int b = buckets - 1; b > 0; --b) {
-        acc.grow(bins[a][b].box());
+        acc.grow(bins[a][b].box);
         n += bins[a][b].count;
         right_area[b] = acc.surface_area();
         right_count[b] = n;
@@ -162,7 +146,7 @@ struct Builder {
       acc = Aabb();
       n = 0;
       for (int b = 0; b < buckets - 1; ++b) {
-        acc.grow(bins[a][b].box());
+        acc.grow(bins[a][b].box);
         n += bins[a][b].count;
         if (n == 0 || right_count[b + 1] == 0) continue;
         float cost = acc.surface_area() * n + right_area[b + 1] * right_count[b + 1];
@@ -179,7 +163,7 @@ struct Builder {
       if (count <= kMaxLeafPrimitives) return begin;
       return median_split(begin, end, axis, left, right);  // no SAH split found (all in one bucket)
     }
-    for (int b = 0; b < buckets; ++b) (b <= best_bucket ? left : right).box.grow(bins[best_axis][b].box());
+    for (int b = 0; b < buckets; ++b) (b <= best_bucket ? left : right).box.grow(bins[best_axis][b].box);
     float lo = centroid_box.min[best_axis], s = scale[best_axis];
     auto goes_left = [&](const PrimitiveRef& r) { return bucket_of(r.box.centroid()[best_axis], lo, s, buckets) <= best_bucket; };
     // Hoare's partition (std::partition's order), growing each side's centroid box on the way.

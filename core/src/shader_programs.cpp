@@ -119,12 +119,12 @@ void validate_program(const std::string& where, const ShaderProgram& p, size_t t
     }
     for (uint32_t k = 0; k < n_out; ++k) {
       uint32_t o = p.code[first + n_in + k];
-      if (o != kOperandNone && o >= kShaderRegisters)
+      if (o == kOperandNone) continue;
+      if (o >= kShaderRegisters)
         throw SceneError(at + ": output " + std::to_string(k) + " names register " + std::to_string(o) + " of " +
                          std::to_string(kShaderRegisters));
+      written[o] = true;
     }
-    for (uint32_t k = 0; k < n_out; ++k)
-      if (p.code[first + n_in + k] != kOperandNone) written[p.code[first + n_in + k]] = true;
   });
 }
 

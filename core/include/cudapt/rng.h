@@ -169,5 +169,4 @@ struct PathRng {
   CUDAPT_HD float uniform(uint32_t bounce, RngDimension dimension) const { return group(bounce, dimension)[dimension]; }
 };
 
-
 }  // namespace cudapt
