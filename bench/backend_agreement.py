@@ -38,6 +38,7 @@ def main():
         from tests.core.test_shader_program import random_program_scene
         for seed in range(args.random_programs):
             compare(f"random programs {seed}", random_program_scene(seed), seed=seed, **kw)
+            compare(f"bounded random programs {seed}", random_program_scene(seed, bounded=True), seed=seed, **kw)
     for path in args.scenes:
         compare(os.path.basename(path), scene_json.load(path), seed=7, **kw)
 

@@ -3,7 +3,7 @@
 # each inside what is left of a time budget (default 540 s, under one 10-minute device call), and
 # prints a table of the parts last.
 #   bash bench/gpu.sh tests bench peer            # or: --part tests,bench,peer [--budget 300]
-# Parts: build tests gpu-tests bench bench-box bench-default agreement light-tree adaptive peer traversal viewport
+# Parts: build tests gpu-tests bench bench-box bench-default agreement instructions light-tree adaptive peer traversal viewport
 # tradeoff sanitizer; each part's output is also written to $OUT/PART.log.
 # Carry .deps (GLM headers, ../shared/tools/mitsuba_cornell.py) and .whl (cp312 wheels): made here by
 #   bash ../shared/tools/device_prep.sh --peer && cp ../shared/tools/mitsuba_cornell.py .deps/ &&
@@ -50,6 +50,7 @@ run_part() {
     bench-box) python3 bench/gpu_bench.py --only mitsuba_cornell.json ;;
     bench-default) python3 bench/gpu_bench.py --switch default ;;
     agreement) python3 bench/backend_agreement.py --random-programs 3 scenes/*.json ;;
+    instructions) python3 bench/instruction_agreement.py ;;
     light-tree) (cd bench && python3 light_tree.py --device cuda --res 1024 --spp 64) ;;
     adaptive) python3 bench/adaptive.py --device cuda --res 1024 ;;
     peer) python3 bench/gpu_bench.py --peer ;;

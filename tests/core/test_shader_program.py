@@ -7,7 +7,7 @@ import pytest
 
 from cudapt import SceneError, _core, native, scene_json
 from cudapt.scene import Material
-from cudapt.shader_build import ProgramBuilder, constant, plain_material, take_constant_emission
+from cudapt.shader_build import CLOSURES, ProgramBuilder, constant, plain_material, take_constant_emission
 from cudapt.shader_program import (MODE_TABLES, TEXTURE_OPS, VARIANT_TABLES, Instruction, ShaderProgram, Table, encode,
                                    from_json, tables, to_json)
 from tests.conftest import furnace_scene, render
@@ -290,10 +290,13 @@ def test_from_json_inverts_to_json():
     assert from_json(json.loads(json.dumps(to_json(p))), "m") == p
 
 
-def random_program(rng, texture=0) -> ShaderProgram:
+def random_program(rng, texture=0, bounded=False) -> ShaderProgram:
     """A valid program that uses every instruction once, in random order, its inputs drawn from earlier
     results and random constants, ending in every closure with weights from those results: for the
-    fuzz tests here and the CPU-vs-CUDA agreement test (tests/gpu)."""
+    fuzz tests here (values up to overflow) and, bounded, the CPU-vs-CUDA agreement test (tests/gpu):
+    there each result is squashed to v / (1 + |v|) and White Noise hashes whole numbers, so that the
+    chain cannot amplify the last-bit differences of the backends' arithmetic (FMA, sinf) into
+    different pictures."""
     t = tables()
     closures = ["principled", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"]
     b = ProgramBuilder()
@@ -317,25 +320,87 @@ def random_program(rng, texture=0) -> ShaderProgram:
             mode = str(rng.choice(["1D", "2D", "3D"]))  # the dimensions it models
         variant = str(rng.choice(list(t[VARIANT_TABLES[op]]))) if op in VARIANT_TABLES else ""
         flags = tuple(str(f) for f in rng.choice(flag_names, size=int(rng.integers(0, 3)), replace=False))
+        if bounded and op == "white_noise":
+            inputs[0] = b.emit("vector_math", [inputs[0], None, None, None], ["vector", "float"], "FLOOR")[0]
         outs = b.emit(op, inputs, ["vector"] * n_out, mode, flags, texture=texture if op in TEXTURE_OPS else -1,
                       attribute="Col" if op == "attribute" else "", variant=variant)
         if not outs:  # bump_point moves the point the next instructions read
             continue
+        if bounded:
+            outs = [_squashed(b, out) for out in outs]
         # Every result reaches the closures through a running sum, so no instruction is dead.
         total = outs[0] if total is None else b.emit("vector_math", [total, outs[0], None, None],
                                                      ["vector", "float"], "ADD")[0]
         values += outs + [total]
+    if bounded:  # colours in [0, 1) and weights summing below 1: paths cannot grow without bound either
+        total = b.emit("vector_math", [_squashed(b, total), None, None, None], ["vector", "float"], "ABSOLUTE")[0]
+    most = constant(0.12 if bounded else 0.4, "float")
     for op in closures:
         _, n_in, _ = t["ops"][op]
         (weight,) = b.emit("math", [total, constant(0.3, "float"), None], ["float"], "MULTIPLY")
-        (weight,) = b.emit("clamp", [weight, constant(0.0, "float"), constant(0.4, "float")], ["float"], "MINMAX")
+        (weight,) = b.emit("clamp", [weight, constant(0.0, "float"), most], ["float"], "MINMAX")
         b.closure(op, weight, [total] + [values[-1 - int(rng.integers(12))] for _ in range(n_in - 2)],
                   ("multiscatter",))
     return b.finish()
 
 
-def random_program_scene(seed):
-    """Spheres and a mesh, each with its own random program, under a lamp and the world."""
+def _squashed(b, v):
+    """v / (1 + |v|): smooth, bounded, and never steeper than 1."""
+    (magnitude,) = b.emit("vector_math", [v, None, None, None], ["vector", "float"], "ABSOLUTE")[:1]
+    (denominator,) = b.emit("vector_math", [magnitude, constant((1.0, 1.0, 1.0), "vector"), None, None],
+                            ["vector", "float"], "ADD")[:1]
+    return b.emit("vector_math", [v, denominator, None, None], ["vector", "float"], "DIVIDE")[0]
+
+
+def single_instruction_program(op, mode="", variant="", rng=None) -> ShaderProgram:
+    """One instruction over a point of moderate size (the object position times 3) and constants in
+    [0.2, 1.5], the sum of all its outputs shown as emission: for comparing each instruction alone on
+    both backends (bench/instruction_agreement.py, tests/gpu), where a chain of them would amplify a
+    last-bit difference."""
+    rng = rng or np.random.default_rng(0)
+    b = ProgramBuilder()
+    coords = b.emit("tex_coord", [], ["vector"] * 7)
+    (point,) = b.emit("vector_math", [coords[3], constant((3.0, 3.0, 3.0), "vector"), None, None],
+                      ["vector", "float"], "MULTIPLY")[:1]
+    _, n_in, n_out = tables()["ops"][op]
+    inputs = []
+    for k in range(n_in):
+        if (op, k) in (("ramp", 1), ("curves", 3)):
+            inputs.append(Table(tuple(tuple(rng.uniform(0, 1, 4)) for _ in range(4))))
+        else:
+            inputs.append(point if k == 0 else constant(tuple(rng.uniform(0.2, 1.5, 3)), "vector"))
+    if op == "white_noise":  # it hashes the float's bits: given whole numbers, which both backends compute exactly
+        inputs[0] = b.emit("vector_math", [point, None, None, None], ["vector", "float"], "FLOOR")[0]
+    outs = b.emit(op, inputs, ["vector"] * n_out, mode, texture=0 if op in TEXTURE_OPS else -1,
+                  attribute="Col" if op == "attribute" else "", variant=variant)
+    if not outs:  # bump_point moves the point: what it does shows in the normal there
+        outs = b.emit("geometry", [], ["vector"] * 5 + ["float"])[1:2]
+    total = outs[0]
+    for out in outs[1:]:
+        total = b.emit("vector_math", [total, out, None, None], ["vector", "float"], "ADD")[0]
+    (color,) = b.emit("vector_math", [total, None, None, None], ["vector", "float"], "ABSOLUTE")[:1]
+    b.closure("emission", constant(1.0, "float"), [color, constant(1.0, "float")])
+    return b.finish()
+
+
+def instruction_variants():
+    """Every (op, mode, variant) of the non-closure instructions, for single_instruction_program."""
+    t = tables()
+    for op in t["ops"]:
+        if op in CLOSURES:
+            continue
+        modes = list(t[MODE_TABLES[op]]) if op in MODE_TABLES else [""]
+        if op == "voronoi":
+            modes = ["1D", "2D", "3D"]  # the dimensions it models
+        variants = list(t[VARIANT_TABLES[op]]) if op in VARIANT_TABLES else [""]
+        for mode in modes:
+            for variant in variants:
+                yield op, mode, variant
+
+
+def program_scene(programs, seed=0):
+    """Three spheres and a mesh sheet (with UVs and a colour attribute), one program each (a callable
+    taking the scene's random generator), under a lamp and the world."""
     from cudapt import transforms
     from cudapt.scene import Instance, Light, Mesh, SceneDescription, Texture, World
     from tests.conftest import camera_looking_at
@@ -347,7 +412,7 @@ def random_program_scene(seed):
     desc.meshes = [Mesh("sheet", grid, faces, uvs=rng.uniform(0, 1, (len(faces), 3, 2)).astype(np.float32),
                         attributes={"Col": corners})]
     for k in range(4):
-        desc.materials.append(Material(f"random{k}", program=random_program(rng)))
+        desc.materials.append(Material(f"program{k}", program=programs(rng)))
     for k in range(3):
         desc.instances.append(Instance(f"ball{k}", "sphere", transforms.translate((k - 1.0, 0.0, 0.5)), [k]))
     desc.instances.append(Instance("sheet", 0, transforms.translate((0.0, 0.6, 0.1)), [3]))
@@ -355,6 +420,29 @@ def random_program_scene(seed):
     desc.world = World(color=(0.3, 0.35, 0.4))
     desc.camera = camera_looking_at((0.0, -3.5, 2.0), (0.0, 0.0, 0.3), half_fov_deg=25)
     return desc
+
+
+def random_program_scene(seed, bounded=False):
+    """Each object with its own random program."""
+    return program_scene(lambda rng: random_program(rng, bounded=bounded), seed)
+
+
+def single_instruction_scene(op, mode="", variant=""):
+    """Every object with the one-instruction program of (op, mode, variant)."""
+    return program_scene(lambda rng: single_instruction_program(op, mode, variant, rng))
+
+
+def test_every_instruction_alone_renders_finite_and_unfolded():
+    """The single-instruction programs that the GPU agreement test compares: each (op, mode, variant)
+    keeps its instruction (nothing folds it away) and renders finite over the objects."""
+    seen = set()
+    for op, mode, variant in instruction_variants():
+        desc = single_instruction_scene(op, mode, variant)
+        image, _ = render(desc, width=32, height=32, samples=1, max_depth=1, film_transparent=True)
+        assert np.all(np.isfinite(image)) and (image[..., 3] == 1.0).sum() > 64, (op, mode, variant)
+        assert op in {ins.op for ins in desc.materials[0].program.instructions}, (op, mode, variant)  # not folded
+        seen.add(op)
+    assert seen == set(tables()["ops"]) - CLOSURES
 
 
 @pytest.mark.parametrize("seed", range(3))

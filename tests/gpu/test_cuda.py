@@ -151,9 +151,33 @@ def test_cuda_agrees_with_cpu_on_random_scenes(seed):
 @pytest.mark.parametrize("seed", range(3))
 def test_cuda_agrees_with_cpu_on_random_programs(seed):
     """Shader programs using every instruction (tests/core/test_shader_program.py), the texture as a
-    texture object and a mesh attribute: the one interpreter on both backends."""
+    texture object and a mesh attribute: the one interpreter on both backends. Bounded programs: an
+    unbounded chain turns the backends' last-bit differences into different pictures (bench/NOTES.md)."""
     from tests.core.test_shader_program import random_program_scene
-    assert_backends_agree(random_program_scene(seed), width=64, height=64, samples=256, seed=seed, max_depth=8)
+    assert_backends_agree(random_program_scene(seed, bounded=True), width=64, height=64, samples=256, seed=seed,
+                          max_depth=8)
+
+
+def _instruction_ops():
+    from tests.core.test_shader_program import instruction_variants
+    return sorted({op for op, _, _ in instruction_variants()})
+
+
+@pytest.mark.parametrize("op", _instruction_ops())
+def test_each_instruction_agrees_with_cpu(op):
+    """Each instruction alone in every mode and variant, over moderate inputs and seen directly as
+    emission (bench/instruction_agreement.py): the same pixels on both backends up to float rounding,
+    but for a few silhouette pixels whose camera ray hits on one backend only."""
+    from tests.core.test_shader_program import instruction_variants, single_instruction_scene
+    kw = dict(width=32, height=32, samples=1, max_depth=1, seed=1)
+    for name, mode, variant in instruction_variants():
+        if name != op:
+            continue
+        desc = single_instruction_scene(op, mode, variant)
+        gpu, _ = render(desc, "cuda", **kw)
+        cpu, _ = render(desc, "cpu", **kw)
+        close = np.isclose(gpu[..., :3], cpu[..., :3], rtol=1e-3, atol=1e-3).all(axis=-1)
+        assert close.mean() >= 0.99, f"{op} {mode} {variant}: {close.mean():.4f} of the pixels agree"
 
 
 def test_cuda_agrees_with_cpu_on_textures():

@@ -62,6 +62,14 @@ CUDAPT_HD constexpr float gamma_bound(int n) {
   return (n * kMachineEpsilon) / (1.0f - n * kMachineEpsilon);
 }
 
+// A float to int alike on both backends. C++ leaves the conversion of NaN and of values beyond int's
+// range undefined, and x86 (INT_MIN) and CUDA (saturation, NaN to 0) differ there: a shader node's cell
+// number or hash computed that way would split the CPU's image from the GPU's.
+CUDAPT_HD inline int to_int(float x) {
+  if (!(x == x)) return 0;
+  return int(glm::clamp(x, -2147483520.0f, 2147483520.0f));  // the floats nearest int's limits
+}
+
 CUDAPT_HD inline float average(vec3 c) { return (c.x + c.y + c.z) * (1.0f / 3.0f); }
 
 CUDAPT_HD inline float max_component(vec3 v) { return glm::max(v.x, glm::max(v.y, v.z)); }

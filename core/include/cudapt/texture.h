@@ -59,7 +59,7 @@ CUDAPT_HD inline vec4 sample_texture(const TextureView& t, vec2 uv) {
   float x0f = glm::floor(fx), y0f = glm::floor(fy);
   float tx = fx - x0f, ty = fy - y0f;
   // Clamp before converting: a far-away coordinate must not overflow int.
-  int x0 = int(glm::clamp(x0f, -4.0e8f, 4.0e8f)), y0 = int(glm::clamp(y0f, -4.0e8f, 4.0e8f));
+  int x0 = glm::clamp(to_int(x0f), -400000000, 400000000), y0 = glm::clamp(to_int(y0f), -400000000, 400000000);
   int xa = wrap_texel(x0, w, t.wrap_x), xb = wrap_texel(x0 + 1, w, t.wrap_x);
   int ya = wrap_texel(y0, h, t.wrap_y), yb = wrap_texel(y0 + 1, h, t.wrap_y);
   vec4 top = (1.0f - tx) * texel(t, xa, ya) + tx * texel(t, xb, ya);

@@ -28,7 +28,7 @@ CUDAPT_HD inline vec3 hsv_to_rgb(vec3 hsv) {
   h *= 6.0f;
   float i = glm::floor(h), f = h - i;
   float p = v * (1.0f - s), q = v * (1.0f - s * f), t = v * (1.0f - s * (1.0f - f));
-  switch (int(i)) {
+  switch (to_int(i)) {
     case 0: return vec3(v, t, p);
     case 1: return vec3(q, v, p);
     case 2: return vec3(p, v, t);

@@ -249,8 +249,8 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
       }
       case ShaderOp::kBrick: {  // Vector, Color1, Color2, Mortar, Scale, Mortar Size, Mortar Smooth, Bias,
                                 // Brick Width, Row Height, then the node's offset, its frequency, squash, its frequency
-        vec2 t = brick_texture(v(0) * f(4), f(5), f(6), f(7), f(8), f(9), f(10), int(glm::clamp(f(11), 0.0f, 99.0f)),
-                               f(12), int(glm::clamp(f(13), 0.0f, 99.0f)));
+        vec2 t = brick_texture(v(0) * f(4), f(5), f(6), f(7), f(8), f(9), f(10), glm::clamp(to_int(f(11)), 0, 99),
+                               f(12), glm::clamp(to_int(f(13)), 0, 99));
         vec3 brick = t.y != 1.0f ? (1.0f - t.x) * v(1) + t.x * v(2) : v(1);
         out3(0, brick * (1.0f - t.y) + v(3) * t.y);
         out1(1, t.y);

@@ -3,7 +3,6 @@
 // sums, and the Noise and White Noise textures built on them. The same hash and lattice give the same
 // pattern as Cycles, so a Noise Texture lands where Cycles draws it.
 #pragma once
-#include <cstring>
 
 #include "program.h"
 
@@ -39,15 +38,9 @@ CUDAPT_HD inline void final(uint32_t& a, uint32_t& b, uint32_t& c) {
   c ^= b; c -= rot(b, 24);
 }
 
-CUDAPT_HD inline uint32_t float_bits(float f) {
-#if defined(__CUDA_ARCH__)
-  return __float_as_uint(f);
-#else
-  uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-#endif
-}
+// A float's bits as the hashes read them, every NaN as one: x86 and CUDA make different NaNs of the
+// same operation.
+CUDAPT_HD inline uint32_t float_bits(float f) { return f == f ? float_to_bits(f) : 0x7fc00000u; }
 
 }  // namespace noise_detail
 
@@ -114,7 +107,7 @@ CUDAPT_HD inline float signed_noise(vec4 p, int n) {
   for (int i = 0; i < n; ++i) {
     float x = fmodf(p[i], 100000.0f) + (glm::abs(p[i]) >= 1000000.0f ? 0.5f : 0.0f);
     float fl = glm::floor(x);
-    cell[i] = int(fl);
+    cell[i] = to_int(fl);
     f[i] = x - fl;
     fade[i] = f[i] * f[i] * f[i] * (f[i] * (f[i] * 6.0f - 15.0f) + 10.0f);
   }
@@ -137,7 +130,7 @@ CUDAPT_HD inline float signed_noise(vec4 p, int n) {
 // The Noise Texture's fractal sums of octaves (detail in [0, 15]; its fraction blends in one more).
 CUDAPT_HD inline float fractal_noise(NoiseType type, vec4 p, int n, float detail, float roughness, float lacunarity,
                                      float offset, float gain, bool normalize) {
-  int octaves = int(detail);
+  int octaves = to_int(detail);
   float rmd = detail - glm::floor(detail);
   switch (type) {
     case NoiseType::kMultifractal: {

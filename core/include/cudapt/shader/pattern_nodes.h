@@ -95,7 +95,7 @@ CUDAPT_HD inline vec2 brick_texture(vec3 p, float mortar_size, float mortar_smoo
                                     int squash_frequency) {
   // Rows and bricks numbered in int range whatever the input (a far point, a zero height), and the
   // frequencies kept to Blender's range: no integer division can trap.
-  int row = int(glm::clamp(glm::floor(p.y / row_height), -1.0e9f, 1.0e9f));
+  int row = glm::clamp(to_int(glm::floor(p.y / row_height)), -1000000000, 1000000000);
   offset_frequency = glm::clamp(offset_frequency, 0, 99);
   squash_frequency = glm::clamp(squash_frequency, 0, 99);
   float offset = 0.0f;
@@ -103,7 +103,7 @@ CUDAPT_HD inline vec2 brick_texture(vec3 p, float mortar_size, float mortar_smoo
     brick_width *= (row % squash_frequency) ? 1.0f : squash_amount;
     offset = (row % offset_frequency) ? 0.0f : brick_width * offset_amount;
   }
-  int brick = int(glm::clamp(glm::floor((p.x + offset) / brick_width), -1.0e9f, 1.0e9f));
+  int brick = glm::clamp(to_int(glm::floor((p.x + offset) / brick_width)), -1000000000, 1000000000);
   float x = (p.x + offset) - brick_width * float(brick), y = p.y - row_height * float(row);
   float tint = glm::clamp(brick_noise(uint32_t((row << 16) + (brick & 0xffff))) + bias, 0.0f, 1.0f);
   float edge = glm::min(glm::min(x, y), glm::min(brick_width - x, row_height - y));

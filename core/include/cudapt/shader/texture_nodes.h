@@ -10,9 +10,9 @@ namespace cudapt {
 // 1 on the squares of the first colour.
 CUDAPT_HD inline float checker_node(vec3 p) {
   p = (p + vec3(1e-6f)) * 0.999999f;  // unit coordinates fall inside a square, not on its edge
-  int x = glm::abs(int(glm::floor(glm::clamp(p.x, -2.0e9f, 2.0e9f))));
-  int y = glm::abs(int(glm::floor(glm::clamp(p.y, -2.0e9f, 2.0e9f))));
-  int z = glm::abs(int(glm::floor(glm::clamp(p.z, -2.0e9f, 2.0e9f))));
+  int x = glm::abs(to_int(glm::floor(glm::clamp(p.x, -2.0e9f, 2.0e9f))));
+  int y = glm::abs(to_int(glm::floor(glm::clamp(p.y, -2.0e9f, 2.0e9f))));
+  int z = glm::abs(to_int(glm::floor(glm::clamp(p.z, -2.0e9f, 2.0e9f))));
   return ((x % 2 == y % 2) == bool(z % 2)) ? 1.0f : 0.0f;
 }
 
@@ -46,8 +46,8 @@ CUDAPT_HD inline float gradient_node(GradientMode mode, vec3 p) {
 CUDAPT_HD inline vec4 sample_texture_closest(const TextureView& t, vec2 uv) {
   float fx = glm::clamp(glm::floor(uv.x * float(t.width)), -4.0e8f, 4.0e8f);
   float fy = glm::clamp(glm::floor(uv.y * float(t.height)), -4.0e8f, 4.0e8f);
-  int row = wrap_texel(int(fy), int(t.height), t.wrap_y);
-  return texel(t, wrap_texel(int(fx), int(t.width), t.wrap_x), row < 0 ? -1 : int(t.height) - 1 - row);
+  int row = wrap_texel(to_int(fy), int(t.height), t.wrap_y);
+  return texel(t, wrap_texel(to_int(fx), int(t.width), t.wrap_x), row < 0 ? -1 : int(t.height) - 1 - row);
 }
 
 // The Image Texture's Sphere and Tube projections of a point of the unit box [0, 1]^3 (Blender's texture

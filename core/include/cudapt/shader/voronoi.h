@@ -84,7 +84,7 @@ CUDAPT_HD inline void for_each_cell(const VoronoiParams& p, const vec3& cell, in
       for (int i = -radius; i <= radius; ++i) {
         vec3 offset = vec3(float(i), float(j), float(k));
         vec3 jitter = p.dims == 1 ? vec3(hash_floats(vec4(cell.x + offset.x, 0.0f, 0.0f, 0.0f), 1), 0.0f, 0.0f)
-                                  : pcg_hash_unit(int(cell.x) + i, int(cell.y) + j, int(cell.z) + k, p.dims);
+                                  : pcg_hash_unit(to_int(cell.x) + i, to_int(cell.y) + j, to_int(cell.z) + k, p.dims);
         if (p.dims == 2) jitter.z = 0.0f;
         visit(offset, offset + jitter * p.randomness);
       }
@@ -94,7 +94,7 @@ CUDAPT_HD inline vec3 voronoi_cell_color(const VoronoiParams& p, vec3 cell) {
   if (p.dims == 1)
     return vec3(hash_floats(vec4(cell.x, 0.0f, 0.0f, 0.0f), 1), hash_floats(vec4(cell.x, 1.0f, 0.0f, 0.0f), 2),
                 hash_floats(vec4(cell.x, 2.0f, 0.0f, 0.0f), 2));
-  return pcg_hash_unit(int(cell.x), int(cell.y), int(cell.z), 3);  // 2D cells hash with z = 0
+  return pcg_hash_unit(to_int(cell.x), to_int(cell.y), to_int(cell.z), 3);  // 2D cells hash with z = 0
 }
 
 CUDAPT_HD inline VoronoiResult voronoi_octave(const VoronoiParams& p, vec3 coord) {
@@ -206,7 +206,7 @@ CUDAPT_HD inline VoronoiResult voronoi_texture(VoronoiParams p, vec3 coord, floa
   if (p.feature == VoronoiFeature::kDistanceToEdge) {
     p.max_distance = 0.5f + 0.5f * p.randomness;
     float max_amplitude = p.max_distance, distance = 8.0f;
-    for (int i = 0; i <= int(glm::ceil(p.detail)); ++i) {
+    for (int i = 0; i <= to_int(glm::ceil(p.detail)); ++i) {
       float d = voronoi_edge_octave(p, coord * octave_scale);
       if (single) {
         distance = d;
@@ -235,7 +235,7 @@ CUDAPT_HD inline VoronoiResult voronoi_texture(VoronoiParams p, vec3 coord, floa
                                            p, false) *
                    (p.feature == VoronoiFeature::kF2 ? 2.0f : 1.0f);
   float max_amplitude = 0.0f;
-  for (int i = 0; i <= int(glm::ceil(p.detail)); ++i) {
+  for (int i = 0; i <= to_int(glm::ceil(p.detail)); ++i) {
     VoronoiResult o = voronoi_octave(p, coord * octave_scale);
     if (single) {
       max_amplitude = 1.0f;
