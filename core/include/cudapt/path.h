@@ -100,20 +100,18 @@ CUDAPT_HD inline void count_bounce(PathState& s, const RenderSettings& settings,
   }
   s.flags = uint16_t((s.flags & kPathEmissionOnly) | kPathBounced | (bs.diffuse ? kPathDiffuseRay : kPathGlossyRay) |
                      (bs.delta ? kPathSingularRay : 0) | (bs.transmitted ? kPathTransmissionRay : 0));
-  uint16_t* count;
-  uint32_t limit;
-  if (bs.transmitted) {
-    count = &s.bounces.transmission;
-    limit = settings.max_transmission_bounces;
-  } else if (bs.diffuse) {
-    count = &s.bounces.diffuse;
-    limit = settings.max_diffuse_bounces;
-  } else {
-    count = &s.bounces.glossy;
-    limit = settings.max_glossy_bounces;
-  }
-  if (*count < 0xffffu) ++*count;
-  if (*count > limit) s.flags |= kPathEmissionOnly;
+  // Each count is named, never reached through a pointer: a pointer into the path state would make
+  // the CUDA compiler keep the whole state in local memory.
+  auto count = [&](uint16_t& n, uint32_t limit) {
+    if (n < 0xffffu) ++n;
+    if (n > limit) s.flags |= kPathEmissionOnly;
+  };
+  if (bs.transmitted)
+    count(s.bounces.transmission, settings.max_transmission_bounces);
+  else if (bs.diffuse)
+    count(s.bounces.diffuse, settings.max_diffuse_bounces);
+  else
+    count(s.bounces.glossy, settings.max_glossy_bounces);
 }
 
 // Whether light that the BSDF sample making s.ray finds is MIS-weighted against light sampling (not for
