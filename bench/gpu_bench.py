@@ -23,6 +23,8 @@ SWITCHES = {
     "material queues": {"material_queues": True},
     "path refill": {"path_refill": True},
     "generic kernels": {"kernel_specialization": False},
+    "independent sampler": {"sampler": "independent"},  # the default before v0.4.3 (now Sobol, as Cycles)
+    "no light tree": {"light_tree": False},  # power sampling, the default before v0.4.3
     "one pass, no streaming": {"progressive": False, "tile_size": 4096},  # the film is read back once
 }
 
