@@ -138,6 +138,11 @@ def take_constant_emission(program: ShaderProgram) -> tuple:
     return tuple(total)
 
 
+# The closures a plain material can stand for, and where their Normal input is (the weight is input 0);
+# Principled's and Glossy's anisotropy, its rotation and the tangent follow it.
+NORMAL_INPUT = {"principled": 8, "diffuse": 2, "glossy": 3, "glass": 4}
+
+
 def plain_material(program: ShaderProgram, material: Material) -> bool:
     """When the program is one constant closure of weight 1 at the shading normal, writes it into
     material's fields (the fixed models of the core) and returns True: such a material needs no program."""
@@ -149,12 +154,15 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
     if len(program.instructions) != 1:
         return False
     ins = program.instructions[0]
-    if not _all_constant(ins) or ins.op in ("oren_nayar", "transparent", "translucent") or ins.inputs[0][0] != 1.0:
+    if not _all_constant(ins) or ins.op not in NORMAL_INPUT or ins.inputs[0][0] != 1.0:
         return False
-    args = ins.inputs[1:]
-    if not args or args[-1] is not None or any(v is None for v in args[:-1]):
+    normal = NORMAL_INPUT[ins.op]
+    if ins.inputs[normal] is not None or any(v is None for v in ins.inputs[1:normal]):
         return False  # a normal other than the shading normal needs the program
-    args = args[:-1]
+    anisotropy = ins.inputs[normal + 1] if len(ins.inputs) > normal + 1 else None
+    if anisotropy is not None and anisotropy[0] > 0.0:
+        return False  # anisotropic: the tangent comes with the program
+    args = ins.inputs[1:normal]
     material.multiscatter = "multiscatter" in ins.flags
     rgb = lambda v: tuple(max(float(x), 0.0) for x in v[:3])
     unit = lambda v: min(max(float(v[0]), 0.0), 1.0)
@@ -170,9 +178,7 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
     elif ins.op == "glossy":
         material.kind, material.roughness = "mirror", unit(args[1])
         material.base_color = material.specular_color = rgb(args[0])
-    elif ins.op == "glass":
+    else:  # glass
         material.kind, material.base_color, material.specular_color = "dielectric", rgb(args[0]), (1.0, 1.0, 1.0)
         material.roughness, material.ior = unit(args[1]), max(float(args[2][0]), 1e-4)
-    else:
-        return False
     return True

@@ -55,8 +55,8 @@ def procedural_program(nodes=30, seed=3):
 def mix_program():
     b = ProgramBuilder()
     b.closure("diffuse", constant(0.6, "float"), [constant((0.2, 0.4, 0.8), "color"), None])
-    b.closure("glossy", constant(0.4, "float"), [constant((1, 1, 1), "color"), constant(0.3, "float"), None],
-              ("multiscatter",))
+    b.closure("glossy", constant(0.4, "float"), [constant((1, 1, 1), "color"), constant(0.3, "float"), None,
+                                                 constant(0.0, "float"), constant(0.0, "float"), None], ("multiscatter",))
     return b.finish()
 
 

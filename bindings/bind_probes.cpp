@@ -116,13 +116,14 @@ void bind_probes(py::module_& m) {
     RenderSettings settings;
     settings.fresnel = choice_from<FresnelModel>("fresnel", fresnel);
     vec3 nn(n[0], n[1], n[2]);
-    BsdfSample s = scatter(mat, vec3(wo[0], wo[1], wo[2]), nn, nn, front_face, vec3(u[0], u[1], u[2]), settings);
+    BsdfSample s = scatter(mat, vec3(wo[0], wo[1], wo[2]), nn, vec3(0.0f), nn, front_face, vec3(u[0], u[1], u[2]), settings);
     if (!s.valid) return py::none();
     return py::make_tuple(py::make_tuple(s.direction.x, s.direction.y, s.direction.z),
                           py::make_tuple(s.weight.x, s.weight.y, s.weight.z), s.transmitted);
   });
-  // The BSDF in a frame with normal +z (shading = geometric), over arrays: for the chi-square,
-  // reciprocity and furnace tests. material: the keyword arguments of Scene.add_material.
+  // The BSDF in a frame with normal +z and tangent +x (shading = geometric), over arrays: for the
+  // chi-square, reciprocity and furnace tests. material: the keyword arguments of Scene.add_material,
+  // and anisotropy (which only shader programs set in a scene).
   probes.def("bsdf_sample", [](py::dict material, std::vector<float> wo, py::handle u, bool front_face,
                                const std::string& fresnel, bool multiscatter) {
     Material mat = make_material_from(material);
@@ -135,9 +136,9 @@ void bind_probes(py::module_& m) {
     auto w = weights.mutable_unchecked<2>();
     auto p = pdfs.mutable_unchecked<1>();
     auto f = flags.mutable_unchecked<1>();
-    vec3 normal(0.0f, 0.0f, 1.0f), o(wo[0], wo[1], wo[2]);
+    vec3 normal(0.0f, 0.0f, 1.0f), tangent(1.0f, 0.0f, 0.0f), o(wo[0], wo[1], wo[2]);
     for (py::ssize_t k = 0; k < n; ++k) {
-      BsdfSample s = scatter(mat, o, normal, normal, front_face, vec3(uu(k, 0), uu(k, 1), uu(k, 2)), settings);
+      BsdfSample s = scatter(mat, o, normal, tangent, normal, front_face, vec3(uu(k, 0), uu(k, 1), uu(k, 2)), settings);
       for (int c = 0; c < 3; ++c) {
         d(k, c) = s.direction[c];
         w(k, c) = s.weight[c];
@@ -157,10 +158,10 @@ void bind_probes(py::module_& m) {
     py::array_t<float> values({n, py::ssize_t(3)}), pdfs({n});
     auto v = values.mutable_unchecked<2>();
     auto p = pdfs.mutable_unchecked<1>();
-    vec3 normal(0.0f, 0.0f, 1.0f), o(wo[0], wo[1], wo[2]);
+    vec3 normal(0.0f, 0.0f, 1.0f), tangent(1.0f, 0.0f, 0.0f), o(wo[0], wo[1], wo[2]);
     for (py::ssize_t k = 0; k < n; ++k) {
       float pdf;
-      vec3 f = eval_bsdf(mat, o, vec3(ww(k, 0), ww(k, 1), ww(k, 2)), normal, normal, front_face, settings, pdf);
+      vec3 f = eval_bsdf(mat, o, vec3(ww(k, 0), ww(k, 1), ww(k, 2)), normal, tangent, normal, front_face, settings, pdf);
       for (int c = 0; c < 3; ++c) v(k, c) = f[c];
       p(k) = pdf;
     }

@@ -123,11 +123,15 @@ Material make_material(const std::string& name, const std::string& kind, py::han
 Material make_material_from(const py::dict& d) {
   auto get = [&](const char* key, py::object fallback) { return d.contains(key) ? py::object(d[key]) : fallback; };
   py::tuple grey = py::make_tuple(0.8, 0.8, 0.8), white = py::make_tuple(1.0, 1.0, 1.0), black = py::make_tuple(0, 0, 0);
-  return make_material(get("name", py::str("probe")).cast<std::string>(), get("kind", py::str("diffuse")).cast<std::string>(),
-                       get("base_color", grey), get("specular_color", white), get("emission", black),
-                       get("ior", py::float_(1.5)).cast<float>(), get("roughness", py::float_(0.0)).cast<float>(),
-                       get("metallic", py::float_(0.0)).cast<float>(), get("transmission", py::float_(0.0)).cast<float>(),
-                       false, get("multiscatter", py::bool_(true)).cast<bool>(), py::dict(), 1.0f);
+  Material mat = make_material(get("name", py::str("probe")).cast<std::string>(),
+                               get("kind", py::str("diffuse")).cast<std::string>(), get("base_color", grey),
+                               get("specular_color", white), get("emission", black),
+                               get("ior", py::float_(1.5)).cast<float>(), get("roughness", py::float_(0.0)).cast<float>(),
+                               get("metallic", py::float_(0.0)).cast<float>(),
+                               get("transmission", py::float_(0.0)).cast<float>(), false,
+                               get("multiscatter", py::bool_(true)).cast<bool>(), py::dict(), 1.0f);
+  mat.anisotropy = get("anisotropy", py::float_(0.0)).cast<float>();
+  return mat;
 }
 
 std::vector<Ray> render_space_rays(Scene& scene, py::handle origins, py::handle directions, py::handle tmax,

@@ -132,7 +132,8 @@ def test_interpreter_registers_and_unwritten_outputs():
 
 def test_closures_take_their_weights_and_clamp_their_inputs():
     p = program(Instruction("diffuse", [(0.25,), (2.0, -1.0, 0.5), None], []),
-                Instruction("glossy", [(0.75,), (0.5, 0.5, 0.5), (3.0,), None], [], flags=("multiscatter",)),
+                Instruction("glossy", [(0.75,), (0.5, 0.5, 0.5), (3.0,), None, (0.0,), (0.0,), None], [],
+                            flags=("multiscatter",)),
                 Instruction("emission", [(0.5,), (1.0, 2.0, 3.0), (4.0,)], []),
                 Instruction("transparent", [(0.0,), WHITE], []))  # no weight: no closure
     out = evaluate(p)
@@ -150,7 +151,7 @@ def test_a_bent_normal_is_lifted_so_its_mirror_direction_leaves_the_surface():
     incoming = np.array([0.0, -0.95, 0.312])
     incoming /= np.linalg.norm(incoming)
     bent = (0.0, 0.8, 0.6)  # leans away from the viewer: the mirror direction goes into the surface
-    out = evaluate(program(Instruction("glossy", [(1.0,), WHITE, (0.2,), bent], []),
+    out = evaluate(program(Instruction("glossy", [(1.0,), WHITE, (0.2,), bent, (0.0,), (0.0,), None], []),
                            Instruction("diffuse", [(1.0,), WHITE, bent], [])), incoming=incoming.tolist())
     glossy, diffuse = (np.array(c["normal"]) for c in out["closures"])
     reflected = 2 * glossy.dot(incoming) * glossy - incoming
@@ -188,7 +189,8 @@ def test_a_constant_tree_is_a_plain_material_and_constant_emission_is_a_light():
                                     constant((0, 0, 1), "color")], ["color"], "MIX")
     b.closure("principled", constant(1.0, "float"), [color, constant(0.0, "float"), constant(0.3, "float"),
                                                       constant(1.45, "float"), constant(0.0, "float"),
-                                                      constant((0.9, 0.8, 0.7), "color"), constant(0.0, "float"), None],
+                                                      constant((0.9, 0.8, 0.7), "color"), constant(0.0, "float"), None,
+                                                      constant(0.0, "float"), constant(0.0, "float"), None],
               ("multiscatter",))
     b.closure("emission", constant(1.0, "float"), [constant((1, 1, 1), "color"), constant(2.0, "float")])
     p = b.finish()
@@ -216,7 +218,7 @@ def test_white_closure_mixtures_conserve_energy_in_the_furnace():
     """Diffuse, rough glossy and rough glass mixed: one-sample MIS over closures keeps the white furnace
     at 1 (a wrong mixture pdf would not)."""
     white = Material("white", program=_mix([(0.4, "diffuse", [WHITE, None], ()),
-                                            (0.35, "glossy", [WHITE, (0.4,), None], ("multiscatter",)),
+                                            (0.35, "glossy", [WHITE, (0.4,), None, (0.0,), (0.0,), None], ("multiscatter",)),
                                             (0.25, "glass", [WHITE, (0.3,), (1.5,), None], ("multiscatter",))]))
     image, _ = render(furnace_scene(white), width=24, height=24, samples=512, max_depth=64, russian_roulette=False)
     assert centre(image).mean() == pytest.approx(1.0, abs=0.03)

@@ -95,12 +95,12 @@ def test_coated_white_principled_keeps_energy_in_furnace(coat_roughness):
     to the light received (the layer albedos and the multiple-scattering compensation keep it)."""
     from cudapt.shader_build import ProgramBuilder, constant
     b = ProgramBuilder()
-    one = constant(1.0, "float")
+    one, zero = constant(1.0, "float"), constant(0.0, "float")
     (attenuation,) = b.emit("coat", [one, one, constant(coat_roughness, "float"), constant(1.5, "float"),
                                      constant((1.0, 1.0, 1.0), "color"), None], ["color"], flags=("multiscatter",))
     b.closure("principled", attenuation, [constant((1.0,) * 3, "color"), constant(0.0, "float"),
                                           constant(0.5, "float"), constant(1.45, "float"), constant(0.0, "float"),
-                                          constant((1.0,) * 3, "color"), constant(0.0, "float"), None],
+                                          constant((1.0,) * 3, "color"), zero, None, zero, zero, None],
               ("multiscatter",))
     material = Material("coated", kind="principled", base_color=(1.0,) * 3)
     material.program = b.finish()

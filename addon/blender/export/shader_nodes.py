@@ -606,10 +606,11 @@ def _principled(c, node, ctx, weight):
            c.input(node, "Roughness", ctx, "float"), _specular_ior(c, node, ctx, transmission), transmission,
            c.input(node, "Specular Tint", ctx, "color"),
            c.input(node, "Diffuse Roughness", ctx, "float") if "Diffuse Roughness" in node.inputs else ZERO, normal]
+    ins += _anisotropy(c, node, ctx, "Anisotropic", "Anisotropic Rotation")
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
-    for layer in ("Subsurface Weight", "Anisotropic", "Thin Film Thickness"):
+    for layer in ("Subsurface Weight", "Thin Film Thickness"):
         v = c.input(node, layer, ctx, "float") if layer in node.inputs else ZERO
         if not v.constant or v.value[0] > 0.0:
             c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
@@ -640,12 +641,23 @@ def _diffuse(c, node, ctx, weight):
         c.builder.closure("oren_nayar", weight, [color, roughness, c.normal(node, "Normal", ctx)])
 
 
+def _anisotropy(c, node, ctx, amount_key, rotation_key) -> list:
+    """An anisotropic BSDF's last inputs: the anisotropy (negative is isotropic, as Cycles clamps it),
+    its rotation and the tangent: the linked one, else Cycles' default (Geometry's Tangent)."""
+    amount = c.input(node, amount_key, ctx, "float") if amount_key in node.inputs else ZERO
+    if amount.constant and not amount.value[0] > 0.0:
+        return [ZERO, ZERO, None]
+    if c.linked(node, "Tangent", ctx):
+        tangent = c.input(node, "Tangent", ctx, "vector")
+    else:
+        tangent = c.builder.emit("geometry", [], ["vector"] * 5 + ["float"])[2]
+    return [amount, c.input(node, rotation_key, ctx, "float"), tangent]
+
+
 def _glossy(c, node, ctx, weight):
-    anisotropy = c.input(node, "Anisotropy", ctx, "float")
-    if not anisotropy.constant or anisotropy.value[0] != 0.0:
-        c.warn(f"{c.at(node)}: anisotropy is not modelled; rendered isotropic")
     c.builder.closure("glossy", weight, [c.input(node, "Color", ctx, "color"), c.input(node, "Roughness", ctx, "float"),
-                                         c.normal(node, "Normal", ctx)], c.distribution(node))
+                                         c.normal(node, "Normal", ctx)] + _anisotropy(c, node, ctx, "Anisotropy", "Rotation"),
+                      c.distribution(node))
 
 
 def _glass(c, node, ctx, weight):

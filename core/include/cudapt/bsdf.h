@@ -78,7 +78,20 @@ struct Lobes {
   vec3 metal_energy;
   // The glass lobe's reflection and refraction, 1 or 0 (Caustics: drop_caustic_lobes).
   float glass_reflection, glass_refraction;
+  // GGX alpha of the specular layer and the metal along the frame's tangent and bitangent (equal but
+  // for an anisotropic material at a point with a tangent); the glass is isotropic, as in Cycles.
+  vec2 alpha;
 };
+
+// Cycles' anisotropic alphas: alpha / aspect along the tangent and alpha * aspect across it, aspect =
+// sqrt(1 - 0.9 anisotropy), so that their product, which the energy and albedo tables read as the
+// isotropic roughness, stays alpha^2.
+CUDAPT_HD inline vec2 microfacet_alpha(const Material& m, bool anisotropic) {
+  float alpha = ggx_alpha(m.roughness);
+  if (!anisotropic) return vec2(alpha);
+  float aspect = glm::sqrt(1.0f - 0.9f * glm::clamp(m.anisotropy, 0.0f, 1.0f));
+  return vec2(alpha / aspect, alpha * aspect);
+}
 
 // 1 + F_ms (1 - E(mu_o)) / E(mu_o) for a GGX lobe whose average Fresnel is f_ss (Kulla and Conty's
 // multiple-bounce Fresnel F_ms, as Cycles scales its Multiscatter GGX lobes).
@@ -159,8 +172,10 @@ CUDAPT_HD inline void choose_lobes(Lobes& l) {
 // Without kFeatureSpecular in F (and in the functions below) a scene has only diffuse and emissive
 // materials: the other kinds' code is not compiled.
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const RenderSettings& settings) {
+CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const RenderSettings& settings,
+                                     bool anisotropic = false) {
   Lobes l;
+  l.alpha = microfacet_alpha(m, anisotropic);
   l.diffuse = vec3(0.0f);
   l.specular = l.metal = l.glass = 0.0f;
   l.glass_reflection = l.glass_refraction = 1.0f;
@@ -257,11 +272,10 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   }
   if constexpr (!(F & kFeatureSpecular)) return f;
   if (is_smooth(m)) return f;
-  float alpha = ggx_alpha(m.roughness);
   bool multiscatter = uses_multiscatter(m, settings);
   if ((l.p_specular > 0.0f || l.p_metal > 0.0f) && wi.z > 0.0f) {
     float lobe_pdf;
-    float value = rough_conductor_eval(wo, wi, alpha, lobe_pdf);
+    float value = rough_conductor_eval(wo, wi, l.alpha, lobe_pdf);
     if (value > 0.0f) {
       float wo_m = glm::dot(wo, glm::normalize(wo + wi));
       if (l.p_specular > 0.0f) {
@@ -276,7 +290,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   }
   if (l.p_glass > 0.0f) {
     float lobe_pdf;
-    float value = rough_dielectric_eval(wo, wi, alpha, eta, settings.fresnel, lobe_pdf);
+    float value = rough_dielectric_eval(wo, wi, vec2(ggx_alpha(m.roughness)), eta, settings.fresnel, lobe_pdf);
     vec3 tint = wi.z > 0.0f ? m.specular_color * l.glass_reflection : m.base_color * l.glass_refraction;
     // Multiple scattering inside rough glass loses no energy: scaling by 1 / E(mu_o) gives the white
     // lobe albedo 1 at every angle (Turquin 2019; Cycles' Multiscatter GGX glass does the same). The
@@ -296,12 +310,15 @@ struct ShadingPoint {
   Lobes lobes;    // for wo_local.z kept above 1e-7
 };
 
+// tangent: the direction an anisotropic material's lobes stretch along (zero: none, isotropic).
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline ShadingPoint shading_point(const Material& m, vec3 wo, vec3 n, const RenderSettings& settings) {
+CUDAPT_HD inline ShadingPoint shading_point(const Material& m, vec3 wo, vec3 n, vec3 tangent,
+                                            const RenderSettings& settings) {
   ShadingPoint p;
-  p.frame = Frame::from_normal(n);
+  bool anisotropic = m.anisotropy > 0.0f && tangent != vec3(0.0f);
+  p.frame = anisotropic ? Frame::from_normal_tangent(n, tangent) : Frame::from_normal(n);
   p.wo_local = p.frame.to_local(wo);
-  p.lobes = material_lobes<F>(m, glm::max(p.wo_local.z, 1e-7f), settings);
+  p.lobes = material_lobes<F>(m, glm::max(p.wo_local.z, 1e-7f), settings, anisotropic);
   return p;
 }
 
@@ -318,10 +335,10 @@ CUDAPT_HD inline vec3 eval_bsdf(const Material& m, const ShadingPoint& p, vec3 w
   return eval_local<F>(m, p.lobes, p.wo_local, wi_l, front_face, settings, pdf);
 }
 
-// The same from wo and the shading normal n (the BSDF probes).
-CUDAPT_HD inline vec3 eval_bsdf(const Material& m, vec3 wo, vec3 wi, vec3 n, vec3 ng, bool front_face,
+// The same from wo, the shading normal n and the tangent (the BSDF probes).
+CUDAPT_HD inline vec3 eval_bsdf(const Material& m, vec3 wo, vec3 wi, vec3 n, vec3 tangent, vec3 ng, bool front_face,
                                 const RenderSettings& settings, float& pdf) {
-  return eval_bsdf(m, shading_point(m, wo, n, settings), wi, ng, front_face, settings, pdf);
+  return eval_bsdf(m, shading_point(m, wo, n, tangent, settings), wi, ng, front_face, settings, pdf);
 }
 
 // wo points away from the surface (towards the previous vertex); n is the shading normal and ng the
@@ -399,8 +416,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     return s;
   } else {
     if constexpr (!(F & kFeatureSpecular)) return s;
-    float alpha = ggx_alpha(m.roughness);
-    vec3 micro = ggx_sample_visible(wo_l, alpha, vec2(u.y, u.z));
+    vec3 micro = ggx_sample_visible(wo_l, lobe == kGlass ? vec2(ggx_alpha(m.roughness)) : l.alpha, vec2(u.y, u.z));
     bool reflected = true;
     if (lobe == kGlass) {
       float reflectance = fresnel_dielectric(glm::dot(wo_l, micro), eta, settings.fresnel);
@@ -422,9 +438,9 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
 
 // The same from wo and the shading normal n (the BSDF probes).
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 ng, bool front_face, vec3 u,
+CUDAPT_HD inline BsdfSample scatter(const Material& m, vec3 wo, vec3 n, vec3 tangent, vec3 ng, bool front_face, vec3 u,
                                     const RenderSettings& settings) {
-  return scatter<F>(m, shading_point<F>(m, wo, n, settings), ng, front_face, u, settings);
+  return scatter<F>(m, shading_point<F>(m, wo, n, tangent, settings), ng, front_face, u, settings);
 }
 
 }  // namespace cudapt

@@ -20,6 +20,7 @@ struct Closure {
   Material material;  // kBsdf: the model, its colours included; kOrenNayar: base_color and roughness; kSheen: roughness
   vec3 weight;        // the Mix / Add Shader weight; times the colour for the other kinds
   vec3 normal;        // unit, on the incoming side
+  vec3 tangent;       // kBsdf: what an anisotropic material stretches along (zero: isotropic)
   ClosureKind kind;
   float pick;         // probability of being chosen to scatter (prepare_closures)
   ShadingPoint sp;
@@ -86,7 +87,7 @@ CUDAPT_HD inline void prepare_closures(ClosureSet& set, vec3 wo, const RenderSet
   for (uint32_t i = 0; i < set.count; ++i) {
     Closure& c = set.closures[i];
     if (c.kind == ClosureKind::kBsdf) {
-      c.sp = shading_point<F>(c.material, wo, c.normal, settings);
+      c.sp = shading_point<F>(c.material, wo, c.normal, c.tangent, settings);
     } else {
       c.sp.frame = Frame::from_normal(c.normal);
       c.sp.wo_local = c.sp.frame.to_local(wo);

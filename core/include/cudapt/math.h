@@ -70,6 +70,12 @@ CUDAPT_HD inline int to_int(float x) {
   return int(glm::clamp(x, -2147483520.0f, 2147483520.0f));  // the floats nearest int's limits
 }
 
+// v turned by angle (radians) about the unit axis, counter-clockwise seen from its tip (Rodrigues).
+CUDAPT_HD inline vec3 rotate_about(vec3 v, vec3 axis, float angle) {
+  float c = glm::cos(angle), s = glm::sin(angle);
+  return v * c + glm::cross(axis, v) * s + axis * (glm::dot(axis, v) * (1.0f - c));
+}
+
 CUDAPT_HD inline float average(vec3 c) { return (c.x + c.y + c.z) * (1.0f / 3.0f); }
 
 CUDAPT_HD inline float max_component(vec3 v) { return glm::max(v.x, glm::max(v.y, v.z)); }
@@ -123,6 +129,18 @@ struct Frame {
     Frame f;
     f.s = vec3(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
     f.t = vec3(b, sign + n.y * n.y * a, -n.y);
+    f.n = n;
+    return f;
+  }
+  // The frame whose first axis is `tangent` made perpendicular to n (as Cycles' anisotropic lobes
+  // align theirs); a tangent along n, or none, gives from_normal's.
+  CUDAPT_HD static Frame from_normal_tangent(vec3 n, vec3 tangent) {
+    vec3 b = glm::cross(n, tangent);
+    float len2 = glm::dot(b, b);
+    if (!(len2 > 1e-12f)) return from_normal(n);
+    Frame f;
+    f.t = b / glm::sqrt(len2);
+    f.s = glm::cross(f.t, n);
     f.n = n;
     return f;
   }

@@ -13,41 +13,42 @@ namespace cudapt {
 // Blender's roughness is perceptual: alpha = roughness^2 (Cycles, Principled BSDF).
 CUDAPT_HD inline float ggx_alpha(float roughness) { return glm::max(roughness * roughness, 1e-4f); }
 
-CUDAPT_HD inline float ggx_d(vec3 m, float alpha) {
+// Anisotropic GGX: alpha = (alpha_x, alpha_y), the roughness along the frame's first and second axes
+// (the tangent and the bitangent); alpha_x == alpha_y is the isotropic lobe.
+CUDAPT_HD inline float ggx_d(vec3 m, vec2 alpha) {
   if (m.z <= 0.0f) return 0.0f;
-  float a2 = alpha * alpha;
-  float t = m.z * m.z * (a2 - 1.0f) + 1.0f;
-  return a2 / (kPi * t * t);
+  float t = (m.x * m.x) / (alpha.x * alpha.x) + (m.y * m.y) / (alpha.y * alpha.y) + m.z * m.z;
+  return 1.0f / (kPi * alpha.x * alpha.y * t * t);
 }
 
-CUDAPT_HD inline float ggx_lambda(vec3 w, float alpha) {
+CUDAPT_HD inline float ggx_lambda(vec3 w, vec2 alpha) {
   float cos2 = w.z * w.z;
   if (cos2 >= 1.0f) return 0.0f;
-  float tan2 = (1.0f - cos2) / glm::max(cos2, 1e-20f);
-  return 0.5f * (glm::sqrt(1.0f + alpha * alpha * tan2) - 1.0f);
+  float tan2_alpha2 = (alpha.x * alpha.x * w.x * w.x + alpha.y * alpha.y * w.y * w.y) / glm::max(cos2, 1e-20f);
+  return 0.5f * (glm::sqrt(1.0f + tan2_alpha2) - 1.0f);
 }
 
-CUDAPT_HD inline float ggx_g1(vec3 w, float alpha) { return 1.0f / (1.0f + ggx_lambda(w, alpha)); }
+CUDAPT_HD inline float ggx_g1(vec3 w, vec2 alpha) { return 1.0f / (1.0f + ggx_lambda(w, alpha)); }
 
 // Height-correlated masking-shadowing.
-CUDAPT_HD inline float ggx_g2(vec3 wo, vec3 wi, float alpha) {
+CUDAPT_HD inline float ggx_g2(vec3 wo, vec3 wi, vec2 alpha) {
   return 1.0f / (1.0f + ggx_lambda(wo, alpha) + ggx_lambda(wi, alpha));
 }
 
 // Density of the normals visible from wo: G1(wo) max(0, wo.m) D(m) / wo.z.
-CUDAPT_HD inline float ggx_visible_pdf(vec3 wo, vec3 m, float alpha) {
+CUDAPT_HD inline float ggx_visible_pdf(vec3 wo, vec3 m, vec2 alpha) {
   return ggx_g1(wo, alpha) * glm::max(0.0f, glm::dot(wo, m)) * ggx_d(m, alpha) / wo.z;
 }
 
 // A visible normal: wo is stretched to the unit-roughness configuration, where visible normals are
 // sampled as a spherical cap (Dupuy & Benyoub 2023, equivalent to Heitz 2018), then unstretched.
-CUDAPT_HD inline vec3 ggx_sample_visible(vec3 wo, float alpha, vec2 u) {
-  vec3 wh = glm::normalize(vec3(alpha * wo.x, alpha * wo.y, wo.z));
+CUDAPT_HD inline vec3 ggx_sample_visible(vec3 wo, vec2 alpha, vec2 u) {
+  vec3 wh = glm::normalize(vec3(alpha.x * wo.x, alpha.y * wo.y, wo.z));
   float phi = 2.0f * kPi * u.x;
   float z = (1.0f - u.y) * (1.0f + wh.z) - wh.z;
   float sin_theta = glm::sqrt(glm::clamp(1.0f - z * z, 0.0f, 1.0f));
   vec3 c = vec3(sin_theta * glm::cos(phi), sin_theta * glm::sin(phi), z) + wh;
-  return glm::normalize(vec3(alpha * c.x, alpha * c.y, glm::max(c.z, 1e-7f)));
+  return glm::normalize(vec3(alpha.x * c.x, alpha.y * c.y, glm::max(c.z, 1e-7f)));
 }
 
 CUDAPT_HD inline vec3 reflect_local(vec3 wo, vec3 m) { return 2.0f * glm::dot(wo, m) * m - wo; }
@@ -67,7 +68,7 @@ CUDAPT_HD inline bool refract_local(vec3 wo, vec3 m, float eta, vec3& wi) {
 // Reflection is weighted by F and refraction by 1 - F, so sampling by F picks between them. Like the
 // smooth glass (and Cycles), refraction does not scale radiance by 1 / eta^2: closed glass objects
 // conserve energy.
-CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, float alpha, float eta, FresnelModel model,
+CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, vec2 alpha, float eta, FresnelModel model,
                                              float& pdf) {
   pdf = 0.0f;
   bool reflect = wi.z > 0.0f;
@@ -169,7 +170,7 @@ CUDAPT_HD inline float ggx_glass_albedo(float mu, float roughness, float eta) {
 }
 
 // f |cos_i| and pdf of the rough conductor with reflectance F (constant: the seed's mirror tint).
-CUDAPT_HD inline float rough_conductor_eval(vec3 wo, vec3 wi, float alpha, float& pdf) {
+CUDAPT_HD inline float rough_conductor_eval(vec3 wo, vec3 wi, vec2 alpha, float& pdf) {
   pdf = 0.0f;
   if (wi.z <= 0.0f) return 0.0f;
   vec3 m = glm::normalize(wo + wi);

@@ -198,7 +198,7 @@ struct MaterialShader {
   CUDAPT_HD vec3 albedo() const { return material_albedo(m); }
   template <uint32_t F>
   CUDAPT_HD void prepare(vec3 wo, const SurfaceInteraction& si, const RenderSettings& settings) {
-    sp = shading_point<F>(m, wo, si.shading_normal, settings);
+    sp = shading_point<F>(m, wo, si.shading_normal, vec3(0.0f), settings);  // anisotropy comes with programs
   }
   CUDAPT_HD void drop_caustics(bool reflective, bool refractive) { drop_caustic_lobes(sp.lobes, reflective, refractive); }
   CUDAPT_HD void blur(float roughness) { blur_material(m, roughness); }

@@ -427,7 +427,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         if (!c) break;
         c->weight = wc;
         c->kind = ClosureKind::kBsdf;
-        uint32_t normal_input = 0;
+        uint32_t normal_input = 0, anisotropy_input = 0;  // anisotropy, then its rotation and the tangent
         switch (ShaderOp(header & 0xffffu)) {
           case ShaderOp::kPrincipled:
             c->material = closure_material(MaterialKind::kPrincipled, param);
@@ -439,6 +439,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.specular_color = clamp_color(v(6));  // Specular Tint
             c->material.diffuse_roughness = unit(f(7));
             normal_input = 8;
+            anisotropy_input = 9;
             break;
           case ShaderOp::kDiffuse:
             c->material = closure_material(MaterialKind::kDiffuse, param);
@@ -450,6 +451,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.specular_color = c->material.base_color = reflectance(v(1));
             c->material.roughness = unit(f(2));
             normal_input = 3;
+            anisotropy_input = 4;
             break;
           case ShaderOp::kGlass:
             c->material = closure_material(MaterialKind::kDielectric, param);
@@ -479,6 +481,15 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         }
         vec3 n = normal_input ? closure_normal(g, v(normal_input)) : g.normal;
         bool glossy = c->kind == ClosureKind::kBsdf && c->material.kind != MaterialKind::kDiffuse;
+        c->tangent = vec3(0.0f);
+        if (anisotropy_input) {
+          c->material.anisotropy = unit(f(anisotropy_input));
+          // The tangent turned about the closure's normal by the rotation (a fraction of a turn), as Cycles.
+          vec3 tangent = v(anisotropy_input + 2);
+          float turn = f(anisotropy_input + 1);
+          if (c->material.anisotropy > 0.0f && is_finite(tangent))
+            c->tangent = turn != 0.0f && glm::abs(turn) < 1e6f ? rotate_about(tangent, n, turn * 2.0f * kPi) : tangent;
+        }
         if (glossy && n != g.normal) n = valid_reflection_normal(g.true_normal, g.incoming, n);
         c->normal = n;
         break;

@@ -146,12 +146,22 @@ CUDAPT_HD inline vec3 tex_coord_node(const ShaderGlobals& g, uint32_t k) {
               (window.y - cam.window[2]) / (cam.window[3] - cam.window[2]), 0.0f);
 }
 
+// Cycles' default tangent (Geometry's Tangent, and what an anisotropic BSDF's unlinked Tangent reads):
+// around the object's Z axis through the centre of its texture space, carried to render space as a
+// normal is (Cycles' object_normal_transform) and made perpendicular to the shading normal; zero on
+// that axis.
+CUDAPT_HD inline vec3 radial_tangent(const ShaderGlobals& g) {
+  vec3 around_z(-(g.generated.y - 0.5f), g.generated.x - 0.5f, 0.0f);
+  vec3 t = g.instance ? g.instance->to_object.transpose_vector(around_z) : around_z;
+  return glm::cross(g.normal, safe_normalize(glm::cross(t, g.normal)));
+}
+
 // Output k of Geometry: Position, Normal, Tangent, True Normal, Incoming, Backfacing.
 CUDAPT_HD inline vec3 geometry_node(const ShaderGlobals& g, uint32_t k) {
   switch (k) {
     case 0: return g.position + g.world_offset;
     case 1: return g.normal;
-    case 2: return safe_normalize(g.dpdu - g.normal * glm::dot(g.normal, g.dpdu));
+    case 2: return radial_tangent(g);
     case 3: return g.true_normal;
     case 4: return g.incoming;
     default: return vec3(g.backfacing ? 1.0f : 0.0f);

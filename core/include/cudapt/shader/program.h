@@ -59,12 +59,12 @@ namespace cudapt {
   X(kLightPath, "light_path", 0, 13)           \
   X(kAttribute, "attribute", 0, 3)             \
   X(kObjectInfo, "object_info", 0, 5)          \
-  X(kPrincipled, "principled", 9, 0)           \
+  X(kPrincipled, "principled", 12, 0)          \
   X(kCoat, "coat", 6, 1)                       \
   X(kSheen, "sheen", 5, 1)                      \
   X(kDiffuse, "diffuse", 3, 0)                 \
   X(kOrenNayar, "oren_nayar", 4, 0)            \
-  X(kGlossy, "glossy", 4, 0)                   \
+  X(kGlossy, "glossy", 7, 0)                   \
   X(kGlass, "glass", 5, 0)                     \
   X(kTransparent, "transparent", 2, 0)         \
   X(kTranslucent, "translucent", 3, 0)         \
