@@ -160,7 +160,7 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
     if ins.inputs[normal] is not None or any(v is None for v in ins.inputs[1:normal]):
         return False  # a normal other than the shading normal needs the program
     anisotropy = ins.inputs[normal + 1] if len(ins.inputs) > normal + 1 else None
-    if anisotropy is not None and anisotropy[0] > 0.0:
+    if anisotropy is not None and anisotropy[0] != 0.0:
         return False  # anisotropic: the tangent comes with the program
     args = ins.inputs[1:normal]
     material.multiscatter = "multiscatter" in ins.flags

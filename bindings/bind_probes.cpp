@@ -74,6 +74,8 @@ py::dict eval_shader(py::handle program, const std::vector<float>& position, con
       d["transmission"] = mat.transmission;
       d["ior"] = mat.ior;
       d["multiscatter"] = !(mat.flags & kMaterialSingleScatter);
+      d["aspect"] = mat.aspect;
+      d["tangent"] = py::make_tuple(c.tangent.x, c.tangent.y, c.tangent.z);
     }
     closures.append(d);
   }

@@ -130,7 +130,7 @@ Material make_material_from(const py::dict& d) {
                                get("metallic", py::float_(0.0)).cast<float>(),
                                get("transmission", py::float_(0.0)).cast<float>(), false,
                                get("multiscatter", py::bool_(true)).cast<bool>(), py::dict(), 1.0f);
-  mat.anisotropy = get("anisotropy", py::float_(0.0)).cast<float>();
+  mat.aspect = principled_aspect(get("anisotropy", py::float_(0.0)).cast<float>());
   return mat;
 }
 

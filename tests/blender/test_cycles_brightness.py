@@ -62,6 +62,24 @@ def test_lamp_lit_layers_match_cycles(tmp_path, shader, inputs):
     assert_brightness_matches_cycles(tmp_path, blender_scenes.lamp_lit_plane(shader, inputs), 0.01)
 
 
+@pytest.mark.parametrize("shader, inputs", [
+    ("BSDF_PRINCIPLED", {"Base Color": (0.9, 0.6, 0.3, 1), "Metallic": 1.0, "Roughness": 0.4, "Anisotropic": 0.9}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.9, 0.6, 0.3, 1), "Metallic": 1.0, "Roughness": 0.4, "Anisotropic": 0.9,
+                         "Anisotropic Rotation": 0.25}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.5, 0.5, 1), "Roughness": 0.3, "Anisotropic": 0.7,
+                         "Anisotropic Rotation": 0.1}),
+    ("BSDF_GLOSSY", {"Color": (0.8, 0.8, 0.8, 1), "Roughness": 0.3, "Anisotropy": 0.8, "Rotation": 0.15}),
+    ("BSDF_GLOSSY", {"Color": (0.8, 0.8, 0.8, 1), "Roughness": 0.4, "Anisotropy": -0.6}),
+], ids=["brushed_gold", "brushed_gold_turned", "anisotropic_plastic", "anisotropic_glossy", "glossy_negative"])
+def test_anisotropic_lobes_match_cycles(tmp_path, shader, inputs):
+    """Anisotropic GGX along Cycles' default tangent (radial about the plane's centre here), turned by
+    the rotation: the highlight's shape shows in the 8x8 blocks, not only in the mean. The Glossy BSDF
+    keeps Cycles' older mapping (positive stretches across the tangent, to 1 / (1 - a)): read with
+    Principled's, its turned lobe was 0.71 of Cycles' brightness."""
+    from tests.blender.test_shader_nodes import _assert_lit_matches_cycles
+    _assert_lit_matches_cycles(tmp_path, blender_scenes.lamp_lit_plane(shader, inputs))
+
+
 @pytest.mark.parametrize("roughness", [0.2, 0.5, 1.0])
 def test_sheen_bsdf_matches_cycles(tmp_path, roughness):
     """The Sheen BSDF alone (Microfiber): its albedo and its LTC shape are both measured from Cycles

@@ -303,6 +303,27 @@ def test_texture_coordinate_outputs_match_cycles(tmp_path, output):
     _compare(tmp_path, scene, atol=0.015, min_spread=0.0)
 
 
+@pytest.mark.parametrize("shape", ["plane", "sphere"])
+def test_geometry_tangent_matches_cycles(tmp_path, shape):
+    """Cycles' default tangent (what an anisotropic BSDF's unlinked Tangent reads): about the object's
+    Z axis through its texture space's centre, carried like a normal, on a turned and stretched object."""
+    scene, tree, emission = _emission_plane()
+    if shape == "sphere":
+        bpy.data.objects.remove(bpy.data.objects["Plane"])
+        bpy.ops.mesh.primitive_uv_sphere_add(radius=1.0, segments=64, ring_count=32, location=(0.1, 0.0, -1.2))
+        bpy.ops.object.shade_smooth()
+        bpy.context.active_object.data.materials.append(bpy.data.materials["nodes"])
+    obj = bpy.context.active_object if shape == "sphere" else bpy.data.objects["Plane"]
+    obj.rotation_euler, obj.scale = (0.3, -0.2, 0.5), (1.3, 0.8, 1.0)
+    geometry = tree.nodes.new("ShaderNodeNewGeometry")
+    shift = tree.nodes.new("ShaderNodeVectorMath")
+    shift.operation = "MULTIPLY_ADD"
+    tree.links.new(geometry.outputs["Tangent"], shift.inputs[0])
+    shift.inputs[1].default_value, shift.inputs[2].default_value = (0.5, 0.5, 0.5), (0.5, 0.5, 0.5)
+    tree.links.new(shift.outputs[0], emission.inputs["Color"])
+    _compare(tmp_path, scene, atol=0.02)
+
+
 @pytest.mark.parametrize("node_type", ["ShaderNodeFresnel", "ShaderNodeLayerWeight"])
 def test_facing_nodes_match_cycles_on_a_sphere(tmp_path, node_type):
     scene, tree, emission = _emission_plane()

@@ -90,6 +90,10 @@ MATERIALS = {
     "principled plastic": dict(kind="principled", base_color=(0.6, 0.3, 0.2), ior=1.45),
     "principled metal": dict(kind="principled", base_color=(0.9, 0.6, 0.3), metallic=1.0),
     "principled mix": dict(kind="principled", base_color=(0.5, 0.5, 0.8), metallic=0.3, transmission=0.4, ior=1.33),
+    # Anisotropic along the probes' tangent +x (wo lies in the x-z plane, along it).
+    "anisotropic mirror": dict(kind="mirror", specular_color=(0.9, 0.8, 0.7), anisotropy=0.8),
+    "anisotropic principled mix": dict(kind="principled", base_color=(0.5, 0.5, 0.8), metallic=0.5,
+                                       transmission=0.3, ior=1.45, anisotropy=0.6),
 }
 
 
@@ -180,7 +184,38 @@ def test_white_furnace(ior, roughness):
             assert plastic == pytest.approx(1.0, abs=0.025), (ior, roughness, theta_o, plastic)
 
 
-@pytest.mark.parametrize("name", ["rough mirror", "principled metal"])
+def test_anisotropy_stretches_the_lobe_along_the_tangent():
+    """Cycles' alphas: alpha / aspect along the tangent (+x here), alpha * aspect across it, aspect =
+    sqrt(1 - 0.9 anisotropy): the reflected spread widens along x and narrows along y, their product kept."""
+    rng = np.random.default_rng(11)
+    u = rng.random((50_000, 3), dtype=np.float32)
+    spread = {}
+    for anisotropy in (0.0, 0.9):
+        metal = dict(kind="principled", base_color=(1, 1, 1), metallic=1.0, roughness=0.3, anisotropy=anisotropy)
+        dirs, _, _, flags = probes.bsdf_sample(metal, [0.0, 0.0, 1.0], u)
+        spread[anisotropy] = np.abs(dirs[flags == 1][:, :2]).mean(axis=0)
+    iso, aniso = spread[0.0], spread[0.9]
+    assert iso[0] == pytest.approx(iso[1], rel=0.03)
+    aspect = math.sqrt(1 - 0.9 * 0.9)
+    assert aniso[0] / aniso[1] == pytest.approx(1 / aspect ** 2, rel=0.15)
+    assert aniso[0] > 1.5 * iso[0] and aniso[1] < 0.7 * iso[1]
+
+
+@pytest.mark.parametrize("anisotropy", [0.5, 1.0])
+def test_anisotropic_metal_is_compensated_at_its_isotropic_roughness(anisotropy):
+    """Cycles reads the energy tables at the isotropic roughness of the alphas' product (after clamping
+    them to 1): only an approximation for a stretched lobe, so a white anisotropic metal keeps 0.8-1.04
+    of the light (this model: 0.80 at roughness 1, anisotropy 1, near normal incidence), never less
+    than single scattering and never much more than 1."""
+    for roughness in (0.3, 1.0):
+        metal = dict(kind="principled", base_color=(1, 1, 1), metallic=1.0, roughness=roughness, anisotropy=anisotropy)
+        for theta_o in (0.2, 1.0, 1.3):
+            single = albedo(metal, theta_o, multiscatter=False).max()
+            multi = albedo(metal, theta_o).max()
+            assert single <= multi <= 1.05 and multi > 0.78, (roughness, theta_o, single, multi)
+
+
+@pytest.mark.parametrize("name", ["rough mirror", "principled metal", "anisotropic mirror"])
 def test_reflection_is_reciprocal(name):
     """Single-scattering GGX reflection is reciprocal. What cudapt adds to match Cycles is not, as in
     Cycles: Multiscatter GGX scales a lobe by its missing energy at wo, and the Principled diffuse base is

@@ -1,6 +1,7 @@
 """Shader programs without Blender: encoding and the core's validation of hostile programs, the
 interpreter through its probe, folding, closure mixtures in the furnace, and the JSON round trip."""
 import json
+import math
 
 import numpy as np
 import pytest
@@ -212,6 +213,22 @@ def test_mixed_closures_render_as_their_weighted_sum():
     image, stats = render(furnace_scene(mixed), width=24, height=24, samples=256, max_depth=8, russian_roulette=False)
     np.testing.assert_allclose(centre(image).mean(axis=(0, 1)), (0.3, 0.0, 0.7), atol=0.01)
     assert stats["dropped_samples"] == 0
+
+
+@pytest.mark.parametrize("op, anisotropy, aspect", [("principled", 0.8, math.sqrt(1 - 0.9 * 0.8)),
+                                                     ("principled", -0.5, 1.0), ("glossy", -0.5, 0.5),
+                                                     ("glossy", 0.5, 2.0), ("glossy", 1.0, 100.0)])
+def test_anisotropy_maps_as_cycles_and_turns_the_tangent(op, anisotropy, aspect):
+    """Principled's Anisotropic: alpha / aspect along the tangent, aspect = sqrt(1 - 0.9 a) (negative
+    clamped to isotropic); the Glossy BSDF's: 1 + a for a < 0, 1 / (1 - a) above (a to 0.99); the
+    Rotation turns the tangent about the normal by a fraction of a turn."""
+    rest = {"principled": [WHITE, (1.0,), (0.4,), (1.5,), (0.0,), WHITE, (0.0,), None],
+            "glossy": [WHITE, (0.4,), None]}[op]
+    ins = Instruction(op, [(1.0,)] + rest + [(anisotropy,), (0.25,), (1.0, 0.0, 0.0)], [])
+    (closure,) = evaluate(program(ins))["closures"]
+    assert closure["aspect"] == pytest.approx(aspect, rel=1e-5)
+    expected = (0.0, 0.0, 0.0) if aspect == 1.0 else (0.0, 1.0, 0.0)  # isotropic: no tangent kept
+    np.testing.assert_allclose(closure["tangent"], expected, atol=1e-6)
 
 
 def test_white_closure_mixtures_conserve_energy_in_the_furnace():

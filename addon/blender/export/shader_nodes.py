@@ -642,10 +642,11 @@ def _diffuse(c, node, ctx, weight):
 
 
 def _anisotropy(c, node, ctx, amount_key, rotation_key) -> list:
-    """An anisotropic BSDF's last inputs: the anisotropy (negative is isotropic, as Cycles clamps it),
-    its rotation and the tangent: the linked one, else Cycles' default (Geometry's Tangent)."""
+    """An anisotropic BSDF's last inputs: the anisotropy (Principled's in [0, 1], the Glossy BSDF's in
+    [-1, 1]: the core maps each as Cycles does), its rotation and the tangent: the linked one, else
+    Cycles' default (Geometry's Tangent)."""
     amount = c.input(node, amount_key, ctx, "float") if amount_key in node.inputs else ZERO
-    if amount.constant and not amount.value[0] > 0.0:
+    if amount.constant and amount.value[0] == 0.0:
         return [ZERO, ZERO, None]
     if c.linked(node, "Tangent", ctx):
         tangent = c.input(node, "Tangent", ctx, "vector")

@@ -83,14 +83,25 @@ struct Lobes {
   vec2 alpha;
 };
 
-// Cycles' anisotropic alphas: alpha / aspect along the tangent and alpha * aspect across it, aspect =
-// sqrt(1 - 0.9 anisotropy), so that their product, which the energy and albedo tables read as the
-// isotropic roughness, stays alpha^2.
+// The aspect of Cycles' anisotropic alphas for Principled's Anisotropic (in [0, 1]): sqrt(1 - 0.9 a),
+// the lobe stretched along the tangent.
+CUDAPT_HD inline float principled_aspect(float anisotropy) {
+  return glm::sqrt(1.0f - 0.9f * glm::clamp(anisotropy, 0.0f, 1.0f));
+}
+
+// The same for the Glossy BSDF's Anisotropy (in [-0.99, 0.99]; Cycles' older mapping): a negative one
+// stretches the lobe along the tangent by 1 / (1 + a), a positive one across it by 1 / (1 - a).
+CUDAPT_HD inline float glossy_aspect(float anisotropy) {
+  if (!(glm::abs(anisotropy) > 1e-4f)) return 1.0f;
+  float a = glm::clamp(anisotropy, -0.99f, 0.99f);
+  return a < 0.0f ? 1.0f + a : 1.0f / (1.0f - a);
+}
+
+// The GGX alphas along the tangent and across it, each at most 1 (as Cycles' GGX setup clamps them).
 CUDAPT_HD inline vec2 microfacet_alpha(const Material& m, bool anisotropic) {
   float alpha = ggx_alpha(m.roughness);
   if (!anisotropic) return vec2(alpha);
-  float aspect = glm::sqrt(1.0f - 0.9f * glm::clamp(m.anisotropy, 0.0f, 1.0f));
-  return vec2(alpha / aspect, alpha * aspect);
+  return glm::min(vec2(alpha / m.aspect, alpha * m.aspect), vec2(1.0f));
 }
 
 // 1 + F_ms (1 - E(mu_o)) / E(mu_o) for a GGX lobe whose average Fresnel is f_ss (Kulla and Conty's
@@ -176,6 +187,8 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
                                      bool anisotropic = false) {
   Lobes l;
   l.alpha = microfacet_alpha(m, anisotropic);
+  // The albedo and energy tables are read at the isotropic roughness of the same alpha product (Cycles).
+  float roughness = anisotropic ? glm::sqrt(glm::sqrt(l.alpha.x * l.alpha.y)) : m.roughness;
   l.diffuse = vec3(0.0f);
   l.specular = l.metal = l.glass = 0.0f;
   l.glass_reflection = l.glass_refraction = 1.0f;
@@ -194,7 +207,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
       float base = (1.0f - metallic) * (1.0f - transmission);
       // The specular layer reflects its albedo of the light; the diffuse below gets what it lets through.
       l.layer_eta = glm::max(m.ior, 1.0001f);
-      l.layer = specular_layer(cos_o, m.roughness, l.layer_eta, m.specular_color, settings.fresnel,
+      l.layer = specular_layer(cos_o, roughness, l.layer_eta, m.specular_color, settings.fresnel,
                                uses_multiscatter(m, settings));
       l.base_weight = glm::clamp(1.0f - max_component(l.layer.albedo), 0.0f, 1.0f);
       l.specular = base;
@@ -207,7 +220,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
   }
   if (l.metal > 0.0f && !is_smooth(m) && uses_multiscatter(m, settings)) {
     vec3 f0 = metal_reflectance(m, 1.0f);  // the average Fresnel: Schlick's, less the F82 term's b / 126
-    l.metal_energy = ggx_energy_scale(cos_o, m.roughness, m.kind == MaterialKind::kPrincipled
+    l.metal_energy = ggx_energy_scale(cos_o, roughness, m.kind == MaterialKind::kPrincipled
                                                                 ? f0 + (vec3(1.0f) - f0) * (1.0f / 21.0f) -
                                                                       f82_tint_b(f0, m.specular_color) * (1.0f / 126.0f)
                                                                 : f0);
@@ -315,7 +328,7 @@ template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline ShadingPoint shading_point(const Material& m, vec3 wo, vec3 n, vec3 tangent,
                                             const RenderSettings& settings) {
   ShadingPoint p;
-  bool anisotropic = m.anisotropy > 0.0f && tangent != vec3(0.0f);
+  bool anisotropic = m.aspect != 1.0f && m.aspect > 0.0f && tangent != vec3(0.0f);
   p.frame = anisotropic ? Frame::from_normal_tangent(n, tangent) : Frame::from_normal(n);
   p.wo_local = p.frame.to_local(wo);
   p.lobes = material_lobes<F>(m, glm::max(p.wo_local.z, 1e-7f), settings, anisotropic);

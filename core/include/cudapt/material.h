@@ -39,9 +39,10 @@ struct Material {
   int32_t normal_texture = kNoTexture;      // tangent-space normal map (meshes with UVs)
   float normal_strength = 1.0f;             // Blender's Normal Map strength: 0 = the surface's own normal
   float diffuse_roughness = 0.0f;           // Principled: the base's Oren-Nayar roughness (shader programs set it)
-  // Principled and Glossy: the GGX lobes' anisotropy in [0, 1], along the shading point's tangent
-  // (shader programs set it, with the tangent; without a tangent the lobes stay isotropic).
-  float anisotropy = 0.0f;
+  // Anisotropic GGX (Principled and Glossy): alpha / aspect along the shading point's tangent and
+  // alpha * aspect across it; 1 is isotropic (shader programs set it with the tangent, and without a
+  // tangent the lobes stay isotropic).
+  float aspect = 1.0f;
   // A shader program (shader/program.h): words [program_begin, program_end) of SceneView::programs.
   // When it has one, the program's closures shade the surface and the fields above only give the
   // constant emission that light sampling knows (the program may add more).

@@ -428,6 +428,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         c->weight = wc;
         c->kind = ClosureKind::kBsdf;
         uint32_t normal_input = 0, anisotropy_input = 0;  // anisotropy, then its rotation and the tangent
+        bool glossy_anisotropy = false;                   // the Glossy BSDF's mapping, not Principled's
         switch (ShaderOp(header & 0xffffu)) {
           case ShaderOp::kPrincipled:
             c->material = closure_material(MaterialKind::kPrincipled, param);
@@ -452,6 +453,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.roughness = unit(f(2));
             normal_input = 3;
             anisotropy_input = 4;
+            glossy_anisotropy = true;
             break;
           case ShaderOp::kGlass:
             c->material = closure_material(MaterialKind::kDielectric, param);
@@ -483,11 +485,13 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         bool glossy = c->kind == ClosureKind::kBsdf && c->material.kind != MaterialKind::kDiffuse;
         c->tangent = vec3(0.0f);
         if (anisotropy_input) {
-          c->material.anisotropy = unit(f(anisotropy_input));
+          float anisotropy = f(anisotropy_input);
+          c->material.aspect = glossy_anisotropy ? glossy_aspect(anisotropy) : principled_aspect(anisotropy);
+          if (!(c->material.aspect > 0.0f)) c->material.aspect = 1.0f;  // NaN
           // The tangent turned about the closure's normal by the rotation (a fraction of a turn), as Cycles.
           vec3 tangent = v(anisotropy_input + 2);
           float turn = f(anisotropy_input + 1);
-          if (c->material.anisotropy > 0.0f && is_finite(tangent))
+          if (c->material.aspect != 1.0f && is_finite(tangent))
             c->tangent = turn != 0.0f && glm::abs(turn) < 1e6f ? rotate_about(tangent, n, turn * 2.0f * kPi) : tangent;
         }
         if (glossy && n != g.normal) n = valid_reflection_normal(g.true_normal, g.incoming, n);
