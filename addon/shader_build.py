@@ -14,8 +14,8 @@ from .shader_program import Instruction, ShaderProgram, constant4, encode, table
 CLOSURES = {"principled", "coat", "sheen", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"}
 ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
 # Instructions whose result depends on the shading point: never folded.
-VARYING = {"image", "image_box", "environment", "tex_coord", "geometry", "fresnel", "layer_weight", "normal_map", "light_path",
-           "attribute", "bump", "bump_point", "vector_transform", "object_info"} | CLOSURES
+VARYING = {"image", "image_box", "environment", "tex_coord", "geometry", "tangent", "fresnel", "layer_weight",
+           "normal_map", "light_path", "attribute", "bump", "bump_point", "vector_transform", "object_info"} | CLOSURES
 
 
 class ProgramTooLarge(Exception):

@@ -45,7 +45,7 @@ def tables() -> dict:
 MODE_TABLES = {"math": "math", "vector_math": "vector_math", "mix_color": "blend", "map_range": "map_range",
                "map_range_vector": "map_range",
                "clamp": "clamp", "separate_color": "color", "combine_color": "color", "gradient": "gradient",
-               "mapping": "mapping", "normal_map": "normal_map", "environment": "projection",
+               "mapping": "mapping", "normal_map": "normal_map", "tangent": "tangent", "environment": "projection",
                "image_projection": "image_projection",
                "noise": "noise_dimensions", "white_noise": "noise_dimensions", "bump_point": "bump_point",
                "bump": "bump", "vector_rotate": "vector_rotate", "voronoi": "noise_dimensions",

@@ -201,6 +201,7 @@ py::dict shader_tables() {
   tables["gradient"] = modes({CUDAPT_GRADIENT_MODES(CUDAPT_MODE_NAME)});
   tables["mapping"] = modes({CUDAPT_MAPPING_MODES(CUDAPT_MODE_NAME)});
   tables["normal_map"] = modes({CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_NAME)});
+  tables["tangent"] = modes({CUDAPT_TANGENT_MODES(CUDAPT_MODE_NAME)});
   tables["projection"] = modes({CUDAPT_PROJECTION_MODES(CUDAPT_MODE_NAME)});
   tables["image_projection"] = modes({CUDAPT_IMAGE_PROJECTIONS(CUDAPT_MODE_NAME)});
   tables["vector_rotate"] = modes({CUDAPT_ROTATE_MODES(CUDAPT_MODE_NAME)});

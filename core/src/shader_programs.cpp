@@ -26,6 +26,7 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kGradient: return uint32_t(GradientMode::kCount);
     case ShaderOp::kMapping: return uint32_t(MappingMode::kCount);
     case ShaderOp::kNormalMap: return uint32_t(NormalMapMode::kCount);
+    case ShaderOp::kTangent: return uint32_t(TangentMode::kCount);
     case ShaderOp::kEnvironment: return uint32_t(ProjectionMode::kCount);
     case ShaderOp::kImageProjection: return uint32_t(ImageProjection::kCount);
     case ShaderOp::kBumpPoint: return uint32_t(BumpPoint::kCount);

@@ -303,10 +303,12 @@ def test_texture_coordinate_outputs_match_cycles(tmp_path, output):
     _compare(tmp_path, scene, atol=0.015, min_spread=0.0)
 
 
-@pytest.mark.parametrize("shape", ["plane", "sphere"])
-def test_geometry_tangent_matches_cycles(tmp_path, shape):
-    """Cycles' default tangent (what an anisotropic BSDF's unlinked Tangent reads): about the object's
-    Z axis through its texture space's centre, carried like a normal, on a turned and stretched object."""
+@pytest.mark.parametrize("shape, mode", [("plane", "geometry"), ("sphere", "geometry"), ("sphere", "X"),
+                                         ("sphere", "Y"), ("sphere", "Z"), ("plane", "UV_MAP")])
+def test_tangents_match_cycles(tmp_path, shape, mode):
+    """Cycles' default tangent (Geometry's Tangent, what an anisotropic BSDF's unlinked Tangent reads) and
+    the Tangent node's: about the object's X, Y or Z axis through its texture space's centre, carried like
+    a normal, on a turned and stretched object; or along the UV map (a plane: no smoothing to differ)."""
     scene, tree, emission = _emission_plane()
     if shape == "sphere":
         bpy.data.objects.remove(bpy.data.objects["Plane"])
@@ -315,10 +317,17 @@ def test_geometry_tangent_matches_cycles(tmp_path, shape):
         bpy.context.active_object.data.materials.append(bpy.data.materials["nodes"])
     obj = bpy.context.active_object if shape == "sphere" else bpy.data.objects["Plane"]
     obj.rotation_euler, obj.scale = (0.3, -0.2, 0.5), (1.3, 0.8, 1.0)
-    geometry = tree.nodes.new("ShaderNodeNewGeometry")
+    if mode == "geometry":
+        tangent = tree.nodes.new("ShaderNodeNewGeometry").outputs["Tangent"]
+    else:
+        node = tree.nodes.new("ShaderNodeTangent")
+        node.direction_type = "UV_MAP" if mode == "UV_MAP" else "RADIAL"
+        if mode != "UV_MAP":
+            node.axis = mode
+        tangent = node.outputs["Tangent"]
     shift = tree.nodes.new("ShaderNodeVectorMath")
     shift.operation = "MULTIPLY_ADD"
-    tree.links.new(geometry.outputs["Tangent"], shift.inputs[0])
+    tree.links.new(tangent, shift.inputs[0])
     shift.inputs[1].default_value, shift.inputs[2].default_value = (0.5, 0.5, 0.5), (0.5, 0.5, 0.5)
     tree.links.new(shift.outputs[0], emission.inputs["Color"])
     _compare(tmp_path, scene, atol=0.02)

@@ -520,6 +520,15 @@ def _normal_map(c, node, ctx):
     return {"Normal": c.builder.emit("normal_map", ins, ["vector"], space)[0]}
 
 
+def _tangent(c, node, ctx):
+    mode = node.axis if node.direction_type == "RADIAL" else "UV_MAP"
+    if mode == "UV_MAP":
+        if node.uv_map:
+            c.warn(f"{c.at(node)}: UV map '{node.uv_map}' is read as the default one")
+        c.warn(f"{c.at(node)}: the UV tangent is the triangle's own (dP/du), not MikkTSpace's smoothed one")
+    return {"Tangent": c.builder.emit("tangent", [], ["vector"], mode)[0]}
+
+
 def _light_path(c, node, ctx):
     names = ["Is Camera Ray", "Is Diffuse Ray", "Is Glossy Ray", "Is Singular Ray", "Is Reflection Ray",
              "Is Transmission Ray", "Ray Length", "Ray Depth", "Diffuse Depth", "Glossy Depth", "Transmission Depth",
@@ -570,7 +579,7 @@ NODES = {
     "TEX_NOISE": _noise, "TEX_WHITE_NOISE": _white_noise, "TEX_VORONOI": _voronoi, "TEX_WAVE": _wave,
     "TEX_MAGIC": _magic, "TEX_BRICK": _brick,
     "TEX_COORD": _tex_coord, "UVMAP": _uv_map, "ATTRIBUTE": _attribute_node, "VERTEX_COLOR": _color_attribute,
-    "NEW_GEOMETRY": _geometry, "OBJECT_INFO": _object_info, "FRESNEL": _fresnel,
+    "NEW_GEOMETRY": _geometry, "TANGENT": _tangent, "OBJECT_INFO": _object_info, "FRESNEL": _fresnel,
     "LAYER_WEIGHT": _layer_weight, "MAPPING": _mapping, "VECTOR_ROTATE": _vector_rotate, "VECT_TRANSFORM": _vector_transform, "NORMAL_MAP": _normal_map, "LIGHT_PATH": _light_path,
     "BUMP": _bump,
 }
@@ -651,7 +660,7 @@ def _anisotropy(c, node, ctx, amount_key, rotation_key) -> list:
     if c.linked(node, "Tangent", ctx):
         tangent = c.input(node, "Tangent", ctx, "vector")
     else:
-        tangent = c.builder.emit("geometry", [], ["vector"] * 5 + ["float"])[2]
+        tangent = c.point_node("geometry")[2]
     return [amount, c.input(node, rotation_key, ctx, "float"), tangent]
 
 

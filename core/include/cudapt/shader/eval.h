@@ -341,6 +341,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         for (uint32_t k = 0; k < kLightPathOutputs; ++k) out1(k, r[k]);
         break;
       }
+      case ShaderOp::kTangent: out3(0, tangent_node(g, TangentMode(mode))); break;
       case ShaderOp::kObjectInfo: {  // Location, Color, Alpha, Object Index, Random
         InstanceInfo info = g.info ? *g.info : InstanceInfo{};
         vec3 location = g.instance ? vec3(g.instance->to_render.rows[0].w, g.instance->to_render.rows[1].w,

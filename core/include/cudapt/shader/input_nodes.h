@@ -146,13 +146,20 @@ CUDAPT_HD inline vec3 tex_coord_node(const ShaderGlobals& g, uint32_t k) {
               (window.y - cam.window[2]) / (cam.window[3] - cam.window[2]), 0.0f);
 }
 
-// Cycles' default tangent (Geometry's Tangent, and what an anisotropic BSDF's unlinked Tangent reads):
-// around the object's Z axis through the centre of its texture space, carried to render space as a
-// normal is (Cycles' object_normal_transform) and made perpendicular to the shading normal; zero on
-// that axis.
-CUDAPT_HD inline vec3 radial_tangent(const ShaderGlobals& g) {
-  vec3 around_z(-(g.generated.y - 0.5f), g.generated.x - 0.5f, 0.0f);
-  vec3 t = g.instance ? g.instance->to_object.transpose_vector(around_z) : around_z;
+// The Tangent node, as Cycles computes it: radial about the object's X, Y or Z axis through the
+// centre of its texture space (Z is Cycles' default tangent: Geometry's Tangent, and what an
+// anisotropic BSDF's unlinked Tangent reads), carried to render space as a normal is (Cycles'
+// object_normal_transform); or along the UV map's u. Then made perpendicular to the shading normal;
+// zero on the axis, or without UVs.
+CUDAPT_HD inline vec3 tangent_node(const ShaderGlobals& g, TangentMode mode) {
+  vec3 c = g.generated - vec3(0.5f), t;
+  switch (mode) {
+    case TangentMode::kAxisX: t = vec3(0.0f, -c.z, c.y); break;
+    case TangentMode::kAxisY: t = vec3(-c.z, 0.0f, c.x); break;
+    case TangentMode::kUvMap: t = g.dpdu; break;
+    default: t = vec3(-c.y, c.x, 0.0f); break;
+  }
+  if (mode != TangentMode::kUvMap && g.instance) t = g.instance->to_object.transpose_vector(t);
   return glm::cross(g.normal, safe_normalize(glm::cross(t, g.normal)));
 }
 
@@ -161,7 +168,7 @@ CUDAPT_HD inline vec3 geometry_node(const ShaderGlobals& g, uint32_t k) {
   switch (k) {
     case 0: return g.position + g.world_offset;
     case 1: return g.normal;
-    case 2: return radial_tangent(g);
+    case 2: return tangent_node(g, TangentMode::kAxisZ);
     case 3: return g.true_normal;
     case 4: return g.incoming;
     default: return vec3(g.backfacing ? 1.0f : 0.0f);

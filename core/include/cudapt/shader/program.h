@@ -59,6 +59,7 @@ namespace cudapt {
   X(kLightPath, "light_path", 0, 13)           \
   X(kAttribute, "attribute", 0, 3)             \
   X(kObjectInfo, "object_info", 0, 5)          \
+  X(kTangent, "tangent", 0, 1)                 \
   X(kPrincipled, "principled", 12, 0)          \
   X(kCoat, "coat", 6, 1)                       \
   X(kSheen, "sheen", 5, 1)                      \
@@ -111,6 +112,7 @@ enum class ShaderOp : uint32_t { CUDAPT_SHADER_OPS(CUDAPT_SHADER_ENUM) kCount };
   X(kSpherical, "SPHERICAL") X(kQuadraticSphere, "QUADRATIC_SPHERE") X(kRadial, "RADIAL")
 #define CUDAPT_MAPPING_MODES(X) X(kPoint, "POINT") X(kTexture, "TEXTURE") X(kVector, "VECTOR") X(kNormal, "NORMAL")
 #define CUDAPT_NORMAL_MAP_MODES(X) X(kTangent, "TANGENT") X(kObject, "OBJECT") X(kWorld, "WORLD")
+#define CUDAPT_TANGENT_MODES(X) X(kAxisX, "X") X(kAxisY, "Y") X(kAxisZ, "Z") X(kUvMap, "UV_MAP")
 #define CUDAPT_ROTATE_MODES(X) \
   X(kAxisAngle, "AXIS_ANGLE") X(kAxisX, "X_AXIS") X(kAxisY, "Y_AXIS") X(kAxisZ, "Z_AXIS") X(kEulerXyz, "EULER_XYZ")
 #define CUDAPT_ROTATE_DIRECTIONS(X) X(kForward, "FORWARD") X(kInverse, "INVERSE")
@@ -131,6 +133,7 @@ enum class ColorMode : uint32_t { CUDAPT_COLOR_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class GradientMode : uint32_t { CUDAPT_GRADIENT_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class MappingMode : uint32_t { CUDAPT_MAPPING_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class NormalMapMode : uint32_t { CUDAPT_NORMAL_MAP_MODES(CUDAPT_MODE_ENUM) kCount };
+enum class TangentMode : uint32_t { CUDAPT_TANGENT_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class RotateMode : uint32_t { CUDAPT_ROTATE_MODES(CUDAPT_MODE_ENUM) kCount };
 enum class RotateDirection : uint32_t { CUDAPT_ROTATE_DIRECTIONS(CUDAPT_MODE_ENUM) kCount };
 enum class TransformType : uint32_t { CUDAPT_TRANSFORM_TYPES(CUDAPT_MODE_ENUM) kCount };
