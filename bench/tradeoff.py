@@ -3,7 +3,10 @@ reference: RMSE, relMSE = mean((x - r)^2 / (r^2 + 0.01)), ꟻLIP (flip-evaluator
 efficiency = 1 / (relMSE x seconds). Writes bench/results/tradeoff_<device>.md, error-vs-time plots
 (tradeoff_<device>_<scene>.png) and a crop strip (reference / fast / slow).
 
-  python3 bench/tradeoff.py [--device cpu|cuda] [--res N] [--quick] [--out DIR]
+  python3 bench/tradeoff.py [--device cpu|cuda] [--res N] [--quick] [--out DIR] [--scenes A,B] [--switches default,denoise]
+
+The denoise rows (the `denoise` setting: Open Image Denoise, its time included) are at 16 and 64 spp, the
+default's raw rows run on to 256 and 1024 spp beside them.
 
 References are rendered on demand with a different seed (cached under build/references/, outside git,
 with the settings and the cudapt version that made them). The GPU's default resolution is 512: at 128
@@ -32,7 +35,7 @@ SWITCHES = [
     ("default", {}),
     ("no NEE", {"next_event_estimation": False}),
     ("uniform world", {"environment_sampling": False}),
-    ("sobol sampler", {"sampler": "sobol"}),
+    ("independent sampler", {"sampler": "independent"}),
     ("CIS 565 LCG", {"sampler": "cis565"}),
     ("CIS 565 packed hash", {"sampler": "cis565_fasthash"}),
     ("depth 3", {"max_depth": 3}),
@@ -41,6 +44,10 @@ SWITCHES = [
     ("schlick fresnel", {"fresnel": "schlick"}),
     ("no anti-aliasing", {"anti_aliasing": False}),
 ]
+# What denoising buys (Intel Open Image Denoise, as the `denoise` setting runs it, its time included):
+# denoised renders at these sample counts, next to the default's raw ones up to RAW_SPP.
+DENOISE_SPP = (16, 64)
+RAW_SPP = (256, 1024)
 CUDA_SWITCHES = [
     ("no compaction", {"stream_compaction": False}),
     ("sort by material", {"sort_by_material": True}),
@@ -130,21 +137,31 @@ def main(argv=None):
     ap.add_argument("--res", type=int, help="image side (default 128 on the CPU, 512 on CUDA)")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
+    ap.add_argument("--scenes", help="comma-separated scene files (default: all four)")
+    ap.add_argument("--switches", help="comma-separated switch labels (default: every one; keep default first)")
     args = ap.parse_args(argv)
     res, ref_spp, ladder = (16, 64, (1, 4)) if args.quick else (128, 4096, (1, 4, 16, 64))
     if args.res:
         res = args.res
     elif args.device == "cuda" and not args.quick:
         res = 512
-    switches = SWITCHES + (CUDA_SWITCHES if args.device == "cuda" else [])
+    switches = SWITCHES + [("denoise", {"denoise": True})] + (CUDA_SWITCHES if args.device == "cuda" else [])
+    if args.scenes:
+        scenes = args.scenes.split(",")
+    else:
+        scenes = SCENES
+    if args.switches:
+        switches = [(label, s) for label, s in switches if label in args.switches.split(",")]
+    # The switch's own sample counts: the denoiser at a few samples, the default raw up to many more.
+    ladders = {"denoise": ladder if args.quick else DENOISE_SPP, "default": ladder + (() if args.quick else RAW_SPP)}
     os.makedirs(args.out, exist_ok=True)
     rows = []
-    for scene in SCENES:
+    for scene in scenes:
         ref = reference(scene, args.device, res, ref_spp)
         scene_rows = []
         images = {}
         for label, switch in switches:
-            for spp in ladder:
+            for spp in ladders.get(label, ladder):
                 image, seconds = render(scene, args.device, repeats=1 if args.quick else 3, width=res, height=res,
                                         samples=spp, **switch)
                 e = rel_mse(image, ref)
@@ -156,10 +173,11 @@ def main(argv=None):
         rows += scene_rows
         stem = os.path.splitext(scene)[0]
         plot(scene_rows, scene, os.path.join(args.out, f"tradeoff_{args.device}_{stem}.png"))
-        crop_strip(ref, images[("default", ladder[0])], images[("default", ladder[-1])],
-                   os.path.join(args.out, f"strip_{args.device}_{stem}.png"))
+        if ("default", ladder[0]) in images:
+            crop_strip(ref, images[("default", ladder[0])], images[("default", ladder[-1])],
+                       os.path.join(args.out, f"strip_{args.device}_{stem}.png"))
     summary = ["| scene | switch | equal-time relMSE / default's |", "| --- | --- | --- |"]
-    for scene in SCENES:
+    for scene in scenes:
         for label, _ in switches[1:]:
             ratio = equal_time_ratio([r for r in rows if r["scene"] == scene], label)
             summary.append(f"| {scene} | {label} | {ratio:.2f} |")
