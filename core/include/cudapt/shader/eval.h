@@ -489,7 +489,8 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
           float anisotropy = f(anisotropy_input);
           c->material.aspect = glossy_anisotropy ? glossy_aspect(anisotropy) : principled_aspect(anisotropy);
           if (!(c->material.aspect > 0.0f)) c->material.aspect = 1.0f;  // NaN
-          // The tangent turned about the closure's normal by the rotation (a fraction of a turn), as Cycles.
+          // The tangent turned about the closure's normal by the rotation (a fraction of a turn), as Cycles;
+          // a NaN or absurdly large rotation leaves it as it is.
           vec3 tangent = v(anisotropy_input + 2);
           float turn = f(anisotropy_input + 1);
           if (c->material.aspect != 1.0f && is_finite(tangent))
