@@ -6,7 +6,9 @@ efficiency = 1 / (relMSE x seconds). Writes bench/results/tradeoff_<device>.md, 
   python3 bench/tradeoff.py [--device cpu|cuda] [--res N] [--quick] [--out DIR] [--scenes A,B] [--switches default,denoise]
 
 The denoise rows (the `denoise` setting: Open Image Denoise, its time included) are at 16 and 64 spp, the
-default's raw rows run on to 256 and 1024 spp beside them.
+default's raw rows run on to 256 and 1024 spp beside them; the target-error rows render until the estimated
+relMSE is below 0.3, 0.1 and 0.03, their spp the mean samples a pixel took; adaptive sampling runs at
+Cycles' default threshold with the ladder's counts as its most.
 
 References are rendered on demand with a different seed (cached under build/references/, outside git,
 with the settings and the cudapt version that made them). The GPU's default resolution is 512: at 128
@@ -43,7 +45,12 @@ SWITCHES = [
     ("roulette from 2", {"rr_start_depth": 2}),
     ("schlick fresnel", {"fresnel": "schlick"}),
     ("no anti-aliasing", {"anti_aliasing": False}),
+    ("adaptive", {"adaptive_sampling": True}),  # Cycles' default threshold 0.01, the ladder's count the most
 ]
+# A target error instead of a sample count: each row renders until the estimated relMSE is below its
+# target (at most TARGET_CAP samples); its spp column is the mean number of samples the pixels took.
+TARGETS = (0.3, 0.1, 0.03)
+TARGET_CAP = 4096
 # What denoising buys (Intel Open Image Denoise, as the `denoise` setting runs it, its time included):
 # denoised renders at these sample counts, next to the default's raw ones up to RAW_SPP.
 DENOISE_SPP = (16, 64)
@@ -66,7 +73,8 @@ def flip_error(image, reference):
 
 
 def render(name, device, repeats=1, **settings):
-    """The image and the best wall time of `repeats` identical renders (this machine is shared)."""
+    """The image, the best wall time of `repeats` identical renders (this machine is shared) and the mean
+    samples a pixel took."""
     desc = scene_json.load(os.path.join(ROOT, "scenes", name))
     scene = native.build(desc)
     rs = native.settings_for(desc, device=device, progressive=False, **settings)
@@ -75,7 +83,7 @@ def render(name, device, repeats=1, **settings):
         t0 = time.perf_counter()
         image, stats = native.render(scene, rs)
         best = min(best, time.perf_counter() - t0)
-    return image[..., :3].astype(np.float64), best
+    return image[..., :3].astype(np.float64), best, stats["samples_done"] / (rs.width * rs.height)
 
 
 def reference(name, device, res, spp):
@@ -87,7 +95,7 @@ def reference(name, device, res, spp):
             "cudapt": cudapt.__version__}
     if os.path.exists(stem + ".exr") and os.path.exists(stem + ".json") and json.load(open(stem + ".json")) == meta:
         return read_image(stem + ".exr").astype(np.float64)
-    image, _ = render(name, device, width=res, height=res, samples=spp, seed=meta["seed"])
+    image, _, _ = render(name, device, width=res, height=res, samples=spp, seed=meta["seed"])
     rgba = np.concatenate([image, np.ones(image.shape[:2] + (1,))], axis=-1).astype(np.float32)
     write_exr(stem + ".exr", rgba)
     json.dump(meta, open(stem + ".json", "w"))
@@ -145,7 +153,8 @@ def main(argv=None):
         res = args.res
     elif args.device == "cuda" and not args.quick:
         res = 512
-    switches = SWITCHES + [("denoise", {"denoise": True})] + (CUDA_SWITCHES if args.device == "cuda" else [])
+    switches = SWITCHES + [("denoise", {"denoise": True}), ("target error", {})] + \
+        (CUDA_SWITCHES if args.device == "cuda" else [])
     if args.scenes:
         scenes = args.scenes.split(",")
     else:
@@ -153,7 +162,9 @@ def main(argv=None):
     if args.switches:
         switches = [(label, s) for label, s in switches if label in args.switches.split(",")]
     # The switch's own sample counts: the denoiser at a few samples, the default raw up to many more.
-    ladders = {"denoise": ladder if args.quick else DENOISE_SPP, "default": ladder + (() if args.quick else RAW_SPP)}
+    ladders = {"denoise": ladder if args.quick else DENOISE_SPP, "default": ladder + (() if args.quick else RAW_SPP),
+               "target error": TARGETS[:len(ladder)]}
+    target_cap = ref_spp if args.quick else TARGET_CAP
     os.makedirs(args.out, exist_ok=True)
     rows = []
     for scene in scenes:
@@ -161,15 +172,20 @@ def main(argv=None):
         scene_rows = []
         images = {}
         for label, switch in switches:
-            for spp in ladders.get(label, ladder):
-                image, seconds = render(scene, args.device, repeats=1 if args.quick else 3, width=res, height=res,
-                                        samples=spp, **switch)
+            for step in ladders.get(label, ladder):
+                # A ladder step is the sample count, or for the target-error rows the target (capped).
+                settings = (dict(target_error=step, samples=target_cap) if label == "target error"
+                            else dict(switch, samples=step))
+                image, seconds, spp = render(scene, args.device, repeats=1 if args.quick else 3, width=res,
+                                             height=res, **settings)
                 e = rel_mse(image, ref)
-                row = {"scene": scene, "switch": label, "spp": spp, "seconds": seconds,
+                row = {"scene": scene, "switch": label, "spp": round(spp, 1), "seconds": seconds,
                        "rmse": float(np.sqrt(np.mean((image - ref) ** 2))), "relmse": e,
                        "flip": flip_error(image, ref), "efficiency": 1.0 / (e * seconds) if e > 0 else float("inf")}
+                if label == "target error":
+                    row["target"] = step
                 scene_rows.append(row)
-                images[(label, spp)] = image
+                images[(label, step)] = image
         rows += scene_rows
         stem = os.path.splitext(scene)[0]
         plot(scene_rows, scene, os.path.join(args.out, f"tradeoff_{args.device}_{stem}.png"))
@@ -183,7 +199,8 @@ def main(argv=None):
             summary.append(f"| {scene} | {label} | {ratio:.2f} |")
     table = ["| scene | switch | spp | seconds | RMSE | relMSE | FLIP | efficiency |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    table += [f"| {r['scene']} | {r['switch']} | {r['spp']} | {r['seconds']:.3f} | {r['rmse']:.4f} | {r['relmse']:.4f} | "
+    name = lambda r: f"{r['switch']} {r['target']:g}" if "target" in r else r["switch"]
+    table += [f"| {r['scene']} | {name(r)} | {r['spp']} | {r['seconds']:.3f} | {r['rmse']:.4f} | {r['relmse']:.4f} | "
               f"{r['flip']:.4f} | {r['efficiency']:.1f} |" for r in rows]
     header = (f"# Speed-accuracy trade, device {args.device}{' (quick: structure only)' if args.quick else ''}\n\n"
               f"{res}x{res}, reference {ref_spp} spp (seed 987654321), tiles (no progressive passes), best of "

@@ -17,7 +17,8 @@ def test_tradeoff_quick_writes_table_plots_and_strips(tmp_path):
     scenes = {row["scene"] for row in rows}
     switches = {row["switch"] for row in rows}
     assert scenes == {"cornell.json", "lamp_room.json", "glass.json", "environment.json"}
-    assert {"default", "no NEE", "uniform world", "no roulette", "schlick fresnel", "no anti-aliasing", "denoise"} <= switches
+    assert {"default", "no NEE", "uniform world", "no roulette", "schlick fresnel", "no anti-aliasing", "denoise",
+            "adaptive", "target error"} <= switches
     for row in rows:
         assert row["seconds"] > 0 and np.isfinite(row["rmse"]) and np.isfinite(row["relmse"]) and row["relmse"] >= 0
     table = open(tmp_path / "tradeoff_cpu.md").read()
