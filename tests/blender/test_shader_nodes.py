@@ -304,11 +304,13 @@ def test_texture_coordinate_outputs_match_cycles(tmp_path, output):
 
 
 @pytest.mark.parametrize("shape, mode", [("plane", "geometry"), ("sphere", "geometry"), ("sphere", "X"),
-                                         ("sphere", "Y"), ("sphere", "Z"), ("plane", "UV_MAP")])
+                                         ("sphere", "Y"), ("sphere", "Z"), ("plane", "UV_MAP"),
+                                         ("sphere", "UV_MAP")])
 def test_tangents_match_cycles(tmp_path, shape, mode):
     """Cycles' default tangent (Geometry's Tangent, what an anisotropic BSDF's unlinked Tangent reads) and
     the Tangent node's: about the object's X, Y or Z axis through its texture space's centre, carried like
-    a normal, on a turned and stretched object; or along the UV map (a plane: no smoothing to differ)."""
+    a normal, on a turned and stretched object; or the UV map's MikkTSpace tangents (smoothed over the
+    sphere's faces as Cycles' are)."""
     scene, tree, emission = _emission_plane()
     if shape == "sphere":
         bpy.data.objects.remove(bpy.data.objects["Plane"])
@@ -331,6 +333,23 @@ def test_tangents_match_cycles(tmp_path, shape, mode):
     shift.inputs[1].default_value, shift.inputs[2].default_value = (0.5, 0.5, 0.5), (0.5, 0.5, 0.5)
     tree.links.new(shift.outputs[0], emission.inputs["Color"])
     _compare(tmp_path, scene, atol=0.02)
+
+
+def test_uv_tangents_of_n_gons_fall_back_with_a_warning():
+    """Blender's MikkTSpace refuses n-gons: a cylinder's caps take each triangle's own UV tangent, said once."""
+    from cudapt.blender import export
+    scene, tree, emission = _emission_plane()
+    bpy.data.objects.remove(bpy.data.objects["Plane"])
+    bpy.ops.mesh.primitive_cylinder_add(vertices=8)
+    bpy.context.active_object.data.materials.append(bpy.data.materials["nodes"])
+    node = tree.nodes.new("ShaderNodeTangent")
+    node.direction_type = "UV_MAP"
+    tree.links.new(node.outputs["Tangent"], emission.inputs["Color"])
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 16, 16)
+    assert any("n-gons take each triangle's own UV tangent" in w for w in exported.warnings)
+    (mesh,) = [m for m in exported.description.meshes if m.name == "Cylinder"]
+    (tangents,) = mesh.attributes.values()
+    assert np.all(np.isfinite(tangents)) and np.abs(tangents[..., :3]).sum(axis=-1).min() > 0.0
 
 
 @pytest.mark.parametrize("node_type", ["ShaderNodeFresnel", "ShaderNodeLayerWeight"])

@@ -68,10 +68,47 @@ ATTRIBUTE_VALUES = {"FLOAT": ("value", 1), "INT": ("value", 1), "BOOLEAN": ("val
                     "BYTE_COLOR": ("color", 4)}
 
 
-def _attribute(obj, mesh, name: str, loops, vertices, polygons, warn) -> np.ndarray | None:
+# The attribute a material reads for a UV map's tangents (the Tangent node's UV Map mode): this prefix and
+# the map's name ("" for the render map).
+TANGENT_PREFIX = "tangent:"
+
+
+def _uv_tangents(obj, mesh, uv_name: str, loops, positions, indices, warn) -> np.ndarray | None:
+    """The UV map's tangents per corner in object space (T, 3, 3): Blender's MikkTSpace ones, as Cycles
+    uses; for a mesh with n-gons (which Blender's MikkTSpace refuses) each triangle's own dP/du, warned."""
+    layer = mesh.uv_layers.get(uv_name) if uv_name else next(
+        (l for l in mesh.uv_layers if l.active_render), mesh.uv_layers.active)
+    if layer is None:
+        warn(f"object '{obj.name}': has no UV map '{uv_name}' for the tangents its material reads; they read 0")
+        return None
+    try:
+        mesh.calc_tangents(uvmap=layer.name)
+        return _read(mesh.loops, "tangent", np.float32, (len(mesh.loops), 3))[loops]
+    except RuntimeError:
+        warn(f"object '{obj.name}': Blender computes MikkTSpace tangents for triangles and quads only; its "
+             "n-gons take each triangle's own UV tangent")
+    uv = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2))[loops]
+    p = positions[indices]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) / det[:, None]
+    return np.repeat(np.nan_to_num(t, nan=0.0, posinf=0.0, neginf=0.0)[:, None], 3, axis=1)
+
+
+def _attribute(obj, mesh, name: str, loops, vertices, polygons, warn, positions=None) -> np.ndarray | None:
     """Attribute `name` (a UV map, a colour attribute or another mesh attribute; "" for the default colour
-    attribute) per triangle corner as float32 (T, 3, 4), or None with a warning where the mesh has none.
-    Scalars fill RGB, missing components are 0 and alpha 1, as Blender's Attribute node reads them."""
+    attribute; TANGENT_PREFIX and a UV map's name for its tangents) per triangle corner as float32 (T, 3, 4),
+    or None with a warning where the mesh has none. Scalars fill RGB, missing components are 0 and alpha 1,
+    as Blender's Attribute node reads them."""
+    if name.startswith(TANGENT_PREFIX):
+        tangents = _uv_tangents(obj, mesh, name[len(TANGENT_PREFIX):], loops, positions, vertices, warn)
+        if tangents is None:
+            return None
+        corners = np.ones(tangents.shape[:2] + (4,), np.float32)
+        corners[..., :3] = tangents
+        return np.nan_to_num(corners, nan=0.0, posinf=0.0, neginf=0.0)
     if name in mesh.uv_layers:
         layer = mesh.uv_layers[name]
         data, domain, width = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2)), "CORNER", 2
@@ -130,7 +167,7 @@ def convert(obj, warn, attributes=()) -> Mesh | None:
         uvs = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2))[loops] if layer is not None else None
         bad = ~np.all(np.isfinite(positions), axis=1)
         texspace = texture_space(positions[~bad] if bad.any() else positions, mesh)
-        read = {name: _attribute(obj, mesh, name, loops, indices, polygons, warn) for name in attributes}
+        read = {name: _attribute(obj, mesh, name, loops, indices, polygons, warn, positions) for name in attributes}
         read = {name: corners for name, corners in read.items() if corners is not None}
         # Non-finite vertices: drop the triangles that touch them and say how many.
         if bad.any():

@@ -10,6 +10,7 @@ import numpy as np
 from ... import blackbody_table, wavelength_table
 from ...shader_build import ProgramBuilder, Value, constant
 from ...shader_program import Table, tables
+from .meshes import TANGENT_PREFIX
 
 KINDS = {"VALUE": "float", "INT": "float", "BOOLEAN": "float", "RGBA": "color", "VECTOR": "vector",
          "ROTATION": "vector", "SHADER": "shader"}
@@ -521,12 +522,17 @@ def _normal_map(c, node, ctx):
 
 
 def _tangent(c, node, ctx):
-    mode = node.axis if node.direction_type == "RADIAL" else "UV_MAP"
-    if mode == "UV_MAP":
-        if node.uv_map:
-            c.warn(f"{c.at(node)}: UV map '{node.uv_map}' is read as the default one")
-        c.warn(f"{c.at(node)}: the UV tangent is the triangle's own (dP/du), not MikkTSpace's smoothed one")
-    return {"Tangent": c.builder.emit("tangent", [], ["vector"], mode)[0]}
+    if node.direction_type == "RADIAL":
+        return {"Tangent": c.builder.emit("tangent", [], ["vector"], node.axis)[0]}
+    # The UV map's MikkTSpace tangents, exported with the mesh (meshes.TANGENT_PREFIX), carried to render
+    # space as a normal is and made perpendicular to the shading normal, as Cycles' Tangent node does.
+    tangent = c.convert(_attribute(c, TANGENT_PREFIX + node.uv_map)[0], "vector")
+    (tangent,) = c.builder.emit("vector_transform", [tangent], ["vector"], "NORMAL", variant="OBJECT/WORLD")
+    normal = c.point_node("geometry")[1]
+    across = c.builder.emit("vector_math", [tangent, normal, None, None], ["vector", "float"], "CROSS_PRODUCT")[0]
+    across = c.builder.emit("vector_math", [across, None, None, None], ["vector", "float"], "NORMALIZE")[0]
+    return {"Tangent": c.builder.emit("vector_math", [normal, across, None, None], ["vector", "float"],
+                                      "CROSS_PRODUCT")[0]}
 
 
 def _light_path(c, node, ctx):

@@ -146,20 +146,19 @@ CUDAPT_HD inline vec3 tex_coord_node(const ShaderGlobals& g, uint32_t k) {
               (window.y - cam.window[2]) / (cam.window[3] - cam.window[2]), 0.0f);
 }
 
-// The Tangent node, as Cycles computes it: radial about the object's X, Y or Z axis through the
-// centre of its texture space (Z is Cycles' default tangent: Geometry's Tangent, and what an
+// The Tangent node's radial tangent, as Cycles computes it: about the object's X, Y or Z axis through
+// the centre of its texture space (Z is Cycles' default tangent: Geometry's Tangent, and what an
 // anisotropic BSDF's unlinked Tangent reads), carried to render space as a normal is (Cycles'
-// object_normal_transform); or along the UV map's u. Then made perpendicular to the shading normal;
-// zero on the axis, or without UVs.
+// object_normal_transform) and made perpendicular to the shading normal; zero on the axis. (Its UV Map
+// mode reads the mesh's MikkTSpace tangents as an attribute: the exporter composes it.)
 CUDAPT_HD inline vec3 tangent_node(const ShaderGlobals& g, TangentMode mode) {
   vec3 c = g.generated - vec3(0.5f), t;
   switch (mode) {
     case TangentMode::kAxisX: t = vec3(0.0f, -c.z, c.y); break;
     case TangentMode::kAxisY: t = vec3(-c.z, 0.0f, c.x); break;
-    case TangentMode::kUvMap: t = g.dpdu; break;
     default: t = vec3(-c.y, c.x, 0.0f); break;
   }
-  if (mode != TangentMode::kUvMap && g.instance) t = g.instance->to_object.transpose_vector(t);
+  if (g.instance) t = g.instance->to_object.transpose_vector(t);
   return glm::cross(g.normal, safe_normalize(glm::cross(t, g.normal)));
 }
 

@@ -112,7 +112,7 @@ enum class ShaderOp : uint32_t { CUDAPT_SHADER_OPS(CUDAPT_SHADER_ENUM) kCount };
   X(kSpherical, "SPHERICAL") X(kQuadraticSphere, "QUADRATIC_SPHERE") X(kRadial, "RADIAL")
 #define CUDAPT_MAPPING_MODES(X) X(kPoint, "POINT") X(kTexture, "TEXTURE") X(kVector, "VECTOR") X(kNormal, "NORMAL")
 #define CUDAPT_NORMAL_MAP_MODES(X) X(kTangent, "TANGENT") X(kObject, "OBJECT") X(kWorld, "WORLD")
-#define CUDAPT_TANGENT_MODES(X) X(kAxisX, "X") X(kAxisY, "Y") X(kAxisZ, "Z") X(kUvMap, "UV_MAP")
+#define CUDAPT_TANGENT_MODES(X) X(kAxisX, "X") X(kAxisY, "Y") X(kAxisZ, "Z")
 #define CUDAPT_ROTATE_MODES(X) \
   X(kAxisAngle, "AXIS_ANGLE") X(kAxisX, "X_AXIS") X(kAxisY, "Y_AXIS") X(kAxisZ, "Z_AXIS") X(kEulerXyz, "EULER_XYZ")
 #define CUDAPT_ROTATE_DIRECTIONS(X) X(kForward, "FORWARD") X(kInverse, "INVERSE")
