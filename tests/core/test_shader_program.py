@@ -231,6 +231,19 @@ def test_anisotropy_maps_as_cycles_and_turns_the_tangent(op, anisotropy, aspect)
     np.testing.assert_allclose(closure["tangent"], expected, atol=1e-6)
 
 
+def test_programs_written_before_anisotropy_read_as_isotropic():
+    """Scene files from 0.4.1-0.4.5 hold Principled closures of 9 inputs and Glossy ones of 4; they read as
+    the same closures with anisotropy 0, rotation 0 and no tangent (and encode, as they rendered)."""
+    old = [{"op": "glossy", "in": [[0.5], [1, 1, 1], [0.3], None], "out": []},
+           {"op": "principled", "in": [[0.5], [0.8, 0.2, 0.1], [0.0], [0.4], [1.45], [0.0], [1, 1, 1], [0.0], None],
+            "out": []}]
+    p = from_json(old, "m")
+    for ins in p.instructions:
+        assert ins.inputs[-3:] == [(0.0,), (0.0,), None]
+    closures = evaluate(p)["closures"]
+    assert [c["aspect"] for c in closures] == [1.0, 1.0]
+
+
 def test_white_closure_mixtures_conserve_energy_in_the_furnace():
     """Diffuse, rough glossy and rough glass mixed: one-sample MIS over closures keeps the white furnace
     at 1 (a wrong mixture pdf would not)."""
