@@ -94,7 +94,7 @@ def _uv_tangents(obj, mesh, uv_name: str, loops, positions, indices, warn) -> np
     det = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) / det[:, None]
-    return np.repeat(np.nan_to_num(t, nan=0.0, posinf=0.0, neginf=0.0)[:, None], 3, axis=1)
+    return np.repeat(t[:, None], 3, axis=1)  # (a degenerate triangle's non-finite values: _attribute zeroes them)
 
 
 def _attribute(obj, mesh, name: str, loops, vertices, polygons, warn, positions=None) -> np.ndarray | None:
