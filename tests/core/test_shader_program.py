@@ -146,6 +146,32 @@ def test_closures_take_their_weights_and_clamp_their_inputs():
     assert out["emission"] == pytest.approx((2.0, 4.0, 6.0))
 
 
+def test_nan_closure_inputs_take_their_range_s_low_end_and_render_finite():
+    """A program's NaN (here inf - inf) in a closure's colour, roughness, IOR and weights reads as the
+    input range's low end, as Cycles' saturate; a NaN roughness used to index the energy tables with
+    INT_MIN and crash the render. A huge tangent gives a finite frame; a closure without one has none."""
+    nan_program = program(Instruction("math", [(1e30,), (1e30,), None], [0], "MULTIPLY"),
+                          Instruction("math", [0, 0, None], [1], "SUBTRACT"),
+                          Instruction("combine_xyz", [1, 1, 1], [2]),
+                          Instruction("coat", [(1.0,), (1.0,), 1, 1, 2, None], [3]),
+                          Instruction("sheen", [(1.0,), 1, 1, 2, None], [4]),
+                          Instruction("principled", [(1.0,), 2, 1, 1, 1, 1, 2, 1, None, (0.9,), 1, (1e30, 1e30, 1e30)], []),
+                          Instruction("glass", [(1.0,), 2, 1, 1, None], []),
+                          Instruction("emission", [(1.0,), 2, 1], []))
+    closures = evaluate(nan_program)["closures"]
+    assert {c["model"] for c in closures} == {"principled", "dielectric"}
+    for c in closures:
+        numbers = [x for value in c.values() if not isinstance(value, str) for x in np.atleast_1d(value)]
+        assert np.all(np.isfinite(numbers)), c
+        assert c["roughness"] == 0.0 and c["base_color"] == (0.0, 0.0, 0.0)
+    principled = [c for c in closures if c["model"] == "principled" and c["aspect"] != 1.0]
+    assert len(principled) == 1 and np.linalg.norm(principled[0]["tangent"]) > 0.0
+    assert all(c["tangent"] == (0.0, 0.0, 0.0) for c in closures if c["aspect"] == 1.0)
+    image, _ = render(furnace_scene(Material("nan", program=nan_program)), width=16, height=16, samples=16,
+                      max_depth=8)
+    assert np.all(np.isfinite(image))
+
+
 def test_a_bent_normal_is_lifted_so_its_mirror_direction_leaves_the_surface():
     """A glossy normal that mirrors the viewer below the surface is tilted just enough (as Cycles does);
     a diffuse one is kept."""
@@ -477,9 +503,11 @@ def test_every_instruction_alone_renders_finite_and_unfolded():
     assert seen == set(tables()["ops"]) - CLOSURES
 
 
+@pytest.mark.parametrize("bounded", [False, True], ids=["unbounded", "bounded"])
 @pytest.mark.parametrize("seed", range(3))
-def test_random_programs_render_finite_and_deterministic(seed):
-    desc = random_program_scene(seed)
+def test_random_programs_render_finite_and_deterministic(seed, bounded):
+    """Both kinds the GPU compares (bounded there); the bounded seed 2 once crashed the CPU render."""
+    desc = random_program_scene(seed, bounded)
     ops = {ins.op for m in desc.materials for ins in m.program.instructions}
     assert set(tables()["ops"]) - ops <= {"emission"}  # every instruction is used (constant emission folds)
     settings = dict(width=32, height=24, samples=8, seed=seed, device="cpu")

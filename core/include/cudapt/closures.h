@@ -39,11 +39,17 @@ CUDAPT_HD inline void clear_closures(ClosureSet& set) {
 
 // Keeps the kMaxClosures heaviest closures when a program yields more.
 CUDAPT_HD inline Closure* add_closure(ClosureSet& set, float weight) {
-  if (set.count < kMaxClosures) return &set.closures[set.count++];
-  uint32_t lightest = 0;
-  for (uint32_t i = 1; i < kMaxClosures; ++i)
-    if (average(set.closures[i].weight) < average(set.closures[lightest].weight)) lightest = i;
-  return average(set.closures[lightest].weight) < weight ? &set.closures[lightest] : nullptr;
+  Closure* slot = nullptr;
+  if (set.count < kMaxClosures) {
+    slot = &set.closures[set.count++];
+  } else {
+    uint32_t lightest = 0;
+    for (uint32_t i = 1; i < kMaxClosures; ++i)
+      if (average(set.closures[i].weight) < average(set.closures[lightest].weight)) lightest = i;
+    if (average(set.closures[lightest].weight) < weight) slot = &set.closures[lightest];
+  }
+  if (slot) slot->tangent = vec3(0.0f);  // isotropic unless the closure sets one
+  return slot;
 }
 
 CUDAPT_HD inline bool closure_is_delta(const Closure& c) {

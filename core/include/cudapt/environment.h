@@ -58,8 +58,8 @@ CUDAPT_HD inline float environment_map_pdf(const EnvironmentView& env, vec3 worl
   vec3 d = glm::normalize(env.world_to_map.vector(world_direction));
   vec2 uv = environment_uv(d);
   uint32_t w = env.image.width, h = env.image.height;
-  uint32_t x = glm::min(uint32_t(glm::max(uv.x, 0.0f) * float(w)), w - 1);
-  uint32_t y = glm::min(uint32_t(glm::max(1.0f - uv.y, 0.0f) * float(h)), h - 1);
+  uint32_t x = uint32_t(clamp_or_low(uv.x * float(w), 0.0f, float(w - 1)));
+  uint32_t y = uint32_t(clamp_or_low((1.0f - uv.y) * float(h), 0.0f, float(h - 1)));
   const float* row = env.conditional_cdf + size_t(y) * (w + 1);
   float p_uv = (env.marginal_cdf[y + 1] - env.marginal_cdf[y]) * (row[x + 1] - row[x]) * float(w) * float(h);
   float sin_theta = glm::sqrt(glm::max(0.0f, 1.0f - d.z * d.z));

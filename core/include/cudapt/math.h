@@ -70,6 +70,10 @@ CUDAPT_HD inline int to_int(float x) {
   return int(glm::clamp(x, -2147483520.0f, 2147483520.0f));  // the floats nearest int's limits
 }
 
+// x clamped to [lo, hi] with NaN to lo. glm::clamp lets NaN through, and a NaN that reaches an index
+// (a table cell, a pixel of the world's distribution) reads outside its array.
+CUDAPT_HD inline float clamp_or_low(float x, float lo, float hi) { return x > lo ? glm::min(x, hi) : lo; }
+
 // v turned by angle (radians) about the unit axis, counter-clockwise seen from its tip (Rodrigues).
 CUDAPT_HD inline vec3 rotate_about(vec3 v, vec3 axis, float angle) {
   float c = glm::cos(angle), s = glm::sin(angle);
@@ -135,7 +139,10 @@ struct Frame {
   // The frame whose first axis is `tangent` made perpendicular to n (as Cycles' anisotropic lobes
   // align theirs); a tangent along n, or none, gives from_normal's.
   CUDAPT_HD static Frame from_normal_tangent(vec3 n, vec3 tangent) {
-    vec3 b = glm::cross(n, tangent);
+    // Scaled first: the cross product of a huge (finite) tangent overflows to inf, and inf / inf is NaN.
+    float scale = max_component(glm::abs(tangent));
+    if (!(scale > 0.0f && scale <= 3.4e38f)) return from_normal(n);
+    vec3 b = glm::cross(n, tangent / scale);
     float len2 = glm::dot(b, b);
     if (!(len2 > 1e-12f)) return from_normal(n);
     Frame f;

@@ -95,13 +95,13 @@ CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, vec2 alpha, float
 }
 
 // Where position x (in table samples) falls in a table of `size` samples, clamped to it: the lower
-// sample and the weight of the one above.
+// sample and the weight of the one above (NaN: the first cell).
 struct TableCell {
   int i;
   float t;
 };
 CUDAPT_HD inline TableCell table_cell(float x, int size) {
-  float c = glm::clamp(x, 0.0f, float(size - 1));
+  float c = clamp_or_low(x, 0.0f, float(size - 1));
   int i = glm::min(int(c), size - 2);
   return TableCell{i, c - float(i)};
 }

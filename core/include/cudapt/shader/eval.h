@@ -24,10 +24,16 @@ CUDAPT_HD inline Material closure_material(MaterialKind kind, uint32_t param) {
   return m;
 }
 
-CUDAPT_HD inline vec3 clamp_color(vec3 c) { return glm::max(c, vec3(0.0f)); }
+// The closure inputs' ranges. NaN, which a program can compute (0 / 0, a log of a negative), takes the
+// range's low end, as Cycles' saturate does: glm's clamp and max let it through, and a NaN roughness
+// would index the energy tables with it.
+CUDAPT_HD inline float unit(float v) { return clamp_or_low(v, 0.0f, 1.0f); }
+CUDAPT_HD inline float at_least(float v, float lo) { return v > lo ? v : lo; }
+CUDAPT_HD inline float ior_input(float v, float lo) { return clamp_or_low(v, lo, 1e6f); }  // inf: NaN Fresnel
+CUDAPT_HD inline vec3 clamp_color(vec3 c) { return vec3(at_least(c.x, 0.0f), at_least(c.y, 0.0f), at_least(c.z, 0.0f)); }
 // A colour that acts as a reflectance at normal incidence (a metal's, a glossy lobe's): in [0, 1], where
 // the multiple-scattering terms stay positive.
-CUDAPT_HD inline vec3 reflectance(vec3 c) { return glm::clamp(c, vec3(0.0f), vec3(1.0f)); }
+CUDAPT_HD inline vec3 reflectance(vec3 c) { return vec3(unit(c.x), unit(c.y), unit(c.z)); }
 
 // A bent normal (a normal map) can mirror the viewing direction below the surface, where a glossy lobe
 // would reflect nothing. As Cycles does (its bump map correction, on by default), such a normal is
@@ -48,7 +54,6 @@ CUDAPT_HD inline vec3 valid_reflection_normal(vec3 ng, vec3 i, vec3 n) {
   float z2 = 0.25f * (ix < 0.0f ? b + root : b - root) / a;  // the root of the unsquared equation
   return glm::sqrt(glm::max(1.0f - z2, 0.0f)) * x + glm::sqrt(glm::max(z2, 0.0f)) * ng;
 }
-CUDAPT_HD inline float unit(float v) { return glm::clamp(v, 0.0f, 1.0f); }
 
 }  // namespace shader_detail
 
@@ -285,7 +290,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
       case ShaderOp::kImageBox: {
         const TextureView& t = scene.textures[param_table(param)];
         vec3 co = v(0), n = tex_coord_node(at, 1);  // the object-space normal picks the faces
-        vec3 w = box_projection_weights(n, glm::clamp(f(1), 0.0f, 1.0f));
+        vec3 w = box_projection_weights(n, unit(f(1)));
         // Each face's image is laid so that none is seen mirrored.
         const vec2 uvs[3] = {vec2(n.x < 0.0f ? 1.0f - co.y : co.y, co.z), vec2(n.y > 0.0f ? 1.0f - co.x : co.x, co.z),
                              vec2(n.z > 0.0f ? 1.0f - co.y : co.y, co.x)};
@@ -363,13 +368,13 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
       }
       case ShaderOp::kEmission: {
         vec3 w = clamp_color(v(0));
-        set.emission += w * clamp_color(v(1)) * glm::max(f(2), 0.0f);
+        set.emission += w * clamp_color(v(1)) * at_least(f(2), 0.0f);
         break;
       }
       case ShaderOp::kCoat: {
         // Principled's Coat: a dielectric GGX layer over the rest, which gets what the coat does not
         // reflect towards the viewer, tinted by Beer's law along the refracted view ray (as Cycles).
-        float w = f(0), cw = glm::max(f(1), 0.0f), ior = glm::max(f(3), 1.0001f);
+        float w = f(0), cw = at_least(f(1), 0.0f), ior = ior_input(f(3), 1.0001f);
         vec3 attenuation(1.0f);
         if (w > 0.0f && cw > 1e-5f) {
           vec3 n = closure_normal(g, v(5));
@@ -402,11 +407,11 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         // The Sheen BSDF (Weight, Color as the tint, Roughness, Normal), and Principled's sheen layer over
         // the rest, which gets what the sheen does not reflect towards the viewer (Cycles: 1 - the
         // largest channel of its albedo, the layer's weight and tint included).
-        vec3 tinted = glm::max(f(1), 0.0f) * clamp_color(v(3)), w = clamp_color(v(0)) * tinted;
+        vec3 tinted = at_least(f(1), 0.0f) * clamp_color(v(3)), w = clamp_color(v(0)) * tinted;
         vec3 attenuation(1.0f);
         if (max_component(w) > 0.0f) {
           vec3 n = closure_normal(g, v(4));
-          float roughness = glm::clamp(f(2), 1e-3f, 1.0f);  // as Cycles clamps it
+          float roughness = clamp_or_low(f(2), 1e-3f, 1.0f);  // as Cycles clamps it
           float albedo = sheen_albedo(glm::clamp(glm::dot(g.incoming, n), 0.0f, 1.0f), roughness);
           attenuation = vec3(unit(1.0f - max_component(tinted) * albedo));
           if (Closure* c = add_closure(set, average(w) * albedo)) {
@@ -436,7 +441,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.base_color = reflectance(v(1));
             c->material.metallic = unit(f(2));
             c->material.roughness = unit(f(3));
-            c->material.ior = glm::max(f(4), 1.0001f);
+            c->material.ior = ior_input(f(4), 1.0001f);
             c->material.transmission = unit(f(5));
             c->material.specular_color = clamp_color(v(6));  // Specular Tint
             c->material.diffuse_roughness = unit(f(7));
@@ -460,7 +465,7 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material = closure_material(MaterialKind::kDielectric, param);
             c->material.base_color = clamp_color(v(1));
             c->material.roughness = unit(f(2));
-            c->material.ior = glm::max(f(3), 1e-4f);
+            c->material.ior = ior_input(f(3), 1e-4f);
             normal_input = 4;
             break;
           case ShaderOp::kOrenNayar:
@@ -484,7 +489,6 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
         }
         vec3 n = normal_input ? closure_normal(g, v(normal_input)) : g.normal;
         bool glossy = c->kind == ClosureKind::kBsdf && c->material.kind != MaterialKind::kDiffuse;
-        c->tangent = vec3(0.0f);
         if (anisotropy_input) {
           float anisotropy = f(anisotropy_input);
           c->material.aspect = glossy_anisotropy ? glossy_aspect(anisotropy) : principled_aspect(anisotropy);
