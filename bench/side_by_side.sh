@@ -2,8 +2,10 @@
 # One change measured against an older tree on the same GPU in the same call: both are built in
 # parallel (sm_90 only), then each scene's rows are timed alternately, this tree first.
 #   here:   bash bench/side_by_side.sh --prepare REV      # the older tree into bench/.baseline (ignored)
-#   device: bash bench/side_by_side.sh [--tests] [--rounds N] SCENE.json ...   (carry .deps, .whl, bench/.baseline)
+#   device: bash bench/side_by_side.sh [--tests] [--profile] [--rounds N] SCENE.json ...   (carry .deps, .whl, bench/.baseline)
 # Rows: $SWITCHES (comma-separated gpu_bench switch names; default "default,material queues").
+# --profile: Nsight Compute's counters of a few shade-kernel launches of each tree (the first scene,
+# the first row's switch): instructions, divergence, memory traffic, occupancy, to say where a difference in time goes.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = --prepare ]; then
@@ -12,10 +14,11 @@ if [ "${1:-}" = --prepare ]; then
   echo "bench/.baseline: $(git rev-parse --short "$2")"
   exit 0
 fi
-tests=0 rounds=1 scenes=()
+tests=0 profile=0 rounds=1 scenes=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --tests) tests=1; shift ;;
+    --profile) profile=1; shift ;;
     --rounds) rounds=$2; shift 2 ;;
     *) scenes+=("$1"); shift ;;
   esac
@@ -38,8 +41,22 @@ for row in "${rows[@]}"; do switch_args+=(--switch "$row"); done
 for scene in "${scenes[@]}"; do
   for round in $(seq "$rounds"); do
     for which in new base; do
-      echo "== $which $scene (round $round)"
-      PYTHONPATH=/tmp/site_$which:/tmp/wheels python3 bench/gpu_bench.py --only "$scene" "${switch_args[@]}" | grep "^| [a-z]"
+      echo "== $which $scene (round $round)" | tee -a "${OUT:-/tmp}/timing.log"
+      PYTHONPATH=/tmp/site_$which:/tmp/wheels python3 bench/gpu_bench.py --only "$scene" "${switch_args[@]}" |
+        grep "^| [a-z]" | tee -a "${OUT:-/tmp}/timing.log"
     done
   done
+done
+[ "$profile" = 1 ] || exit 0
+metrics=gpu__time_duration.sum,sm__inst_executed.sum,smsp__thread_inst_executed.sum,launch__registers_per_thread
+metrics+=,sm__warps_active.avg.pct_of_peak_sustained_active,dram__bytes_read.sum,dram__bytes_write.sum
+metrics+=,l1tex__t_sectors_pipe_lsu_mem_global_op_ld.sum,l1tex__t_sectors_pipe_lsu_mem_local_op_ld.sum
+ncu=$(command -v ncu || echo /usr/local/cuda/bin/ncu)
+scene=${scenes[0]}
+for which in new base; do
+  echo "== profile $which $scene (${rows[0]})" | tee -a "${OUT:-/tmp}/profile.log"
+  PYTHONPATH=/tmp/site_$which:/tmp/wheels timeout 240 "$ncu" --clock-control none -k regex:shade_kernel \
+    --launch-skip 40 --launch-count 4 --metrics "$metrics" \
+    python3 bench/gpu_bench.py --only "$scene" --switch "${rows[0]}" 2>&1 | grep -E "shade_kernel|__" | head -60 |
+    tee -a "${OUT:-/tmp}/profile.log"
 done

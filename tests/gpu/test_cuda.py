@@ -152,10 +152,30 @@ def test_cuda_agrees_with_cpu_on_random_scenes(seed):
 def test_cuda_agrees_with_cpu_on_random_programs(seed):
     """Shader programs using every instruction (tests/core/test_shader_program.py), the texture as a
     texture object and a mesh attribute: the one interpreter on both backends. Bounded programs: an
-    unbounded chain turns the backends' last-bit differences into different pictures (bench/NOTES.md)."""
+    unbounded chain turns the backends' last-bit differences into different pictures (bench/NOTES.md);
+    a bounded one still sends paths apart, so its blocks are compared within their noise."""
     from tests.core.test_shader_program import random_program_scene
-    assert_backends_agree(random_program_scene(seed, bounded=True), width=64, height=64, samples=256, seed=seed,
-                          max_depth=8)
+    desc = random_program_scene(seed, bounded=True)
+    kw = dict(width=64, height=64, samples=256, max_depth=8)
+    gpu, _ = render(desc, "cuda", seed=seed, **kw)
+    cpu, _ = render(desc, "cpu", threads=16, seed=seed, **kw)
+    other_seed, _ = render(desc, "cpu", threads=16, seed=seed + 1000, **kw)
+    g, c, c2 = (a[..., :3].astype(np.float64) for a in (gpu, cpu, other_seed))
+    assert np.all(np.isfinite(g)) and abs(g.mean() / c.mean() - 1) < 0.005, f"mean GPU/CPU {g.mean() / c.mean():.4f}"
+    z = block_z_scores(g, c, c2)
+    assert (z > 4).sum() <= 4, f"{(z > 4).sum()} of {z.size} 8x8 block channels beyond 4 sigma (max {z.max():.1f})"
+
+
+def block_z_scores(g, c, c2):
+    """|GPU - CPU| of each 8x8 block's mean channel in standard deviations of that difference, the
+    deviation estimated from two CPU renders of independent seeds (c, c2). A random program's paths
+    decorrelate once the backends' rounding sends one ray elsewhere, so the images differ by noise; on
+    the CPU alone, constants changed by one part in 1e7 give at most 3 of 192 block channels beyond 4
+    sigma, a closure's colour changed gives 22-65 (bench/NOTES.md, v0.4.7)."""
+    tiles = lambda a: a.reshape(8, 8, 8, 8, 3)
+    sigma = np.sqrt((tiles(c - c2) ** 2).mean(axis=(1, 3)) / 2 / 64)  # of one render's block mean
+    difference = tiles(g).mean(axis=(1, 3)) - tiles(c).mean(axis=(1, 3))
+    return np.abs(difference) / (np.sqrt(2.0) * sigma + 1e-4)
 
 
 def _instruction_ops():
