@@ -29,7 +29,6 @@
 namespace cudapt {
 namespace {
 
-constexpr uint32_t kBlock = 256;
 // Paths in flight per batch: enough to fill an H100 (132 SMs x 2048 threads) several times over.
 constexpr uint64_t kBatchPaths = uint64_t(1) << 21;
 // Jobs (pixel samples) per batch with path refill: several per slot, so the card stays full until the

@@ -13,6 +13,7 @@
 namespace cudapt {
 
 constexpr uint32_t kMissKey = 0xffffffffu;  // the sort key of a slot with nothing to shade
+constexpr uint32_t kBlock = 256;           // threads per block of every launch
 
 // The byte ranges of PathState and ShadowRay that kernels read or write alone (SoaSpan words).
 constexpr size_t kPathRayBegin = offsetof(PathState, ray), kPathRayEnd = kPathRayBegin + sizeof(Ray);
@@ -135,8 +136,10 @@ __global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t
   atomicAdd(segments, 1ull);
 }
 
+// At most 128 registers, so that two blocks fit on a multiprocessor: ptxas gave the specular variant 136
+// (one block, half the occupancy of 39268e5's 112, and 1.4x its time; bench/NOTES.md, v0.4.7).
 template <uint32_t F>
-__global__ void shade_kernel(SceneView scene, RenderSettings settings, const uint32_t* count, const uint32_t* indices,
+__global__ void __launch_bounds__(kBlock, 2) shade_kernel(SceneView scene, RenderSettings settings, const uint32_t* count, const uint32_t* indices,
                              SoaSpan<PathState> paths, SoaSpan<Hit> hits, const uint32_t* found, uint32_t* alive,
                              SoaSpan<ShadowRay> shadows, PathPasses* passes) {
   uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
