@@ -162,6 +162,8 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
     anisotropy = ins.inputs[normal + 1] if len(ins.inputs) > normal + 1 else None
     if anisotropy is not None and anisotropy[0] != 0.0:
         return False  # anisotropic: the tangent comes with the program
+    if ins.op == "principled" and ins.inputs[12][0] > 0.1:
+        return False  # a thin film: only programs carry it
     args = ins.inputs[1:normal]
     material.multiscatter = "multiscatter" in ins.flags
     rgb = lambda v: tuple(max(float(x), 0.0) for x in v[:3])

@@ -196,6 +196,8 @@ def from_json(data, where: str) -> ShaderProgram:
             inputs[6:6] = [(1.0, 1.0, 1.0), (0.0,)]
         if (d["op"], len(inputs)) in (("principled", 9), ("glossy", 4)):  # written before 0.4.6: isotropic
             inputs += [(0.0,), (0.0,), None]
+        if d["op"] == "principled" and len(inputs) == 12:  # written before 0.4.7: no thin film
+            inputs += [(0.0,), (1.33,)]
         if d["op"] == "light_path" and len(outputs) == 11:  # written by 0.4: no Is Shadow Ray, Transparent Depth
             outputs += [None, None]
         program.instructions.append(Instruction(d["op"], inputs, list(outputs), mode, tuple(flags), texture, attribute,

@@ -76,6 +76,7 @@ py::dict eval_shader(py::handle program, const std::vector<float>& position, con
       d["multiscatter"] = !(mat.flags & kMaterialSingleScatter);
       d["aspect"] = mat.aspect;
       d["tangent"] = py::make_tuple(c.tangent.x, c.tangent.y, c.tangent.z);
+      d["thin_film"] = py::make_tuple(mat.thin_film.thickness, mat.thin_film.ior);
     }
     closures.append(d);
   }
@@ -107,6 +108,17 @@ void bind_probes(py::module_& m) {
   probes.def("fresnel", [](float cos_i, float eta, const std::string& model) {
     return fresnel_dielectric(cos_i, eta, choice_from<FresnelModel>("fresnel", model));
   });
+  // Thin-film reflectance (RGB) over a dielectric of relative index eta, or over a metal given by its
+  // F0 and F82 colours (metal_f0 non-empty).
+  probes.def("thin_film", [](float cos_i, float eta, float thickness, float film_ior, std::vector<float> metal_f0,
+                             std::vector<float> metal_f82) {
+    ThinFilm film{thickness, film_ior};
+    vec3 r = metal_f0.empty() ? thin_film_dielectric(cos_i, eta, film)
+                              : thin_film_metal(cos_i, vec3(metal_f0[0], metal_f0[1], metal_f0[2]),
+                                                vec3(metal_f82[0], metal_f82[1], metal_f82[2]), film);
+    return py::make_tuple(r.x, r.y, r.z);
+  }, py::arg("cos_i"), py::arg("eta"), py::arg("thickness"), py::arg("film_ior"),
+     py::arg("metal_f0") = std::vector<float>{}, py::arg("metal_f82") = std::vector<float>{});
   probes.def("scatter", [](const std::string& kind, std::vector<float> base, std::vector<float> spec, float ior,
                            std::vector<float> wo, std::vector<float> n, bool front_face, std::vector<float> u,
                            const std::string& fresnel) -> py::object {

@@ -131,6 +131,8 @@ Material make_material_from(const py::dict& d) {
                                get("transmission", py::float_(0.0)).cast<float>(), false,
                                get("multiscatter", py::bool_(true)).cast<bool>(), py::dict(), 1.0f);
   mat.aspect = principled_aspect(get("anisotropy", py::float_(0.0)).cast<float>());
+  mat.thin_film.thickness = get("thin_film_thickness", py::float_(0.0)).cast<float>();
+  mat.thin_film.ior = get("thin_film_ior", py::float_(1.33)).cast<float>();
   return mat;
 }
 

@@ -52,8 +52,12 @@ def test_mean_brightness_matches_cycles(tmp_path, build, tolerance):
                          "Sheen Roughness": 0.5}),
     ("BSDF_PRINCIPLED", {"Base Color": (0.5, 0.2, 0.2, 1), "Roughness": 0.5, "Sheen Weight": 1.0,
                          "Sheen Roughness": 0.3, "Sheen Tint": (0.5, 0.8, 1.0, 1)}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.3, 0.3, 0.3, 1), "Roughness": 0.3, "Thin Film Thickness": 500.0}),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.9, 0.6, 0.2, 1), "Roughness": 0.4, "Metallic": 1.0,
+                         "Thin Film Thickness": 250.0, "Thin Film IOR": 1.5}),
 ], ids=["plastic_0.2", "plastic_0.5", "white_plastic_1.0", "gold_0.5", "glossy_1.0", "tinted_coat", "coated_gold",
-        "ior_level_1", "ior_level_0", "specular_tint", "diffuse_roughness", "sheen_on_black", "tinted_sheen"])
+        "ior_level_1", "ior_level_0", "specular_tint", "diffuse_roughness", "sheen_on_black", "tinted_sheen",
+        "thin_film", "thin_film_on_gold"])
 def test_lamp_lit_layers_match_cycles(tmp_path, shader, inputs):
     """Principled's diffuse base weighed by what its specular layer reflects at wo, Multiscatter GGX's
     compensation, and the Coat over it all (emission included, tinted along the refracted view ray), as
@@ -277,6 +281,24 @@ def test_metal_specular_tint_matches_cycles_at_grazing_angles(tmp_path):
         "metal", "BSDF_PRINCIPLED", {"Base Color": (0.9, 0.6, 0.2, 1), "Roughness": 0.2, "Metallic": 1.0,
                                      "Specular Tint": (0.3, 0.6, 1.0, 1)}), size=20)
     blender_scenes._camera(scene, (0, -6, 0.5), (0, 2, 0))
+    assert_channels_match_cycles(tmp_path, scene, 0.01)
+
+
+@pytest.mark.parametrize("inputs", [
+    {"Base Color": (0.05, 0.05, 0.05, 1), "Roughness": 0.2, "Thin Film Thickness": 300.0, "Thin Film IOR": 1.33},
+    {"Base Color": (0.05, 0.05, 0.05, 1), "Roughness": 0.2, "Thin Film Thickness": 650.0, "Thin Film IOR": 1.6,
+     "Specular Tint": (1.0, 0.7, 0.4, 1)},
+    {"Base Color": (0.9, 0.6, 0.2, 1), "Roughness": 0.2, "Metallic": 1.0, "Thin Film Thickness": 400.0,
+     "Thin Film IOR": 1.45},
+], ids=["film_300nm", "film_650nm_tinted", "film_on_gold"])
+def test_thin_film_matches_cycles_per_channel(tmp_path, inputs):
+    """Principled's Thin Film: the interference colour of the specular layer and of the metal, per
+    channel, over the sky-lit plane seen from normal to grazing angles (where the path difference and
+    the colours change)."""
+    scene = blender_scenes._reset()
+    blender_scenes._world(scene, color=(0.6, 0.7, 0.9))
+    blender_scenes._add("plane", "Plane", blender_scenes._material("film", "BSDF_PRINCIPLED", inputs), size=20)
+    blender_scenes._camera(scene, (0, -6, 2.5), (0, 2, 0))
     assert_channels_match_cycles(tmp_path, scene, 0.01)
 
 

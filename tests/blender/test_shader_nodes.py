@@ -352,6 +352,25 @@ def test_uv_tangents_of_n_gons_fall_back_with_a_warning():
     assert np.all(np.isfinite(tangents)) and np.abs(tangents[..., :3]).sum(axis=-1).min() > 0.0
 
 
+@pytest.mark.parametrize("transmission", [0.0, 1.0])
+def test_thin_film_is_exported_and_warned_only_on_glass(transmission):
+    """The film reaches the program's Principled closure; on a transmissive Principled its glass part keeps
+    the film-less Fresnel, said by name; Subsurface stays a warning."""
+    from cudapt.blender import export
+    scene = blender_scenes._reset()
+    inputs = {"Thin Film Thickness": 420.0, "Thin Film IOR": 1.4, "Transmission Weight": transmission,
+              "Subsurface Weight": 0.5}
+    blender_scenes._add("plane", "Plane", blender_scenes._material("film", "BSDF_PRINCIPLED", inputs))
+    blender_scenes._camera(scene, (0, -4, 2))
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 16, 16)
+    (material,) = [m for m in exported.description.materials if m.name == "film"]
+    (principled,) = [i for i in material.program.instructions if i.op == "principled"]
+    assert [v[0] for v in principled.inputs[12:]] == pytest.approx([420.0, 1.4])
+    film_warnings = [w for w in exported.warnings if "'Thin Film' on the transmission (glass) part" in w]
+    assert len(film_warnings) == (1 if transmission else 0)
+    assert any("'Subsurface Weight' is not modelled" in w for w in exported.warnings)
+
+
 @pytest.mark.parametrize("node_type", ["ShaderNodeFresnel", "ShaderNodeLayerWeight"])
 def test_facing_nodes_match_cycles_on_a_sphere(tmp_path, node_type):
     scene, tree, emission = _emission_plane()

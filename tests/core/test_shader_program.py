@@ -155,7 +155,7 @@ def test_nan_closure_inputs_take_their_range_s_low_end_and_render_finite():
                           Instruction("combine_xyz", [1, 1, 1], [2]),
                           Instruction("coat", [(1.0,), (1.0,), 1, 1, 2, None], [3]),
                           Instruction("sheen", [(1.0,), 1, 1, 2, None], [4]),
-                          Instruction("principled", [(1.0,), 2, 1, 1, 1, 1, 2, 1, None, (0.9,), 1, (1e30, 1e30, 1e30)], []),
+                          Instruction("principled", [(1.0,), 2, 1, 1, 1, 1, 2, 1, None, (0.9,), 1, (1e30, 1e30, 1e30), 1, 1], []),
                           Instruction("glass", [(1.0,), 2, 1, 1, None], []),
                           Instruction("emission", [(1.0,), 2, 1], []))
     closures = evaluate(nan_program)["closures"]
@@ -210,19 +210,26 @@ def test_registers_are_reused_once_their_value_is_read():
     assert len(p.instructions) == 102 and len(used) <= 2
 
 
-def test_a_constant_tree_is_a_plain_material_and_constant_emission_is_a_light():
+@pytest.mark.parametrize("film", [0.0, 300.0])
+def test_a_constant_tree_is_a_plain_material_and_constant_emission_is_a_light(film):
+    """A constant closure tree becomes the core's plain material, unless it has what only programs carry
+    (here a thin film)."""
     b = ProgramBuilder()
     (color,) = b.emit("mix_color", [constant(0.5, "float"), constant((1, 0, 0), "color"),
                                     constant((0, 0, 1), "color")], ["color"], "MIX")
     b.closure("principled", constant(1.0, "float"), [color, constant(0.0, "float"), constant(0.3, "float"),
                                                       constant(1.45, "float"), constant(0.0, "float"),
                                                       constant((0.9, 0.8, 0.7), "color"), constant(0.0, "float"), None,
-                                                      constant(0.0, "float"), constant(0.0, "float"), None],
+                                                      constant(0.0, "float"), constant(0.0, "float"), None,
+                                                      constant(film, "float"), constant(1.33, "float")],
               ("multiscatter",))
     b.closure("emission", constant(1.0, "float"), [constant((1, 1, 1), "color"), constant(2.0, "float")])
     p = b.finish()
     m = Material("m")
     assert take_constant_emission(p) == (2.0, 2.0, 2.0)
+    if film:
+        assert not plain_material(p, m)
+        return
     assert plain_material(p, m) and m.kind == "principled"
     assert m.base_color == pytest.approx((0.5, 0.0, 0.5)) and m.roughness == pytest.approx(0.3)
     assert m.specular_color == pytest.approx((0.9, 0.8, 0.7))  # Specular Tint
@@ -250,7 +257,8 @@ def test_anisotropy_maps_as_cycles_and_turns_the_tangent(op, anisotropy, aspect)
     Rotation turns the tangent about the normal by a fraction of a turn."""
     rest = {"principled": [WHITE, (1.0,), (0.4,), (1.5,), (0.0,), WHITE, (0.0,), None],
             "glossy": [WHITE, (0.4,), None]}[op]
-    ins = Instruction(op, [(1.0,)] + rest + [(anisotropy,), (0.25,), (1.0, 0.0, 0.0)], [])
+    film = [(0.0,), (1.33,)] if op == "principled" else []
+    ins = Instruction(op, [(1.0,)] + rest + [(anisotropy,), (0.25,), (1.0, 0.0, 0.0)] + film, [])
     (closure,) = evaluate(program(ins))["closures"]
     assert closure["aspect"] == pytest.approx(aspect, rel=1e-5)
     expected = (0.0, 0.0, 0.0) if aspect == 1.0 else (0.0, 1.0, 0.0)  # isotropic: no tangent kept
@@ -259,15 +267,19 @@ def test_anisotropy_maps_as_cycles_and_turns_the_tangent(op, anisotropy, aspect)
 
 def test_programs_written_before_anisotropy_read_as_isotropic():
     """Scene files from 0.4.1-0.4.5 hold Principled closures of 9 inputs and Glossy ones of 4; they read as
-    the same closures with anisotropy 0, rotation 0 and no tangent (and encode, as they rendered)."""
+    the same closures with anisotropy 0, rotation 0 and no tangent (and encode, as they rendered); and
+    0.4.6's Principled of 12 inputs reads without a thin film."""
     old = [{"op": "glossy", "in": [[0.5], [1, 1, 1], [0.3], None], "out": []},
            {"op": "principled", "in": [[0.5], [0.8, 0.2, 0.1], [0.0], [0.4], [1.45], [0.0], [1, 1, 1], [0.0], None],
-            "out": []}]
+            "out": []},
+           {"op": "principled", "in": [[0.5], [0.8, 0.2, 0.1], [0.0], [0.4], [1.45], [0.0], [1, 1, 1], [0.0], None,
+                                       [0.3], [0.0], None], "out": []}]
     p = from_json(old, "m")
-    for ins in p.instructions:
-        assert ins.inputs[-3:] == [(0.0,), (0.0,), None]
+    assert p.instructions[0].inputs[-3:] == [(0.0,), (0.0,), None]
+    assert p.instructions[1].inputs[-5:] == [(0.0,), (0.0,), None, (0.0,), (1.33,)]
+    assert p.instructions[2].inputs[-5:] == [(0.3,), (0.0,), None, (0.0,), (1.33,)]
     closures = evaluate(p)["closures"]
-    assert [c["aspect"] for c in closures] == [1.0, 1.0]
+    assert [c["aspect"] for c in closures[:2]] == [1.0, 1.0] and closures[2]["thin_film"] == (0.0, pytest.approx(1.33))
 
 
 def test_white_closure_mixtures_conserve_energy_in_the_furnace():

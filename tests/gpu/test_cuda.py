@@ -436,7 +436,8 @@ def _layered_principled():
     b.closure("principled", coat, [constant((0.8, 0.2, 0.1), "color"), constant(0.0, "float"),
                                    constant(0.4, "float"), constant(1.45, "float"), constant(0.0, "float"),
                                    constant((1.0,) * 3, "color"), constant(0.0, "float"), None,
-                                   constant(0.0, "float"), constant(0.0, "float"), None], ("multiscatter",))
+                                   constant(0.0, "float"), constant(0.0, "float"), None, constant(0.0, "float"),
+                                   constant(1.33, "float")], ("multiscatter",))
     material = Material("layered", kind="principled", base_color=(0.8, 0.2, 0.1))
     material.program = b.finish()
     return material

@@ -100,7 +100,8 @@ def test_coated_white_principled_keeps_energy_in_furnace(coat_roughness):
                                      constant((1.0, 1.0, 1.0), "color"), None], ["color"], flags=("multiscatter",))
     b.closure("principled", attenuation, [constant((1.0,) * 3, "color"), constant(0.0, "float"),
                                           constant(0.5, "float"), constant(1.45, "float"), constant(0.0, "float"),
-                                          constant((1.0,) * 3, "color"), zero, None, zero, zero, None],
+                                          constant((1.0,) * 3, "color"), zero, None, zero, zero, None, zero,
+                                          constant(1.33, "float")],
               ("multiscatter",))
     material = Material("coated", kind="principled", base_color=(1.0,) * 3)
     material.program = b.finish()
@@ -109,3 +110,26 @@ def test_coated_white_principled_keeps_energy_in_furnace(coat_roughness):
     c = centre(image, half=6)
     assert stats["dropped_samples"] == 0
     assert c.mean() == pytest.approx(1.0, abs=0.005)  # measured 0.9995-0.9999
+
+
+@pytest.mark.parametrize("metallic", [0.0, 1.0])
+def test_white_principled_under_a_thin_film_reflects_at_most_the_light(metallic):
+    """A thin film colours the reflection but makes no light: a white Principled (plastic or metal) under
+    a 400 nm film reflects at most what it receives in every channel, and the plastic, whose base takes
+    what the coloured layer lets through, loses at most a few percent."""
+    from cudapt.shader_build import ProgramBuilder, constant
+    b = ProgramBuilder()
+    zero = constant(0.0, "float")
+    b.closure("principled", constant(1.0, "float"),
+              [constant((1.0,) * 3, "color"), constant(metallic, "float"), constant(0.3, "float"),
+               constant(1.5, "float"), zero, constant((1.0,) * 3, "color"), zero, None, zero, zero, None,
+               constant(400.0, "float"), constant(1.33, "float")], ("multiscatter",))
+    material = Material("filmed", kind="principled", base_color=(1.0,) * 3)
+    material.program = b.finish()
+    image, _ = render(furnace_scene(material), width=32, height=32, samples=512, max_depth=32,
+                      russian_roulette=False, next_event_estimation=False)
+    per_channel = centre(image, half=6).mean(axis=(0, 1))
+    print("white Principled under a film, per channel:", per_channel)
+    assert per_channel.max() < 1.005
+    if metallic == 0.0:
+        assert per_channel.min() > 0.95

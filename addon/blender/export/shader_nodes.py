@@ -622,13 +622,17 @@ def _principled(c, node, ctx, weight):
            c.input(node, "Specular Tint", ctx, "color"),
            c.input(node, "Diffuse Roughness", ctx, "float") if "Diffuse Roughness" in node.inputs else ZERO, normal]
     ins += _anisotropy(c, node, ctx, "Anisotropic", "Anisotropic Rotation")
+    film = c.input(node, "Thin Film Thickness", ctx, "float") if "Thin Film Thickness" in node.inputs else ZERO
+    ins += [film, c.input(node, "Thin Film IOR", ctx, "float") if "Thin Film IOR" in node.inputs else constant(1.33, "float")]
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
-    for layer in ("Subsurface Weight", "Thin Film Thickness"):
-        v = c.input(node, layer, ctx, "float") if layer in node.inputs else ZERO
-        if not v.constant or v.value[0] > 0.0:
-            c.warn(f"{c.at(node)}: '{layer}' is not modelled; that layer is left out")
+    if (not film.constant or film.value[0] > 0.1) and (not transmission.constant or transmission.value[0] > 0.0):
+        c.warn(f"{c.at(node)}: 'Thin Film' on the transmission (glass) part is not modelled; its Fresnel is "
+               "the film-less one there (the specular layer and the metal have the film)")
+    subsurface = c.input(node, "Subsurface Weight", ctx, "float") if "Subsurface Weight" in node.inputs else ZERO
+    if not subsurface.constant or subsurface.value[0] > 0.0:
+        c.warn(f"{c.at(node)}: 'Subsurface Weight' is not modelled; that layer is left out")
 
 
 def _specular_ior(c, node, ctx, transmission) -> Value:

@@ -12,6 +12,7 @@
 #include "microfacet.h"
 #include "oren_nayar.h"
 #include "settings.h"
+#include "thin_film.h"
 
 namespace cudapt {
 
@@ -52,10 +53,23 @@ struct SpecularLayer {
   float f0_real;
   vec3 albedo;
   vec3 energy;
+  ThinFilm film;  // Principled's Thin Film over the layer
 };
 CUDAPT_HD inline vec3 tinted_fresnel(const SpecularLayer& layer, float f_real) {
   float s = glm::clamp((f_real - layer.f0_real) / (1.0f - layer.f0_real), 0.0f, 1.0f);
   return layer.f0 + (vec3(1.0f) - layer.f0) * s;
+}
+// The layer's reflectance at a facet seen from cos_i. Under a thin film the interference's colour may
+// fall below F0, so the tint scales it as Cycles does: towards tint x F by how close F is to F0.
+CUDAPT_HD inline vec3 layer_fresnel(const SpecularLayer& layer, float cos_i, float eta, FresnelModel model) {
+  if (!has_thin_film(layer.film)) return tinted_fresnel(layer, fresnel_dielectric(cos_i, eta, model));
+  vec3 f = thin_film_dielectric(cos_i, eta, layer.film);
+  if (layer.f0_real > 1e-5f)
+    for (int c = 0; c < 3; ++c) {
+      float s = glm::clamp((f[c] - 1.0f) / (layer.f0_real - 1.0f), 0.0f, 1.0f);
+      f[c] *= 1.0f + s * (layer.f0[c] / layer.f0_real - 1.0f);
+    }
+  return f;
 }
 // Energy weights and sampling probabilities of the four lobes for an outgoing cosine.
 struct Lobes {
@@ -130,29 +144,52 @@ CUDAPT_HD inline vec3 schlick_conductor(vec3 f0, float cos_theta) {
 
 // Principled metal: Blender's F82-tint Fresnel, Schlick's from the base colour less b cos (1 - cos)^6,
 // b chosen so that at cos = 1/7 (about 82 degrees) it is Schlick's times the Specular Tint (b = 0 for a
-// white tint). f0: the base colour.
+// white tint). f0: the base colour. Under a thin film the metal's index follows from F0 and F82.
 CUDAPT_HD inline vec3 f82_tint_b(vec3 f0, vec3 tint) {
   const float f = 6.0f / 7.0f, f5 = f * f * f * f * f;
   return (f0 + (vec3(1.0f) - f0) * f5) * (7.0f / (f5 * f)) * (vec3(1.0f) - glm::clamp(tint, vec3(0.0f), vec3(1.0f)));
 }
 
-// The metal lobe's reflectance: the seed's mirror tint, or Principled's F82-tint Fresnel.
-CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta) {
-  if (m.kind != MaterialKind::kPrincipled) return m.specular_color;
+CUDAPT_HD inline vec3 f82_tint_fresnel(vec3 f0, vec3 tint, float cos_theta) {
   float c = glm::clamp(cos_theta, 0.0f, 1.0f), s = 1.0f - c, s6 = s * s * s * s * s * s;
-  vec3 f0 = glm::clamp(m.base_color, vec3(0.0f), vec3(1.0f));
-  return glm::clamp(schlick_conductor(f0, c) - f82_tint_b(f0, m.specular_color) * (c * s6), vec3(0.0f), vec3(1.0f));
+  return glm::clamp(schlick_conductor(f0, c) - f82_tint_b(f0, tint) * (c * s6), vec3(0.0f), vec3(1.0f));
 }
 
+// The metal lobe's reflectance: the seed's mirror tint, or Principled's F82-tint Fresnel (under film).
+CUDAPT_HD inline vec3 metal_reflectance(const Material& m, float cos_theta, ThinFilm film = ThinFilm{}) {
+  if (m.kind != MaterialKind::kPrincipled) return m.specular_color;
+  vec3 f0 = glm::clamp(m.base_color, vec3(0.0f), vec3(1.0f));
+  if (has_thin_film(film))
+    return thin_film_metal(glm::clamp(cos_theta, 0.0f, 1.0f), f0, f82_tint_fresnel(f0, m.specular_color, 1.0f / 7.0f),
+                           film);
+  return f82_tint_fresnel(f0, m.specular_color, cos_theta);
+}
+
+// The material's thin film where the kernel can meet one: only shader programs set a film, so kernels
+// compiled without them (features.h) get none, a constant that removes the film's code (on sm_90 it
+// took the specular shading kernel from 24 to 338 bytes of spills under its 128 registers).
+template <uint32_t F>
+CUDAPT_HD inline ThinFilm material_film(const Material& m) {
+  if constexpr ((F & kFeaturePrograms) != 0) return m.thin_film;
+  return ThinFilm{};
+}
+
+// A thin film has no albedo tables: its layer's albedo is the film's reflectance towards the viewer, as
+// Cycles estimates it (the compensation's scale, which ignores the film, as well).
 CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, float eta, vec3 tint, FresnelModel model,
-                                              bool multiscatter) {
+                                              bool multiscatter, ThinFilm film = ThinFilm{}) {
   SpecularLayer layer;
   float r = (eta - 1.0f) / (eta + 1.0f);
   layer.f0_real = r * r;
   layer.f0 = layer.f0_real * glm::clamp(tint, vec3(0.0f), vec3(1.0f));
   layer.energy = vec3(1.0f);
-  if (roughness < kSmoothRoughness) {
-    layer.albedo = tinted_fresnel(layer, fresnel_dielectric(cos_o, eta, model));
+  layer.film = film;
+  if (roughness < kSmoothRoughness || has_thin_film(film)) {
+    layer.albedo = layer_fresnel(layer, cos_o, eta, model);
+    if (roughness >= kSmoothRoughness && multiscatter) {
+      layer.energy = ggx_energy_scale(cos_o, roughness, tinted_fresnel(layer, average_fresnel(eta, model)));
+      layer.albedo *= layer.energy;
+    }
     return layer;
   }
   float s = specular_layer_share(cos_o, roughness, eta);
@@ -208,7 +245,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
       // The specular layer reflects its albedo of the light; the diffuse below gets what it lets through.
       l.layer_eta = glm::max(m.ior, 1.0001f);
       l.layer = specular_layer(cos_o, roughness, l.layer_eta, m.specular_color, settings.fresnel,
-                               uses_multiscatter(m, settings));
+                               uses_multiscatter(m, settings), material_film<F>(m));
       l.base_weight = glm::clamp(1.0f - max_component(l.layer.albedo), 0.0f, 1.0f);
       l.specular = base;
       l.diffuse = m.base_color * base;
@@ -292,11 +329,11 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
     if (value > 0.0f) {
       float wo_m = glm::dot(wo, glm::normalize(wo + wi));
       if (l.p_specular > 0.0f) {
-        f += l.specular * value * l.layer.energy * tinted_fresnel(l.layer, fresnel_dielectric(wo_m, l.layer_eta, settings.fresnel));
+        f += l.specular * value * l.layer.energy * layer_fresnel(l.layer, wo_m, l.layer_eta, settings.fresnel);
         pdf += l.p_specular * lobe_pdf;
       }
       if (l.p_metal > 0.0f) {
-        f += l.metal * value * metal_reflectance(m, wo_m) * l.metal_energy;
+        f += l.metal * value * metal_reflectance(m, wo_m, material_film<F>(m)) * l.metal_energy;
         pdf += l.p_metal * lobe_pdf;
       }
     }
@@ -416,7 +453,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
       }
     } else {
       wi_l = reflect_local(wo_l, normal);
-      s.weight = lobe == kMetal ? metal_reflectance(m, wo_l.z)
+      s.weight = lobe == kMetal ? metal_reflectance(m, wo_l.z, material_film<F>(m))
                                 : l.layer.albedo;
       s.weight *= (lobe == kMetal ? l.metal : l.specular);
     }

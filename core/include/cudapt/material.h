@@ -23,6 +23,13 @@ enum MaterialFlags : uint32_t {
 
 constexpr int32_t kNoTexture = -1;
 
+// Principled's Thin Film: a film of this thickness (nm) and index over the specular layer and the metal
+// (thin_film.h); thickness 0 is none.
+struct ThinFilm {
+  float thickness = 0.0f;
+  float ior = 1.33f;
+};
+
 struct Material {
   vec3 base_color;
   MaterialKind kind;
@@ -43,6 +50,7 @@ struct Material {
   // alpha * aspect across it; 1 is isotropic (shader programs set it with the tangent, and without a
   // tangent the lobes stay isotropic).
   float aspect = 1.0f;
+  ThinFilm thin_film;  // Principled (shader programs set it)
   // A shader program (shader/program.h): words [program_begin, program_end) of SceneView::programs.
   // When it has one, the program's closures shade the surface and the fields above only give the
   // constant emission that light sampling knows (the program may add more).

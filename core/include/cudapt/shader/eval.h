@@ -447,6 +447,8 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             c->material.diffuse_roughness = unit(f(7));
             normal_input = 8;
             anisotropy_input = 9;
+            c->material.thin_film.thickness = at_least(f(12), 0.0f);  // nm; Cycles' cutoff makes 0.1 none
+            c->material.thin_film.ior = ior_input(f(13), 1e-5f);
             break;
           case ShaderOp::kDiffuse:
             c->material = closure_material(MaterialKind::kDiffuse, param);

@@ -60,7 +60,7 @@ namespace cudapt {
   X(kAttribute, "attribute", 0, 3)             \
   X(kObjectInfo, "object_info", 0, 5)          \
   X(kTangent, "tangent", 0, 1)                 \
-  X(kPrincipled, "principled", 12, 0)          \
+  X(kPrincipled, "principled", 14, 0)          \
   X(kCoat, "coat", 6, 1)                       \
   X(kSheen, "sheen", 5, 1)                      \
   X(kDiffuse, "diffuse", 3, 0)                 \
