@@ -111,6 +111,9 @@ CUDAPT_HD inline float glossy_aspect(float anisotropy) {
   return a < 0.0f ? 1.0f + a : 1.0f / (1.0f - a);
 }
 
+// The glass lobe's GGX alphas: isotropic, as Cycles' glass.
+CUDAPT_HD inline vec2 glass_alpha(const Material& m) { return vec2(ggx_alpha(m.roughness)); }
+
 // The GGX alphas along the tangent and across it, each at most 1 (as Cycles' GGX setup clamps them).
 CUDAPT_HD inline vec2 microfacet_alpha(const Material& m, bool anisotropic) {
   float alpha = ggx_alpha(m.roughness);
@@ -340,7 +343,7 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
   }
   if (l.p_glass > 0.0f) {
     float lobe_pdf;
-    float value = rough_dielectric_eval(wo, wi, vec2(ggx_alpha(m.roughness)), eta, settings.fresnel, lobe_pdf);
+    float value = rough_dielectric_eval(wo, wi, glass_alpha(m), eta, settings.fresnel, lobe_pdf);
     vec3 tint = wi.z > 0.0f ? m.specular_color * l.glass_reflection : m.base_color * l.glass_refraction;
     // Multiple scattering inside rough glass loses no energy: scaling by 1 / E(mu_o) gives the white
     // lobe albedo 1 at every angle (Turquin 2019; Cycles' Multiscatter GGX glass does the same). The
@@ -466,7 +469,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     return s;
   } else {
     if constexpr (!(F & kFeatureSpecular)) return s;
-    vec3 micro = ggx_sample_visible(wo_l, lobe == kGlass ? vec2(ggx_alpha(m.roughness)) : l.alpha, vec2(u.y, u.z));
+    vec3 micro = ggx_sample_visible(wo_l, lobe == kGlass ? glass_alpha(m) : l.alpha, vec2(u.y, u.z));
     bool reflected = true;
     if (lobe == kGlass) {
       float reflectance = fresnel_dielectric(glm::dot(wo_l, micro), eta, settings.fresnel);
