@@ -423,8 +423,9 @@ def test_error_estimate_agrees_with_cpu():
     assert cpu["error_estimate"] > 0 and abs(gpu["error_estimate"] / cpu["error_estimate"] - 1) < 0.05
 
 
-def _layered_principled():
-    """Sheen over a rough coat over a red Principled base: the layered lobes of the shader programs."""
+def _layered_principled(film=0.0, metallic=0.0):
+    """Sheen over a rough coat over a red Principled base: the layered lobes of the shader programs
+    (with a thin film of `film` nm)."""
     from cudapt.scene import Material
     from cudapt.shader_build import ProgramBuilder, constant
     b = ProgramBuilder()
@@ -433,10 +434,10 @@ def _layered_principled():
                                 constant((1.0, 1.0, 1.0), "color"), None], ["color"])
     (coat,) = b.emit("coat", [sheen, one, constant(0.2, "float"), constant(1.5, "float"),
                               constant((0.9, 0.9, 1.0), "color"), None], ["color"], flags=("multiscatter",))
-    b.closure("principled", coat, [constant((0.8, 0.2, 0.1), "color"), constant(0.0, "float"),
+    b.closure("principled", coat, [constant((0.8, 0.2, 0.1), "color"), constant(metallic, "float"),
                                    constant(0.4, "float"), constant(1.45, "float"), constant(0.0, "float"),
                                    constant((1.0,) * 3, "color"), constant(0.0, "float"), None,
-                                   constant(0.0, "float"), constant(0.0, "float"), None, constant(0.0, "float"),
+                                   constant(0.0, "float"), constant(0.0, "float"), None, constant(film, "float"),
                                    constant(1.33, "float")], ("multiscatter",))
     material = Material("layered", kind="principled", base_color=(0.8, 0.2, 0.1))
     material.program = b.finish()
@@ -447,6 +448,13 @@ def test_layered_principled_agrees_with_cpu():
     """Sheen and coat (issue 17's layers) on both backends: a layered sphere in the furnace."""
     assert_backends_agree(furnace_scene(_layered_principled()), width=64, height=64, samples=256, seed=4,
                           max_depth=8)
+
+
+@pytest.mark.parametrize("metallic", [0.0, 1.0])
+def test_thin_film_agrees_with_cpu(metallic):
+    """Thin Film (issue 17) under the same layers, over the plastic and the metal, on both backends."""
+    assert_backends_agree(furnace_scene(_layered_principled(film=450.0, metallic=metallic)), width=64, height=64,
+                          samples=256, seed=6, max_depth=8)
 
 
 def test_clamping_agrees_with_cpu():
