@@ -302,6 +302,37 @@ def test_thin_film_matches_cycles_per_channel(tmp_path, inputs):
     assert_channels_match_cycles(tmp_path, scene, 0.01)
 
 
+@pytest.mark.parametrize("roughness, thickness, film_ior", [(0.0, 500.0, 1.33), (0.3, 350.0, 1.6)],
+                         ids=["smooth", "rough"])
+def test_thin_film_on_glass_matches_cycles(tmp_path, roughness, thickness, film_ior):
+    """A filmed glass ball (Principled, Transmission 1) under a white sky over a dark floor: the film
+    colours its reflections on both faces (inside, relative to the glass's index, as Cycles). Measured:
+    per channel 0.998-0.999 of Cycles, 99% of the 8x8 block channels within 5% (against the film-less
+    ball, Cycles' own blocks differ by up to 33% smooth and 105% rough: 17% and 58% beyond 5%)."""
+    import bpy
+    scene = blender_scenes._reset()
+    blender_scenes._world(scene, color=(1.0, 1.0, 1.0))
+    blender_scenes._add("plane", "Floor", blender_scenes._material("dark", "BSDF_DIFFUSE",
+                                                                    {"Color": (0.02, 0.02, 0.02, 1)}),
+                        size=20, location=(0, 0, -1))
+    blender_scenes._add("uv_sphere", "Ball", blender_scenes._material(
+        "film", "BSDF_PRINCIPLED", {"Base Color": (1, 1, 1, 1), "Roughness": roughness, "Transmission Weight": 1.0,
+                                    "IOR": 1.45, "Thin Film Thickness": thickness, "Thin Film IOR": film_ior}),
+        radius=1.0)
+    bpy.ops.object.shade_smooth()
+    blender_scenes._camera(scene, (0, -4, 0.3), (0, 0, 0))
+    scene.render.resolution_x, scene.render.resolution_y = 48, 36
+    cycles_settings(scene, 256)
+    reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
+    scene.cudapt.samples, scene.cudapt.device = 256, "CPU"
+    ours = render_to_array(tmp_path, scene, name="cudapt")[..., :3]
+    ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
+    blocks = lambda a: a.reshape(6, 6, 8, 6, 3).mean(axis=(1, 3))
+    close = np.abs(blocks(ours) / np.maximum(blocks(reference), 1e-4) - 1) < 0.05
+    print(f"cudapt / Cycles per channel {ratio}; block channels within 5%: {close.mean():.3f}")
+    assert np.all(np.abs(ratio - 1) < 0.01) and close.mean() >= 0.97
+
+
 def test_cycles_default_clamping_is_followed_and_matches(tmp_path):
     """Cycles' default Clamping (indirect light at 10) is what cudapt renders a Blender scene with too,
     and the bright Principled box under it stays within 1.5% of Cycles (tests/numerics/test_clamping.py

@@ -353,9 +353,9 @@ def test_uv_tangents_of_n_gons_fall_back_with_a_warning():
 
 
 @pytest.mark.parametrize("transmission", [0.0, 1.0])
-def test_thin_film_is_exported_and_warned_only_on_glass(transmission):
-    """The film reaches the program's Principled closure; on a transmissive Principled its glass part keeps
-    the film-less Fresnel, said by name; Subsurface stays a warning."""
+def test_thin_film_is_exported_to_the_principled_closure(transmission):
+    """The film reaches the program's Principled closure, transmissive or not, without a warning;
+    Subsurface stays a warning."""
     from cudapt.blender import export
     scene = blender_scenes._reset()
     inputs = {"Thin Film Thickness": 420.0, "Thin Film IOR": 1.4, "Transmission Weight": transmission,
@@ -366,8 +366,7 @@ def test_thin_film_is_exported_and_warned_only_on_glass(transmission):
     (material,) = [m for m in exported.description.materials if m.name == "film"]
     (principled,) = [i for i in material.program.instructions if i.op == "principled"]
     assert [v[0] for v in principled.inputs[12:]] == pytest.approx([420.0, 1.4])
-    film_warnings = [w for w in exported.warnings if "'Thin Film' on the transmission (glass) part" in w]
-    assert len(film_warnings) == (1 if transmission else 0)
+    assert not [w for w in exported.warnings if "Thin Film" in w]
     assert any("'Subsurface Weight' is not modelled" in w for w in exported.warnings)
 
 

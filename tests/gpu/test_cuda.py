@@ -423,7 +423,7 @@ def test_error_estimate_agrees_with_cpu():
     assert cpu["error_estimate"] > 0 and abs(gpu["error_estimate"] / cpu["error_estimate"] - 1) < 0.05
 
 
-def _layered_principled(film=0.0, metallic=0.0):
+def _layered_principled(film=0.0, metallic=0.0, transmission=0.0):
     """Sheen over a rough coat over a red Principled base: the layered lobes of the shader programs
     (with a thin film of `film` nm)."""
     from cudapt.scene import Material
@@ -435,7 +435,7 @@ def _layered_principled(film=0.0, metallic=0.0):
     (coat,) = b.emit("coat", [sheen, one, constant(0.2, "float"), constant(1.5, "float"),
                               constant((0.9, 0.9, 1.0), "color"), None], ["color"], flags=("multiscatter",))
     b.closure("principled", coat, [constant((0.8, 0.2, 0.1), "color"), constant(metallic, "float"),
-                                   constant(0.4, "float"), constant(1.45, "float"), constant(0.0, "float"),
+                                   constant(0.4, "float"), constant(1.45, "float"), constant(transmission, "float"),
                                    constant((1.0,) * 3, "color"), constant(0.0, "float"), None,
                                    constant(0.0, "float"), constant(0.0, "float"), None, constant(film, "float"),
                                    constant(1.33, "float")], ("multiscatter",))
@@ -450,11 +450,12 @@ def test_layered_principled_agrees_with_cpu():
                           max_depth=8)
 
 
-@pytest.mark.parametrize("metallic", [0.0, 1.0])
-def test_thin_film_agrees_with_cpu(metallic):
-    """Thin Film (issue 17) under the same layers, over the plastic and the metal, on both backends."""
-    assert_backends_agree(furnace_scene(_layered_principled(film=450.0, metallic=metallic)), width=64, height=64,
-                          samples=256, seed=6, max_depth=8)
+@pytest.mark.parametrize("metallic, transmission", [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)],
+                         ids=["plastic", "metal", "glass"])
+def test_thin_film_agrees_with_cpu(metallic, transmission):
+    """Thin Film (issue 17) under the same layers, over the plastic, the metal and the glass, on both backends."""
+    material = _layered_principled(film=450.0, metallic=metallic, transmission=transmission)
+    assert_backends_agree(furnace_scene(material), width=64, height=64, samples=256, seed=6, max_depth=8)
 
 
 def test_clamping_agrees_with_cpu():

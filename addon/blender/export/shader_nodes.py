@@ -627,9 +627,6 @@ def _principled(c, node, ctx, weight):
     c.builder.closure("principled", weight, ins, c.distribution(node))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
-    if (not film.constant or film.value[0] > 0.1) and (not transmission.constant or transmission.value[0] > 0.0):
-        c.warn(f"{c.at(node)}: 'Thin Film' on the transmission (glass) part is not modelled; its Fresnel is "
-               "the film-less one there (the specular layer and the metal have the film)")
     subsurface = c.input(node, "Subsurface Weight", ctx, "float") if "Subsurface Weight" in node.inputs else ZERO
     if not subsurface.constant or subsurface.value[0] > 0.0:
         c.warn(f"{c.at(node)}: 'Subsurface Weight' is not modelled; that layer is left out")

@@ -177,6 +177,17 @@ CUDAPT_HD inline ThinFilm material_film(const Material& m) {
   return ThinFilm{};
 }
 
+// The glass's reflectance at a facet seen from cos_i: Fresnel's, or per channel under Principled's thin
+// film. At the back face the film lies between the glass and the outside: its index is taken relative to
+// the glass's (eta = 1 / IOR there), as Cycles does.
+template <uint32_t F>
+CUDAPT_HD inline vec3 glass_fresnel(const Material& m, float cos_i, float eta, bool front_face, FresnelModel model) {
+  ThinFilm film = material_film<F>(m);
+  if (!has_thin_film(film)) return vec3(fresnel_dielectric(cos_i, eta, model));
+  if (!front_face) film.ior *= eta;
+  return thin_film_dielectric(cos_i, eta, film);
+}
+
 // A thin film has no albedo tables: its layer's albedo is the film's reflectance towards the viewer, as
 // Cycles estimates it (the compensation's scale, which ignores the film, as well).
 CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, float eta, vec3 tint, FresnelModel model,
@@ -342,8 +353,15 @@ CUDAPT_HD inline vec3 eval_local(const Material& m, const Lobes& l, vec3 wo, vec
     }
   }
   if (l.p_glass > 0.0f) {
-    float lobe_pdf;
-    float value = rough_dielectric_eval(wo, wi, glass_alpha(m), eta, settings.fresnel, lobe_pdf);
+    RoughDielectricTerms t;
+    vec3 value(0.0f);
+    float lobe_pdf = 0.0f;
+    if (rough_dielectric_terms(wo, wi, glass_alpha(m), eta, t)) {
+      vec3 fresnel = glass_fresnel<F>(m, t.cos_m, eta, front_face, settings.fresnel);
+      vec3 share = t.reflect ? fresnel : vec3(1.0f) - fresnel;
+      value = share * t.value;
+      lobe_pdf = average(share) * t.pdf;  // scatter() picks reflection by the average
+    }
     vec3 tint = wi.z > 0.0f ? m.specular_color * l.glass_reflection : m.base_color * l.glass_refraction;
     // Multiple scattering inside rough glass loses no energy: scaling by 1 / E(mu_o) gives the white
     // lobe albedo 1 at every angle (Turquin 2019; Cycles' Multiscatter GGX glass does the same). The
@@ -446,12 +464,15 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     s.delta = true;
     vec3 normal(0.0f, 0.0f, 1.0f);
     if (lobe == kGlass) {
-      float reflectance = fresnel_dielectric(glm::min(wo_l.z, 1.0f), eta, settings.fresnel);
+      // Reflection by the average reflectance; each channel weighted by its own over that (1 but under a
+      // thin film's colours).
+      vec3 fresnel = glass_fresnel<F>(m, glm::min(wo_l.z, 1.0f), eta, front_face, settings.fresnel);
+      float reflectance = average(fresnel);
       if (u_rest < reflectance || !refract_local(wo_l, normal, eta, wi_l)) {
         wi_l = reflect_local(wo_l, normal);
-        s.weight = m.specular_color * l.glass_reflection;
+        s.weight = m.specular_color * l.glass_reflection * (reflectance > 0.0f ? fresnel / reflectance : vec3(1.0f));
       } else {
-        s.weight = m.base_color * l.glass_refraction;
+        s.weight = m.base_color * l.glass_refraction * ((vec3(1.0f) - fresnel) / (1.0f - reflectance));
         s.transmitted = true;
       }
     } else {
@@ -472,7 +493,7 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
     vec3 micro = ggx_sample_visible(wo_l, lobe == kGlass ? glass_alpha(m) : l.alpha, vec2(u.y, u.z));
     bool reflected = true;
     if (lobe == kGlass) {
-      float reflectance = fresnel_dielectric(glm::dot(wo_l, micro), eta, settings.fresnel);
+      float reflectance = average(glass_fresnel<F>(m, glm::dot(wo_l, micro), eta, front_face, settings.fresnel));
       reflected = u_rest < reflectance || !refract_local(wo_l, micro, eta, wi_l);
     }
     if (reflected) wi_l = reflect_local(wo_l, micro);

@@ -64,34 +64,38 @@ CUDAPT_HD inline bool refract_local(vec3 wo, vec3 m, float eta, vec3& wi) {
   return true;
 }
 
-// The rough dielectric's value f |cos_i| and pdf for a given pair (wo.z > 0; wi below for refraction).
-// Reflection is weighted by F and refraction by 1 - F, so sampling by F picks between them. Like the
-// smooth glass (and Cycles), refraction does not scale radiance by 1 / eta^2: closed glass objects
-// conserve energy.
-CUDAPT_HD inline float rough_dielectric_eval(vec3 wo, vec3 wi, vec2 alpha, float eta, FresnelModel model,
-                                             float& pdf) {
-  pdf = 0.0f;
-  bool reflect = wi.z > 0.0f;
-  vec3 m = reflect ? wo + wi : wo + wi * eta;
+// The rough dielectric's value f |cos_i| and pdf for a given pair (wo.z > 0; wi below for refraction),
+// before the Fresnel weight: reflection is weighted by F and refraction by 1 - F (F at the facet cosine
+// cos_m), so sampling by F picks between them. Like the smooth glass (and Cycles), refraction does not
+// scale radiance by 1 / eta^2: closed glass objects conserve energy. False where the pair cannot scatter.
+struct RoughDielectricTerms {
+  float value, pdf, cos_m;
+  bool reflect;
+};
+CUDAPT_HD inline bool rough_dielectric_terms(vec3 wo, vec3 wi, vec2 alpha, float eta, RoughDielectricTerms& t) {
+  t.reflect = wi.z > 0.0f;
+  vec3 m = t.reflect ? wo + wi : wo + wi * eta;
   float len2 = glm::dot(m, m);
-  if (!(len2 > 0.0f)) return 0.0f;
+  if (!(len2 > 0.0f)) return false;
   m /= glm::sqrt(len2);
   if (m.z < 0.0f) m = -m;
   float wo_m = glm::dot(wo, m), wi_m = glm::dot(wi, m);
   // Facets seen from the wrong side cannot scatter this pair.
-  if (wo_m <= 0.0f || (reflect ? wi_m <= 0.0f : wi_m >= 0.0f)) return 0.0f;
-  float F = fresnel_dielectric(wo_m, eta, model);
+  if (wo_m <= 0.0f || (t.reflect ? wi_m <= 0.0f : wi_m >= 0.0f)) return false;
+  t.cos_m = wo_m;
   float visible = ggx_visible_pdf(wo, m, alpha);
   float d = ggx_d(m, alpha), g = ggx_g2(wo, wi, alpha);
-  if (reflect) {
-    pdf = F * visible / (4.0f * wo_m);
-    return F * d * g / (4.0f * wo.z);
+  if (t.reflect) {
+    t.pdf = visible / (4.0f * wo_m);
+    t.value = d * g / (4.0f * wo.z);
+    return true;
   }
   float denom = wi_m + wo_m / eta;
   denom *= denom;
   float dm_dwi = glm::abs(wi_m) / denom;
-  pdf = (1.0f - F) * visible * dm_dwi;
-  return (1.0f - F) * d * g * wo_m * dm_dwi / wo.z;
+  t.pdf = visible * dm_dwi;
+  t.value = d * g * wo_m * dm_dwi / wo.z;
+  return true;
 }
 
 // Where position x (in table samples) falls in a table of `size` samples, clamped to it: the lower
