@@ -139,12 +139,6 @@ CUDAPT_HD inline float average_fresnel(float eta, FresnelModel model) {
   return 2.0f * sum;
 }
 
-CUDAPT_HD inline vec3 schlick_conductor(vec3 f0, float cos_theta) {
-  float m = glm::clamp(1.0f - cos_theta, 0.0f, 1.0f);
-  float m5 = m * m * m * m * m;
-  return f0 + (vec3(1.0f) - f0) * m5;
-}
-
 // Principled metal: Blender's F82-tint Fresnel, Schlick's from the base colour less b cos (1 - cos)^6,
 // b chosen so that at cos = 1/7 (about 82 degrees) it is Schlick's times the Specular Tint (b = 0 for a
 // white tint). f0: the base colour. Under a thin film the metal's index follows from F0 and F82.
@@ -154,8 +148,7 @@ CUDAPT_HD inline vec3 f82_tint_b(vec3 f0, vec3 tint) {
 }
 
 CUDAPT_HD inline vec3 f82_tint_fresnel(vec3 f0, vec3 tint, float cos_theta) {
-  float c = glm::clamp(cos_theta, 0.0f, 1.0f), s = 1.0f - c, s6 = s * s * s * s * s * s;
-  return glm::clamp(schlick_conductor(f0, c) - f82_tint_b(f0, tint) * (c * s6), vec3(0.0f), vec3(1.0f));
+  return f82_fresnel(f0, f82_tint_b(f0, tint), cos_theta);
 }
 
 // The metal lobe's reflectance: the seed's mirror tint, or Principled's F82-tint Fresnel (under film).
@@ -198,19 +191,13 @@ CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, floa
   layer.f0 = layer.f0_real * glm::clamp(tint, vec3(0.0f), vec3(1.0f));
   layer.energy = vec3(1.0f);
   layer.film = film;
-  if (roughness < kSmoothRoughness || has_thin_film(film)) {
-    layer.albedo = layer_fresnel(layer, cos_o, eta, model);
-    if (roughness >= kSmoothRoughness && multiscatter) {
-      layer.energy = ggx_energy_scale(cos_o, roughness, tinted_fresnel(layer, average_fresnel(eta, model)));
-      layer.albedo *= layer.energy;
-    }
-    return layer;
-  }
-  float s = specular_layer_share(cos_o, roughness, eta);
-  layer.albedo = layer.f0 + (vec3(1.0f) - layer.f0) * s;
-  if (multiscatter) {
+  bool smooth = roughness < kSmoothRoughness, tables = !smooth && !has_thin_film(film);
+  layer.albedo = tables ? layer.f0 + (vec3(1.0f) - layer.f0) * specular_layer_share(cos_o, roughness, eta)
+                        : layer_fresnel(layer, cos_o, eta, model);
+  if (!smooth && multiscatter) {
     layer.energy = ggx_energy_scale(cos_o, roughness, tinted_fresnel(layer, average_fresnel(eta, model)));
-    layer.albedo *= glm::max(ggx_albedo(cos_o, roughness), 1e-3f) * layer.energy;  // E + F_ms (1 - E)
+    // E + F_ms (1 - E) from the tables; the film's reflectance has no E to take
+    layer.albedo *= tables ? glm::max(ggx_albedo(cos_o, roughness), 1e-3f) * layer.energy : layer.energy;
   }
   return layer;
 }

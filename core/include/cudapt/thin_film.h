@@ -15,32 +15,6 @@ constexpr float kThinFilmCutoff = 0.1f;
 
 CUDAPT_HD inline bool has_thin_film(const ThinFilm& film) { return film.thickness > kThinFilmCutoff; }
 
-// A boundary's reflectances for s- and p-polarised light and the signs of their amplitudes (a phase of 0
-// or pi), from cos_i on the incident side and eta = n_far / n_near; cos_t: the transmitted cosine
-// (0 under total internal reflection, where both reflectances are 1).
-struct PolarizedReflection {
-  vec2 reflectance;  // (s, p)
-  vec2 phase_sign;   // +1 or -1
-  float cos_t;
-  bool total;
-};
-CUDAPT_HD inline PolarizedReflection polarized_dielectric(float cos_i, float eta) {
-  PolarizedReflection r;
-  float cos_t2 = 1.0f - (1.0f - cos_i * cos_i) / (eta * eta);
-  r.total = !(cos_t2 > 0.0f);
-  if (r.total) {
-    r.reflectance = r.phase_sign = vec2(1.0f);
-    r.cos_t = 0.0f;
-    return r;
-  }
-  r.cos_t = glm::sqrt(cos_t2);
-  float rs = (cos_i - eta * r.cos_t) / (cos_i + eta * r.cos_t);
-  float rp = (eta * cos_i - r.cos_t) / (eta * cos_i + r.cos_t);
-  r.reflectance = vec2(rs * rs, rp * rp);
-  r.phase_sign = vec2(rs >= 0.0f ? 1.0f : -1.0f, rp >= 0.0f ? 1.0f : -1.0f);
-  return r;
-}
-
 // The phases of a film-to-conductor boundary's reflection (n + ik relative to the film, Born and Wolf
 // 14.4.1) as unit complex numbers (re, im) per polarisation.
 struct ConductorPhases {
@@ -122,15 +96,6 @@ CUDAPT_HD inline vec3 thin_film_dielectric(float cos_i, float eta, const ThinFil
   return glm::clamp(r, vec3(0.0f), vec3(1.0f));
 }
 
-// Schlick's F with the F82 model's term, B fitted so that F(1/7) = f82: a metal's reflectance from its
-// values at normal incidence and about 82 degrees (Kutz et al., as Blender's Principled metal).
-CUDAPT_HD inline float fresnel_f82(float cos_i, float f0, float f82) {
-  const float f = 6.0f / 7.0f, f5 = f * f * f * f * f;
-  float b = (7.0f / (f5 * f)) * (f0 + (1.0f - f0) * f5 - f82);
-  float s = glm::clamp(1.0f - cos_i, 0.0f, 1.0f), s5 = s * s * s * s * s;
-  return glm::clamp(f0 + (1.0f - f0) * s5 - b * cos_i * s5 * s, 0.0f, 1.0f);
-}
-
 // The same over a metal given per channel by its reflectance at normal incidence f0 and at 82 degrees
 // f82 (Principled's F82 Tint): its complex index n + ik estimated from them (Gulbrandsen's artist-friendly
 // mapping, as Cycles), which gives the bottom boundary's phases; its reflectances come from the F82 model
@@ -145,7 +110,8 @@ CUDAPT_HD inline vec3 thin_film_metal(float cos_i, vec3 f0, vec3 f82, const Thin
     float k = glm::sqrt(glm::max((r0 * (n + 1.0f) * (n + 1.0f) - (n - 1.0f) * (n - 1.0f)) / (1.0f - r0), 0.0f));
     float nf = n / f.film_ior, kf = k / f.film_ior;
     ConductorPhases bottom = conductor_phases(f.cos_film, nf, kf);
-    float r23 = fresnel_f82(f.cos_film, ((nf - 1.0f) * (nf - 1.0f) + kf * kf) / ((nf + 1.0f) * (nf + 1.0f) + kf * kf), g);
+    float f0_film = ((nf - 1.0f) * (nf - 1.0f) + kf * kf) / ((nf + 1.0f) * (nf + 1.0f) + kf * kf);
+    float r23 = f82_fresnel(f0_film, f82_b(f0_film, g), f.cos_film);
     vec2 ps = bottom.phasor_s * -f.top.phase_sign.x, pp = bottom.phasor_p * -f.top.phase_sign.y;
     r[c] = 0.5f * (airy_channel(c, f.top.reflectance.x, r23, f.opd, ps) +
                    airy_channel(c, f.top.reflectance.y, r23, f.opd, pp));
