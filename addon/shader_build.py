@@ -11,7 +11,8 @@ from dataclasses import dataclass, replace
 from .scene import Material
 from .shader_program import Instruction, ShaderProgram, constant4, encode, tables
 
-CLOSURES = {"principled", "coat", "sheen", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"}
+CLOSURES = {"principled", "coat", "sheen", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent",
+            "subsurface", "emission"}
 ROOTS = CLOSURES | {"bump_point"}  # kept whatever reads them: they act on what follows
 # Instructions whose result depends on the shading point: never folded.
 VARYING = {"image", "image_box", "environment", "tex_coord", "geometry", "tangent", "fresnel", "layer_weight",
@@ -69,10 +70,10 @@ class ProgramBuilder:
                                              mode, tuple(flags), texture, attribute, variant))
         return outs
 
-    def closure(self, op: str, weight: Value, inputs: list, flags: tuple = ()) -> None:
+    def closure(self, op: str, weight: Value, inputs: list, flags: tuple = (), mode: str = "") -> None:
         if weight.constant and not weight.value[0] > 0.0:
             return  # a closure of no weight: dead branch
-        self.emit(op, [weight] + inputs, [], flags=flags)
+        self.emit(op, [weight] + inputs, [], mode=mode, flags=flags)
 
     def _fold(self, op, inputs, kinds, mode, flags, variant) -> list[Value]:
         from . import _core
@@ -162,8 +163,8 @@ def plain_material(program: ShaderProgram, material: Material) -> bool:
     anisotropy = ins.inputs[normal + 1] if len(ins.inputs) > normal + 1 else None
     if anisotropy is not None and anisotropy[0] != 0.0:
         return False  # anisotropic: the tangent comes with the program
-    if ins.op == "principled" and ins.inputs[12][0] > 0.1:
-        return False  # a thin film: only programs carry it
+    if ins.op == "principled" and (ins.inputs[12][0] > 0.1 or ins.inputs[14][0] > 1e-5):
+        return False  # a thin film or subsurface scattering: only programs carry them
     args = ins.inputs[1:normal]
     material.multiscatter = "multiscatter" in ins.flags
     rgb = lambda v: tuple(max(float(x), 0.0) for x in v[:3])

@@ -50,7 +50,8 @@ MODE_TABLES = {"math": "math", "vector_math": "vector_math", "mix_color": "blend
                "noise": "noise_dimensions", "white_noise": "noise_dimensions", "bump_point": "bump_point",
                "bump": "bump", "vector_rotate": "vector_rotate", "voronoi": "noise_dimensions",
                "vector_transform": "vector_transform", "wave": "wave_profile",
-               "magic": "magic_depth"}
+               "magic": "magic_depth", "principled": "subsurface", "subsurface": "subsurface"}
+OPTIONAL_MODES = {"principled", "subsurface"}  # no mode: the table's first (Blender's default)
 VARIANT_TABLES = {"noise": "noise_type", "vector_rotate": "rotate_direction", "voronoi": "voronoi",
                   "vector_transform": "transform_spaces", "wave": "wave"}  # a second mode, in the parameter word's upper half
 
@@ -101,6 +102,8 @@ def encode(program: ShaderProgram, attribute_ids: dict | None = None) -> tuple[n
         mode = 0
         if ins.op in MODE_TABLES:
             modes = t[MODE_TABLES[ins.op]]
+            if ins.mode == "" and ins.op in OPTIONAL_MODES:
+                modes = {"": 0}
             if ins.mode not in modes:
                 raise ValueError(f"{where}: unknown mode {ins.mode!r}")
             mode = modes[ins.mode]
@@ -198,6 +201,8 @@ def from_json(data, where: str) -> ShaderProgram:
             inputs += [(0.0,), (0.0,), None]
         if d["op"] == "principled" and len(inputs) == 12:  # written before 0.4.7: no thin film
             inputs += [(0.0,), (1.33,)]
+        if d["op"] == "principled" and len(inputs) == 14:  # written before 0.4.8: no subsurface scattering
+            inputs += [(0.0,), (1.0, 0.2, 0.1), (0.05,), (1.4,), (0.0,)]
         if d["op"] == "light_path" and len(outputs) == 11:  # written by 0.4: no Is Shadow Ray, Transparent Depth
             outputs += [None, None]
         program.instructions.append(Instruction(d["op"], inputs, list(outputs), mode, tuple(flags), texture, attribute,

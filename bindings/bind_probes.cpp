@@ -77,6 +77,15 @@ py::dict eval_shader(py::handle program, const std::vector<float>& position, con
       d["aspect"] = mat.aspect;
       d["tangent"] = py::make_tuple(c.tangent.x, c.tangent.y, c.tangent.z);
       d["thin_film"] = py::make_tuple(mat.thin_film.thickness, mat.thin_film.ior);
+      const Subsurface& ss = mat.subsurface;
+      py::dict sss;
+      sss["weight"] = ss.weight;
+      sss["radius"] = py::make_tuple(ss.radius.x, ss.radius.y, ss.radius.z);
+      sss["anisotropy"] = ss.anisotropy;
+      sss["entry_ior"] = ss.entry_ior;
+      sss["entry_alpha"] = ss.entry_alpha;
+      sss["method"] = ss.method == SubsurfaceMethod::kRandomWalkSkin ? "RANDOM_WALK_SKIN" : "RANDOM_WALK";
+      d["subsurface"] = sss;
     }
     closures.append(d);
   }

@@ -243,6 +243,8 @@ void bind_scene(py::module_& m) {
         d["emission"] = f.emission;
         d["environment_map"] = f.environment_map;
         d["depth_of_field"] = f.depth_of_field;
+        d["programs"] = f.programs;
+        d["subsurface"] = f.subsurface;
         d["lamps"] = f.lamps;
         return d;
       })

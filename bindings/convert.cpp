@@ -210,6 +210,7 @@ py::dict shader_tables() {
   tables["rotate_direction"] = modes({CUDAPT_ROTATE_DIRECTIONS(CUDAPT_MODE_NAME)});
   tables["bump_point"] = modes({CUDAPT_BUMP_POINTS(CUDAPT_MODE_NAME)});
   tables["vector_transform"] = modes({CUDAPT_TRANSFORM_TYPES(CUDAPT_MODE_NAME)});
+  tables["subsurface"] = modes({CUDAPT_SUBSURFACE_METHODS(CUDAPT_MODE_NAME)});
   py::dict spaces;  // "FROM/TO" -> the variant word
   uint32_t from = 0;
   for (const char* a : {CUDAPT_TRANSFORM_SPACES(CUDAPT_MODE_NAME)}) {

@@ -24,7 +24,8 @@ def _material(name, shader="BSDF_PRINCIPLED", inputs=None):
     node = nodes.new({"BSDF_PRINCIPLED": "ShaderNodeBsdfPrincipled", "BSDF_DIFFUSE": "ShaderNodeBsdfDiffuse",
                       "BSDF_GLASS": "ShaderNodeBsdfGlass", "BSDF_GLOSSY": "ShaderNodeBsdfGlossy",
                       "EMISSION": "ShaderNodeEmission", "BSDF_TOON": "ShaderNodeBsdfToon",
-                      "BSDF_SHEEN": "ShaderNodeBsdfSheen"}[shader])
+                      "BSDF_SHEEN": "ShaderNodeBsdfSheen",
+                      "SUBSURFACE_SCATTERING": "ShaderNodeSubsurfaceScattering"}[shader])
     for k, v in (inputs or {}).items():
         node.inputs[k].default_value = v
     mat.node_tree.links.new(node.outputs[0], out.inputs["Surface"])

@@ -516,6 +516,7 @@ uint32_t feature_mask(const SceneFeatures& f) {
   if (f.environment_map) m |= kFeatureEnvironmentMap;
   if (f.depth_of_field) m |= kFeatureDepthOfField;
   if (f.programs) m |= kFeaturePrograms | kFeatureSpecular;  // a program may yield any lobe
+  if (f.subsurface) m |= kFeatureSubsurface;
   return m;
 }
 
@@ -541,6 +542,7 @@ SceneFeatures Scene::features() const {
     f.principled |= m.kind == MaterialKind::kPrincipled;
     f.emission |= has_emission(m);
     f.programs |= !programs_[i].empty();
+    f.subsurface |= program_has_subsurface(programs_[i]);
   }
   f.environment_map = !world_.pixels.empty();
   f.lamps = uint32_t(lamps_.size());

@@ -98,6 +98,7 @@ struct SceneFeatures {
   bool environment_map = false;
   bool depth_of_field = false;
   bool programs = false;  // some used material has a shader program
+  bool subsurface = false;  // and one of them may scatter under the surface
   uint32_t lamps = 0;
 };
 

@@ -38,6 +38,8 @@ uint32_t mode_count(ShaderOp op) {
     case ShaderOp::kWave: return uint32_t(WaveProfile::kCount);
     case ShaderOp::kMagic: return kMagicMaxDepth + 1;
     case ShaderOp::kVoronoi: return 3;  // 1D, 2D and 3D (4D is not modelled)
+    case ShaderOp::kPrincipled:
+    case ShaderOp::kSubsurface: return 2;  // SubsurfaceMethod
     default: return 1;
   }
 }
@@ -141,6 +143,19 @@ bool program_is_see_through(const ShaderProgram& p) {
   bool found = false;
   for_each_instruction("program", p.code, [&](const std::string&, ShaderOp op, uint32_t, size_t, uint32_t, uint32_t) {
     found |= op == ShaderOp::kTransparent;
+  });
+  return found;
+}
+
+bool program_has_subsurface(const ShaderProgram& p) {
+  bool found = false;
+  for_each_instruction("program", p.code, [&](const std::string&, ShaderOp op, uint32_t, size_t first, uint32_t,
+                                               uint32_t) {
+    if (op == ShaderOp::kSubsurface) found = true;
+    if (op != ShaderOp::kPrincipled) return;
+    uint32_t weight = p.code[first + 14];  // Subsurface Weight: computed, or a constant above Cycles' cutoff
+    if (weight == kOperandNone) return;
+    found |= !(weight & kOperandConstant) || p.constants[weight & ~kOperandConstant].x > 1e-5f;
   });
   return found;
 }

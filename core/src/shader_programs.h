@@ -29,6 +29,9 @@ std::vector<uint32_t> program_textures(const ShaderProgram& p);
 // Whether p may yield a Transparent closure (light passes the surface unchanged in part).
 bool program_is_see_through(const ShaderProgram& p);
 
+// Whether p may yield subsurface scattering (a walk inside the object: kFeatureSubsurface).
+bool program_has_subsurface(const ShaderProgram& p);
+
 // All programs, concatenated: ranges[i] = (begin, end) words of programs[i] in code, whose constant
 // operands are rebased onto the shared constant array.
 struct LinkedPrograms {

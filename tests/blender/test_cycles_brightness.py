@@ -321,6 +321,12 @@ def test_thin_film_on_glass_matches_cycles(tmp_path, roughness, thickness, film_
         radius=1.0)
     bpy.ops.object.shade_smooth()
     blender_scenes._camera(scene, (0, -4, 0.3), (0, 0, 0))
+    ratio, close = channels_and_blocks_against_cycles(tmp_path, scene)
+    assert np.all(np.abs(ratio - 1) < 0.01) and close >= 0.97
+
+
+def channels_and_blocks_against_cycles(tmp_path, scene):
+    """cudapt / Cycles per channel and the share of the 8x8 block channels within 5% (256 spp, 48x36)."""
     scene.render.resolution_x, scene.render.resolution_y = 48, 36
     cycles_settings(scene, 256)
     reference = render_to_array(tmp_path, scene, engine="CYCLES", name="cycles")[..., :3]
@@ -328,9 +334,9 @@ def test_thin_film_on_glass_matches_cycles(tmp_path, roughness, thickness, film_
     ours = render_to_array(tmp_path, scene, name="cudapt")[..., :3]
     ratio = ours.mean(axis=(0, 1)) / reference.mean(axis=(0, 1))
     blocks = lambda a: a.reshape(6, 6, 8, 6, 3).mean(axis=(1, 3))
-    close = np.abs(blocks(ours) / np.maximum(blocks(reference), 1e-4) - 1) < 0.05
-    print(f"cudapt / Cycles per channel {ratio}; block channels within 5%: {close.mean():.3f}")
-    assert np.all(np.abs(ratio - 1) < 0.01) and close.mean() >= 0.97
+    close = (np.abs(blocks(ours) / np.maximum(blocks(reference), 1e-4) - 1) < 0.05).mean()
+    print(f"cudapt / Cycles per channel {ratio}; block channels within 5%: {close:.3f}")
+    return ratio, close
 
 
 def test_cycles_default_clamping_is_followed_and_matches(tmp_path):
@@ -417,3 +423,38 @@ def test_filter_glossy_matches_cycles_and_lowers_the_noise(tmp_path):
           f"(off: {noise[0.0]:.3f})")
     assert abs(mean[1.0] / reference.mean() - 1) < 0.02
     assert noise[1.0] < 0.9 * noise[0.0]
+
+
+@pytest.mark.parametrize("shader, inputs, method", [
+    ("BSDF_PRINCIPLED", {"Base Color": (0.8, 0.35, 0.25, 1), "Roughness": 0.4, "Subsurface Weight": 1.0,
+                         "Subsurface Scale": 0.2}, "RANDOM_WALK"),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.8, 0.35, 0.25, 1), "Roughness": 0.4, "Subsurface Weight": 0.6,
+                         "Subsurface Scale": 0.2, "Subsurface Anisotropy": 0.7}, "RANDOM_WALK"),
+    ("BSDF_PRINCIPLED", {"Base Color": (0.8, 0.35, 0.25, 1), "Roughness": 0.4, "Subsurface Weight": 1.0,
+                         "Subsurface Scale": 0.2, "Subsurface IOR": 1.3}, "RANDOM_WALK_SKIN"),
+    ("SUBSURFACE_SCATTERING", {"Color": (0.9, 0.8, 0.5, 1), "Scale": 0.5, "Roughness": 0.5}, "RANDOM_WALK"),
+], ids=["random_walk", "anisotropic_partial", "skin", "subsurface_node"])
+def test_subsurface_scattering_matches_cycles(tmp_path, shader, inputs, method):
+    """A subsurface ball under a point lamp and a dim sky over a dark floor: light walks inside the mesh
+    (Random Walk, Blender's default; the skin method; the Subsurface Scattering node). Measured per
+    channel 0.991-1.003 of Cycles with 92-98% of the 8x8 block channels within 5% (a lamp-lit diffuse
+    ball here: 0.9965). Modelled as Blender 5.0 does it: Random Walk's radius taken as 1 / (4 pi) of a
+    mean free path and Pixar's albedo fit; read as Blender 5.1's unscaled van de Hulst medium, the large
+    radius came out 0.49-0.64 of Cycles' brightness."""
+    import bpy
+    scene = blender_scenes._reset()
+    blender_scenes._world(scene, color=(0.05, 0.05, 0.05))
+    blender_scenes._add("plane", "Floor", blender_scenes._material("dark", "BSDF_DIFFUSE",
+                                                                    {"Color": (0.05, 0.05, 0.05, 1)}),
+                        size=20, location=(0, 0, -1))
+    material = blender_scenes._material("skin", shader)
+    node = next(n for n in material.node_tree.nodes if n.type == shader)
+    setattr(node, "subsurface_method" if shader == "BSDF_PRINCIPLED" else "falloff", method)
+    for name, value in inputs.items():  # after the method: Subsurface IOR is there only for the skin method
+        node.inputs[name].default_value = value
+    blender_scenes._add("uv_sphere", "Ball", material, radius=1.0)
+    bpy.ops.object.shade_smooth()
+    blender_scenes._lamp(scene, "POINT", "Lamp", (2.5, -2.0, 3.0), energy=1000.0, shadow_soft_size=0.1)
+    blender_scenes._camera(scene, (0, -4, 0.3), (0, 0, 0))
+    ratio, close = channels_and_blocks_against_cycles(tmp_path, scene)
+    assert np.all(np.abs(ratio - 1) < 0.01) and close >= 0.9

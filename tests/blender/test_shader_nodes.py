@@ -354,20 +354,51 @@ def test_uv_tangents_of_n_gons_fall_back_with_a_warning():
 
 @pytest.mark.parametrize("transmission", [0.0, 1.0])
 def test_thin_film_is_exported_to_the_principled_closure(transmission):
-    """The film reaches the program's Principled closure, transmissive or not, without a warning;
-    Subsurface stays a warning."""
+    """The film reaches the program's Principled closure, transmissive or not, without a warning."""
     from cudapt.blender import export
     scene = blender_scenes._reset()
-    inputs = {"Thin Film Thickness": 420.0, "Thin Film IOR": 1.4, "Transmission Weight": transmission,
-              "Subsurface Weight": 0.5}
+    inputs = {"Thin Film Thickness": 420.0, "Thin Film IOR": 1.4, "Transmission Weight": transmission}
     blender_scenes._add("plane", "Plane", blender_scenes._material("film", "BSDF_PRINCIPLED", inputs))
     blender_scenes._camera(scene, (0, -4, 2))
     exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 16, 16)
     (material,) = [m for m in exported.description.materials if m.name == "film"]
     (principled,) = [i for i in material.program.instructions if i.op == "principled"]
-    assert [v[0] for v in principled.inputs[12:]] == pytest.approx([420.0, 1.4])
-    assert not [w for w in exported.warnings if "Thin Film" in w]
-    assert any("'Subsurface Weight' is not modelled" in w for w in exported.warnings)
+    assert [v[0] for v in principled.inputs[12:14]] == pytest.approx([420.0, 1.4])
+    assert not exported.warnings
+
+
+@pytest.mark.parametrize("method", ["RANDOM_WALK", "RANDOM_WALK_SKIN", "BURLEY"])
+def test_subsurface_is_exported_with_its_method(method):
+    """Principled's Subsurface Weight, Radius, Scale, IOR and Anisotropy reach its closure with the method
+    (Christensen-Burley drawn as Random Walk, named in a warning), and the Subsurface Scattering node
+    becomes the subsurface closure; such a material keeps its program (the plain models have no walk)."""
+    from cudapt.blender import export
+    scene = blender_scenes._reset()
+    principled = blender_scenes._material("skin", "BSDF_PRINCIPLED")
+    node = principled.node_tree.nodes["Principled BSDF"]
+    node.subsurface_method = method
+    for name, value in {"Subsurface Weight": 0.7, "Subsurface Radius": (0.9, 0.3, 0.2), "Subsurface Scale": 0.3,
+                        "Subsurface Anisotropy": 0.4, "Subsurface IOR": 1.3}.items():
+        if name in node.inputs:  # (IOR only for the skin method, anisotropy not for Christensen-Burley)
+            node.inputs[name].default_value = value
+    blender_scenes._add("plane", "Plane", principled)
+    wax = blender_scenes._material("wax", "SUBSURFACE_SCATTERING", {"Color": (0.9, 0.8, 0.5, 1), "Scale": 0.2})
+    wax.node_tree.nodes["Subsurface Scattering"].falloff = method
+    blender_scenes._add("uv_sphere", "Ball", wax, location=(0, 0, 1))
+    blender_scenes._camera(scene, (0, -4, 2))
+    exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 16, 16)
+    materials = {m.name: m for m in exported.description.materials}
+    (closure,) = [i for i in materials["skin"].program.instructions if i.op == "principled"]
+    expected = [0.7, (0.9, 0.3, 0.2), 0.3, 1.3 if method == "RANDOM_WALK_SKIN" else 1.4, 0.0 if method == "BURLEY" else 0.4]
+    for value, want in zip(closure.inputs[14:], expected):
+        want = np.atleast_1d(want)
+        assert value[:len(want)] == pytest.approx(want)
+    drawn = "RANDOM_WALK" if method == "BURLEY" else method
+    assert closure.mode == drawn
+    (walk,) = [i for i in materials["wax"].program.instructions if i.op == "subsurface"]
+    assert walk.mode == drawn and walk.inputs[2][0] == pytest.approx(0.2)
+    burley = [w for w in exported.warnings if "Christensen-Burley" in w]
+    assert len(burley) == (2 if method == "BURLEY" else 0) and not [w for w in exported.warnings if "not modelled" in w]
 
 
 @pytest.mark.parametrize("node_type", ["ShaderNodeFresnel", "ShaderNodeLayerWeight"])

@@ -15,6 +15,9 @@ from tests.conftest import furnace_scene, render
 from tests.numerics.test_furnace import centre
 
 WHITE = (1.0, 1.0, 1.0)
+# Principled's subsurface inputs (weight, radius, scale, IOR, anisotropy) at Blender's defaults: none.
+NO_SUBSURFACE_INPUTS = [(0.0,), (1.0, 0.2, 0.1), (0.05,), (1.4,), (0.0,)]
+NO_SUBSURFACE = [constant(v[0] if len(v) == 1 else v, "float" if len(v) == 1 else "vector") for v in NO_SUBSURFACE_INPUTS]
 
 
 def program(*instructions):
@@ -155,18 +158,26 @@ def test_nan_closure_inputs_take_their_range_s_low_end_and_render_finite():
                           Instruction("combine_xyz", [1, 1, 1], [2]),
                           Instruction("coat", [(1.0,), (1.0,), 1, 1, 2, None], [3]),
                           Instruction("sheen", [(1.0,), 1, 1, 2, None], [4]),
-                          Instruction("principled", [(1.0,), 2, 1, 1, 1, 1, 2, 1, None, (0.9,), 1, (1e30, 1e30, 1e30), 1, 1], []),
+                          Instruction("principled", [(1.0,), 2, 1, 1, 1, 1, 2, 1, None, (0.9,), 1, (1e30, 1e30, 1e30), 1, 1,
+                                                     (1.0,), 2, 1, 1, 1], []),
+                          Instruction("subsurface", [(1.0,), 2, 1, 2, 1, 1, 1, None], []),
                           Instruction("glass", [(1.0,), 2, 1, 1, None], []),
                           Instruction("emission", [(1.0,), 2, 1], []))
     closures = evaluate(nan_program)["closures"]
-    assert {c["model"] for c in closures} == {"principled", "dielectric"}
+    assert {c["model"] for c in closures} == {"principled", "dielectric", "diffuse"}
     for c in closures:
-        numbers = [x for value in c.values() if not isinstance(value, str) for x in np.atleast_1d(value)]
+        values = list(c.values()) + list(c["subsurface"].values())
+        numbers = [x for value in values if not isinstance(value, (str, dict)) for x in np.atleast_1d(value)]
         assert np.all(np.isfinite(numbers)), c
         assert c["roughness"] == 0.0 and c["base_color"] == (0.0, 0.0, 0.0)
     principled = [c for c in closures if c["model"] == "principled" and c["aspect"] != 1.0]
     assert len(principled) == 1 and np.linalg.norm(principled[0]["tangent"]) > 0.0
     assert all(c["tangent"] == (0.0, 0.0, 0.0) for c in closures if c["aspect"] == 1.0)
+    walkers = [c["subsurface"] for c in closures if c["subsurface"]["weight"] > 0.0]
+    assert len(walkers) == 2  # Principled's and the Subsurface Scattering node's: no radius, so no walk
+    for ss in walkers:
+        assert ss["radius"] == (0.0, 0.0, 0.0)
+        assert ss["entry_ior"] == pytest.approx(1.01) and ss["anisotropy"] == 0.0
     image, _ = render(furnace_scene(Material("nan", program=nan_program)), width=16, height=16, samples=16,
                       max_depth=8)
     assert np.all(np.isfinite(image))
@@ -221,7 +232,8 @@ def test_a_constant_tree_is_a_plain_material_and_constant_emission_is_a_light(fi
                                                       constant(1.45, "float"), constant(0.0, "float"),
                                                       constant((0.9, 0.8, 0.7), "color"), constant(0.0, "float"), None,
                                                       constant(0.0, "float"), constant(0.0, "float"), None,
-                                                      constant(film, "float"), constant(1.33, "float")],
+                                                      constant(film, "float"), constant(1.33, "float"),
+                                                      *NO_SUBSURFACE],
               ("multiscatter",))
     b.closure("emission", constant(1.0, "float"), [constant((1, 1, 1), "color"), constant(2.0, "float")])
     p = b.finish()
@@ -257,7 +269,7 @@ def test_anisotropy_maps_as_cycles_and_turns_the_tangent(op, anisotropy, aspect)
     Rotation turns the tangent about the normal by a fraction of a turn."""
     rest = {"principled": [WHITE, (1.0,), (0.4,), (1.5,), (0.0,), WHITE, (0.0,), None],
             "glossy": [WHITE, (0.4,), None]}[op]
-    film = [(0.0,), (1.33,)] if op == "principled" else []
+    film = [(0.0,), (1.33,)] + NO_SUBSURFACE_INPUTS if op == "principled" else []
     ins = Instruction(op, [(1.0,)] + rest + [(anisotropy,), (0.25,), (1.0, 0.0, 0.0)] + film, [])
     (closure,) = evaluate(program(ins))["closures"]
     assert closure["aspect"] == pytest.approx(aspect, rel=1e-5)
@@ -268,18 +280,21 @@ def test_anisotropy_maps_as_cycles_and_turns_the_tangent(op, anisotropy, aspect)
 def test_programs_written_before_anisotropy_read_as_isotropic():
     """Scene files from 0.4.1-0.4.5 hold Principled closures of 9 inputs and Glossy ones of 4; they read as
     the same closures with anisotropy 0, rotation 0 and no tangent (and encode, as they rendered); and
-    0.4.6's Principled of 12 inputs reads without a thin film."""
+    0.4.6's Principled of 12 inputs reads without a thin film, 0.4.7's of 14 without subsurface scattering."""
     old = [{"op": "glossy", "in": [[0.5], [1, 1, 1], [0.3], None], "out": []},
            {"op": "principled", "in": [[0.5], [0.8, 0.2, 0.1], [0.0], [0.4], [1.45], [0.0], [1, 1, 1], [0.0], None],
             "out": []},
            {"op": "principled", "in": [[0.5], [0.8, 0.2, 0.1], [0.0], [0.4], [1.45], [0.0], [1, 1, 1], [0.0], None,
                                        [0.3], [0.0], None], "out": []}]
+    old.append({"op": "principled", "in": old[2]["in"] + [[0.0], [1.33]], "out": []})  # 0.4.7's: no subsurface
     p = from_json(old, "m")
     assert p.instructions[0].inputs[-3:] == [(0.0,), (0.0,), None]
-    assert p.instructions[1].inputs[-5:] == [(0.0,), (0.0,), None, (0.0,), (1.33,)]
-    assert p.instructions[2].inputs[-5:] == [(0.3,), (0.0,), None, (0.0,), (1.33,)]
+    assert p.instructions[1].inputs[-10:] == [(0.0,), (0.0,), None, (0.0,), (1.33,)] + NO_SUBSURFACE_INPUTS
+    assert p.instructions[2].inputs[-10:] == [(0.3,), (0.0,), None, (0.0,), (1.33,)] + NO_SUBSURFACE_INPUTS
+    assert p.instructions[3].inputs == p.instructions[2].inputs
     closures = evaluate(p)["closures"]
     assert [c["aspect"] for c in closures[:2]] == [1.0, 1.0] and closures[2]["thin_film"] == (0.0, pytest.approx(1.33))
+    assert all(c["subsurface"]["weight"] == 0.0 for c in closures)
 
 
 def test_white_closure_mixtures_conserve_energy_in_the_furnace():
@@ -368,7 +383,8 @@ def random_program(rng, texture=0, bounded=False) -> ShaderProgram:
     chain cannot amplify the last-bit differences of the backends' arithmetic (FMA, sinf) into
     different pictures."""
     t = tables()
-    closures = ["principled", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "emission"]
+    closures = ["principled", "diffuse", "oren_nayar", "glossy", "glass", "transparent", "translucent", "subsurface",
+                "emission"]
     b = ProgramBuilder()
     values = list(b.emit("tex_coord", [], ["vector"] * 7)) + list(b.emit("geometry", [], ["vector"] * 5 + ["float"]))
     flag_names = list(t["flags"])

@@ -438,7 +438,9 @@ def _layered_principled(film=0.0, metallic=0.0, transmission=0.0):
                                    constant(0.4, "float"), constant(1.45, "float"), constant(transmission, "float"),
                                    constant((1.0,) * 3, "color"), constant(0.0, "float"), None,
                                    constant(0.0, "float"), constant(0.0, "float"), None, constant(film, "float"),
-                                   constant(1.33, "float")], ("multiscatter",))
+                                   constant(1.33, "float"), constant(0.0, "float"), constant((1.0, 0.2, 0.1), "vector"),
+                                   constant(0.05, "float"), constant(1.4, "float"), constant(0.0, "float")],
+              ("multiscatter",))
     material = Material("layered", kind="principled", base_color=(0.8, 0.2, 0.1))
     material.program = b.finish()
     return material

@@ -101,7 +101,7 @@ def test_coated_white_principled_keeps_energy_in_furnace(coat_roughness):
     b.closure("principled", attenuation, [constant((1.0,) * 3, "color"), constant(0.0, "float"),
                                           constant(0.5, "float"), constant(1.45, "float"), constant(0.0, "float"),
                                           constant((1.0,) * 3, "color"), zero, None, zero, zero, None, zero,
-                                          constant(1.33, "float")],
+                                          constant(1.33, "float"), zero, constant((1.0, 0.2, 0.1), "vector"), constant(0.05, "float"), constant(1.4, "float"), zero],
               ("multiscatter",))
     material = Material("coated", kind="principled", base_color=(1.0,) * 3)
     material.program = b.finish()
@@ -123,7 +123,7 @@ def test_white_principled_under_a_thin_film_reflects_at_most_the_light(metallic)
     b.closure("principled", constant(1.0, "float"),
               [constant((1.0,) * 3, "color"), constant(metallic, "float"), constant(0.3, "float"),
                constant(1.5, "float"), zero, constant((1.0,) * 3, "color"), zero, None, zero, zero, None,
-               constant(400.0, "float"), constant(1.33, "float")], ("multiscatter",))
+               constant(400.0, "float"), constant(1.33, "float"), zero, constant((1.0, 0.2, 0.1), "vector"), constant(0.05, "float"), constant(1.4, "float"), zero], ("multiscatter",))
     material = Material("filmed", kind="principled", base_color=(1.0,) * 3)
     material.program = b.finish()
     image, _ = render(furnace_scene(material), width=32, height=32, samples=512, max_depth=32,
@@ -133,3 +133,52 @@ def test_white_principled_under_a_thin_film_reflects_at_most_the_light(metallic)
     assert per_channel.max() < 1.005
     if metallic == 0.0:
         assert per_channel.min() > 0.95
+
+
+def _subsurface_node(color=(1.0, 1.0, 1.0), radius=(1.0, 1.0, 1.0), scale=1.0, anisotropy=0.0, method="RANDOM_WALK"):
+    """A material of the Subsurface Scattering node alone (entry roughness 1, IOR 1.4)."""
+    from cudapt.shader_build import ProgramBuilder, constant
+    b = ProgramBuilder()
+    b.closure("subsurface", constant(1.0, "float"),
+              [constant(color, "color"), constant(scale, "float"), constant(radius, "vector"), constant(1.4, "float"),
+               constant(1.0, "float"), constant(anisotropy, "float"), None], mode=method)
+    material = Material("wax", base_color=color)
+    material.program = b.finish()
+    return material
+
+
+@pytest.mark.parametrize("scale, anisotropy, method", [(1.0, 0.0, "RANDOM_WALK"), (1.0, 0.8, "RANDOM_WALK"),
+                                                       (20.0, 0.0, "RANDOM_WALK"), (300.0, 0.0, "RANDOM_WALK_SKIN")],
+                         ids=["random_walk", "anisotropic", "thin_medium", "skin"])
+def test_white_subsurface_ball_keeps_energy_in_furnace(scale, anisotropy, method):
+    """All light that enters a white subsurface ball comes out again: the walk's weights (the flights'
+    MIS over channels and over classic, guided and backward-guided sampling, the phase function) keep the
+    furnace at 1 (measured 0.9999-1.0000); a wrong pdf in any of them would not. A mean free path of
+    0.08 to 1.6 ball diameters (Random Walk's radius / 4 pi, the skin's from the dipole)."""
+    image, stats = render(furnace_scene(_subsurface_node(scale=scale, anisotropy=anisotropy, method=method)),
+                          width=32, height=32, samples=256, max_depth=32, russian_roulette=False,
+                          next_event_estimation=False)
+    assert stats["dropped_samples"] == 0
+    print("white subsurface ball in the furnace:", centre(image, half=6).mean())
+    assert centre(image, half=6).mean() == pytest.approx(1.0, abs=0.003)
+
+
+def test_channels_too_short_to_walk_stay_diffuse():
+    """A channel whose radius is 0 reflects as the diffuse base (Cycles keeps it there): in the furnace
+    without light sampling a diffuse ball's channel is its colour, whatever the other channels do."""
+    image, _ = render(furnace_scene(_subsurface_node(color=(1.0, 0.6, 0.3), radius=(1.0, 0.0, 0.0))), width=32,
+                      height=32, samples=512, max_depth=32, russian_roulette=False, next_event_estimation=False)
+    per_channel = centre(image, half=6).mean(axis=(0, 1))
+    assert per_channel == pytest.approx([1.0, 0.6, 0.3], abs=0.01)
+
+
+def test_a_walk_sees_only_its_own_object():
+    """The walk traces against the object it entered alone (Cycles' local intersection): a black ball
+    hidden inside a subsurface ball changes no pixel."""
+    from cudapt.scene import Instance
+    outer = furnace_scene(_subsurface_node(color=(0.9, 0.7, 0.5), scale=0.5))
+    alone, _ = render(outer, width=24, height=24, samples=16, max_depth=16)
+    outer.materials.append(Material("black", base_color=(0.0, 0.0, 0.0)))
+    outer.instances.append(Instance("core", "sphere", np.diag([0.6, 0.6, 0.6, 1.0]), [1]))
+    hidden, _ = render(outer, width=24, height=24, samples=16, max_depth=16)
+    np.testing.assert_array_equal(alone, hidden)

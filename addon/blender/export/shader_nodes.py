@@ -624,12 +624,39 @@ def _principled(c, node, ctx, weight):
     ins += _anisotropy(c, node, ctx, "Anisotropic", "Anisotropic Rotation")
     film = c.input(node, "Thin Film Thickness", ctx, "float") if "Thin Film Thickness" in node.inputs else ZERO
     ins += [film, c.input(node, "Thin Film IOR", ctx, "float") if "Thin Film IOR" in node.inputs else constant(1.33, "float")]
-    c.builder.closure("principled", weight, ins, c.distribution(node))
+    ins += _subsurface_inputs(c, node, ctx)
+    c.builder.closure("principled", weight, ins, c.distribution(node), _subsurface_method(c, node, ins[13]))
     c.builder.closure("emission", weight, [c.input(node, "Emission Color", ctx, "color"),
                                            c.input(node, "Emission Strength", ctx, "float")])
-    subsurface = c.input(node, "Subsurface Weight", ctx, "float") if "Subsurface Weight" in node.inputs else ZERO
-    if not subsurface.constant or subsurface.value[0] > 0.0:
-        c.warn(f"{c.at(node)}: 'Subsurface Weight' is not modelled; that layer is left out")
+
+
+SUBSURFACE_INPUTS = [("Subsurface Weight", "float", 0.0), ("Subsurface Radius", "vector", (1.0, 0.2, 0.1)),
+                     ("Subsurface Scale", "float", 0.05), ("Subsurface IOR", "float", 1.4),
+                     ("Subsurface Anisotropy", "float", 0.0)]
+
+
+def _subsurface_inputs(c, node, ctx) -> list:
+    """A Principled BSDF's subsurface weight, radius, scale, IOR and anisotropy (their defaults where a
+    Blender version lacks one)."""
+    return [c.input(node, name, ctx, kind) if name in node.inputs else constant(default, kind)
+            for name, kind, default in SUBSURFACE_INPUTS]
+
+
+def _subsurface_method(c, node, weight) -> str:
+    """Random Walk or Random Walk (Skin); Christensen-Burley is drawn as Random Walk, named where it is used."""
+    method = getattr(node, "subsurface_method" if node.type == "BSDF_PRINCIPLED" else "falloff", "RANDOM_WALK")
+    if method == "BURLEY" and (not weight.constant or weight.value[0] > 0.0):
+        c.warn(f"{c.at(node)}: Christensen-Burley subsurface scattering is rendered as Random Walk")
+    return method if method in ("RANDOM_WALK", "RANDOM_WALK_SKIN") else "RANDOM_WALK"
+
+
+def _subsurface(c, node, ctx, weight):
+    """The Subsurface Scattering node: all of its colour enters the surface and walks inside."""
+    c.builder.closure("subsurface", weight, [c.input(node, "Color", ctx, "color"), c.input(node, "Scale", ctx, "float"),
+                                             c.input(node, "Radius", ctx, "vector"), c.input(node, "IOR", ctx, "float"),
+                                             c.input(node, "Roughness", ctx, "float"),
+                                             c.input(node, "Anisotropy", ctx, "float"), c.normal(node, "Normal", ctx)],
+                      mode=_subsurface_method(c, node, ONE))
 
 
 def _specular_ior(c, node, ctx, transmission) -> Value:
@@ -722,6 +749,7 @@ def _add_shader(c, node, ctx, weight):
 SHADERS = {"BSDF_PRINCIPLED": _principled, "BSDF_DIFFUSE": _diffuse, "BSDF_GLOSSY": _glossy,
            "BSDF_ANISOTROPIC": _glossy, "BSDF_GLASS": _glass, "BSDF_REFRACTION": _glass,
            "BSDF_TRANSPARENT": _transparent, "BSDF_TRANSLUCENT": _translucent, "BSDF_SHEEN": _sheen,
+           "SUBSURFACE_SCATTERING": _subsurface,
            "EMISSION": _emission,
            "BACKGROUND": _emission, "MIX_SHADER": _mix_shader, "ADD_SHADER": _add_shader}
 

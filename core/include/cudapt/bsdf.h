@@ -25,6 +25,10 @@ struct BsdfSample {
   bool delta;        // a specular lobe: light sampling cannot produce this direction
   bool diffuse;      // the diffuse lobe (bounce limits count it apart)
   bool transparent;  // straight through (a Transparent closure): no bounce is counted, the ray keeps its kind
+  // Into the surface to walk inside (subsurface.h): weight is the share that enters, and the path goes
+  // on from where the walk comes out, not along this direction's first hit.
+  bool subsurface = false;
+  uint8_t closure = 0;  // which closure of a set made the sample (sample_closures)
 };
 
 // Below this roughness a GGX lobe is a delta lobe (alpha = 1e-6 is numerically a mirror anyway).
@@ -71,11 +75,12 @@ CUDAPT_HD inline vec3 layer_fresnel(const SpecularLayer& layer, float cos_i, flo
     }
   return f;
 }
-// Energy weights and sampling probabilities of the four lobes for an outgoing cosine.
+// Energy weights and sampling probabilities of the five lobes for an outgoing cosine.
 struct Lobes {
   vec3 diffuse;  // colour weights
+  vec3 subsurface;  // the share of the diffuse base that enters the surface instead (under the layer too)
   float specular, metal, glass;
-  float p_diffuse, p_specular, p_metal, p_glass;  // sum to 1
+  float p_diffuse, p_subsurface, p_specular, p_metal, p_glass;  // sum to 1
   float total;  // the lobes' summed weights (an estimate of the albedo): how closures are chosen
   // Principled: the diffuse under the specular layer gets 1 - layer_albedo, what the layer does not
   // reflect towards wo, as Cycles layers it (not reciprocal; with the layer's own reflection it adds
@@ -205,17 +210,46 @@ CUDAPT_HD inline SpecularLayer specular_layer(float cos_o, float roughness, floa
 // The lobes' choice probabilities and total from their weights (each lobe's estimated albedo).
 CUDAPT_HD inline void choose_lobes(Lobes& l) {
   float wd = glm::max(average(l.diffuse), 0.0f) * l.base_weight, ws = l.specular * average(l.layer.albedo);
+  float wss = glm::max(average(l.subsurface), 0.0f) * l.base_weight;
   float wm = l.metal, wg = l.glass;
-  float total = wd + ws + wm + wg;
+  float total = wd + wss + ws + wm + wg;
   l.total = total;
   if (!(total > 0.0f)) {
-    l.p_diffuse = l.p_specular = l.p_metal = l.p_glass = 0.0f;
+    l.p_diffuse = l.p_subsurface = l.p_specular = l.p_metal = l.p_glass = 0.0f;
     return;
   }
   l.p_diffuse = wd / total;
+  l.p_subsurface = wss / total;
   l.p_specular = ws / total;
   l.p_metal = wm / total;
   l.p_glass = wg / total;
+}
+
+// The material's subsurface scattering where the kernel can walk (kFeatureSubsurface): elsewhere none, so
+// that its code is not compiled.
+template <uint32_t F>
+CUDAPT_HD inline float material_subsurface(const Material& m) {
+  if constexpr ((F & kFeatureSubsurface) != 0) return m.subsurface.weight;
+  return 0.0f;
+}
+
+// Splits the diffuse base `base` into what stays diffuse and what enters the surface (weight of it, in
+// the channels whose radius is long enough to walk: the others stay diffuse, as Cycles keeps them).
+CUDAPT_HD inline void split_subsurface(Lobes& l, vec3 base, const Subsurface& ss, float weight) {
+  for (int c = 0; c < 3; ++c) l.subsurface[c] = ss.radius[c] >= 1e-8f ? base[c] * weight : 0.0f;
+  l.diffuse = base - l.subsurface;
+}
+
+// The direction (local, below the surface) in which light enters to walk inside: refracted through a GGX
+// facet of entry_alpha at entry_ior, as Cycles samples its entry; the skin method enters half of it
+// diffusely (u_choice picks). False where no direction can be made.
+CUDAPT_HD inline bool subsurface_entry(const Subsurface& ss, vec3 wo, vec2 u, float u_choice, vec3& wi) {
+  if (ss.method == SubsurfaceMethod::kRandomWalkSkin && u_choice < 0.5f) {
+    wi = -sample_cosine_hemisphere(u);
+    return true;
+  }
+  vec3 micro = ggx_sample_visible(wo, vec2(glm::max(ss.entry_alpha, 1e-4f)), u);
+  return refract_local(wo, micro, ss.entry_ior, wi);
 }
 
 // Without kFeatureSpecular in F (and in the functions below) a scene has only diffuse and emissive
@@ -227,7 +261,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
   l.alpha = microfacet_alpha(m, anisotropic);
   // The albedo and energy tables are read at the isotropic roughness of the same alpha product (Cycles).
   float roughness = anisotropic ? glm::sqrt(glm::sqrt(l.alpha.x * l.alpha.y)) : m.roughness;
-  l.diffuse = vec3(0.0f);
+  l.diffuse = l.subsurface = vec3(0.0f);
   l.specular = l.metal = l.glass = 0.0f;
   l.glass_reflection = l.glass_refraction = 1.0f;
   l.layer_eta = 0.0f;
@@ -236,7 +270,10 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
   l.base_weight = 1.0f;
   l.metal_energy = vec3(1.0f);
   switch (m.kind) {
-    case MaterialKind::kDiffuse: l.diffuse = m.base_color; break;
+    case MaterialKind::kDiffuse:  // the Subsurface Scattering node is this kind, all of it entering
+      l.diffuse = m.base_color;
+      if (float ss = material_subsurface<F>(m); ss > 0.0f) split_subsurface(l, m.base_color, m.subsurface, ss);
+      break;
     case MaterialKind::kMirror: l.metal = 1.0f; break;
     case MaterialKind::kDielectric: l.glass = 1.0f; break;
     case MaterialKind::kPrincipled: {
@@ -250,6 +287,7 @@ CUDAPT_HD inline Lobes material_lobes(const Material& m, float cos_o, const Rend
       l.base_weight = glm::clamp(1.0f - max_component(l.layer.albedo), 0.0f, 1.0f);
       l.specular = base;
       l.diffuse = m.base_color * base;
+      if (float ss = material_subsurface<F>(m); ss > 0.0f) split_subsurface(l, l.diffuse, m.subsurface, ss);
       l.metal = metallic;
       l.glass = (1.0f - metallic) * transmission;
       break;
@@ -424,11 +462,14 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
   float pick = u.x;
   vec3 wi_l;
   float lobe_p;
-  enum { kDiffuse, kSpecular, kMetal, kGlass } lobe;
+  enum { kDiffuse, kSubsurface, kSpecular, kMetal, kGlass } lobe;
   if (pick < l.p_diffuse) {
     lobe = kDiffuse;
     lobe_p = l.p_diffuse;
-  } else if ((pick -= l.p_diffuse) < l.p_specular) {
+  } else if ((pick -= l.p_diffuse) < l.p_subsurface) {
+    lobe = kSubsurface;
+    lobe_p = l.p_subsurface;
+  } else if ((pick -= l.p_subsurface) < l.p_specular) {
     lobe = kSpecular;
     lobe_p = l.p_specular;
   } else if ((pick -= l.p_specular) < l.p_metal) {
@@ -445,6 +486,16 @@ CUDAPT_HD inline BsdfSample scatter(const Material& m, const ShadingPoint& p, ve
   if (lobe == kDiffuse) {
     wi_l = sample_cosine_hemisphere(vec2(u.y, u.z));
     s.diffuse = true;
+  } else if (lobe == kSubsurface) {
+    if constexpr (!(F & kFeatureSubsurface)) return s;
+    if (!subsurface_entry(m.subsurface, wo_l, vec2(u.y, u.z), u_rest, wi_l)) return s;
+    // Only the walk decides where and how the light comes out: the pick's share, no Fresnel (as Cycles).
+    s.subsurface = s.transmitted = true;
+    s.weight = l.subsurface * (l.base_weight / lobe_p);
+    s.pdf = lobe_p;
+    s.direction = frame.to_world(wi_l);
+    s.valid = glm::dot(s.direction, ng) < 0.0f;
+    return s;
   } else if (is_smooth(m)) {
     // Delta lobes: the mirror direction, or Fresnel's choice between reflection and refraction.
     if constexpr (!(F & kFeatureSpecular)) return s;

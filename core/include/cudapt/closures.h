@@ -178,7 +178,9 @@ CUDAPT_HD inline BsdfSample sample_closures(const ClosureSet& set, vec3 wo, vec3
     s = scatter<F>(c.material, c.sp, ng, front_face, u, settings);
   }
   if (!s.valid) return s;
-  if (s.delta || set.count == 1) {  // only this closure makes (or could make) the direction: its share
+  s.closure = uint8_t(chosen);
+  // Only this closure makes (or could make) the direction, or the light enters to walk: its share.
+  if (s.delta || s.subsurface || set.count == 1) {
     s.weight *= c.weight / c.pick;
     s.pdf *= c.pick;
     return s;

@@ -12,7 +12,8 @@ enum FeatureBits : uint32_t {
   kFeatureEnvironmentMap = 1u << 3,
   kFeatureDepthOfField = 1u << 4,
   kFeaturePrograms = 1u << 5,   // shader programs (shader/eval.h): without it the interpreter is not compiled
-  kFeatureAll = (1u << 6) - 1,
+  kFeatureSubsurface = 1u << 6,  // a program yields subsurface scattering: the random walk (subsurface.h)
+  kFeatureAll = (1u << 7) - 1,
 };
 
 }  // namespace cudapt

@@ -30,6 +30,20 @@ struct ThinFilm {
   float ior = 1.33f;
 };
 
+// Subsurface scattering under a Principled base or as the Subsurface Scattering node: a share `weight`
+// of the diffuse base enters the surface and walks inside the object (subsurface.h). radius: the mean
+// free path per channel (Radius x Scale); entry_ior and entry_alpha: the GGX refraction that takes the
+// light in; weight 0 is none.
+enum class SubsurfaceMethod : uint32_t { kRandomWalk = 0, kRandomWalkSkin = 1 };
+struct Subsurface {
+  float weight = 0.0f;
+  vec3 radius = vec3(0.0f);
+  float anisotropy = 0.0f;
+  float entry_ior = 1.4f;
+  float entry_alpha = 1.0f;
+  SubsurfaceMethod method = SubsurfaceMethod::kRandomWalk;
+};
+
 struct Material {
   vec3 base_color;
   MaterialKind kind;
@@ -51,6 +65,7 @@ struct Material {
   // tangent the lobes stay isotropic).
   float aspect = 1.0f;
   ThinFilm thin_film;  // Principled (shader programs set it)
+  Subsurface subsurface;  // Principled and the diffuse kind (shader programs set it)
   // A shader program (shader/program.h): words [program_begin, program_end) of SceneView::programs.
   // When it has one, the program's closures shade the surface and the fields above only give the
   // constant emission that light sampling knows (the program may add more).

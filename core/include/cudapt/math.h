@@ -83,6 +83,7 @@ CUDAPT_HD inline vec3 rotate_about(vec3 v, vec3 axis, float angle) {
 CUDAPT_HD inline float average(vec3 c) { return (c.x + c.y + c.z) * (1.0f / 3.0f); }
 
 CUDAPT_HD inline float max_component(vec3 v) { return glm::max(v.x, glm::max(v.y, v.z)); }
+CUDAPT_HD inline float min_component(vec3 v) { return glm::min(v.x, glm::min(v.y, v.z)); }
 
 CUDAPT_HD inline bool is_finite(vec3 v) {
   return glm::abs(v.x) <= 3.402823466e+38f && glm::abs(v.y) <= 3.402823466e+38f &&

@@ -8,13 +8,15 @@
 #include "emitters.h"
 #include "passes.h"
 #include "shader/eval.h"
+#include "subsurface.h"
 #include "surface.h"
 
 namespace cudapt {
 
-// A path's bounces by kind, as Cycles counts them; transparent: passes through see-through surfaces.
+// A path's bounces by kind, as Cycles counts them; transparent: passes through see-through surfaces;
+// subsurface: walks inside objects, each of which adds a segment (to its exit) that is no bounce.
 struct BounceCounts {
-  uint16_t diffuse, glossy, transmission, transparent;
+  uint16_t diffuse, glossy, transmission, transparent, subsurface;
 };
 
 struct PathState {
@@ -61,22 +63,29 @@ CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettin
   s.depth = 0;
   s.mis_pdf = 0.0f;
   s.mis_offset = 0.0f;
-  s.bounces = BounceCounts{0, 0, 0, 0};
+  s.bounces = BounceCounts{0, 0, 0, 0, 0};
   s.flags = 0;
   s.min_ray_pdf = kInfinity;
   return s;
 }
 
 // The segments the path has traced that count against max_depth: passes through see-through surfaces
-// have their own limit (max_transparent_bounces), as in Cycles.
-CUDAPT_HD inline uint32_t counted_depth(uint32_t depth, const BounceCounts& b) { return depth - b.transparent; }
+// have their own limit (max_transparent_bounces), as in Cycles, and a subsurface walk with its exit is
+// one bounce (counted at the exit).
+CUDAPT_HD inline uint32_t counted_depth(uint32_t depth, const BounceCounts& b) {
+  return depth - b.transparent - b.subsurface;
+}
 CUDAPT_HD inline uint32_t counted_depth(const PathState& s) { return counted_depth(s.depth, s.bounces); }
 
 // The most segments a path can trace: its bounces and, between them, its passes through see-through
-// surfaces.
-CUDAPT_HD inline uint32_t max_segments(const RenderSettings& settings) {
-  return settings.max_depth + settings.max_transparent_bounces;
+// surfaces, and with subsurface scattering a walk's exit for each bounce.
+CUDAPT_HD inline uint32_t max_segments(const RenderSettings& settings, bool subsurface) {
+  return settings.max_depth * (subsurface ? 2u : 1u) + settings.max_transparent_bounces;
 }
+
+// Whether the hit of the path's next segment is already known (a subsurface walk's exit), so that the
+// trace step keeps the one it has.
+CUDAPT_HD inline bool hit_known(const PathState& s) { return s.ray.kind == kRaySubsurfaceExit; }
 
 // Whether the path may trace another segment.
 CUDAPT_HD inline bool path_wants_segment(const PathState& s, const RenderSettings& settings) {
@@ -210,6 +219,9 @@ struct MaterialShader {
   CUDAPT_HD BsdfSample sample(vec3, const SurfaceInteraction& si, vec3 u, const RenderSettings& settings) const {
     return scatter<F>(m, sp, si.geometric_normal, si.front_face, u, settings);
   }
+  // The material whose lobe made bs, and its shading normal (a subsurface walk's parameters).
+  CUDAPT_HD const Material& scattering_material(const BsdfSample&) const { return m; }
+  CUDAPT_HD vec3 scattering_normal(const BsdfSample&) const { return sp.frame.n; }
 };
 
 struct ProgramShader {
@@ -233,6 +245,20 @@ struct ProgramShader {
   template <uint32_t F>
   CUDAPT_HD BsdfSample sample(vec3 wo, const SurfaceInteraction& si, vec3 u, const RenderSettings& settings) const {
     return sample_closures<F>(set, wo, si.geometric_normal, si.front_face, u, settings);
+  }
+  CUDAPT_HD const Material& scattering_material(const BsdfSample& bs) const { return set.closures[bs.closure].material; }
+  CUDAPT_HD vec3 scattering_normal(const BsdfSample& bs) const { return set.closures[bs.closure].sp.frame.n; }
+};
+
+// Where a subsurface walk comes out: Lambertian reflection of all that arrives there (the walk's
+// throughput carries the colour) about the exit's shading normal, as Cycles shades its exit points.
+struct SubsurfaceExitShader {
+  vec3 n;
+  template <uint32_t F>
+  CUDAPT_HD vec3 eval(vec3 wi, const SurfaceInteraction& si, const RenderSettings&, float& pdf) const {
+    float cos_theta = glm::dot(wi, n);
+    pdf = glm::dot(wi, si.geometric_normal) > 0.0f ? cosine_hemisphere_pdf(cos_theta) : 0.0f;
+    return vec3(pdf);
   }
 };
 
@@ -329,11 +355,67 @@ CUDAPT_HD inline bool pass_after_last_bounce(PathState& s, const RenderSettings&
   return true;
 }
 
+// Sends s on along the BSDF sample bs taken at si.
+CUDAPT_HD inline void follow_sample(PathState& s, const SurfaceInteraction& si, const BsdfSample& bs) {
+  s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
+  if (!bs.delta) s.min_ray_pdf = glm::min(s.min_ray_pdf, bs.pdf);
+  s.mis_offset = 0.0f;
+  s.ray.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, bs.direction);
+  s.ray.direction = bs.direction;
+  s.ray.tmax = kInfinity;
+  s.ray.kind = kRayIndirect;
+}
+
+// Walks the light that the sample bs sent into the surface at si (of m, whose shading normal is n) inside
+// the object hit. When it comes out, the path's next segment arrives at the exit from outside (hit then
+// holds the exit, for the trace step to keep) and s carries what the walk let through.
+template <uint32_t F>
+CUDAPT_HD inline bool enter_subsurface(const SceneView& scene, PathState& s, Hit& hit, const SurfaceInteraction& si,
+                                       const Material& m, vec3 n, const BsdfSample& bs) {
+  Ray walk;
+  walk.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, bs.direction);
+  walk.direction = bs.direction;
+  walk.kind = kRayQuery;
+  uint32_t key = pcg_hash(s.rng.key ^ pcg_hash(s.rng.sample ^ pcg_hash(s.depth ^ 0x5bd1e995u)));
+  Hit exit;
+  if (!random_walk<F>(scene, hit.instance, m.subsurface, m.base_color, n, key, walk, s.throughput, exit)) return false;
+  s.ray.origin = walk.origin + exit.t * walk.direction;  // exit.t before the exit, reversed
+  s.ray.direction = -walk.direction;
+  s.ray.tmax = kInfinity;
+  s.ray.kind = kRaySubsurfaceExit;
+  s.mis_offset = 0.0f;
+  if (s.bounces.subsurface < 0xffffu) ++s.bounces.subsurface;
+  hit = exit;
+  return true;
+}
+
+// Shades a subsurface walk's exit (hit, reached by s.ray from outside): its light sample and a diffuse
+// bounce, with neither emission nor roulette, which the entry had (as Cycles).
+template <uint32_t F>
+CUDAPT_HD inline bool shade_subsurface_exit(const SceneView& scene, const RenderSettings& settings, PathState& s,
+                                            const Hit& hit, ShadowRay& shadow) {
+  SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
+  SubsurfaceExitShader shader{si.shading_normal};
+  if (settings.next_event_estimation && scene.lights.count > 0)
+    sample_direct_light<F>(scene, settings, s, si, shader, shadow);
+  RngGroup r = s.rng.group(s.depth, kDimBsdfU);
+  BsdfSample bs;
+  bs.direction = Frame::from_normal(shader.n).to_world(sample_cosine_hemisphere(vec2(r[kDimBsdfU], r[kDimBsdfV])));
+  bs.pdf = cosine_hemisphere_pdf(glm::dot(bs.direction, shader.n));
+  bs.weight = vec3(1.0f);
+  bs.valid = bs.diffuse = true;
+  bs.transmitted = bs.delta = bs.transparent = false;
+  if (!(glm::dot(bs.direction, si.geometric_normal) > 0.0f && bs.pdf > 0.0f)) return false;
+  count_bounce(s, settings, bs);
+  follow_sample(s, si, bs);
+  return true;
+}
+
 // Shades hit segment s.depth with a surface's shader: emission, the light sample, the BSDF sample
 // and roulette. Returns false when the path ends.
 template <uint32_t F, typename Shader>
 CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings& settings, PathState& s,
-                                    const Hit& hit, const SurfaceInteraction& si, Shader& shader, ShadowRay& shadow,
+                                    Hit& hit, const SurfaceInteraction& si, Shader& shader, ShadowRay& shadow,
                                     PathPasses* passes) {
   const Material& base = scene.materials[si.material];
   if (passes) record_hit_passes(scene.camera, s.depth, s.throughput, si, shader.all_delta(), shader.albedo(), *passes);
@@ -364,7 +446,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   BsdfSample bs = shader.template sample<F>(wo, si, u, settings);
   if (!bs.valid) return false;
   s.throughput *= bs.weight;
-  count_bounce(s, settings, bs);
+  if (!bs.subsurface) count_bounce(s, settings, bs);  // a walk's bounce is counted at its exit (as Cycles)
 
   if (settings.russian_roulette && s.depth >= settings.rr_start_depth) {
     float survive = glm::min(settings.rr_survival, max_component(s.throughput));
@@ -377,22 +459,22 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
     pass_surface(s, hit, si);
     return true;
   }
-  s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
-  if (!bs.delta) s.min_ray_pdf = glm::min(s.min_ray_pdf, bs.pdf);
-  s.mis_offset = 0.0f;
-  s.ray.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, bs.direction);
-  s.ray.direction = bs.direction;
-  s.ray.tmax = kInfinity;
-  s.ray.kind = kRayIndirect;
+  if constexpr ((F & kFeatureSubsurface) != 0)
+    if (bs.subsurface)
+      return enter_subsurface<F>(scene, s, hit, si, shader.scattering_material(bs), shader.scattering_normal(bs), bs);
+  follow_sample(s, si, bs);
   return true;
 }
 
 // Shades the hit of segment s.depth (already counted). Returns false when the path ends. A light
-// sample, when taken, is left in shadow for the caller to trace.
+// sample, when taken, is left in shadow for the caller to trace. After a subsurface walk the path's ray
+// is of kind kRaySubsurfaceExit and hit holds the next segment's hit (hit_known).
 template <uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool shade_hit(const SceneView& scene, const RenderSettings& settings,
-                                PathState& s, const Hit& hit, ShadowRay& shadow, PathPasses* passes = nullptr) {
+                                PathState& s, Hit& hit, ShadowRay& shadow, PathPasses* passes = nullptr) {
   shadow.contribution = vec3(0.0f);
+  if constexpr ((F & kFeatureSubsurface) != 0)
+    if (hit_known(s)) return shade_subsurface_exit<F>(scene, settings, s, hit, shadow);
   add_lamp_hits(scene, settings, s, hit.t);
   SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
   if constexpr ((F & kFeaturePrograms) != 0) {

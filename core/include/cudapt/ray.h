@@ -13,6 +13,9 @@ enum RayKind : uint32_t {
   kRayShadow = 1u << 1,
   kRayIndirect = 1u << 2,
   kRayUnblocked = 1u << 3,
+  // A path's ray after a subsurface walk (subsurface.h): its hit, the walk's exit, is already known and
+  // the trace step keeps it. It arrives from outside the object, so the exit is shaded from that side.
+  kRaySubsurfaceExit = 1u << 4,
 };
 constexpr uint32_t kVisibleToAll = kRayCamera | kRayShadow | kRayIndirect;
 

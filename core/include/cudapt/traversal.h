@@ -83,7 +83,66 @@ CUDAPT_HD inline void traverse(const BvhNode* nodes, vec3 o, vec3 d, const float
 
 }  // namespace detail
 
-// F removes the shape tests a scene cannot need (see features.h).
+// Intersects instance i (a mesh's BVH, or its unit shape) with the render-space ray up to tmax, which a
+// hit shrinks. AnyHit = true stops at the mesh's first hit. F removes the shape tests a scene cannot need
+// (see features.h).
+template <bool AnyHit, uint32_t F = kFeatureAll>
+CUDAPT_HD inline bool intersect_instance(const SceneView& scene, uint32_t i, const Ray& ray, float& tmax, Hit& hit) {
+  const InstanceView& inst = scene.instances[i];
+  vec3 o = inst.to_object.point(ray.origin);
+  vec3 d = inst.to_object.vector(ray.direction);
+  float t;
+  bool found = false;
+  switch (inst.shape) {
+    case ShapeKind::kMesh: {
+      if constexpr (!(F & kFeatureTriangles)) break;
+      const MeshView& mesh = scene.meshes[inst.mesh];
+      detail::traverse(mesh.nodes, o, d, tmax, [&](uint32_t first, uint32_t count) {
+        for (uint32_t k = first; k < first + count; ++k) {
+          TriangleHit th;
+          const vec3* v = mesh.vertices + 3 * k;
+          if (intersect_triangle(o, d, tmax, v[0], v[1], v[2], th)) {
+            tmax = th.t;
+            hit = Hit{th.t, i, k, th.b1, th.b2};
+            found = true;
+            if (AnyHit) return true;
+          }
+        }
+        return false;
+      });
+      break;
+    }
+    case ShapeKind::kSphere:
+      if constexpr (!(F & kFeatureAnalytic)) break;
+      if (intersect_unit_sphere(o, d, tmax, t)) {
+        tmax = t;
+        hit = Hit{t, i, 0, 0.0f, 0.0f};
+        found = true;
+      }
+      break;
+    case ShapeKind::kBox: {
+      if constexpr (!(F & kFeatureAnalytic)) break;
+      int axis;
+      if (intersect_unit_box(o, d, tmax, t, axis)) {
+        tmax = t;
+        hit = Hit{t, i, uint32_t(axis), 0.0f, 0.0f};
+        found = true;
+      }
+      break;
+    }
+    case ShapeKind::kQuad:
+      if constexpr (!(F & kFeatureAnalytic)) break;
+      if (intersect_unit_quad(o, d, tmax, t)) {
+        tmax = t;
+        hit = Hit{t, i, 0, 0.0f, 0.0f};
+        found = true;
+      }
+      break;
+  }
+  return found;
+}
+
+// The closest hit of the ray (AnyHit: any hit) among the instances visible to its kind.
 template <bool AnyHit, uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
   float tmax = ray.tmax;
@@ -92,67 +151,21 @@ CUDAPT_HD inline bool trace(const SceneView& scene, const Ray& ray, Hit& hit) {
   detail::traverse(scene.tlas_nodes, ray.origin, ray.direction, tmax,
                    [&](uint32_t first, uint32_t count) {
     for (uint32_t i = first; i < first + count; ++i) {
-      const InstanceView& inst = scene.instances[i];
-      if (ray.kind & ~inst.visibility) continue;  // hidden from this kind of ray
-      vec3 o = inst.to_object.point(ray.origin);
-      vec3 d = inst.to_object.vector(ray.direction);
-      float t;
-      switch (inst.shape) {
-        case ShapeKind::kMesh: {
-          if constexpr (!(F & kFeatureTriangles)) break;
-          const MeshView& mesh = scene.meshes[inst.mesh];
-          bool stop = false;
-          detail::traverse(mesh.nodes, o, d, tmax, [&](uint32_t tfirst, uint32_t tcount) {
-            for (uint32_t k = tfirst; k < tfirst + tcount; ++k) {
-              TriangleHit th;
-              const vec3* v = mesh.vertices + 3 * k;
-              if (intersect_triangle(o, d, tmax, v[0], v[1], v[2], th)) {
-                tmax = th.t;
-                hit = Hit{th.t, i, k, th.b1, th.b2};
-                found = true;
-                if (AnyHit) {
-                  stop = true;
-                  return true;
-                }
-              }
-            }
-            return false;
-          });
-          if (stop) return true;
-          break;
-        }
-        case ShapeKind::kSphere:
-          if constexpr (!(F & kFeatureAnalytic)) break;
-          if (intersect_unit_sphere(o, d, tmax, t)) {
-            tmax = t;
-            hit = Hit{t, i, 0, 0.0f, 0.0f};
-            found = true;
-          }
-          break;
-        case ShapeKind::kBox: {
-          if constexpr (!(F & kFeatureAnalytic)) break;
-          int axis;
-          if (intersect_unit_box(o, d, tmax, t, axis)) {
-            tmax = t;
-            hit = Hit{t, i, uint32_t(axis), 0.0f, 0.0f};
-            found = true;
-          }
-          break;
-        }
-        case ShapeKind::kQuad:
-          if constexpr (!(F & kFeatureAnalytic)) break;
-          if (intersect_unit_quad(o, d, tmax, t)) {
-            tmax = t;
-            hit = Hit{t, i, 0, 0.0f, 0.0f};
-            found = true;
-          }
-          break;
-      }
+      if (ray.kind & ~scene.instances[i].visibility) continue;  // hidden from this kind of ray
+      found |= intersect_instance<AnyHit, F>(scene, i, ray, tmax, hit);
       if (AnyHit && found) return true;
     }
     return false;
   });
   return found;
+}
+
+// The closest hit of the ray on instance i alone, whatever its visibility (a walk inside the object,
+// as Cycles' local intersection).
+template <uint32_t F = kFeatureAll>
+CUDAPT_HD inline bool trace_local(const SceneView& scene, uint32_t i, const Ray& ray, Hit& hit) {
+  float tmax = ray.tmax;
+  return intersect_instance<false, F>(scene, i, ray, tmax, hit);
 }
 
 }  // namespace cudapt

@@ -35,11 +35,11 @@ void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begi
             start_passes(passes);
             record = &passes;
           }
+          Hit hit;
           while (path_wants_segment(path, settings)) {
             path.depth++;
             segments++;
-            Hit hit;
-            if (!trace<false>(scene, path.ray, hit)) {
+            if (!hit_known(path) && !trace<false>(scene, path.ray, hit)) {
               shade_miss(scene, settings, path, record);
               break;
             }

@@ -381,7 +381,7 @@ class CudaBackend : public Backend {
     uint32_t bound = n;  // at least the live count on the device
     // Every max_segments bounces each slot has finished a path at least once, so refill has started every
     // job after max_segments x (jobs / slots) bounces, and those finish within max_segments more.
-    uint32_t segments = max_segments(settings);
+    uint32_t segments = max_segments(settings, (features_ & kFeatureSubsurface) != 0);
     uint32_t max_bounces = refill ? segments * ((jobs.count + n - 1) / n + 1) : segments;
     if (traced_.size() < max_bounces) {
       traced_.allocate(max_bounces);
@@ -439,7 +439,7 @@ class CudaBackend : public Backend {
                          queue_counts_.data(), bound, alive_.data(), found_.data());
         CUDAPT_CUDA_LAUNCH("cub::DevicePartition::If (queues)");
         timer.end();
-        work[0] = {f & ~(kFeatureSpecular | kFeaturePrograms), queue_counts_.data(), diffuse_queue};
+        work[0] = {f & ~(kFeatureSpecular | kFeaturePrograms | kFeatureSubsurface), queue_counts_.data(), diffuse_queue};
         work[1] = {f, queue_counts_.data() + 1, specular_queue};
       }
       timer.begin(kStageShade);

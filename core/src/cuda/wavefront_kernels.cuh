@@ -127,11 +127,17 @@ __global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t
   PathState path;
   paths.load(i, path, kPathRayBegin, kPathRayEnd);
   Hit hit;
-  bool f = trace<false, F>(scene, path.ray, hit);
-  hits.store(i, hit);
+  bool known = hit_known(path), f = true;  // a subsurface walk's exit: its hit is in place
+  if (known) {
+    hits.load(i, hit);
+  } else {
+    f = trace<false, F>(scene, path.ray, hit);
+    hits.store(i, hit);
+  }
   uint32_t material = f ? hit_material(scene, hit) : kMissKey - 1;
-  found[i] = !f ? kFoundNothing
-                : classify && needs_specular_code(scene.materials[material]) ? kFoundSpecularSurface : kFoundSurface;
+  // An exit goes to the queue whose kernel has the subsurface code, whatever the exit's material.
+  bool specular = known || needs_specular_code(scene.materials[material]);
+  found[i] = !f ? kFoundNothing : classify && specular ? kFoundSpecularSurface : kFoundSurface;
   keys[k] = material;
   atomicAdd(segments, 1ull);
 }
@@ -165,6 +171,7 @@ __global__ void __launch_bounds__(kBlock, 2) shade_kernel(SceneView scene, Rende
   Hit hit;
   hits.load(i, hit);
   bool more = shade_hit<F>(scene, settings, path, hit, shadow, record);
+  if (hit_known(path)) hits.store(i, hit);  // a walk's exit, for the next segment
   paths.store(i, path);
   shadows.store(i, shadow);
   alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
@@ -277,17 +284,20 @@ void dispatch_intersect(uint32_t f, Launch&& launch) {
   }
 }
 
-// Programs come with the specular code (feature_mask), so shading has six variants.
+// Programs come with the specular code and subsurface scattering with programs (feature_mask), so
+// shading has eight variants.
 template <typename Launch>
 void dispatch_shade(uint32_t f, Launch&& launch) {
-  constexpr uint32_t S = kFeatureSpecular, E = kFeatureEnvironmentMap, P = kFeaturePrograms;
-  switch (f & (S | E | P)) {
+  constexpr uint32_t S = kFeatureSpecular, E = kFeatureEnvironmentMap, P = kFeaturePrograms, U = kFeatureSubsurface;
+  switch (f & (S | E | P | U)) {
     case 0: launch(std::integral_constant<uint32_t, 0>()); break;
     case S: launch(std::integral_constant<uint32_t, S>()); break;
     case E: launch(std::integral_constant<uint32_t, E>()); break;
     case S | E: launch(std::integral_constant<uint32_t, S | E>()); break;
     case S | P: launch(std::integral_constant<uint32_t, S | P>()); break;
-    default: launch(std::integral_constant<uint32_t, S | E | P>()); break;
+    case S | E | P: launch(std::integral_constant<uint32_t, S | E | P>()); break;
+    case S | P | U: launch(std::integral_constant<uint32_t, S | P | U>()); break;
+    default: launch(std::integral_constant<uint32_t, S | E | P | U>()); break;
   }
 }
 

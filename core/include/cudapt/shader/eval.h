@@ -35,6 +35,22 @@ CUDAPT_HD inline vec3 clamp_color(vec3 c) { return vec3(at_least(c.x, 0.0f), at_
 // the multiple-scattering terms stay positive.
 CUDAPT_HD inline vec3 reflectance(vec3 c) { return vec3(unit(c.x), unit(c.y), unit(c.z)); }
 
+// Subsurface scattering's inputs in Blender 5.0's ranges: a weight below 1e-5 is none, the radius (times
+// the scale) is not negative, the entry's IOR is in [1.01, 3.8], the anisotropy in [0, 0.9], and the skin
+// method enters at roughness 1.
+CUDAPT_HD inline Subsurface subsurface_input(uint32_t mode, float weight, vec3 radius, float scale, float ior,
+                                             float alpha, float anisotropy) {
+  Subsurface ss;
+  ss.method = mode == uint32_t(SubsurfaceMethod::kRandomWalkSkin) ? SubsurfaceMethod::kRandomWalkSkin
+                                                                   : SubsurfaceMethod::kRandomWalk;
+  ss.weight = weight > 1e-5f ? weight : 0.0f;
+  ss.radius = clamp_color(radius * scale);
+  ss.entry_ior = glm::min(ior_input(ior, 1.01f), 3.8f);
+  ss.entry_alpha = ss.method == SubsurfaceMethod::kRandomWalkSkin ? 1.0f : alpha;
+  ss.anisotropy = clamp_or_low(anisotropy, 0.0f, 0.9f);
+  return ss;
+}
+
 // A bent normal (a normal map) can mirror the viewing direction below the surface, where a glossy lobe
 // would reflect nothing. As Cycles does (its bump map correction, on by default), such a normal is
 // tilted towards the true normal ng, in the plane they span, just until the mirrored direction leaves
@@ -449,6 +465,17 @@ CUDAPT_HD inline void eval_program(const SceneView& scene, uint32_t begin, uint3
             anisotropy_input = 9;
             c->material.thin_film.thickness = at_least(f(12), 0.0f);  // nm; Cycles' cutoff makes 0.1 none
             c->material.thin_film.ior = ior_input(f(13), 1e-5f);
+            // Random Walk enters through the specular layer's own IOR and roughness, the skin method
+            // through Subsurface IOR.
+            c->material.subsurface = subsurface_input(
+                mode, unit(f(14)), v(15), f(16), mode == uint32_t(SubsurfaceMethod::kRandomWalkSkin) ? f(17) : c->material.ior,
+                c->material.roughness * c->material.roughness, f(18));
+            break;
+          case ShaderOp::kSubsurface:  // the Subsurface Scattering node: all of its colour enters
+            c->material = closure_material(MaterialKind::kDiffuse, param);
+            c->material.base_color = reflectance(v(1));
+            c->material.subsurface = subsurface_input(mode, 1.0f, v(3), f(2), f(4), unit(f(5)), f(6));
+            normal_input = 7;
             break;
           case ShaderOp::kDiffuse:
             c->material = closure_material(MaterialKind::kDiffuse, param);

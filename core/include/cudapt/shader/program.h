@@ -60,7 +60,7 @@ namespace cudapt {
   X(kAttribute, "attribute", 0, 3)             \
   X(kObjectInfo, "object_info", 0, 5)          \
   X(kTangent, "tangent", 0, 1)                 \
-  X(kPrincipled, "principled", 14, 0)          \
+  X(kPrincipled, "principled", 19, 0)          \
   X(kCoat, "coat", 6, 1)                       \
   X(kSheen, "sheen", 5, 1)                      \
   X(kDiffuse, "diffuse", 3, 0)                 \
@@ -69,6 +69,7 @@ namespace cudapt {
   X(kGlass, "glass", 5, 0)                     \
   X(kTransparent, "transparent", 2, 0)         \
   X(kTranslucent, "translucent", 3, 0)         \
+  X(kSubsurface, "subsurface", 8, 0)           \
   X(kEmission, "emission", 3, 0)
 
 #define CUDAPT_SHADER_ENUM(e, name, ...) e,
@@ -122,6 +123,8 @@ enum class ShaderOp : uint32_t { CUDAPT_SHADER_OPS(CUDAPT_SHADER_ENUM) kCount };
 #define CUDAPT_BUMP_MODES(X) X(kOutward, "OUTWARD") X(kInverted, "INVERTED")
 #define CUDAPT_PROJECTION_MODES(X) X(kEquirectangular, "EQUIRECTANGULAR") X(kMirrorBall, "MIRROR_BALL")
 #define CUDAPT_IMAGE_PROJECTIONS(X) X(kSphere, "SPHERE") X(kTube, "TUBE")
+// Principled's and the Subsurface Scattering node's method (material.h's SubsurfaceMethod).
+#define CUDAPT_SUBSURFACE_METHODS(X) X(kRandomWalk, "RANDOM_WALK") X(kRandomWalkSkin, "RANDOM_WALK_SKIN")
 
 #define CUDAPT_MODE_ENUM(e, name) e,
 enum class MathMode : uint32_t { CUDAPT_MATH_MODES(CUDAPT_MODE_ENUM) kCount };
