@@ -6,7 +6,7 @@ from ._core import DeviceError, Error, RenderSettings, SceneError
 from .scene import Camera, Instance, Material, Mesh, SceneDescription, World
 from .warnings import SceneWarning
 
-__version__ = "0.4.7"
+__version__ = "0.4.8"
 
 
 def register():

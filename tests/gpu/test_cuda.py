@@ -8,7 +8,7 @@ import pytest
 
 import cudapt
 from cudapt import _core, native, scene_json
-from tests.conftest import SCENES, furnace_scene
+from tests.conftest import SCENES, camera_looking_at, furnace_scene, sphere_mesh
 
 available, reason = _core.cuda_status()
 pytestmark = pytest.mark.skipif(not available, reason=f"no CUDA device: {reason}")
@@ -466,3 +466,47 @@ def test_clamping_agrees_with_cpu():
     for name in ("glass.json", "lamp_room.json"):
         desc = scene_json.load(os.path.join(SCENES, name))
         assert_backends_agree(desc, width=64, height=64, samples=256, seed=5, clamp_direct=2.0, clamp_indirect=0.5)
+
+
+def _subsurface_scene(method):
+    """A lamp over a subsurface mesh ball (Principled; its upper half a plain diffuse, so that walks come
+    out on another material and the queues must route them) and an analytic ball of the Subsurface
+    Scattering node, under a dim sky."""
+    from cudapt.scene import Instance, Light, Material
+    from cudapt.shader_build import ProgramBuilder, constant
+    f = lambda v: constant(v, "float")
+    b = ProgramBuilder()
+    b.closure("principled", f(1.0), [constant((0.8, 0.4, 0.3), "color"), f(0.0), f(0.4), f(1.45), f(0.0),
+                                     constant((1.0,) * 3, "color"), f(0.0), None, f(0.0), f(0.0), None, f(0.0), f(1.33),
+                                     f(0.8), constant((1.0, 0.5, 0.25), "vector"), f(1.0), f(1.3), f(0.3)],
+              ("multiscatter",), mode=method)
+    skin = Material("skin", kind="principled", base_color=(0.8, 0.4, 0.3))
+    skin.program = b.finish()
+    b = ProgramBuilder()
+    b.closure("subsurface", f(1.0), [constant((0.9, 0.8, 0.5), "color"), f(2.0), constant((1.0, 1.0, 1.0), "vector"),
+                                     f(1.4), f(0.6), f(0.0), None], mode=method)
+    wax = Material("wax", base_color=(0.9, 0.8, 0.5))
+    wax.program = b.finish()
+    desc = furnace_scene(wax, radiance=0.1)
+    desc.instances[0].to_world = np.diag([1.0, 1.0, 1.0, 1.0])
+    desc.instances[0].to_world[:3, 3] = (0.6, 0.0, 0.0)
+    desc.materials += [skin, Material("white", base_color=(0.7, 0.7, 0.7))]
+    desc.meshes = [sphere_mesh()]
+    to_world = np.eye(4)
+    to_world[:3, 3] = (-0.6, 0.0, 0.0)
+    desc.instances.append(Instance("ball", 0, to_world, [1, 2]))
+    lamp = np.eye(4)
+    lamp[:3, 3] = (1.0, -2.0, 2.0)
+    desc.lights = [Light("lamp", "point", lamp, power=300.0, radius=0.1)]
+    desc.camera = camera_looking_at((0, -5, 0.5), (0, 0, 0), half_fov_deg=16)
+    return desc
+
+
+@pytest.mark.parametrize("method", ["RANDOM_WALK", "RANDOM_WALK_SKIN"])
+@pytest.mark.parametrize("queues", [False, True])
+def test_subsurface_agrees_with_cpu(method, queues):
+    """Subsurface scattering (issue 17) on both backends: walks inside a mesh and an analytic ball, the
+    exits shaded by the subsurface kernel whichever material they come out on (with the material queues
+    too)."""
+    assert_backends_agree(_subsurface_scene(method), width=64, height=64, samples=512, seed=8, max_depth=8,
+                          material_queues=queues)

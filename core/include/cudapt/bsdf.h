@@ -219,7 +219,7 @@ CUDAPT_HD inline void choose_lobes(Lobes& l) {
     return;
   }
   l.p_diffuse = wd / total;
-  l.p_subsurface = wss / total;
+  l.p_subsurface = wss > 0.0f ? wss / total : 0.0f;  // a constant 0 where the kernel has no walk (registers)
   l.p_specular = ws / total;
   l.p_metal = wm / total;
   l.p_glass = wg / total;

@@ -171,7 +171,8 @@ __global__ void __launch_bounds__(kBlock, 2) shade_kernel(SceneView scene, Rende
   Hit hit;
   hits.load(i, hit);
   bool more = shade_hit<F>(scene, settings, path, hit, shadow, record);
-  if (hit_known(path)) hits.store(i, hit);  // a walk's exit, for the next segment
+  if constexpr ((F & kFeatureSubsurface) != 0)
+    if (hit_known(path)) hits.store(i, hit);  // a walk's exit, for the next segment
   paths.store(i, path);
   shadows.store(i, shadow);
   alive[i] = more && path_wants_segment(path, settings) ? 1u : 0u;
