@@ -39,6 +39,20 @@ if(NOT CUDAPT_CUDA STREQUAL "OFF")
 endif()
 message(STATUS "cudapt: CUDA backend ${CUDAPT_WITH_CUDA}")
 
+# The CPU traces meshes through Intel Embree's BVHs whenever Embree 3 is found (CUDAPT_EMBREE=AUTO; Debian's
+# libembree-dev), required with ON, skipped with OFF (the shared BVH then serves the CPU too).
+set(CUDAPT_EMBREE AUTO CACHE STRING "Trace meshes with Embree on the CPU: AUTO, ON or OFF")
+set(CUDAPT_WITH_EMBREE OFF)
+if(NOT CUDAPT_EMBREE STREQUAL "OFF")
+  find_package(embree 3 CONFIG QUIET)
+  if(embree_FOUND)
+    set(CUDAPT_WITH_EMBREE ON)
+  elseif(CUDAPT_EMBREE STREQUAL "ON")
+    message(FATAL_ERROR "CUDAPT_EMBREE=ON but Embree 3 was not found (Debian: libembree-dev)")
+  endif()
+endif()
+message(STATUS "cudapt: Embree ${CUDAPT_WITH_EMBREE}")
+
 set(CUDAPT_CORE_SOURCES
   core/src/alias_table.cpp
   core/src/bvh_build.cpp
@@ -58,10 +72,19 @@ if(CUDAPT_WITH_CUDA)
 else()
   list(APPEND CUDAPT_CORE_SOURCES core/src/cuda/no_cuda.cpp)
 endif()
+if(CUDAPT_WITH_EMBREE)
+  list(APPEND CUDAPT_CORE_SOURCES core/src/cpu/embree_bvh.cpp)
+else()
+  list(APPEND CUDAPT_CORE_SOURCES core/src/cpu/no_embree.cpp)
+endif()
 
 add_library(cudapt_core STATIC ${CUDAPT_CORE_SOURCES})
 target_include_directories(cudapt_core PUBLIC core/include PRIVATE core/src)
 target_link_libraries(cudapt_core PUBLIC glm::glm Threads::Threads)
+if(CUDAPT_WITH_EMBREE)
+  target_link_libraries(cudapt_core PUBLIC embree)
+  target_compile_definitions(cudapt_core PUBLIC CUDAPT_HAS_EMBREE=1)
+endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(cudapt_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
 endif()

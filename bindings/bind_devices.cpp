@@ -3,6 +3,7 @@
 #include "bind.h"
 
 #include "convert.h"
+#include "cpu/embree_bvh.h"
 #include "cuda/cuda_backend.h"
 #include "cuda/cuda_device.h"
 
@@ -10,6 +11,8 @@ namespace cudapt::bindings {
 
 void bind_devices(py::module_& m) {
   m.def("cuda_compiled", &cuda_compiled, "Whether this build contains the CUDA backend.");
+  m.def("embree_compiled", &host_bvh_available,
+        "Whether this build traces meshes on the CPU through Intel Embree (the embree setting).");
   m.def("cuda_devices", [] {
     py::list out;
     for (const CudaDeviceInfo& d : cuda_devices()) {

@@ -6,6 +6,7 @@
 #include <cudapt/traversal.h>
 
 #include "convert.h"
+#include "cpu/cpu_backend.h"
 
 namespace cudapt::bindings {
 
@@ -260,6 +261,7 @@ void bind_scene(py::module_& m) {
         d["meshes"] = meshes;
         d["top_level"] = bvh_dict(s.top_level_statistics());
         d["mesh_bvh_builds"] = s.build_counters().mesh_bvh_builds;
+        d["host_bvh_builds"] = s.build_counters().host_bvh_builds;
         d["top_level_builds"] = s.build_counters().top_level_builds;
         return d;
       }, "Build statistics of every mesh BVH and of the top level (rebuilt first if stale).")
@@ -268,10 +270,11 @@ void bind_scene(py::module_& m) {
         glm::dvec3 o = s.render_origin();
         return py::make_tuple(o.x, o.y, o.z);
       })
-      .def("trace", [](Scene& s, py::handle origins, py::handle directions, bool any_hit) {
+      .def("trace", [](Scene& s, py::handle origins, py::handle directions, bool any_hit, bool embree) {
              // Batch ray queries in world space, for tests and benchmarks of traversal.
              std::vector<Ray> rays = render_space_rays(s, origins, directions, py::none(), "trace");
-             const SceneView& view = s.prepare();
+             std::vector<MeshView> meshes;
+             const SceneView view = embree ? with_host_bvhs(s, s.prepare(), meshes) : s.prepare();
              py::ssize_t n = py::ssize_t(rays.size());
              py::array_t<float> t({n});
              py::array_t<int32_t> inst({n});
@@ -292,8 +295,9 @@ void bind_scene(py::module_& m) {
                if (iv(k) >= 0) iv(k) = int32_t(order[size_t(iv(k))]);
              return py::make_tuple(t, inst);
            },
-           py::arg("origins"), py::arg("directions"), py::arg("any_hit") = false,
-           "Closest (or any) hit distance per ray and the hit instance (-1 for a miss).");
+           py::arg("origins"), py::arg("directions"), py::arg("any_hit") = false, py::arg("embree") = false,
+           "Closest (or any) hit distance per ray and the hit instance (-1 for a miss); embree: through the CPU "
+           "backend's Embree BVHs (where the build has Embree), else the shared BVH the GPU traces.");
 }
 
 }  // namespace cudapt::bindings

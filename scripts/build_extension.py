@@ -81,8 +81,9 @@ def main() -> str:
     shutil.rmtree(built, ignore_errors=True)
     subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", built, ROOT],
                    check=True)
-    # The manylinux tag that says which glibc the module needs (auditwheel reads its symbol versions;
-    # nothing is grafted in: the CUDA runtime is linked statically).
+    # The manylinux tag that says which glibc the module needs (auditwheel reads its symbol versions) and
+    # the shared libraries it needs beyond the policy's, grafted in: Embree and its TBB (the CUDA runtime
+    # is linked statically).
     subprocess.run([sys.executable, "-m", "auditwheel", "repair", "--only-plat", "--plat", MANYLINUX, "-w", wheels,
                     *glob.glob(os.path.join(built, "cudapt-*.whl"))], check=True, capture_output=True)
     subprocess.run([sys.executable, "-m", "pip", "download", "-q", "--no-deps", "--only-binary=:all:",

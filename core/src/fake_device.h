@@ -10,7 +10,7 @@ namespace cudapt {
 
 class FakeDevice : public Backend {
  public:
-  FakeDevice(int index, double slowdown) : cpu_(1), index_(index), slowdown_(slowdown) {}
+  FakeDevice(int index, double slowdown) : cpu_(1, true), index_(index), slowdown_(slowdown) {}
   std::string name() const override { return "fake:" + std::to_string(index_); }
   void upload(const Scene& scene, const SceneView& view) override { cpu_.upload(scene, view); }
   void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,

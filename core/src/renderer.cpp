@@ -98,7 +98,7 @@ std::unique_ptr<Backend> make_backend(const RenderSettings& settings, std::strin
   unsigned threads = settings.threads ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
   std::unique_ptr<CpuBackend> cpu;
   try {
-    cpu = std::make_unique<CpuBackend>(threads);
+    cpu = std::make_unique<CpuBackend>(threads, settings.embree);
   } catch (const std::system_error& e) {
     throw DeviceError(std::string("cpu: could not start a single worker thread (") + e.what() + ")");
   }

@@ -148,6 +148,16 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
   return uint32_t(meshes_.size() - 1);
 }
 
+const HostBvh* Scene::host_bvh(uint32_t i) const {
+  std::lock_guard<std::mutex> lock(host_bvh_mutex_);
+  const MeshData& mesh = meshes_.at(i);
+  if (!mesh.host_bvh && host_bvh_available()) {
+    mesh.host_bvh = build_host_bvh(mesh.vertices);
+    counters_.host_bvh_builds++;
+  }
+  return mesh.host_bvh.get();
+}
+
 uint32_t Scene::add_material(const std::string& name, const Material& m, ShaderProgram program) {
   check_not_rendering("add a material");
   validate_material(name, m);

@@ -7,10 +7,13 @@
 #include <cudapt/scene_view.h>
 
 #include <atomic>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "bvh_build.h"
+#include "cpu/embree_bvh.h"
 #include "environment_distribution.h"
 #include "light_tree_build.h"
 #include "shader_programs.h"
@@ -35,6 +38,8 @@ struct MeshData {
   vec3 texspace_low = vec3(0.0f), texspace_extent = vec3(1.0f);  // Blender's texture space (Generated)
   // Per-corner attributes by scene-wide id (shader programs' attribute instruction), in BVH order.
   std::vector<std::pair<uint32_t, std::vector<vec4>>> attributes;
+  // The CPU backend's Embree BVH of the same triangles, built when a CPU render first needs it.
+  mutable std::shared_ptr<const HostBvh> host_bvh;
 };
 
 struct InstanceData {
@@ -107,6 +112,7 @@ uint32_t feature_mask(const SceneFeatures& f);
 
 struct BuildCounters {
   uint64_t mesh_bvh_builds = 0;
+  uint64_t host_bvh_builds = 0;  // Embree's, for CPU renders (each mesh once)
   uint64_t top_level_builds = 0;
 };
 
@@ -154,6 +160,9 @@ class Scene {
   const std::vector<InstanceData>& instances() const { return instances_; }
   const BvhStatistics& top_level_statistics() const { return tlas_stats_; }
   const BuildCounters& build_counters() const { return counters_; }
+  // Mesh i's Embree BVH for the CPU backend, built on first use and kept with the mesh; null in builds
+  // without Embree.
+  const HostBvh* host_bvh(uint32_t i) const;
   const CameraData& camera() const { return camera_; }
   const WorldData& world() const { return world_; }
   glm::dvec3 render_origin() const { return origin_; }
@@ -207,7 +216,8 @@ class Scene {
   std::vector<MeshView> mesh_views_;
   std::vector<std::vector<MeshAttribute>> mesh_attribute_views_;
   BvhStatistics tlas_stats_;
-  BuildCounters counters_;
+  mutable BuildCounters counters_;  // (host_bvh builds from const renders count too)
+  mutable std::mutex host_bvh_mutex_;
   SceneView view_{};
   std::atomic<int> users_{0};
 };

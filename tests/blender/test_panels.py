@@ -110,7 +110,8 @@ def test_blender_panels_cudapt_draws_itself_are_not_shown_twice():
 
 def test_render_panels_show_every_setting(scene, monkeypatch):
     """Every scene.cudapt property is on a render panel; the CUDA schedule's only where CUDA renders."""
-    fake_core = SimpleNamespace(cuda_compiled=lambda: True, cuda_devices=lambda: [{"index": 0, "name": "Test GPU"}])
+    fake_core = SimpleNamespace(cuda_compiled=lambda: True, cuda_devices=lambda: [{"index": 0, "name": "Test GPU"}],
+                                embree_compiled=lambda: True)
     context = context_for(scene)
     schedule = render_panels.CUDAPT_RENDER_PT_sampling_tradeoffs_cuda
     scene.cudapt.device = "CPU"

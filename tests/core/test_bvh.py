@@ -24,8 +24,12 @@ def brute_force(origins, dirs, tris):
     return best
 
 
+@pytest.mark.parametrize("embree", [False, True], ids=["shared", "embree"])
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_mesh_bvh_equals_brute_force(seed):
+def test_mesh_bvh_equals_brute_force(seed, embree):
+    """The shared traversal (the GPU's and the CPU's without Embree) and the CPU's Embree BVH alike."""
+    if embree and not _core.embree_compiled():
+        pytest.skip("this build has no Embree (Debian: libembree-dev)")
     rng = np.random.default_rng(seed)
     n = 300
     centres = rng.uniform(-1, 1, (n, 1, 3))
@@ -39,7 +43,7 @@ def test_mesh_bvh_equals_brute_force(seed):
     targets = rng.uniform(-1, 1, (400, 3))
     dirs = targets - origins
     dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
-    t, inst = scene.trace(origins, dirs.astype(np.float32))
+    t, inst = scene.trace(origins, dirs.astype(np.float32), embree=embree)
     expected = brute_force(origins, dirs.astype(np.float32).astype(np.float64), tris)
     hit = np.isfinite(expected)
     # Rays grazing an edge may go either way between float32 and float64: allow a handful.
@@ -47,7 +51,7 @@ def test_mesh_bvh_equals_brute_force(seed):
     assert agree.mean() > 0.99
     both = hit & np.isfinite(t)
     np.testing.assert_allclose(t[both], expected[both], rtol=1e-4, atol=1e-5)
-    any_t, any_inst = scene.trace(origins, dirs.astype(np.float32), any_hit=True)
+    any_t, any_inst = scene.trace(origins, dirs.astype(np.float32), any_hit=True, embree=embree)
     assert np.array_equal(any_inst >= 0, inst >= 0)
 
 

@@ -197,6 +197,20 @@ CUDAPT_RENDER_PT_performance_threads = setting_panel("CUDAPT_RENDER_PT_performan
                                                      "CUDAPT_RENDER_PT_performance", "threads")
 
 
+class CUDAPT_RENDER_PT_performance_acceleration_structure(CudaptPanel, bpy.types.Panel):
+    """Cycles' Performance > Acceleration Structure: here the CPU's mesh BVHs."""
+    bl_label = "Acceleration Structure"
+    bl_parent_id = "CUDAPT_RENDER_PT_performance"
+
+    def draw(self, context):
+        layout = split_layout(self)
+        row = layout.row()
+        row.active = _core.embree_compiled()
+        row.prop(context.scene.cudapt, "embree")
+        if not _core.embree_compiled():
+            layout.label(text="This build has no Embree: the CPU traces the shared BVH", icon="INFO")
+
+
 class CUDAPT_RENDER_PT_performance_final_render(CudaptPanel, bpy.types.Panel):
     bl_label = "Final Render"
     bl_parent_id = "CUDAPT_RENDER_PT_performance"
@@ -242,4 +256,5 @@ classes = (CUDAPT_RENDER_PT_sampling, CUDAPT_RENDER_PT_sampling_viewport, CUDAPT
            CUDAPT_RENDER_PT_light_paths_max_bounces, CUDAPT_RENDER_PT_light_paths_clamping,
            CUDAPT_RENDER_PT_light_paths_caustics, CUDAPT_RENDER_PT_film,
            CUDAPT_RENDER_PT_film_transparency, CUDAPT_RENDER_PT_performance, CUDAPT_RENDER_PT_performance_threads,
+           CUDAPT_RENDER_PT_performance_acceleration_structure,
            CUDAPT_RENDER_PT_performance_final_render, CUDAPT_RENDER_PT_passes, CUDAPT_RENDER_PT_passes_data)

@@ -32,6 +32,7 @@ struct MeshView {
   vec3 texspace_scale;  // and 1 / its extent
   const MeshAttribute* attributes;
   uint32_t attribute_count;
+  const void* host_bvh = nullptr;  // the CPU backend's Embree BVH of these triangles (host_bvh.h), or none
 };
 
 enum class ShapeKind : uint32_t { kMesh = 0, kSphere = 1, kBox = 2, kQuad = 3 };

@@ -184,6 +184,8 @@ inline constexpr SettingChoices setting_choices(DeviceKind) { return {kDeviceCho
     "that hit something (the world still lights the scene)")                                                           \
   X(uint32_t, tile_size, 64, 1, 65536, "Tile Size", "tile edge in pixels")                                             \
   X(uint32_t, threads, 0, 0, 4096, "Threads", "CPU worker threads (0: every core)")                                    \
+  X(bool, embree, true, 0, 0, "Embree",                                                                                \
+    "CPU: trace meshes through Intel Embree's BVHs where the build has Embree (off: the shared BVH the GPU traces)")   \
   X(DeviceKind, device, DeviceKind::kAuto, 0, 0, "Device",                                                             \
     "backend: auto (CUDA when a device exists, else the CPU), cpu, cuda (every visible device together) or "           \
     "cuda:0,2 (those devices)")

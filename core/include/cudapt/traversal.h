@@ -2,6 +2,7 @@
 // instance's mesh BVH (or analytic shape) in object space. AnyHit = true stops at the first hit (shadow
 // rays); false finds the closest.
 #pragma once
+#include "host_bvh.h"
 #include "intersect.h"
 #include "features.h"
 #include "scene_view.h"
@@ -97,6 +98,16 @@ CUDAPT_HD inline bool intersect_instance(const SceneView& scene, uint32_t i, con
     case ShapeKind::kMesh: {
       if constexpr (!(F & kFeatureTriangles)) break;
       const MeshView& mesh = scene.meshes[inst.mesh];
+#if defined(CUDAPT_HAS_EMBREE) && !defined(__CUDA_ARCH__)
+      if (mesh.host_bvh) {
+        HostBvhHit h;
+        if (!host_bvh_intersect(mesh.host_bvh, o, d, tmax, AnyHit, h)) break;
+        tmax = h.t;
+        hit = Hit{h.t, i, h.triangle, h.b1, h.b2};
+        found = true;
+        break;
+      }
+#endif
       detail::traverse(mesh.nodes, o, d, tmax, [&](uint32_t first, uint32_t count) {
         for (uint32_t k = first; k < first + count; ++k) {
           TriangleHit th;

@@ -2,15 +2,28 @@
 
 #include <cudapt/shadow.h>
 
+#include "../scene.h"
+
 namespace cudapt {
 
-CpuBackend::CpuBackend(unsigned threads) : pool_(threads) {}
+CpuBackend::CpuBackend(unsigned threads, bool embree) : pool_(threads), embree_(embree) {}
 
 std::string CpuBackend::name() const {
   return "cpu (" + std::to_string(pool_.size()) + (pool_.size() == 1 ? " thread)" : " threads)");
 }
 
-void CpuBackend::upload(const Scene&, const SceneView& view) { view_ = view; }
+SceneView with_host_bvhs(const Scene& scene, const SceneView& view, std::vector<MeshView>& meshes) {
+  if (!host_bvh_available()) return view;
+  meshes.assign(view.meshes, view.meshes + view.mesh_count);
+  for (uint32_t m = 0; m < view.mesh_count; ++m) meshes[m].host_bvh = scene.host_bvh(m);
+  SceneView with = view;
+  with.meshes = meshes.data();
+  return with;
+}
+
+void CpuBackend::upload(const Scene& scene, const SceneView& view) {
+  view_ = embree_ ? with_host_bvhs(scene, view, meshes_) : view;
+}
 
 void CpuBackend::render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
                         const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
