@@ -2,7 +2,7 @@
 scenes (scenes/blender_scenes.py), adaptive sampling and denoising off on both, every other setting
 Blender's default (both follow scene.cycles: bounces, clamping, Filter Glossy).
 
-  python3 bench/cpu_vs_cycles.py [--res 160] [--spp 64] [--scenes cornell lamp_room ...]
+  python3 bench/cpu_vs_cycles.py [--res 160] [--spp 64] [--scenes cornell lamp_room ...] [--set embree=off ...]
 
 Cycles renders each scene twice at --spp samples with two seeds; half the mean squared difference of
 the two is the error of one render (no converged reference needed: both renderers are unbiased), taken
@@ -60,11 +60,13 @@ def error_and_time(scene, engine: str, samples: int, workdir: str):
     return [image for image, _ in runs], float(np.mean([t for _, t in runs]))
 
 
-def measure(name: str, build, res: int, samples: int, workdir: str, sampler: str | None,
+def measure(name: str, build, res: int, samples: int, workdir: str, sampler: str | None, switches: dict,
             max_renders: int = 12) -> dict:
     scene = build()
     if sampler:
         scene.cudapt.sampler = sampler
+    for key, value in switches.items():
+        setattr(scene.cudapt, key, value)
     scene.render.resolution_x, scene.render.resolution_y = res, res * 3 // 4
     scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
     scene.cycles.device = "CPU"
@@ -105,20 +107,28 @@ def main():
     parser.add_argument("--spp", type=int, default=64, help="samples per pixel of every render")
     parser.add_argument("--sampler", choices=["independent", "sobol"], help="cudapt's (default: its default)")
     parser.add_argument("--scenes", nargs="*", default=list(SCENES), choices=list(SCENES))
+    parser.add_argument("--set", nargs="*", default=[], metavar="SETTING=on|off",
+                        help="cudapt switches to set on every scene (e.g. embree=off)")
     args = parser.parse_args()
+    switches = {}
+    for item in args.set:
+        key, _, value = item.partition("=")
+        if value not in ("on", "off"):
+            parser.error(f"--set {item}: the value must be on or off")
+        switches[key] = value == "on"
     import cudapt
     cudapt.register()
     rows = []
     with tempfile.TemporaryDirectory() as workdir:
         for name in args.scenes:
-            r = measure(name, SCENES[name], args.res, args.spp, workdir, args.sampler)
+            r = measure(name, SCENES[name], args.res, args.spp, workdir, args.sampler, switches)
             rows.append(r)
             tried = ", ".join(f"{n} spp {e:.4g} in {t:.2f} s" for n, e, t, _ in r["cudapt"])
             print(f"{name}: Cycles {r['samples']} spp relMSE {r['cycles_rel_mse']:.4g} in {r['cycles_seconds']:.2f} s; "
                   f"cudapt {tried}", flush=True)
     cudapt.unregister()
     print(f"\n{args.res}x{args.res * 3 // 4}, Cycles at {args.spp} spp, 2 renders each (seeds 1, 2), "
-          f"{os.cpu_count()} cores, cudapt sampler {args.sampler or 'default'}\n")
+          f"{os.cpu_count()} cores, cudapt sampler {args.sampler or 'default'}, switches {switches or 'default'}\n")
     print("| scene | Cycles relMSE | Cycles s | cudapt s at that relMSE | equal-error time cudapt/Cycles | brightness cudapt/Cycles |")
     print("|---|---|---|---|---|---|")
     for r in rows:
