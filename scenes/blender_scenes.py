@@ -404,6 +404,32 @@ def cornell_box():
     return scene
 
 
+def subsurface():
+    """Subsurface scattering as artists use it, under a point lamp and a dim world on a grey floor: a wax
+    ball (the Subsurface Scattering node, Random Walk, radius large enough that the lamp's light shows
+    through), a skin-like ball (Principled, Random Walk (Skin), Blender's default radius scaled up)
+    and, between them, a marble-like ball mixing some subsurface into a glossy Principled base."""
+    scene = _reset()
+    _world(scene, color=(0.03, 0.03, 0.04))
+    _add("plane", "Floor", _material("floor", "BSDF_DIFFUSE", {"Color": (0.4, 0.4, 0.4, 1)}), size=12)
+    wax = _material("wax", "SUBSURFACE_SCATTERING", {"Color": (0.9, 0.75, 0.45, 1), "Scale": 0.3})
+    skin = _material("skin", "BSDF_PRINCIPLED")
+    node = skin.node_tree.nodes["Principled BSDF"]
+    node.subsurface_method = "RANDOM_WALK_SKIN"
+    for name, value in {"Base Color": (0.8, 0.5, 0.4, 1), "Roughness": 0.45, "Subsurface Weight": 1.0,
+                        "Subsurface Scale": 0.2, "Subsurface IOR": 1.4}.items():
+        node.inputs[name].default_value = value
+    marble = _material("marble", "BSDF_PRINCIPLED", {"Base Color": (0.85, 0.85, 0.82, 1), "Roughness": 0.15,
+                                                     "Subsurface Weight": 0.5, "Subsurface Scale": 0.1,
+                                                     "Subsurface Anisotropy": 0.4})
+    for name, material, x in (("Wax", wax, -1.3), ("Marble", marble, 0.0), ("Skin", skin, 1.3)):
+        _add("uv_sphere", name, material, radius=0.55, segments=32, ring_count=16, location=(x, 0, 0.55))
+        bpy.ops.object.shade_smooth()
+    _lamp(scene, "POINT", "Lamp", (0.5, 2.5, 3.0), energy=800.0, shadow_soft_size=0.2)
+    _camera(scene, (0, -5.5, 2.0), (0, 0, 0.5))
+    return scene
+
+
 def depth_of_field():
     """A row of diffuse and glossy balls receding from a thin-lens camera focused on the middle one
     (f/1.4), under a grey world and a sun: the near and far balls are blurred discs."""

@@ -51,6 +51,8 @@ class Backend {
   virtual uint64_t update_convergence(Film& film, float threshold) { return film.update_convergence(threshold); }
   // Whether render() skips converged pixels (a render over several devices takes every sample).
   virtual bool adapts() const { return true; }
+  // Whether it traces the meshes' shared BVHs (Scene::prepare builds them only for those that do).
+  virtual bool traces_shared_bvh() const { return true; }
   // Pixel samples each device has finished, for a backend over several devices (empty: one device).
   virtual std::vector<uint64_t> samples_per_device() const { return {}; }
 };

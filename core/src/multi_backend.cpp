@@ -39,6 +39,12 @@ std::string MultiBackend::name() const {
   return name;
 }
 
+bool MultiBackend::traces_shared_bvh() const {
+  for (const auto& d : devices_)
+    if (d->traces_shared_bvh()) return true;
+  return false;
+}
+
 void MultiBackend::upload(const Scene& scene, const SceneView& view) {
   // In parallel: each device copies the scene into its own memory.
   std::atomic<bool> failed{false};

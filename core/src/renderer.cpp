@@ -128,11 +128,11 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   finish_thread();
   validate_settings(settings);
   if (!scene) throw SceneError("renderer: no scene");
-  auto prepare_start = std::chrono::steady_clock::now();
-  const SceneView& view = scene->prepare();
-  double prepare_seconds = seconds_since(prepare_start);
   std::string message;
   if (!backend) backend = make_backend(settings, message);
+  auto prepare_start = std::chrono::steady_clock::now();
+  const SceneView& view = scene->prepare(backend->traces_shared_bvh());
+  double prepare_seconds = seconds_since(prepare_start);
   auto upload_start = std::chrono::steady_clock::now();
   backend->upload(*scene, view);
   double upload_seconds = seconds_since(upload_start);

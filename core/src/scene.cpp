@@ -122,10 +122,10 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
   }
   for (int a = 0; a < 3; ++a)
     if (mesh.texspace_extent[a] == 0.0f) mesh.texspace_extent[a] = 1.0f;  // a flat given space stays finite
-  BvhBuild bvh = build_bvh(boxes);
-  mesh.nodes = std::move(bvh.nodes);
-  mesh.bvh = bvh.statistics;
-  mesh.triangle_index = std::move(bvh.order);
+  // In the caller's order; prepare() builds the shared BVH (and puts the triangles in its order) where a
+  // render traces it.
+  mesh.triangle_index.resize(triangle_count);
+  for (size_t t = 0; t < triangle_count; ++t) mesh.triangle_index[t] = uint32_t(t);
   mesh.vertices.resize(3 * triangle_count);
   mesh.slots.resize(triangle_count);
   if (mesh.smooth) mesh.normals.resize(3 * triangle_count);
@@ -143,9 +143,41 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
     }
     mesh.slots[j] = material_ids ? uint32_t(material_ids[t]) : 0;
   }
-  counters_.mesh_bvh_builds++;
   meshes_.push_back(std::move(mesh));
   return uint32_t(meshes_.size() - 1);
+}
+
+namespace {
+
+// v's groups of `per` entries, group j becoming group order[j].
+template <typename T>
+void permute(std::vector<T>& v, const std::vector<uint32_t>& order, size_t per) {
+  if (v.empty()) return;
+  std::vector<T> out(v.size());
+  for (size_t j = 0; j < order.size(); ++j)
+    for (size_t k = 0; k < per; ++k) out[per * j + k] = v[per * size_t(order[j]) + k];
+  v = std::move(out);
+}
+
+}  // namespace
+
+void Scene::build_shared_bvh(MeshData& mesh) {
+  size_t triangles = mesh.slots.size();
+  std::vector<Aabb> boxes(triangles);
+  for (size_t t = 0; t < triangles; ++t)
+    for (int k = 0; k < 3; ++k) boxes[t].grow(mesh.vertices[3 * t + k]);
+  BvhBuild bvh = build_bvh(boxes);
+  // Each leaf's triangles contiguous: every per-triangle array in the BVH's order.
+  permute(mesh.vertices, bvh.order, 3);
+  permute(mesh.normals, bvh.order, 3);
+  permute(mesh.uvs, bvh.order, 3);
+  permute(mesh.slots, bvh.order, 1);
+  permute(mesh.triangle_index, bvh.order, 1);
+  for (auto& attribute : mesh.attributes) permute(attribute.second, bvh.order, 3);
+  mesh.nodes = std::move(bvh.nodes);
+  mesh.bvh = bvh.statistics;
+  mesh.host_bvh.reset();  // its triangle numbers were the old order's
+  counters_.mesh_bvh_builds++;
 }
 
 const HostBvh* Scene::host_bvh(uint32_t i) const {
@@ -384,8 +416,19 @@ uint32_t Scene::add_light(const LightData& light) {
   return uint32_t(lamps_.size() - 1);
 }
 
-const SceneView& Scene::prepare() {
-  if (users_.load() > 0) return view_;  // the scene cannot have changed: every edit is refused meanwhile
+const SceneView& Scene::prepare(bool shared_bvh) {
+  bool unbuilt = false;
+  for (const MeshData& mesh : meshes_) unbuilt |= mesh.nodes.empty();
+  if (users_.load() > 0) {  // the scene cannot have changed: every edit is refused meanwhile
+    if (shared_bvh && unbuilt)
+      throw SceneError("scene: this render traces the meshes' shared BVHs, which cannot be built while another "
+                       "render uses the scene");
+    return view_;
+  }
+  if (shared_bvh && unbuilt) {
+    for (MeshData& mesh : meshes_)
+      if (mesh.nodes.empty()) build_shared_bvh(mesh);
+  }
   if (top_level_dirty_) {
     origin_ = glm::dvec3(camera_.to_world[3]);
     std::vector<Aabb> boxes(instances_.size());

@@ -27,8 +27,8 @@ struct MeshData {
   Aabb bounds;
   bool smooth = false;
   uint32_t slot_count = 1;  // 1 + the largest material slot used by a triangle
-  // Triangles in BVH leaf order.
-  std::vector<BvhNode> nodes;
+  // Triangles in the caller's order until the shared BVH is built (prepare), then in its leaf order.
+  std::vector<BvhNode> nodes;  // empty until then
   std::vector<vec3> vertices;
   std::vector<vec3> normals;
   std::vector<uint32_t> slots;
@@ -153,7 +153,10 @@ class Scene {
 
   // Rebuilds what changed (the top level only) and returns the view backends render from. While a
   // render holds the scene nothing is rebuilt: the view it renders from stays valid.
-  const SceneView& prepare();
+  // shared_bvh: also the meshes' own BVHs, which the shared traversal walks (the GPU's, and the CPU's
+  // without Embree), built once each (putting the mesh's triangles in their order); a CPU render through
+  // Embree leaves them unbuilt.
+  const SceneView& prepare(bool shared_bvh = true);
 
   SceneFeatures features() const;
   const std::vector<MeshData>& meshes() const { return meshes_; }
@@ -179,6 +182,7 @@ class Scene {
   const std::vector<uint32_t>& instance_order() const { return instance_order_; }
 
   // Renders hold the scene; changing it meanwhile is refused rather than racing with them.
+  bool in_use() const { return users_.load() > 0; }
   void acquire() { users_++; }
   void release() { users_--; }
 
@@ -218,6 +222,7 @@ class Scene {
   BvhStatistics tlas_stats_;
   mutable BuildCounters counters_;  // (host_bvh builds from const renders count too)
   mutable std::mutex host_bvh_mutex_;
+  void build_shared_bvh(MeshData& mesh);
   SceneView view_{};
   std::atomic<int> users_{0};
 };

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import blender_scenes
+from cudapt import _core
 from cudapt.blender.viewport_sync import ViewportSync, classify_updates
 
 
@@ -66,7 +67,8 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     assert converted == []
     settle(view)
     assert not np.array_equal(first, view.image)
-    assert view.scene.bvh_statistics()["mesh_bvh_builds"] == 2  # the ball and the floor, built once
+    counts = view.scene.bvh_statistics()  # the ball's and the floor's BVHs, built once
+    assert counts["mesh_bvh_builds" if not _core.embree_compiled() else "host_bvh_builds"] == 2
     sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(ball.data, geometry=True)])))
     assert "Ball" in converted
     # A lamp moved: the lights are replaced, no mesh is converted, one restart.

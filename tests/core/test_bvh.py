@@ -130,6 +130,8 @@ from cudapt import _core
 rng = np.random.default_rng(3)
 positions = rng.uniform(-1, 1, (3 * 40000, 3)).astype(np.float32)
 indices = np.arange(3 * 40000, dtype=np.int32).reshape(-1, 3)
+scene = _core.Scene()
+scene.add_mesh("soup", positions, indices, None, None, None, None)  # (its BVH is built by the first prepare)
 if sys.argv[1] == "limited":
     # Room for the build's arrays but not for a thread's 8 MB stack: the build's threads cannot start.
     size = int(open("/proc/self/statm").read().split()[0]) * resource.getpagesize()
@@ -140,8 +142,6 @@ if sys.argv[1] == "limited":
         sys.exit("a thread could still start under the limit: the test shows nothing")
     except RuntimeError:
         pass
-scene = _core.Scene()
-scene.add_mesh("soup", positions, indices, None, None, None, None)
 stats = scene.bvh_statistics()["meshes"][0]
 print(stats["nodes"], stats["leaves"], stats["max_depth"], round(stats["sah_cost"], 6))
 """

@@ -47,6 +47,7 @@ def test_camera_and_material_changes_restart_without_rebuilding_meshes():
     after = session.scene.bvh_statistics()
     assert session.restarts == restarts + 2
     assert after["mesh_bvh_builds"] == before["mesh_bvh_builds"]  # meshes untouched
+    assert after["host_bvh_builds"] == before["host_bvh_builds"]
     assert after["top_level_builds"] > before["top_level_builds"]  # the camera moved the render origin
     session.resize(40, 20)
     run_until_done(session)

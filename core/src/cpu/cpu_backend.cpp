@@ -21,6 +21,8 @@ SceneView with_host_bvhs(const Scene& scene, const SceneView& view, std::vector<
   return with;
 }
 
+bool CpuBackend::traces_shared_bvh() const { return !(embree_ && host_bvh_available()); }
+
 void CpuBackend::upload(const Scene& scene, const SceneView& view) {
   view_ = embree_ ? with_host_bvhs(scene, view, meshes_) : view;
 }
