@@ -220,7 +220,9 @@ CUDAPT_HD inline bool random_walk(const SceneView& scene, uint32_t instance, con
     float t = -glm::log(1.0f - r1.u[1]) / flight_sigma;
     ray.tmax = bounce == 0 ? glm::max(t, 10.0f / min_component(sigma_t)) : t;
     Hit h;
-    bool reached = trace_local<F>(scene, instance, ray, h);
+    // The shading kernels are specialised on materials, not shapes (features.h): the walk's traversal takes
+    // both kinds of shape, as the intersect kernels of the scene do.
+    bool reached = trace_local<F | kFeatureTriangles | kFeatureAnalytic>(scene, instance, ray, h);
     if (bounce == 0) {
       if (reached) {
         far_side = true;

@@ -135,9 +135,11 @@ __global__ void intersect_kernel(SceneView scene, uint32_t bound, const uint32_t
     hits.store(i, hit);
   }
   uint32_t material = f ? hit_material(scene, hit) : kMissKey - 1;
-  // An exit goes to the queue whose kernel has the subsurface code, whatever the exit's material.
-  bool specular = known || needs_specular_code(scene.materials[material]);
-  found[i] = !f ? kFoundNothing : classify && specular ? kFoundSpecularSurface : kFoundSurface;
+  // An exit goes to the queue whose kernel has the subsurface code, whatever the exit's material (a miss
+  // has none to read).
+  found[i] = !f ? kFoundNothing
+                : classify && (known || needs_specular_code(scene.materials[material])) ? kFoundSpecularSurface
+                                                                                       : kFoundSurface;
   keys[k] = material;
   atomicAdd(segments, 1ull);
 }
