@@ -6,6 +6,7 @@
 #include <cudapt/bsdf.h>
 #include <cudapt/camera.h>
 #include <cudapt/shader/eval.h>
+#include <cudapt/subsurface.h>
 
 #include "convert.h"
 #include "fake_device.h"
@@ -128,6 +129,28 @@ void bind_probes(py::module_& m) {
     return py::make_tuple(r.x, r.y, r.z);
   }, py::arg("cos_i"), py::arg("eta"), py::arg("thickness"), py::arg("film_ior"),
      py::arg("metal_f0") = std::vector<float>{}, py::arg("metal_f82") = std::vector<float>{});
+  // One subsurface walk from origin along direction inside the scene's first instance (white, radius 1 x
+  // scale, isotropic), with the feature set the GPU's subsurface shading kernels are instantiated for:
+  // (exited, exit point, throughput).
+  probes.def("subsurface_walk", [](Scene& scene, std::vector<float> origin, std::vector<float> direction,
+                                   float scale, uint32_t key) {
+    const SceneView& view = scene.prepare();
+    uint32_t leaf = 0;
+    while (scene.instance_order()[leaf] != 0) ++leaf;
+    Subsurface ss;
+    ss.weight = 1.0f;
+    ss.radius = vec3(scale);
+    Ray ray;
+    ray.origin = vec3(origin[0], origin[1], origin[2]);
+    ray.direction = glm::normalize(vec3(direction[0], direction[1], direction[2]));
+    ray.kind = kRayQuery;
+    vec3 throughput(1.0f);
+    Hit exit;
+    constexpr uint32_t kShading = kFeatureSpecular | kFeaturePrograms | kFeatureSubsurface;
+    bool exited = random_walk<kShading>(view, leaf, ss, vec3(1.0f), -ray.direction, key, ray, throughput, exit);
+    return py::make_tuple(exited, py::make_tuple(ray.origin.x, ray.origin.y, ray.origin.z),
+                          py::make_tuple(throughput.x, throughput.y, throughput.z));
+  }, py::arg("scene"), py::arg("origin"), py::arg("direction"), py::arg("scale") = 1.0f, py::arg("key") = 1u);
   probes.def("scatter", [](const std::string& kind, std::vector<float> base, std::vector<float> spec, float ior,
                            std::vector<float> wo, std::vector<float> n, bool front_face, std::vector<float> u,
                            const std::string& fresnel) -> py::object {

@@ -182,3 +182,27 @@ def test_a_walk_sees_only_its_own_object():
     outer.instances.append(Instance("core", "sphere", np.diag([0.6, 0.6, 0.6, 1.0]), [1]))
     hidden, _ = render(outer, width=24, height=24, samples=16, max_depth=16)
     np.testing.assert_array_equal(alone, hidden)
+
+
+@pytest.mark.parametrize("shape", ["mesh", "sphere"])
+def test_the_walk_of_the_gpu_shading_kernels_finds_the_surface(shape):
+    """The walk compiled with the feature set the GPU's subsurface shading kernels have (materials, no
+    shape bits) still traces both kinds of shape: every walk from the ball's centre comes out on its
+    surface (compiled with the shading kernels' bits alone it found nothing, and on the GPU every
+    subsurface walk ran out: 0.67-0.82 of the CPU's brightness)."""
+    from cudapt import _core
+    from tests.conftest import sphere_mesh
+    scene = _core.Scene()
+    scene.add_material("m", "diffuse")
+    if shape == "mesh":
+        ball = sphere_mesh(rings=16)
+        scene.add_instance("ball", "mesh", np.eye(4), [0], mesh=scene.add_mesh("ball", ball.positions, ball.indices))
+    else:
+        scene.add_instance("ball", "sphere", np.eye(4), [0])
+    scene.set_camera(np.eye(4), [-1, 1, -1, 1])
+    rng = np.random.default_rng(5)
+    for key in range(1, 65):
+        direction = rng.normal(size=3)
+        exited, point, throughput = _core.probes.subsurface_walk(scene, [0.0, 0.0, 0.0], list(direction), 1.0, key)
+        assert exited and np.linalg.norm(point) == pytest.approx(0.5, abs=0.02), (key, point)
+        assert np.all(np.isfinite(throughput))
