@@ -31,9 +31,9 @@ struct ThinFilm {
 };
 
 // Subsurface scattering under a Principled base or as the Subsurface Scattering node: a share `weight`
-// of the diffuse base enters the surface and walks inside the object (subsurface.h). radius: the mean
-// free path per channel (Radius x Scale); entry_ior and entry_alpha: the GGX refraction that takes the
-// light in; weight 0 is none.
+// of the diffuse base enters the surface and walks inside the object (subsurface.h makes the medium).
+// radius: Radius x Scale per channel; entry_ior and entry_alpha: the GGX refraction that takes the light
+// in; weight 0 is none.
 enum class SubsurfaceMethod : uint32_t { kRandomWalk = 0, kRandomWalkSkin = 1 };
 struct Subsurface {
   float weight = 0.0f;
