@@ -84,7 +84,6 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
   MeshData mesh;
   mesh.name = name;
   mesh.smooth = corner_normals != nullptr;
-  std::vector<Aabb> boxes(triangle_count);
   for (size_t t = 0; t < triangle_count; ++t) {
     for (int k = 0; k < 3; ++k) {
       int32_t i = indices[3 * t + k];
@@ -93,7 +92,7 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
                          std::to_string(i) + " but the mesh has " + std::to_string(vertex_count) +
                          " vertices");
       const float* p = positions + 3 * size_t(i);
-      boxes[t].grow(vec3(p[0], p[1], p[2]));
+      mesh.bounds.grow(vec3(p[0], p[1], p[2]));
       if (corner_uvs && !(std::isfinite(corner_uvs[6 * t + 2 * k]) && std::isfinite(corner_uvs[6 * t + 2 * k + 1])))
         throw SceneError("mesh '" + name + "': UV of triangle " + std::to_string(t) + " corner " + std::to_string(k) +
                          " is not finite " + format_vec(corner_uvs + 6 * t + 2 * k, 2));
@@ -107,7 +106,6 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
                          std::to_string(material_ids[t]) + " (must be >= 0)");
       mesh.slot_count = std::max(mesh.slot_count, uint32_t(material_ids[t]) + 1);
     }
-    mesh.bounds.grow(boxes[t]);
   }
   if (texspace) {
     if (!finite3(texspace) || !finite3(texspace + 3))
@@ -130,18 +128,17 @@ uint32_t Scene::add_mesh(const std::string& name, const float* positions, size_t
   mesh.slots.resize(triangle_count);
   if (mesh.smooth) mesh.normals.resize(3 * triangle_count);
   if (corner_uvs) mesh.uvs.resize(3 * triangle_count);
-  for (size_t j = 0; j < triangle_count; ++j) {
-    uint32_t t = mesh.triangle_index[j];
+  for (size_t t = 0; t < triangle_count; ++t) {
     for (int k = 0; k < 3; ++k) {
       const float* p = positions + 3 * size_t(indices[3 * t + k]);
-      mesh.vertices[3 * j + k] = vec3(p[0], p[1], p[2]);
+      mesh.vertices[3 * t + k] = vec3(p[0], p[1], p[2]);
       if (mesh.smooth) {
-        const float* n = corner_normals + 9 * size_t(t) + 3 * k;
-        mesh.normals[3 * j + k] = vec3(n[0], n[1], n[2]);
+        const float* n = corner_normals + 9 * t + 3 * k;
+        mesh.normals[3 * t + k] = vec3(n[0], n[1], n[2]);
       }
-      if (corner_uvs) mesh.uvs[3 * j + k] = vec2(corner_uvs[6 * size_t(t) + 2 * k], corner_uvs[6 * size_t(t) + 2 * k + 1]);
+      if (corner_uvs) mesh.uvs[3 * t + k] = vec2(corner_uvs[6 * t + 2 * k], corner_uvs[6 * t + 2 * k + 1]);
     }
-    mesh.slots[j] = material_ids ? uint32_t(material_ids[t]) : 0;
+    mesh.slots[t] = material_ids ? uint32_t(material_ids[t]) : 0;
   }
   meshes_.push_back(std::move(mesh));
   return uint32_t(meshes_.size() - 1);
