@@ -52,7 +52,7 @@ run_part() {
     agreement) python3 bench/backend_agreement.py --random-programs 3 scenes/*.json ;;
     instructions) python3 bench/instruction_agreement.py ;;
     light-tree) (cd bench && python3 light_tree.py --device cuda --res 1024 --spp 64) ;;
-    adaptive) python3 bench/adaptive.py --device cuda --res 1024 ;;
+    adaptive) python3 bench/adaptive.py --device cuda --res 1024 ${ADAPTIVE_SCENES:+--scenes "$ADAPTIVE_SCENES"} ;;
     peer) python3 bench/gpu_bench.py --peer ;;
     traversal) python3 bench/traversal_bench.py ;;
     viewport) python3 bench/viewport_native.py --device cuda ;;
