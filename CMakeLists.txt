@@ -68,7 +68,8 @@ set(CUDAPT_CORE_SOURCES
   core/src/cpu/cpu_backend.cpp
   core/src/cpu/thread_pool.cpp)
 if(CUDAPT_WITH_CUDA)
-  list(APPEND CUDAPT_CORE_SOURCES core/src/cuda/device_query.cu core/src/cuda/cuda_backend.cu)
+  list(APPEND CUDAPT_CORE_SOURCES core/src/cuda/device_query.cu core/src/cuda/device_scene.cu
+       core/src/cuda/cuda_backend.cu)
 else()
   list(APPEND CUDAPT_CORE_SOURCES core/src/cuda/no_cuda.cpp)
 endif()

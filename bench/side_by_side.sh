@@ -2,10 +2,13 @@
 # One change measured against an older tree on the same GPU in the same call: both are built in
 # parallel (sm_90 only), then each scene's rows are timed alternately, this tree first.
 #   here:   bash bench/side_by_side.sh --prepare REV      # the older tree into bench/.baseline (ignored)
-#   device: bash bench/side_by_side.sh [--tests] [--profile] [--rounds N] SCENE.json ...   (carry .deps, .whl, bench/.baseline)
+#   device: bash bench/side_by_side.sh [--tests] [--identical] [--profile] [--rounds N] SCENE.json ...
+#           (carry .deps, .whl, bench/.baseline)
 # Rows: $SWITCHES (comma-separated gpu_bench switch names; default "default,material queues").
 # --profile: Nsight Compute's counters of a few shade-kernel launches of each tree (the first scene,
 # the first row's switch): instructions, divergence, memory traffic, occupancy, to say where a difference in time goes.
+# --identical: every scene rendered small under several schedules by both trees (bench/image_digest.py), and
+# whether the images are the same bit for bit.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = --prepare ]; then
@@ -14,10 +17,11 @@ if [ "${1:-}" = --prepare ]; then
   echo "bench/.baseline: $(git rev-parse --short "$2")"
   exit 0
 fi
-tests=0 profile=0 rounds=1 scenes=()
+tests=0 identical=0 profile=0 rounds=1 scenes=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --tests) tests=1; shift ;;
+    --identical) identical=1; shift ;;
     --profile) profile=1; shift ;;
     --rounds) rounds=$2; shift 2 ;;
     *) scenes+=("$1"); shift ;;
@@ -35,6 +39,16 @@ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 if [ "$tests" = 1 ]; then
   PYTHONPATH=/tmp/site_new:/tmp/wheels python3 -m pytest -q -rf -p no:cacheprovider tests/gpu 2>&1 | tee "${OUT:-/tmp}/gpu_pytest.log" | tail -25
 fi
+if [ "$identical" = 1 ]; then
+  for which in new base; do
+    PYTHONPATH=/tmp/site_$which:/tmp/wheels python3 bench/image_digest.py "${scenes[@]}" > "${OUT:-/tmp}/digest_$which.txt" 2>&1
+  done
+  if diff "${OUT:-/tmp}/digest_new.txt" "${OUT:-/tmp}/digest_base.txt"; then
+    echo "images: identical to the baseline's ($(wc -l < "${OUT:-/tmp}/digest_new.txt") renders)"
+  else
+    echo "images: DIFFERENT from the baseline's (lines above: < this tree, > baseline)"
+  fi
+fi
 IFS=, read -r -a rows <<< "${SWITCHES:-default,material queues}"
 switch_args=()
 for row in "${rows[@]}"; do switch_args+=(--switch "$row"); done
@@ -48,15 +62,8 @@ for scene in "${scenes[@]}"; do
   done
 done
 [ "$profile" = 1 ] || exit 0
-metrics=gpu__time_duration.sum,sm__inst_executed.sum,smsp__thread_inst_executed.sum,launch__registers_per_thread
-metrics+=,sm__warps_active.avg.pct_of_peak_sustained_active,dram__bytes_read.sum,dram__bytes_write.sum
-metrics+=,l1tex__t_sectors_pipe_lsu_mem_global_op_ld.sum,l1tex__t_sectors_pipe_lsu_mem_local_op_ld.sum
-ncu=$(command -v ncu || echo /usr/local/cuda/bin/ncu)
 scene=${scenes[0]}
 for which in new base; do
   echo "== profile $which $scene (${rows[0]})" | tee -a "${OUT:-/tmp}/profile.log"
-  PYTHONPATH=/tmp/site_$which:/tmp/wheels timeout 240 "$ncu" --clock-control none -k regex:shade_kernel \
-    --launch-skip 40 --launch-count 4 --metrics "$metrics" \
-    python3 bench/gpu_bench.py --only "$scene" --switch "${rows[0]}" 2>&1 | grep -E "shade_kernel|__" | head -60 |
-    tee -a "${OUT:-/tmp}/profile.log"
+  bash bench/ncu_shade.sh /tmp/site_$which "$scene" "${rows[0]}" | tee -a "${OUT:-/tmp}/profile.log"
 done
