@@ -1,6 +1,8 @@
 """The Owen-scrambled Sobol sampler against independent numbers: unbiased, deterministic, and less
 noise at low sample counts where the integrand is smooth."""
 import math
+import os
+import sys
 
 import numpy as np
 import pytest
@@ -81,3 +83,54 @@ def test_cis565_samplers_are_unbiased_and_deterministic(sampler):
     assert image.mean() == pytest.approx(expected, rel=0.02)
     again, _ = disk_lit(sampler, 16)
     assert np.array_equal(image, again)
+
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
+from make_sobol import POLYNOMIALS, directions  # noqa: E402
+
+M32 = 0xFFFFFFFF
+
+
+def pcg_hash(v):
+    state = (v * 747796405 + 2891336453) & M32
+    word = (((state >> ((state >> 28) + 4)) ^ state) * 277803737) & M32
+    return (word >> 22) ^ word
+
+
+def reverse_bits(v):
+    return int(f"{v:032b}"[::-1], 2)
+
+
+def laine_karras(x, seed):
+    x ^= (x * 0x3D20ADEA) & M32
+    x = (x + seed) & M32
+    x = (x * ((seed >> 16) | 1)) & M32
+    x ^= (x * 0x05526C56) & M32
+    x ^= (x * 0x53A22864) & M32
+    return x
+
+
+def sobol_owen(x, y, sample, seed, bounce, dim):
+    """rng.h's Sobol-Burley point written out from its definition: the direction numbers of the
+    generator script (not the core's table), the sample index shuffled and the digits scrambled per
+    pixel and 4D group."""
+    matrices = [[1 << (31 - k) for k in range(32)]] + [directions(*p) for p in POLYNOMIALS]
+    pixel = pcg_hash(x ^ pcg_hash(y ^ pcg_hash(seed)))
+    group_seed = pcg_hash(pixel ^ pcg_hash(((bounce << 3) ^ (dim >> 2)) & M32))
+    index = reverse_bits(laine_karras(reverse_bits(sample), group_seed))
+    c = dim & 3
+    point = 0
+    for k in range(32):
+        if (index >> k) & 1:
+            point ^= matrices[c][k]
+    scrambled = reverse_bits(laine_karras(reverse_bits(point), pcg_hash(group_seed ^ (c + 1))))
+    return (scrambled >> 8) / 16777216.0
+
+
+def test_sobol_points_follow_their_definition():
+    # Every dimension of a bounce's three groups, pixels and samples spread over the index's bits.
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        x, y, seed = (int(v) for v in rng.integers(0, 4096, 3))
+        sample, bounce, dim = int(rng.integers(0, 1 << 20)), int(rng.integers(0, 12)), int(rng.integers(0, 12))
+        assert probes.rng_uniform(x, y, sample, seed, bounce, dim, "sobol") == sobol_owen(x, y, sample, seed, bounce, dim)

@@ -77,24 +77,13 @@ CUDAPT_HD inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
   return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
 }
 
-CUDAPT_HD inline uint32_t lowest_set_bit(uint32_t v) {
-#if defined(__CUDA_ARCH__)
-  return uint32_t(__ffs(v) - 1);
-#else
-  return uint32_t(__builtin_ctz(v));
-#endif
-}
-
-// Sobol's dimensions 0-3 of point `index`, each bit-reversed (the form the Owen scramble takes):
-// one pass over the index's set bits for all four. The index is a shuffled, random word, so about 16
-// bits are set; dimension 0, van der Corput's radical inverse, reversed is the index itself.
+// Sobol's dimensions 0-3 of point `index`, each bit-reversed (the form the Owen scramble takes): the XOR
+// of four byte tables' entries, one per byte of the index (sobol_matrices.h).
 CUDAPT_HD inline uvec4 sobol_reversed4(uint32_t index) {
-  uvec4 x(index, 0u, 0u, 0u);
-  for (; index != 0; index &= index - 1) {
-    uint32_t bit = lowest_set_bit(index);
-    x.y ^= sobol_reversed_direction(1, bit);
-    x.z ^= sobol_reversed_direction(2, bit);
-    x.w ^= sobol_reversed_direction(3, bit);
+  uvec4 x(0u);
+  for (uint32_t position = 0; position < 4; ++position) {
+    const uint32_t* e = sobol_reversed_byte(position, (index >> (8 * position)) & 0xffu);
+    x ^= uvec4(e[0], e[1], e[2], e[3]);
   }
   return x;
 }
