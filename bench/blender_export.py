@@ -1,4 +1,6 @@
-"""Export time of a 1M-triangle scene through the Blender exporter (bpy module, this machine).
+"""Export time of a 1M-triangle scene through the Blender exporter (bpy module, this machine), and the
+time to the first pixel of an F12 render with cudapt's CPU backend beside Cycles' (a 1-sample 8x8 render
+of the same scene: sync or export, BVH build, render).
 
   python3 bench/blender_export.py
 """
@@ -30,14 +32,17 @@ def main():
         t2 = time.perf_counter()
         tris = sum(len(m.indices) for m in exported.description.meshes)
         print(f"run {attempt}: {tris} triangles: export {t1 - t0:.3f} s, native build (BVH) {t2 - t1:.3f} s")
-    # Cycles' own sync of the same scene, timed as a 1-sample 8x8 render minus an empty scene's.
     scene = bpy.context.scene
-    scene.render.engine = "CYCLES"
-    scene.cycles.samples = 1
     scene.render.resolution_x = scene.render.resolution_y = 8
-    t0 = time.perf_counter()
-    bpy.ops.render.render()
-    print(f"Cycles 1-spp 8x8 render of the same scene (sync + BVH + render): {time.perf_counter() - t0:.3f} s")
+    scene.cycles.samples = 1
+    scene.cudapt.samples = 1
+    scene.cudapt.device = "CPU"
+    for attempt in range(2):  # alternated, each engine's first F12 of the scene
+        for engine in ("CYCLES", "CUDAPT"):
+            scene.render.engine = engine
+            t0 = time.perf_counter()
+            bpy.ops.render.render()
+            print(f"run {attempt}: {engine} 1-spp 8x8 F12 (sync or export + BVH + render): {time.perf_counter() - t0:.3f} s")
 
 
 if __name__ == "__main__":

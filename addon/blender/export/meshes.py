@@ -1,4 +1,4 @@
-"""Evaluated meshes (modifiers applied) to Mesh: loop triangles, corner normals, the render UV map and
+"""Evaluated meshes (modifiers applied) to Mesh: loop triangles, shading normals, the render UV map and
 material indices, read with foreach_get into numpy arrays (no per-vertex Python), and the texture space
 that Generated coordinates span."""
 from __future__ import annotations
@@ -29,6 +29,18 @@ def _triangle_corners(mesh, count: int) -> np.ndarray:
         if all(tuple(corners[i]) == tuple(tris[int(i)].loops) for i in sample):
             return corners
     return _read(tris, "loops", np.int32, (count, 3))
+
+
+def _shading_normals(mesh, loops: np.ndarray, indices: np.ndarray) -> np.ndarray | None:
+    """Each triangle corner's shading normal, as Cycles takes it from the mesh: none where every face is
+    flat (the triangles' own normals shade them), the vertex normals where the mesh is smooth all over,
+    the corner normals where sharp edges, flat faces among smooth ones or custom normals split them."""
+    domain = getattr(mesh, "normals_domain", "CORNER")
+    if domain == "FACE":
+        return None
+    if domain == "POINT":
+        return _read(mesh.vertex_normals, "vector", np.float32, (len(mesh.vertices), 3))[indices]
+    return _read(mesh.corner_normals, "vector", np.float32, (len(mesh.loops), 3))[loops]
 
 
 def _face_values(mesh, name: str, count: int) -> np.ndarray | None:
@@ -161,8 +173,7 @@ def convert(obj, warn, attributes=()) -> Mesh | None:
         polygons = _read(mesh.loop_triangle_polygons, "value", np.int32, (t,))
         face_materials = _face_values(mesh, "material_index", len(mesh.polygons))
         material_ids = face_materials[polygons] if face_materials is not None else np.zeros(t, np.int32)
-        corner_normals = _read(mesh.corner_normals, "vector", np.float32, (len(mesh.loops), 3))
-        normals = corner_normals[loops]
+        normals = _shading_normals(mesh, loops, indices)
         layer = next((layer for layer in mesh.uv_layers if layer.active_render), mesh.uv_layers.active)
         uvs = _read(layer.uv, "vector", np.float32, (len(mesh.loops), 2))[loops] if layer is not None else None
         bad = ~np.all(np.isfinite(positions), axis=1)
@@ -175,12 +186,14 @@ def convert(obj, warn, attributes=()) -> Mesh | None:
             warn(f"object '{obj.name}': dropped {int((~keep).sum())} triangles touching {int(bad.sum())} "
                  "non-finite vertices")
             positions = np.where(bad[:, None], 0.0, positions).astype(np.float32)
-            indices, normals, material_ids = indices[keep], normals[keep], material_ids[keep]
+            indices, material_ids = indices[keep], material_ids[keep]
+            normals = normals[keep] if normals is not None else None
             uvs = uvs[keep] if uvs is not None else None
             read = {name: corners[keep] for name, corners in read.items()}
             if len(indices) == 0:
                 return None
-        normals[~np.isfinite(normals)] = 0.0  # a fresh gathered copy: zeroed in place
+        if normals is not None:
+            normals[~np.isfinite(normals)] = 0.0  # a fresh gathered copy: zeroed in place
         return Mesh(name=obj.name, positions=positions, indices=indices, normals=normals, uvs=uvs,
                     material_ids=np.maximum(material_ids, 0) if material_ids.any() else None, texspace=texspace,
                     attributes=read)
