@@ -193,6 +193,34 @@ def test_microfacet_distribution_exports_per_material():
     assert any("material 'glass'" in w and "BECKMANN" in w for w in exported.warnings)
 
 
+def test_shading_normals_follow_the_mesh_as_cycles_takes_them():
+    # Flat faces: no normals (each triangle's own shades it); smooth: the vertex normals at every corner;
+    # a sharp edge among smooth faces: the corner normals, split along it.
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=12, ring_count=6)
+    ball = bpy.context.active_object
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    bpy.context.scene.collection.objects.link(cam)
+    bpy.context.scene.camera = cam
+
+    def exported_mesh():
+        exported = export.export_scene(bpy.context.evaluated_depsgraph_get(), 16, 16)
+        return next(m for m in exported.description.meshes if m.name == ball.name)
+
+    assert ball.data.normals_domain == "FACE" and exported_mesh().normals is None
+    bpy.ops.object.shade_smooth()
+    mesh = exported_mesh()
+    vertex_normals = np.array([v.normal for v in ball.data.vertices], np.float32)
+    assert ball.data.normals_domain == "POINT"
+    assert np.allclose(mesh.normals, vertex_normals[mesh.indices], atol=1e-6)
+    ball.data.edges[0].use_edge_sharp = True
+    ball.data.update()
+    mesh = exported_mesh()
+    assert ball.data.normals_domain == "CORNER"
+    split = ~np.all(np.isclose(mesh.normals, vertex_normals[mesh.indices], atol=1e-4), axis=-1)
+    assert 0 < split.sum() < split.size // 4  # the corners beside the sharp edge only
+
+
 def test_bad_scenes_render_with_warnings(tmp_path):
     scene = blender_scenes.world_lit()
     # A mesh with no faces, an object with a NaN transform, a missing image, a zero-sized sensor.

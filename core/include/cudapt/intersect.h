@@ -134,12 +134,17 @@ CUDAPT_HD inline bool intersect_unit_box(vec3 o, vec3 d, float tmax, float& t_hi
   return false;
 }
 
-// Unit quad [-0.5, 0.5]^2 at z = 0.
-CUDAPT_HD inline bool intersect_unit_quad(vec3 o, vec3 d, float tmax, float& t_hit) {
-  if (d.z == 0.0f) return false;
-  float t = -o.z / d.z;
+// Unit quad [-0.5, 0.5]^2 at z = 0 of the object space to_object maps the ray (origin, direction) into.
+// The plane first: a ray meets most quads behind it or beyond its nearest hit, and those need no other
+// coordinate of the ray in object space.
+CUDAPT_HD inline bool intersect_unit_quad(const Affine3& to_object, vec3 origin, vec3 direction, float tmax,
+                                          float& t_hit) {
+  float dz = to_object.vector_row(2, direction);
+  if (dz == 0.0f) return false;
+  float t = -to_object.point_row(2, origin) / dz;
   if (!(t > 0.0f && t < tmax)) return false;
-  float x = o.x + t * d.x, y = o.y + t * d.y;
+  float x = to_object.point_row(0, origin) + t * to_object.vector_row(0, direction);
+  float y = to_object.point_row(1, origin) + t * to_object.vector_row(1, direction);
   if (glm::abs(x) > 0.5f || glm::abs(y) > 0.5f) return false;
   t_hit = t;
   return true;

@@ -94,16 +94,13 @@ CUDAPT_HD inline bool is_finite(vec3 v) {
 struct Affine3 {
   vec4 rows[3];
 
-  CUDAPT_HD vec3 point(vec3 p) const {
-    return vec3(rows[0].x * p.x + rows[0].y * p.y + rows[0].z * p.z + rows[0].w,
-                rows[1].x * p.x + rows[1].y * p.y + rows[1].z * p.z + rows[1].w,
-                rows[2].x * p.x + rows[2].y * p.y + rows[2].z * p.z + rows[2].w);
+  CUDAPT_HD vec3 point(vec3 p) const { return vec3(point_row(0, p), point_row(1, p), point_row(2, p)); }
+  CUDAPT_HD vec3 vector(vec3 v) const { return vec3(vector_row(0, v), vector_row(1, v), vector_row(2, v)); }
+  // One coordinate of point(p) or vector(v), for tests that need only some.
+  CUDAPT_HD float point_row(int r, vec3 p) const {
+    return rows[r].x * p.x + rows[r].y * p.y + rows[r].z * p.z + rows[r].w;
   }
-  CUDAPT_HD vec3 vector(vec3 v) const {
-    return vec3(rows[0].x * v.x + rows[0].y * v.y + rows[0].z * v.z,
-                rows[1].x * v.x + rows[1].y * v.y + rows[1].z * v.z,
-                rows[2].x * v.x + rows[2].y * v.y + rows[2].z * v.z);
-  }
+  CUDAPT_HD float vector_row(int r, vec3 v) const { return rows[r].x * v.x + rows[r].y * v.y + rows[r].z * v.z; }
   // Multiplies by the transpose of the linear part: with the inverse transform this maps normals.
   CUDAPT_HD vec3 transpose_vector(vec3 v) const {
     return vec3(rows[0].x * v.x + rows[1].x * v.y + rows[2].x * v.z,

@@ -90,9 +90,16 @@ CUDAPT_HD inline void traverse(const BvhNode* nodes, vec3 o, vec3 d, const float
 template <bool AnyHit, uint32_t F = kFeatureAll>
 CUDAPT_HD inline bool intersect_instance(const SceneView& scene, uint32_t i, const Ray& ray, float& tmax, Hit& hit) {
   const InstanceView& inst = scene.instances[i];
+  float t;
+  if (inst.shape == ShapeKind::kQuad) {
+    if constexpr (!(F & kFeatureAnalytic)) return false;
+    if (!intersect_unit_quad(inst.to_object, ray.origin, ray.direction, tmax, t)) return false;
+    tmax = t;
+    hit = Hit{t, i, 0, 0.0f, 0.0f};
+    return true;
+  }
   vec3 o = inst.to_object.point(ray.origin);
   vec3 d = inst.to_object.vector(ray.direction);
-  float t;
   bool found = false;
   switch (inst.shape) {
     case ShapeKind::kMesh: {
@@ -141,14 +148,7 @@ CUDAPT_HD inline bool intersect_instance(const SceneView& scene, uint32_t i, con
       }
       break;
     }
-    case ShapeKind::kQuad:
-      if constexpr (!(F & kFeatureAnalytic)) break;
-      if (intersect_unit_quad(o, d, tmax, t)) {
-        tmax = t;
-        hit = Hit{t, i, 0, 0.0f, 0.0f};
-        found = true;
-      }
-      break;
+    case ShapeKind::kQuad: break;  // above
   }
   return found;
 }
