@@ -12,6 +12,18 @@ option(CUDAPT_PYTHON "Build the Python module cudapt._core" ON)
 # A C++-only build of the core under AddressSanitizer and UBSan, with its own test program (CI runs it).
 option(CUDAPT_SANITIZE "Build core/tests/sanitize_test with -fsanitize=address,undefined" OFF)
 
+# The CPU's instruction set: x86-64-v2 (SSE4.2, POPCNT) on x86-64, the least Blender 4.2 and later run on.
+# The CPU path runs 1.19x faster than on the original x86-64 (SSE2) with images bit for bit the same
+# (no FMA contraction at this level; bench/NOTES.md, v0.4.9). Another level (or none: "") by -DCUDAPT_CPU_ARCH.
+set(CUDAPT_CPU_ARCH "x86-64-v2" CACHE STRING "-march for the C++ code on x86-64 (empty: the compiler's default)")
+if(CUDAPT_CPU_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=${CUDAPT_CPU_ARCH}" CUDAPT_HAS_CPU_ARCH)
+  if(CUDAPT_HAS_CPU_ARCH)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=${CUDAPT_CPU_ARCH}>)
+  endif()
+endif()
+
 find_package(glm CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 if(CUDAPT_SANITIZE)

@@ -213,12 +213,14 @@ def test_shading_normals_follow_the_mesh_as_cycles_takes_them():
     vertex_normals = np.array([v.normal for v in ball.data.vertices], np.float32)
     assert ball.data.normals_domain == "POINT"
     assert np.allclose(mesh.normals, vertex_normals[mesh.indices], atol=1e-6)
-    ball.data.edges[0].use_edge_sharp = True
+    face = ball.data.polygons[len(ball.data.polygons) // 2]
+    for key in face.edge_keys:  # sharp all round: the face's corners take its own normal
+        ball.data.edges[ball.data.edge_keys.index(key)].use_edge_sharp = True
     ball.data.update()
     mesh = exported_mesh()
     assert ball.data.normals_domain == "CORNER"
     split = ~np.all(np.isclose(mesh.normals, vertex_normals[mesh.indices], atol=1e-4), axis=-1)
-    assert 0 < split.sum() < split.size // 4  # the corners beside the sharp edge only
+    assert 0 < split.sum() < split.size // 4  # the corners around that face only
 
 
 def test_bad_scenes_render_with_warnings(tmp_path):
