@@ -4,7 +4,9 @@
 // the same rays; and the two builds. Not part of the package: built and run by hand,
 //   g++ -O3 -std=c++17 -DNDEBUG -Icore/include -Icore/src bench/embree_vs_shared.cpp core/src/bvh_build.cpp \
 //       -lembree3 -lpthread -o /tmp/embree_vs_shared && /tmp/embree_vs_shared
-// (Debian's libembree-dev). Prints a table: scene, ray kind, Mrays/s shared, Mrays/s Embree, ratio.
+// (Debian's libembree-dev). Prints a table: scene, ray kind, Mrays/s shared, Mrays/s Embree, ratio; then
+// the same per mesh size (closed cubes of 12 to 49,152 triangles, rays inside), for where a call into
+// Embree costs more than the shared traversal of a small mesh.
 #include <embree3/rtcore.h>
 
 #include <chrono>
@@ -67,6 +69,40 @@ struct Rays {
   std::vector<vec3> o, d;
   std::vector<float> tmax;
 };
+
+// A closed cube [-1, 1]^3 whose faces are k x k quads: 12 k^2 triangles.
+Triangles subdivided_cube(int k) {
+  Triangles t{"cube", {}, vec3(0), vec3(0)};
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.0f, 1.0f})
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) {
+          auto corner = [&](int a, int b) {
+            vec3 p;
+            p[axis] = side;
+            p[(axis + 1) % 3] = -1 + 2.0f * (i + a) / k;
+            p[(axis + 2) % 3] = -1 + 2.0f * (j + b) / k;
+            return p;
+          };
+          for (auto [a, b] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}) t.corners.push_back(corner(a, b));
+        }
+  return t;
+}
+
+// Rays between random points inside the cube (any hit: shadow rays short of the far point) or from a
+// random point inside in a random direction (closest hit).
+Rays inside(bool shadow, int n) {
+  Rays r;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(-0.9f, 0.9f);
+  for (int i = 0; i < n; ++i) {
+    vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    r.o.push_back(a);
+    r.d.push_back(shadow ? b - a : glm::normalize(b - a));
+    r.tmax.push_back(shadow ? 0.9999f : kInfinity);
+  }
+  return r;
+}
 
 Rays primary(const Triangles& t, int w, int h) {
   Rays r;
@@ -216,6 +252,24 @@ int main() {
       double me = c.any ? mrays(*c.rays, [&](vec3 o, vec3 d, float tm) { return trace_embree<true>(e, o, d, tm); }, he)
                         : mrays(*c.rays, [&](vec3 o, vec3 d, float tm) { return trace_embree<false>(e, o, d, tm); }, he);
       std::printf("| %s | %s | %.2f | %.2f | %.2f | %zu / %zu |\n", t.name, c.name, ms, me, me / ms, hs, he);
+    }
+    rtcReleaseScene(e);
+  }
+  std::printf("\n| cube triangles | rays | shared Mrays/s | Embree Mrays/s | Embree / shared |\n|---|---|---|---|---|\n");
+  for (int k : {1, 2, 4, 8, 16, 32, 64}) {
+    Triangles t = subdivided_cube(k);
+    double seconds;
+    SharedScene s = build_shared(t, seconds);
+    RTCScene e = build_embree(device, t, seconds);
+    for (bool any : {false, true}) {
+      Rays r = inside(any, 200000);
+      size_t hs, he;
+      double ms = any ? mrays(r, [&](vec3 o, vec3 d, float tm) { return trace_shared<true>(s, o, d, tm); }, hs)
+                      : mrays(r, [&](vec3 o, vec3 d, float tm) { return trace_shared<false>(s, o, d, tm); }, hs);
+      double me = any ? mrays(r, [&](vec3 o, vec3 d, float tm) { return trace_embree<true>(e, o, d, tm); }, he)
+                      : mrays(r, [&](vec3 o, vec3 d, float tm) { return trace_embree<false>(e, o, d, tm); }, he);
+      std::printf("| %zu | %s | %.2f | %.2f | %.2f |\n", t.corners.size() / 3, any ? "shadow (any hit)" : "closest",
+                  ms, me, me / ms);
     }
     rtcReleaseScene(e);
   }

@@ -219,7 +219,7 @@ void bind_scene(py::module_& m) {
            "(only those are uploaded to a device).")
       .def("clear_lights", &Scene::clear_lights, "Removes every lamp (emissive surfaces and the world stay).")
       .def("light_statistics", [](Scene& s) {
-        s.prepare(!s.in_use());  // (a render using the scene keeps its view)
+        s.prepare(s.in_use() ? 0 : kAllMeshes);  // (a render using the scene keeps its view)
         static const char* names[kLightKindCount] = {"point", "spot", "sun", "rectangle", "ellipse",
                                                       "triangle", "shape", "environment"};
         py::dict counts;
@@ -250,7 +250,7 @@ void bind_scene(py::module_& m) {
         return d;
       })
       .def("bvh_statistics", [](Scene& s) {
-        s.prepare(!s.in_use());  // the shared BVHs, unless a render using the scene traces Embree's
+        s.prepare(s.in_use() ? 0 : kAllMeshes);  // the shared BVHs, unless a render using the scene traces Embree's
         py::dict d;
         py::list meshes;
         for (const MeshData& mesh : s.meshes()) {

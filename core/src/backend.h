@@ -1,6 +1,7 @@
 // What a backend does for the Renderer: render a range of samples for a set of tiles into the film.
 // The Renderer owns passes, tiles, cancellation, statistics and streaming; backends own parallelism.
 #pragma once
+#include <cudapt/host_bvh.h>
 #include <cudapt/scene_view.h>
 #include <cudapt/settings.h>
 
@@ -51,8 +52,9 @@ class Backend {
   virtual uint64_t update_convergence(Film& film, float threshold) { return film.update_convergence(threshold); }
   // Whether render() skips converged pixels (a render over several devices takes every sample).
   virtual bool adapts() const { return true; }
-  // Whether it traces the meshes' shared BVHs (Scene::prepare builds them only for those that do).
-  virtual bool traces_shared_bvh() const { return true; }
+  // Meshes of fewer triangles than this are traced through their shared BVHs, which Scene::prepare builds
+  // for them only; the others through a host BVH (Embree, on the CPU). kAllMeshes: every mesh's shared BVH.
+  virtual uint32_t shared_bvh_below() const { return kAllMeshes; }
   // Pixel samples each device has finished, for a backend over several devices (empty: one device).
   virtual std::vector<uint64_t> samples_per_device() const { return {}; }
 };

@@ -13,7 +13,7 @@ class FakeDevice : public Backend {
   FakeDevice(int index, double slowdown) : cpu_(1, true), index_(index), slowdown_(slowdown) {}
   std::string name() const override { return "fake:" + std::to_string(index_); }
   void upload(const Scene& scene, const SceneView& view) override { cpu_.upload(scene, view); }
-  bool traces_shared_bvh() const override { return cpu_.traces_shared_bvh(); }
+  uint32_t shared_bvh_below() const override { return cpu_.shared_bvh_below(); }
   void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
               const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
               BackendCounters& counters, const std::function<void(size_t)>& tile_done) override {

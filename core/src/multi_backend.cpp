@@ -1,5 +1,6 @@
 #include "multi_backend.h"
 
+#include <algorithm>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -39,10 +40,10 @@ std::string MultiBackend::name() const {
   return name;
 }
 
-bool MultiBackend::traces_shared_bvh() const {
-  for (const auto& d : devices_)
-    if (d->traces_shared_bvh()) return true;
-  return false;
+uint32_t MultiBackend::shared_bvh_below() const {
+  uint32_t below = 0;
+  for (const auto& d : devices_) below = std::max(below, d->shared_bvh_below());
+  return below;
 }
 
 void MultiBackend::upload(const Scene& scene, const SceneView& view) {

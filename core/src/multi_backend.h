@@ -20,7 +20,7 @@ class MultiBackend : public Backend {
               BackendCounters& counters, const std::function<void(size_t)>& tile_done) override;
   std::vector<uint64_t> samples_per_device() const override;
   bool adapts() const override { return false; }  // each device's film would need the others' flags
-  bool traces_shared_bvh() const override;
+  uint32_t shared_bvh_below() const override;
 
   // Tiles per chunk: about four chunks per device, so the slowest device's last chunk is short.
   static size_t chunk_size(size_t tiles, size_t devices) { return std::max<size_t>(1, (tiles + 4 * devices - 1) / (4 * devices)); }

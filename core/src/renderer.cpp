@@ -131,7 +131,7 @@ void Renderer::start(std::shared_ptr<Scene> scene, const RenderSettings& setting
   std::string message;
   if (!backend) backend = make_backend(settings, message);
   auto prepare_start = std::chrono::steady_clock::now();
-  const SceneView& view = scene->prepare(backend->traces_shared_bvh());
+  const SceneView& view = scene->prepare(backend->shared_bvh_below());
   double prepare_seconds = seconds_since(prepare_start);
   auto upload_start = std::chrono::steady_clock::now();
   backend->upload(*scene, view);

@@ -1,5 +1,6 @@
 #include "scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -413,19 +414,16 @@ uint32_t Scene::add_light(const LightData& light) {
   return uint32_t(lamps_.size() - 1);
 }
 
-const SceneView& Scene::prepare(bool shared_bvh) {
-  bool unbuilt = false;
-  for (const MeshData& mesh : meshes_) unbuilt |= mesh.nodes.empty();
+const SceneView& Scene::prepare(uint32_t shared_below) {
+  auto unbuilt = [&](const MeshData& mesh) { return mesh.nodes.empty() && mesh.slots.size() < shared_below; };
   if (users_.load() > 0) {  // the scene cannot have changed: every edit is refused meanwhile
-    if (shared_bvh && unbuilt)
+    if (std::any_of(meshes_.begin(), meshes_.end(), unbuilt))
       throw SceneError("scene: this render traces the meshes' shared BVHs, which cannot be built while another "
                        "render uses the scene");
     return view_;
   }
-  if (shared_bvh && unbuilt) {
-    for (MeshData& mesh : meshes_)
-      if (mesh.nodes.empty()) build_shared_bvh(mesh);
-  }
+  for (MeshData& mesh : meshes_)
+    if (unbuilt(mesh)) build_shared_bvh(mesh);
   if (top_level_dirty_) {
     origin_ = glm::dvec3(camera_.to_world[3]);
     std::vector<Aabb> boxes(instances_.size());

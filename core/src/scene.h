@@ -3,6 +3,7 @@
 // backends a SceneView of pointers into its own arrays.
 #pragma once
 #include <cudapt/features.h>
+#include <cudapt/host_bvh.h>
 #include <cudapt/ray.h>
 #include <cudapt/scene_view.h>
 
@@ -153,10 +154,10 @@ class Scene {
 
   // Rebuilds what changed (the top level only) and returns the view backends render from. While a
   // render holds the scene nothing is rebuilt: the view it renders from stays valid.
-  // shared_bvh: also the meshes' own BVHs, which the shared traversal walks (the GPU's, and the CPU's
-  // without Embree), built once each (putting the mesh's triangles in their order); a CPU render through
-  // Embree leaves them unbuilt.
-  const SceneView& prepare(bool shared_bvh = true);
+  // Also the own BVHs of the meshes of fewer than shared_below triangles, which the shared traversal walks
+  // (every mesh for the GPU and the CPU without Embree: kAllMeshes; the small ones for the CPU with it),
+  // each built once (putting the mesh's triangles in their order); the others are left unbuilt.
+  const SceneView& prepare(uint32_t shared_below = kAllMeshes);
 
   SceneFeatures features() const;
   const std::vector<MeshData>& meshes() const { return meshes_; }

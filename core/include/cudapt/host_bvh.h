@@ -13,6 +13,13 @@ struct HostBvhHit {
   uint32_t triangle;
 };
 
+// A mesh is traced through a host BVH only from this many triangles: below it the shared traversal of
+// the mesh costs less than a call into Embree (a Blender Cornell box of 2- and 12-triangle meshes rendered
+// 1.3-1.4x faster with them traced through the shared BVH; bench/NOTES.md, v0.4.9).
+constexpr uint32_t kHostBvhMinTriangles = 64;
+// Backend::shared_bvh_below of a backend that traces every mesh through its shared BVH.
+constexpr uint32_t kAllMeshes = 0xffffffffu;
+
 // The closest hit (any_hit: whether there is any) of o + t d for 0 <= t <= tmax among bvh's triangles.
 bool host_bvh_intersect(const void* bvh, vec3 o, vec3 d, float tmax, bool any_hit, HostBvhHit& hit);
 

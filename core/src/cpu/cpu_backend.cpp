@@ -15,13 +15,16 @@ std::string CpuBackend::name() const {
 SceneView with_host_bvhs(const Scene& scene, const SceneView& view, std::vector<MeshView>& meshes) {
   if (!host_bvh_available()) return view;
   meshes.assign(view.meshes, view.meshes + view.mesh_count);
-  for (uint32_t m = 0; m < view.mesh_count; ++m) meshes[m].host_bvh = scene.host_bvh(m);
+  for (uint32_t m = 0; m < view.mesh_count; ++m)
+    if (scene.meshes()[m].slots.size() >= kHostBvhMinTriangles) meshes[m].host_bvh = scene.host_bvh(m);
   SceneView with = view;
   with.meshes = meshes.data();
   return with;
 }
 
-bool CpuBackend::traces_shared_bvh() const { return !(embree_ && host_bvh_available()); }
+uint32_t CpuBackend::shared_bvh_below() const {
+  return embree_ && host_bvh_available() ? kHostBvhMinTriangles : kAllMeshes;
+}
 
 void CpuBackend::upload(const Scene& scene, const SceneView& view) {
   view_ = embree_ ? with_host_bvhs(scene, view, meshes_) : view;

@@ -22,7 +22,7 @@ class CpuBackend : public Backend {
   // Empty, or why fewer worker threads run than were asked for.
   const std::string& shortfall() const { return pool_.shortfall(); }
   void upload(const Scene& scene, const SceneView& view) override;
-  bool traces_shared_bvh() const override;
+  uint32_t shared_bvh_below() const override;
   void render(const std::vector<TileRect>& tiles, uint32_t sample_begin, uint32_t sample_end,
               const RenderSettings& settings, Film& film, const std::atomic<bool>& cancel,
               BackendCounters& counters, const std::function<void(size_t)>& tile_done) override;
