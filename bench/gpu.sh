@@ -4,7 +4,7 @@
 # prints a table of the parts last.
 #   bash bench/gpu.sh tests bench peer            # or: --part tests,bench,peer [--budget 300]
 # Parts: build tests gpu-tests bench bench-box bench-default agreement instructions light-tree adaptive peer traversal viewport
-# tradeoff sanitizer profile; each part's output is also written to $OUT/PART.log. profile: Nsight Compute's
+# tradeoff sanitizer profile production; each part's output is also written to $OUT/PART.log. profile: Nsight Compute's
 # counters of shade-kernel launches on $PROFILE_SCENE (default materials.json), bench/ncu_shade.sh.
 # Carry .deps (GLM headers, ../shared/tools/mitsuba_cornell.py) and .whl (cp312 wheels): made here by
 #   bash ../shared/tools/device_prep.sh --peer && cp ../shared/tools/mitsuba_cornell.py .deps/ &&
@@ -57,6 +57,7 @@ run_part() {
     peer) python3 bench/gpu_bench.py --peer ;;
     traversal) python3 bench/traversal_bench.py ;;
     viewport) python3 bench/viewport_native.py --device cuda ;;
+    production) (cd bench && python3 production.py --peer --scale "${PRODUCTION_SCALE:-1.0}") ;;
     profile) bash bench/ncu_shade.sh /tmp/site "${PROFILE_SCENE:-materials.json}" ;;
     tradeoff) python3 bench/tradeoff.py --device cuda --out "${OUT:-bench/results}/results" | tail -5 ;;
     sanitizer)
