@@ -78,3 +78,22 @@ def test_light_tree_agrees_with_bsdf_sampling_alone():
     off, _ = render(desc, width=32, height=32, samples=1024, max_depth=4, seed=6, next_event_estimation=False)
     assert np.all(np.isfinite(on))
     assert np.mean(on[..., :3]) == pytest.approx(np.mean(off[..., :3]), rel=0.02)
+
+
+@pytest.mark.parametrize("pane", [Material("rough glass", kind="dielectric", roughness=0.8, ior=1.5),
+                                  Material("principled transmission", kind="principled", roughness=0.8,
+                                           transmission=1.0, base_color=(0.9, 0.9, 0.9))])
+def test_lamps_behind_a_transmitting_surface_still_light_it(pane):
+    """The tree weighs a reflecting receiver by its normal (lamps below its horizon give it nothing); a
+    surface that transmits takes light from behind, so there it must weigh none: the pane lit by lamps
+    behind it renders as with power sampling. The lamps are points, which only light sampling finds."""
+    lights = [Light(name=f"p{i}", kind="point", power=30.0, radius=0.0,
+                    to_world=transforms.translate((-1.5 + i % 4, -1.5 + i // 4, -1.5))) for i in range(16)]
+    lights.append(Light(name="front", kind="point", power=2.0, radius=0.05, to_world=transforms.translate((3, 0, 2))))
+    desc = SceneDescription(materials=[pane], instances=[Instance("pane", "quad", transforms.scale((4, 4, 1)), [0])],
+                            lights=lights, camera=camera_looking_at((0, 0, 3), (0, 0, 0), up=(0, 1, 0), half_fov_deg=30),
+                            world=World(color=(0.0, 0.0, 0.0)))
+    tree, _ = render(desc, width=32, height=32, samples=512, max_depth=3, seed=1, light_tree=True)
+    power, _ = render(desc, width=32, height=32, samples=512, max_depth=3, seed=2, light_tree=False)
+    assert np.mean(tree[..., :3]) > 0.05
+    assert np.mean(tree[..., :3]) == pytest.approx(np.mean(power[..., :3]), rel=0.03)

@@ -333,6 +333,17 @@ CUDAPT_HD inline void blur_material(Material& m, float roughness) {
 }
 
 // Whether every lobe of m is a delta (no light sampling at its vertices).
+// Whether m sends light only back to the side it arrives from (no transmission, no subsurface walk):
+// its lobes then take nothing from below the shading normal's horizon.
+CUDAPT_HD inline bool only_reflects(const Material& m) {
+  switch (m.kind) {
+    case MaterialKind::kDielectric: return false;
+    case MaterialKind::kPrincipled: return !(m.transmission > 0.0f) && !(m.subsurface.weight > 0.0f);
+    case MaterialKind::kDiffuse: return !(m.subsurface.weight > 0.0f);
+    default: return true;
+  }
+}
+
 CUDAPT_HD inline bool is_delta(const Material& m) {
   switch (m.kind) {
     case MaterialKind::kMirror:

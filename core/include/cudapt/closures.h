@@ -56,6 +56,20 @@ CUDAPT_HD inline bool closure_is_delta(const Closure& c) {
   return c.kind == ClosureKind::kTransparent || (c.kind == ClosureKind::kBsdf && is_delta(c.material));
 }
 
+// The normal light selection may weigh by (LightReceiver): the closures' shading normal where they share
+// one and only reflect; else zero. Call after prepare_closures.
+CUDAPT_HD inline vec3 closures_light_normal(const ClosureSet& set) {
+  if (set.count == 0) return vec3(0.0f);
+  vec3 n = set.closures[0].sp.frame.n;
+  for (uint32_t i = 0; i < set.count; ++i) {
+    const Closure& c = set.closures[i];
+    bool reflects = c.kind == ClosureKind::kTransparent ||  // a pass, no BSDF to light
+                    (c.kind != ClosureKind::kTranslucent && only_reflects(c.material));
+    if (!reflects || (c.kind != ClosureKind::kTransparent && c.sp.frame.n != n)) return vec3(0.0f);
+  }
+  return n;
+}
+
 CUDAPT_HD inline bool closures_all_delta(const ClosureSet& set) {
   for (uint32_t i = 0; i < set.count; ++i)
     if (!closure_is_delta(set.closures[i])) return false;

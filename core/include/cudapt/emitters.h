@@ -52,11 +52,11 @@ CUDAPT_HD inline bool samples_environment_map(const SceneView& scene, const Rend
   return (F & kFeatureEnvironmentMap) && settings.environment_sampling && scene.environment.marginal_cdf;
 }
 
-// Chooses the light that lights receiver p, by the light tree or by power alone; pdf: the probability
-// of the choice. kNoLight where no light can reach p.
-CUDAPT_HD inline uint32_t choose_light(const LightsView& lights, const RenderSettings& settings, vec3 p, float u,
-                                       float& pdf) {
-  if (settings.light_tree) return light_tree_choose(lights.tree, p, u, pdf);
+// Chooses the light that lights the receiver, by the light tree or by power alone; pdf: the probability
+// of the choice. kNoLight where no light can reach it.
+CUDAPT_HD inline uint32_t choose_light(const LightsView& lights, const RenderSettings& settings, const LightReceiver& r,
+                                       float u, float& pdf) {
+  if (settings.light_tree) return light_tree_choose(lights.tree, r, u, pdf);
   float scaled = u * float(lights.count);
   uint32_t i = glm::min(uint32_t(scaled), lights.count - 1);
   i = scaled - float(i) < lights.alias[i].threshold ? i : lights.alias[i].alias;
@@ -64,19 +64,20 @@ CUDAPT_HD inline uint32_t choose_light(const LightsView& lights, const RenderSet
   return i;
 }
 
-// The probability that choose_light picks `light` for receiver p.
-CUDAPT_HD inline float light_choice_pdf(const LightsView& lights, const RenderSettings& settings, vec3 p,
+// The probability that choose_light picks `light` for the receiver.
+CUDAPT_HD inline float light_choice_pdf(const LightsView& lights, const RenderSettings& settings, const LightReceiver& r,
                                         uint32_t light) {
-  return settings.light_tree ? light_tree_pdf(lights.tree, p, lights.tree_paths[light]) : lights.lights[light].select_pdf;
+  return settings.light_tree ? light_tree_pdf(lights.tree, r, lights.tree_paths[light]) : lights.lights[light].select_pdf;
 }
 
-// Picks a light and samples it from receiver point p. Returns false when it adds nothing.
+// Picks a light and samples it from the receiver. Returns false when it adds nothing.
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings& settings, vec3 p,
+CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings& settings, const LightReceiver& receiver,
                                    const PathRng& rng, uint32_t bounce, LightSample& ls) {
   float select_pdf;
   RngGroup r = rng.group(bounce, kDimLightU);
-  uint32_t chosen = choose_light(scene.lights, settings, p, r[kDimLightSelect], select_pdf);
+  uint32_t chosen = choose_light(scene.lights, settings, receiver, r[kDimLightSelect], select_pdf);
+  vec3 p = receiver.p;
   if (chosen == kNoLight) return false;
   const Light& l = scene.lights.lights[chosen];
   vec2 u(r[kDimLightU], r[kDimLightV]);
@@ -134,27 +135,27 @@ CUDAPT_HD inline bool sample_light(const SceneView& scene, const RenderSettings&
   return true;
 }
 
-// The solid-angle pdf with which sample_light, from receiver p, picks `direction` towards the world.
+// The solid-angle pdf with which sample_light, from the receiver, picks `direction` towards the world.
 template <uint32_t F = kFeatureAll>
-CUDAPT_HD inline float environment_light_pdf(const SceneView& scene, const RenderSettings& settings, vec3 p,
-                                             vec3 direction) {
+CUDAPT_HD inline float environment_light_pdf(const SceneView& scene, const RenderSettings& settings,
+                                             const LightReceiver& receiver, vec3 direction) {
   const LightsView& lights = scene.lights;
   if (lights.environment == kNoLight) return 0.0f;
   float pdf = samples_environment_map<F>(scene, settings) ? environment_map_pdf(scene.environment, direction)
                                                          : 0.25f * kInvPi;
-  return pdf * light_choice_pdf(lights, settings, p, lights.environment);
+  return pdf * light_choice_pdf(lights, settings, receiver, lights.environment);
 }
 
 // The solid-angle pdf with which sample_light picks the emitter point a ray hit (0: not a light), from
-// the vertex mis_offset behind the ray's origin.
+// the vertex mis_offset behind the ray's origin, whose receiver normal (LightReceiver) was vertex_normal.
 CUDAPT_HD inline float emitter_hit_pdf(const SceneView& scene, const RenderSettings& settings, const Ray& ray,
-                                       float mis_offset, const Hit& hit) {
+                                       float mis_offset, vec3 vertex_normal, const Hit& hit) {
   const InstanceView& inst = scene.instances[hit.instance];
   if (inst.light == kNoLight) return 0.0f;
   float length = glm::length(ray.direction);
   vec3 d = ray.direction / length;
   float distance = mis_offset + hit.t * length;
-  vec3 vertex = ray.origin - mis_offset * d;
+  LightReceiver vertex{ray.origin - mis_offset * d, vertex_normal};
   if (inst.shape == ShapeKind::kMesh) {
     uint32_t light = scene.lights.triangle_lights[inst.light + hit.primitive];
     if (light == kNoLight) return 0.0f;

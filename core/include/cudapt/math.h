@@ -120,6 +120,27 @@ struct Affine3 {
   }
 };
 
+// A unit vector in 32 bits: its octahedral projection (Cigolle et al. 2014), 16 bits a coordinate in
+// 0..65534, so that kNoDirection is no vector's code. Decoding gives a unit vector within about 1e-4 of it.
+constexpr uint32_t kNoDirection = 0xffffffffu;
+
+CUDAPT_HD inline uint32_t encode_direction(vec3 v) {
+  vec2 p = vec2(v.x, v.y) / (glm::abs(v.x) + glm::abs(v.y) + glm::abs(v.z));
+  if (v.z < 0.0f)
+    p = (vec2(1.0f) - glm::abs(vec2(p.y, p.x))) * vec2(p.x >= 0.0f ? 1.0f : -1.0f, p.y >= 0.0f ? 1.0f : -1.0f);
+  vec2 q = glm::round((glm::clamp(p, vec2(-1.0f), vec2(1.0f)) * 0.5f + 0.5f) * 65534.0f);
+  return uint32_t(q.x) | (uint32_t(q.y) << 16);
+}
+
+CUDAPT_HD inline vec3 decode_direction(uint32_t code) {
+  vec2 p = vec2(float(code & 0xffffu), float(code >> 16)) * (2.0f / 65534.0f) - 1.0f;
+  vec3 v(p.x, p.y, 1.0f - glm::abs(p.x) - glm::abs(p.y));
+  float fold = glm::max(-v.z, 0.0f);
+  v.x += v.x >= 0.0f ? -fold : fold;
+  v.y += v.y >= 0.0f ? -fold : fold;
+  return glm::normalize(v);
+}
+
 // Orthonormal basis around a unit vector n (Duff et al. 2017, branchless).
 struct Frame {
   vec3 s, t, n;

@@ -30,6 +30,9 @@ struct PathState {
   // surfaces, which move the origin and keep the direction, the pdf and the ray's kind (as Cycles moves
   // its ray's tmin), so an emitter met behind them is weighted from that vertex.
   float mis_offset;
+  // The receiver normal light selection weighed by at that vertex (LightReceiver; encode_direction,
+  // kNoDirection: none), so that an emitter the BSDF sample finds is weighted with the same choice pdf.
+  uint32_t mis_normal;
   BounceCounts bounces;
   uint16_t flags;  // PathFlags (shader/globals.h)
   // The smallest pdf of the path's BSDF samples so far (a delta lobe's counts as very large; infinity
@@ -63,10 +66,20 @@ CUDAPT_HD inline PathState start_path(const SceneView& scene, const RenderSettin
   s.depth = 0;
   s.mis_pdf = 0.0f;
   s.mis_offset = 0.0f;
+  s.mis_normal = kNoDirection;
   s.bounces = BounceCounts{0, 0, 0, 0, 0};
   s.flags = 0;
   s.min_ray_pdf = kInfinity;
   return s;
+}
+
+// A receiver normal (LightReceiver::n, zero: none) as PathState keeps it, and back.
+CUDAPT_HD inline uint32_t encode_receiver_normal(vec3 n) { return n == vec3(0.0f) ? kNoDirection : encode_direction(n); }
+CUDAPT_HD inline vec3 receiver_normal(uint32_t code) { return code == kNoDirection ? vec3(0.0f) : decode_direction(code); }
+
+// The vertex that sampled s's ray, as light selection saw it there.
+CUDAPT_HD inline LightReceiver mis_receiver(const PathState& s, vec3 direction) {
+  return LightReceiver{s.ray.origin - s.mis_offset * direction, receiver_normal(s.mis_normal)};
 }
 
 // The segments the path has traced that count against max_depth: passes through see-through surfaces
@@ -162,7 +175,7 @@ CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings
   if (lights.lamp_count == 0) return;
   float length = glm::length(s.ray.direction);
   vec3 d = s.ray.direction / length;
-  vec3 vertex = s.ray.origin - s.mis_offset * d;
+  LightReceiver vertex = mis_receiver(s, d);
   float t_max = t_end < kInfinity ? s.mis_offset + t_end * length : kInfinity;
   bool camera_ray = is_camera_ray(s), weighted = mis_weighted(s, settings);
   for (uint32_t i = 0; i < lights.lamp_count; ++i) {
@@ -170,7 +183,7 @@ CUDAPT_HD inline void add_lamp_hits(const SceneView& scene, const RenderSettings
     if (camera_ray && !(l.flags & kLightVisibleCamera)) continue;
     vec3 radiance;
     float pdf;
-    if (!intersect_lamp(l, vertex, d, s.mis_offset, t_max, radiance, pdf)) continue;
+    if (!intersect_lamp(l, vertex.p, d, s.mis_offset, t_max, radiance, pdf)) continue;
     float w = weighted ? power_heuristic(s.mis_pdf, pdf * light_choice_pdf(lights, settings, vertex, i)) : 1.0f;
     add_found_light(s, s.throughput * radiance * w, settings);
   }
@@ -187,8 +200,8 @@ CUDAPT_HD inline void shade_miss(const SceneView& scene, const RenderSettings& s
   if (max_component(emitted) <= 0.0f) return;
   float w = 1.0f;
   if (mis_weighted(s, settings)) {
-    vec3 vertex = s.ray.origin - s.mis_offset * glm::normalize(s.ray.direction);
-    w = power_heuristic(s.mis_pdf, environment_light_pdf<F>(scene, settings, vertex, s.ray.direction));
+    w = power_heuristic(s.mis_pdf, environment_light_pdf<F>(scene, settings, mis_receiver(s, glm::normalize(s.ray.direction)),
+                                                           s.ray.direction));
   }
   add_found_light(s, s.throughput * emitted * w, settings);
 }
@@ -205,6 +218,8 @@ struct MaterialShader {
   CUDAPT_HD bool absorbs() const { return m.kind == MaterialKind::kEmission; }
   CUDAPT_HD bool all_delta() const { return is_delta(m); }
   CUDAPT_HD vec3 albedo() const { return material_albedo(m); }
+  // The normal light selection may weigh by (LightReceiver): the shading normal where m only reflects.
+  CUDAPT_HD vec3 light_normal() const { return only_reflects(m) ? sp.frame.n : vec3(0.0f); }
   template <uint32_t F>
   CUDAPT_HD void prepare(vec3 wo, const SurfaceInteraction& si, const RenderSettings& settings) {
     sp = shading_point<F>(m, wo, si.shading_normal, vec3(0.0f), settings);  // anisotropy comes with programs
@@ -232,6 +247,7 @@ struct ProgramShader {
   CUDAPT_HD bool absorbs() const { return set.count == 0; }
   CUDAPT_HD bool all_delta() const { return closures_all_delta(set); }
   CUDAPT_HD vec3 albedo() const { return closures_albedo(set); }
+  CUDAPT_HD vec3 light_normal() const { return closures_light_normal(set); }
   template <uint32_t F>
   CUDAPT_HD void prepare(vec3 wo, const SurfaceInteraction&, const RenderSettings& settings) {
     prepare_closures<F>(set, wo, settings);
@@ -309,12 +325,15 @@ CUDAPT_HD inline ShaderGlobals shader_globals(const SceneView& scene, const Rend
 }
 
 // The light sample at a non-delta vertex: its contribution, weighted against BSDF sampling, and the
-// shadow ray that decides whether it arrives.
+// shadow ray that decides whether it arrives. receiver_code: the vertex's receiver normal as
+// encode_receiver_normal gives it (the path keeps the same for its BSDF sample's MIS).
 template <uint32_t F, typename Shader>
 CUDAPT_HD inline void sample_direct_light(const SceneView& scene, const RenderSettings& settings, const PathState& s,
-                                          const SurfaceInteraction& si, const Shader& shader, ShadowRay& shadow) {
+                                          const SurfaceInteraction& si, const Shader& shader, uint32_t receiver_code,
+                                          ShadowRay& shadow) {
   LightSample ls;
-  if (!sample_light<F>(scene, settings, si.position, s.rng, s.depth, ls)) return;
+  LightReceiver receiver{si.position, receiver_normal(receiver_code)};
+  if (!sample_light<F>(scene, settings, receiver, s.rng, s.depth, ls)) return;
   float bsdf_pdf;
   vec3 f = shader.template eval<F>(ls.direction, si, settings, bsdf_pdf);
   vec3 contribution = s.throughput * f * ls.radiance * ((ls.light_only ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf)) / ls.pdf);
@@ -356,8 +375,10 @@ CUDAPT_HD inline bool pass_after_last_bounce(PathState& s, const RenderSettings&
 }
 
 // Sends s on along the BSDF sample bs taken at si.
-CUDAPT_HD inline void follow_sample(PathState& s, const SurfaceInteraction& si, const BsdfSample& bs) {
+CUDAPT_HD inline void follow_sample(PathState& s, const SurfaceInteraction& si, const BsdfSample& bs,
+                                    uint32_t receiver_code) {
   s.mis_pdf = bs.delta ? 0.0f : bs.pdf;
+  s.mis_normal = receiver_code;
   if (!bs.delta) s.min_ray_pdf = glm::min(s.min_ray_pdf, bs.pdf);
   s.mis_offset = 0.0f;
   s.ray.origin = offset_ray_origin(si.position, si.position_error, si.geometric_normal, bs.direction);
@@ -396,8 +417,9 @@ CUDAPT_HD inline bool shade_subsurface_exit(const SceneView& scene, const Render
                                             const Hit& hit, ShadowRay& shadow) {
   SurfaceInteraction si = surface_interaction(scene, s.ray, hit);
   SubsurfaceExitShader shader{si.shading_normal};
+  uint32_t receiver = encode_receiver_normal(shader.n);  // its Lambertian lobe only reflects
   if (settings.next_event_estimation && scene.lights.count > 0)
-    sample_direct_light<F>(scene, settings, s, si, shader, shadow);
+    sample_direct_light<F>(scene, settings, s, si, shader, receiver, shadow);
   RngGroup r = s.rng.group(s.depth, kDimBsdfU);
   BsdfSample bs;
   bs.direction = Frame::from_normal(shader.n).to_world(sample_cosine_hemisphere(vec2(r[kDimBsdfU], r[kDimBsdfV])));
@@ -407,7 +429,7 @@ CUDAPT_HD inline bool shade_subsurface_exit(const SceneView& scene, const Render
   bs.transmitted = bs.delta = bs.transparent = false;
   if (!(glm::dot(bs.direction, si.geometric_normal) > 0.0f && bs.pdf > 0.0f)) return false;
   count_bounce(s, settings, bs);
-  follow_sample(s, si, bs);
+  follow_sample(s, si, bs, receiver);
   return true;
 }
 
@@ -421,7 +443,9 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   if (passes) record_hit_passes(scene.camera, s.depth, s.throughput, si, shader.all_delta(), shader.albedo(), *passes);
   vec3 emitted = shader.emission();
   if (max_component(emitted) > 0.0f && (si.front_face || !(base.flags & kMaterialOneSidedEmission))) {
-    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, settings, s.ray, s.mis_offset, hit)) : 1.0f;
+    float w = mis_weighted(s, settings) ? power_heuristic(s.mis_pdf, emitter_hit_pdf(scene, settings, s.ray, s.mis_offset,
+                                                                                     receiver_normal(s.mis_normal), hit))
+                                        : 1.0f;
     add_found_light(s, s.throughput * emitted * w, settings);
   }
   if (shader.absorbs()) return false;
@@ -439,8 +463,10 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   // Cycles' Caustics: where a diffuse bounce led, the glossy reflections or refractions switched off.
   if ((s.flags & kPathDiffuseRay) && !(settings.caustics_reflective && settings.caustics_refractive))
     shader.drop_caustics(settings.caustics_reflective, settings.caustics_refractive);
+  // The normal light selection weighs by here, kept for what the BSDF sample finds.
+  uint32_t receiver = encode_receiver_normal(shader.light_normal());
   if (settings.next_event_estimation && scene.lights.count > 0 && !shader.all_delta())
-    sample_direct_light<F>(scene, settings, s, si, shader, shadow);
+    sample_direct_light<F>(scene, settings, s, si, shader, receiver, shadow);
   RngGroup r = s.rng.group(bounce, kDimBsdfU);
   vec3 u(r[kDimBsdfLobe], r[kDimBsdfU], r[kDimBsdfV]);
   BsdfSample bs = shader.template sample<F>(wo, si, u, settings);
@@ -462,7 +488,7 @@ CUDAPT_HD inline bool shade_surface(const SceneView& scene, const RenderSettings
   if constexpr ((F & kFeatureSubsurface) != 0)
     if (bs.subsurface)
       return enter_subsurface<F>(scene, s, hit, si, shader.scattering_material(bs), shader.scattering_normal(bs), bs);
-  follow_sample(s, si, bs);
+  follow_sample(s, si, bs, receiver);
   return true;
 }
 
