@@ -8,7 +8,8 @@
 # --profile: Nsight Compute's counters of a few shade-kernel launches of each tree (the first scene,
 # the first row's switch): instructions, divergence, memory traffic, occupancy, to say where a difference in time goes.
 # --identical: every scene rendered small under several schedules by both trees (bench/image_digest.py), and
-# whether the images are the same bit for bit.
+# whether the images are the same bit for bit ($DIGEST_SET: settings every one of those renders takes, e.g.
+# "light_tree=off").
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = --prepare ]; then
@@ -41,7 +42,7 @@ if [ "$tests" = 1 ]; then
 fi
 if [ "$identical" = 1 ]; then
   for which in new base; do
-    PYTHONPATH=/tmp/site_$which:/tmp/wheels python3 bench/image_digest.py "${scenes[@]}" > "${OUT:-/tmp}/digest_$which.txt" 2>&1
+    PYTHONPATH=/tmp/site_$which:/tmp/wheels python3 bench/image_digest.py ${DIGEST_SET:+--set $DIGEST_SET} "${scenes[@]}" > "${OUT:-/tmp}/digest_$which.txt" 2>&1
   done
   if diff "${OUT:-/tmp}/digest_new.txt" "${OUT:-/tmp}/digest_base.txt"; then
     echo "images: identical to the baseline's ($(wc -l < "${OUT:-/tmp}/digest_new.txt") renders)"
