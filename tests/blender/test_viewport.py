@@ -67,8 +67,11 @@ def test_edits_restart_without_reconverting_meshes(monkeypatch):
     assert converted == []
     settle(view)
     assert not np.array_equal(first, view.image)
-    counts = view.scene.bvh_statistics()  # the ball's and the floor's BVHs, built once
-    assert counts["mesh_bvh_builds" if not _core.embree_compiled() else "host_bvh_builds"] == 2
+    # The ball's and the floor's BVHs, built once each (Embree's for the ball where the build has it; the
+    # 2-triangle floor's is always the shared one).
+    counts = view.scene.bvh_statistics()
+    assert counts["mesh_bvh_builds"] + counts["host_bvh_builds"] == 2
+    assert counts["host_bvh_builds"] == (1 if _core.embree_compiled() else 0)
     sync.update(depsgraph, 32, 24, classify_updates(Depsgraph([Update(ball.data, geometry=True)])))
     assert "Ball" in converted
     # A lamp moved: the lights are replaced, no mesh is converted, one restart.
