@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -22,8 +21,6 @@ import numpy as np
 
 from cudapt import _core, native
 from production_scene import forest, triangles, unique
-
-HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def measure(label, desc, device, width, height, spp):

@@ -89,6 +89,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"
 from make_sobol import POLYNOMIALS, directions  # noqa: E402
 
 M32 = 0xFFFFFFFF
+# Sobol's generator matrices as the generator script defines them (not the core's byte tables).
+SOBOL_MATRICES = [[1 << (31 - k) for k in range(32)]] + [directions(*p) for p in POLYNOMIALS]
 
 
 def pcg_hash(v):
@@ -114,7 +116,6 @@ def sobol_owen(x, y, sample, seed, bounce, dim):
     """rng.h's Sobol-Burley point written out from its definition: the direction numbers of the
     generator script (not the core's table), the sample index shuffled and the digits scrambled per
     pixel and 4D group."""
-    matrices = [[1 << (31 - k) for k in range(32)]] + [directions(*p) for p in POLYNOMIALS]
     pixel = pcg_hash(x ^ pcg_hash(y ^ pcg_hash(seed)))
     group_seed = pcg_hash(pixel ^ pcg_hash(((bounce << 3) ^ (dim >> 2)) & M32))
     index = reverse_bits(laine_karras(reverse_bits(sample), group_seed))
@@ -122,7 +123,7 @@ def sobol_owen(x, y, sample, seed, bounce, dim):
     point = 0
     for k in range(32):
         if (index >> k) & 1:
-            point ^= matrices[c][k]
+            point ^= SOBOL_MATRICES[c][k]
     scrambled = reverse_bits(laine_karras(reverse_bits(point), pcg_hash(group_seed ^ (c + 1))))
     return (scrambled >> 8) / 16777216.0
 

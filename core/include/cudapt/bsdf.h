@@ -332,7 +332,6 @@ CUDAPT_HD inline void blur_material(Material& m, float roughness) {
   m.flags |= kMaterialSingleScatter;
 }
 
-// Whether every lobe of m is a delta (no light sampling at its vertices).
 // Whether m sends light only back to the side it arrives from (no transmission, no subsurface walk):
 // its lobes then take nothing from below the shading normal's horizon.
 CUDAPT_HD inline bool only_reflects(const Material& m) {
@@ -344,6 +343,7 @@ CUDAPT_HD inline bool only_reflects(const Material& m) {
   }
 }
 
+// Whether every lobe of m is a delta (no light sampling at its vertices).
 CUDAPT_HD inline bool is_delta(const Material& m) {
   switch (m.kind) {
     case MaterialKind::kMirror:

@@ -96,7 +96,7 @@ struct Affine3 {
 
   CUDAPT_HD vec3 point(vec3 p) const { return vec3(point_row(0, p), point_row(1, p), point_row(2, p)); }
   CUDAPT_HD vec3 vector(vec3 v) const { return vec3(vector_row(0, v), vector_row(1, v), vector_row(2, v)); }
-  // One coordinate of point(p) or vector(v), for tests that need only some.
+  // One coordinate of point(p) or vector(v), for intersection tests that need only some.
   CUDAPT_HD float point_row(int r, vec3 p) const {
     return rows[r].x * p.x + rows[r].y * p.y + rows[r].z * p.z + rows[r].w;
   }

@@ -2,6 +2,8 @@
 // beside it: which pixels have converged and the list of those still sampling. The host's Film gets the
 // sums back by download; a progressive pass reads the mean image resolved on the device.
 #pragma once
+#include <algorithm>
+
 #include "../film.h"
 #include "adaptive_kernels.cuh"
 #include "device_buffer.h"
